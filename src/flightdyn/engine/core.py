@@ -13,7 +13,8 @@ sec. 1.7; Grant's thesis eq. 2-46 for the inertia-rate term):
 Aerodynamics see the air-relative velocity v - C wind_ned.  A model affine in alpha-dot is
 solved exactly: the implied alpha-dot (cos(beta)^2 weighted, (u w_dot - w u_dot)/V^2 with
 air-relative u, w, so that it stays bounded in a flat sideslip) is affine in the alpha-dot
-the model sees, so two evaluations give the fixed point.
+the model sees; the model kernel gives its coefficients at zero alpha-dot and their slope in
+one evaluation, and the fixed point follows in closed form.
 
 Model tuple ``M`` (built by :mod:`flightdyn.engine.pack`): AF, AI (aero), MF, MI (mass), E
 (engines), ENV, G (wind, gusts), TG, TI, TV (tables), CI (configuration), KI, KF, KL
@@ -190,7 +191,12 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     controllers; S: the scratch arrays of :func:`scratch`, allocated once by the caller."""
     AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF = M
     ms, wn, dwn, co, dco, A = S
-    if MI[L.MI_TYPE] == L.MASS_POINT_MASSES:
+    if MI[L.MI_TYPE] == L.MASS_CONSTANT:
+        # a constant mass state: computed at the first evaluation with this workspace
+        if W[_W_MEMO] != 1.0:
+            mass_state(MF, MI, TG, TI, TV, t, cfg, crate, ms)
+            W[_W_MEMO] = 1.0
+    elif MI[L.MI_TYPE] == L.MASS_POINT_MASSES:
         # moving point masses depend on the configuration and its rate only: recomputed when
         # they change (a stepped or fixed configuration holds them over most evaluations)
         n = cfg.shape[0]
@@ -226,12 +232,9 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
             u[j] = min(max(u[j], UMIN[j]), UMAX[j])
     V, alpha, beta = A[3], A[4], A[5]
     span, chord = REF[1], REF[2]
-    aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 0.0, span, chord, co)
+    # the coefficients at zero alpha-dot and their alpha-dot slope, solved for in assemble
+    aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 0.0, span, chord, co, dco)
     uses_ad = AI[L.AI_USES_AD] != 0
-    if uses_ad:
-        aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 1.0, span, chord, dco)
-        for k in range(6):
-            dco[k] -= co[k]
     assemble(x, A, co, dco, uses_ad, REF, ms, E, u, rho, asound, dwn, ENV[L.ENV_G], xd, out)
 
 

@@ -204,10 +204,11 @@ def stall_blend(D, alpha):
 
 
 @njit(cache=True, inline="always")
-def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out):
+def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope):
     """The stability-derivative model (aero/derivatives.py docstring: the Navion
     report's equations, polar, stall blend), body-axis coefficients into out[0:6], CL and CD into
-    out[6:8].  ``Dc`` is the flat (n_controls x 6) control-derivative matrix (CL CD CY Cl Cm
+    out[6:8], and their derivatives with respect to alpha-dot (the model is affine in it) into
+    slope[0:6].  ``Dc`` is the flat (n_controls x 6) control-derivative matrix (CL CD CY Cl Cm
     Cn per control), ``deltas`` the control values in the same order."""
     ca, sa = math.cos(alpha), math.sin(alpha)
     stab = D[L.AXES] == 0.0
@@ -217,7 +218,8 @@ def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, c
         ps, rs = P, R
     inv2V = 1.0 / (2.0 * max(V, 1e-6))
     ph, rh, qh = ps * span * inv2V, rs * span * inv2V, Q * chord * inv2V
-    adh = alpha_dot * chord * inv2V
+    ad_hat = chord * inv2V          # d(alpha-dot c / 2V) / d(alpha-dot)
+    adh = alpha_dot * ad_hat
     dCL = 0.0
     dCD = 0.0
     dCY = 0.0
@@ -265,11 +267,19 @@ def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, c
     out[4] = Cm
     out[6] = CL
     out[7] = CD
+    # alpha-dot enters CL (attached part) and Cm only; the polar squares CL_att, without it
+    dCL_ad = (1.0 - sigma) * D[L.CLAD] * ad_hat
+    slope[0] = dCL_ad * sa
+    slope[1] = 0.0
+    slope[2] = -dCL_ad * ca
+    slope[3] = 0.0
+    slope[4] = D[L.CMAD] * ad_hat
+    slope[5] = 0.0
 
 
 @njit(cache=True)
 def _rotary_static(D, Dc, deltas, V, alpha, beta, P, Q, R, span, chord, tmp, acc, factor):
-    derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, 0.0, span, chord, tmp)
+    derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, 0.0, span, chord, tmp, tmp[8:])
     for k in range(6):
         acc[k] += factor * tmp[k]
 
@@ -284,7 +294,7 @@ def rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, cho
     a0, a1 = AF[L.ND + L.NCO * nc], AF[L.ND + L.NCO * nc + 1]
     s = min(1.0, max(0.0, (alpha - a0) / (a1 - a0)))
     w = 0.5 - 0.5 * math.cos(math.pi * s)
-    tmp = np.empty(L.NAERO_OUT)
+    tmp = np.empty(L.NAERO_OUT + 6)     # coefficients, then the unused alpha-dot slope
     full = np.zeros(6)
     _rotary_static(D, Dc, deltas, V, alpha, beta, P, Q, R, span, chord, tmp, full, 1.0)
     if w == 0.0:
@@ -329,19 +339,23 @@ def rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, cho
 
 
 @njit(cache=True, inline="always")
-def aero_coeffs(AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out):
-    """Dispatch on the aero model type (AI[0]); body-axis coefficients into out[0:6]."""
+def aero_coeffs(AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope):
+    """Dispatch on the aero model type (AI[0]); body-axis coefficients into out[0:6], their
+    derivatives with respect to alpha-dot into slope[0:6] (zero for a model without it)."""
     kind = AI[L.AI_TYPE]
     nc = AI[L.AI_NC]
     if kind == L.AERO_DERIVATIVE:
         derivative_coeffs(AF[0:L.ND], AF[L.ND:L.ND + L.NCO * nc], deltas, V, alpha, beta, P, Q, R,
-                          alpha_dot, span, chord, out)
+                          alpha_dot, span, chord, out, slope)
     elif kind == L.AERO_ROTARY:
         rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, chord, out)
+        for k in range(6):
+            slope[k] = 0.0
     else:   # derivative sets over the configuration space, interpolated multilinearly
         p = np.empty(L.ND + L.NCO * nc)
         table_lookup(AI[L.AI_TABLE_A], config, TG, TI, TV, p)
-        derivative_coeffs(p[0:L.ND], p[L.ND:], deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out)
+        derivative_coeffs(p[0:L.ND], p[L.ND:], deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out,
+                          slope)
 
 
 @njit(cache=True)
@@ -349,10 +363,11 @@ def aero_batch(AF, AI, TG, TI, TV, deltas, config, flow, span, chord, out):
     """aero_coeffs over N flow points: flow[i] = V, alpha, beta, p, q, r, alpha_dot;
     deltas (N, n_controls), config (N, n_config); out (N, 8)."""
     o = np.zeros(L.NAERO_OUT)
+    slope = np.zeros(6)
     for i in range(flow.shape[0]):
         f = flow[i]
         aero_coeffs(AF, AI, TG, TI, TV, deltas[i], config[i], f[0], f[1], f[2], f[3], f[4], f[5], f[6],
-                    span, chord, o)
+                    span, chord, o, slope)
         for k in range(L.NAERO_OUT):
             out[i, k] = o[k]
 
