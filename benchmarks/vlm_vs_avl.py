@@ -37,7 +37,7 @@ from flightdyn.aero import vlm as V                      # noqa: E402
 from flightdyn.peers import ensure_optvl_libs              # noqa: E402
 
 ensure_optvl_libs()     # optvl's fixed library link may point into a deleted environment
-from flightdyn.aero.avl import read_avl                  # noqa: E402
+from flightdyn.aero.vlm import read_avl                  # noqa: E402
 
 
 def plane_avl(ns: int, nc: int) -> str:

@@ -12,9 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flightdyn.aero.avl import read_avl
-from flightdyn.aero.geometry import DEG
-from flightdyn.aero.vlm import VortexLattice
+from flightdyn.aero.vlm import DEG, VortexLattice, read_avl
 from flightdyn.cli import main
 from flightdyn.errors import InputError
 from flightdyn.morphing import lattice_geometry, parse_config, planform, vehicle, write_avl

@@ -88,7 +88,7 @@ def test_duplicate_keys_in_a_scenario_and_a_geometry_file(tmp_path):
                           "sections": [{"le": [0, 0, 0], "chord": 1.0}, {"le": [0, 5, 0], "chord": 1.0}]}]}
     text = yaml.safe_dump(geom, sort_keys=False).replace("  chord: 1 m\n", "  chord: 1 m\n  chord: 2 m\n", 1)
     g = _write(tmp_path, text, "wing.yaml")
-    from flightdyn.aero.avl import load_geometry
+    from flightdyn.aero.vlm import load_geometry
     with pytest.raises(InputError, match=r"wing\.yaml: key 'reference\.chord' is written twice"):
         load_geometry(g)
 
@@ -321,8 +321,7 @@ def test_vlm_at_95_deg_warns_in_text_and_json(capsys):
 
 
 def test_vlm_sideslip_and_mach_beyond_the_lattice_warn():
-    from flightdyn.aero.avl import load_geometry
-    from flightdyn.aero.vlm import VortexLattice
+    from flightdyn.aero.vlm import VortexLattice, load_geometry
     g = load_geometry("vlm-uav.avl")
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")

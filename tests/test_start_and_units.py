@@ -213,8 +213,7 @@ def test_the_package_names_its_api_lazily():
 
 # ---------------------------------------------------------------- the unit rule
 def test_vlm_controls_are_radians_in_python_and_degrees_on_the_command_line(capsys):
-    from flightdyn.aero.avl import load_geometry
-    from flightdyn.aero.vlm import VortexLattice
+    from flightdyn.aero.vlm import VortexLattice, load_geometry
     assert main(["vlm", "vlm-uav.avl", "--alpha", "4", "--control", "elevator=3", "--json"]) == 0
     cli = json.loads(capsys.readouterr().out)
     vl = VortexLattice(load_geometry("vlm-uav.avl"))

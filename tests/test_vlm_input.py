@@ -6,9 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flightdyn.aero.avl import geometry_from_mapping, load_geometry, read_avl
-from flightdyn.aero.geometry import DEG, Geometry, Section, Surface, panel
-from flightdyn.aero.vlm import VortexLattice
+from flightdyn.aero.vlm import (DEG, Geometry, Section, Surface, VortexLattice, geometry_from_mapping, load_geometry, panel,
+                                read_avl)
 from flightdyn.errors import GeometryError, InputError
 
 DATA = Path(__file__).parent / "data" / "avl"

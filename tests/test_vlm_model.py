@@ -8,10 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from flightdyn.aero.avl import load_geometry
 from flightdyn.aero.base import FlowState
-from flightdyn.aero.geometry import DEG
-from flightdyn.aero.vlm import VortexLattice
+from flightdyn.aero.vlm import DEG, VortexLattice, load_geometry
 from flightdyn.errors import InputError
 
 EXAMPLES = Path(__file__).parents[1] / "src" / "flightdyn" / "examples"

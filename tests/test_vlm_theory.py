@@ -22,9 +22,9 @@ import math
 import numpy as np
 import pytest
 
-from flightdyn.aero.geometry import DEG, Geometry, Section, Surface, chordwise_spacing, spanwise_spacing
 from flightdyn.aero import vlm as V
-from flightdyn.aero.vlm import VortexLattice, horseshoe_velocity
+from flightdyn.aero.vlm import (DEG, Geometry, Section, Surface, VortexLattice, chordwise_spacing, horseshoe_velocity,
+                                kernel, spanwise_spacing)
 
 
 def elliptic_wing(AR: float, nsec: int, n_chord: int, c0: float = 1.0) -> Geometry:
@@ -123,7 +123,7 @@ def test_point_on_a_filament_gets_nothing_from_it():
     assert np.all(np.isfinite(v))
 
 
-@pytest.mark.skipif(not V._kernel.AVAILABLE, reason="numba not installed: compiled kernel not used")
+@pytest.mark.skipif(not kernel.AVAILABLE, reason="numba not installed: compiled kernel not used")
 def test_compiled_kernel_matches_numpy_reference():
     rng = np.random.default_rng(3)
     P = rng.normal(size=(40, 3)); A = rng.normal(size=(30, 3)); B = A + rng.normal(scale=0.3, size=(30, 3))
@@ -163,7 +163,7 @@ def test_flat_plate_two_dimensional_limit():
 
 def test_derivatives_match_finite_differences_of_the_solution():
     from dataclasses import replace
-    from flightdyn.aero.avl import read_avl
+    from flightdyn.aero.vlm import read_avl
     from pathlib import Path
     g = read_avl(Path(__file__).parent / "data" / "avl" / "plane_component.avl")
     # header CDp is a constant added along the wind (left out of derivatives, as in AVL)
@@ -184,7 +184,7 @@ def test_derivatives_match_finite_differences_of_the_solution():
 
 
 def test_symmetric_wing_has_no_lateral_force_at_zero_sideslip():
-    from flightdyn.aero.avl import read_avl
+    from flightdyn.aero.vlm import read_avl
     from pathlib import Path
     r = VortexLattice(read_avl(Path(__file__).parent / "data" / "avl" / "tapered_swept.avl")).solve(alpha=5 * DEG)
     assert abs(r.CY) < 1e-12 and abs(r.Cl) < 1e-12 and abs(r.Cn) < 1e-12

@@ -14,9 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from flightdyn.aero.avl import read_avl
-from flightdyn.aero.geometry import DEG
-from flightdyn.aero.vlm import VortexLattice
+from flightdyn.aero.vlm import DEG, VortexLattice, read_avl
 
 optvl = pytest.importorskip("optvl", reason="optvl (AVL) is not installed: `pip install optvl` to run the AVL cross-checks")
 

@@ -54,7 +54,7 @@ _BUILDERS: dict[str, Builder] = {}
 #: modules that register builders when imported (import lazily: the VLM is not needed to fly)
 _PROVIDERS = {
     "derivatives": "flightdyn.aero.derivatives_file",
-    "vlm": "flightdyn.aero.vlm_model",
+    "vlm": "flightdyn.aero.vlm.model",
     "rotary": "flightdyn.aero.rotary",
 }
 

@@ -163,8 +163,7 @@ def vlm(
     Several angles of attack (--alpha 0,2,4 or --alpha -4:12:2) solve the same lattice at
     each: a table of the coefficients against alpha, and with --plot their curves.
     """
-    from ..aero.avl import load_geometry
-    from ..aero.vlm import VortexLattice
+    from ..aero.vlm import VortexLattice, load_geometry
     from ._common import output_file, print_warnings, quantity_list, recorded_warnings
     if plot is not None:
         plot = output_file(plot, "--plot")       # before the work: a bad path fails at once

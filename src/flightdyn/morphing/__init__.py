@@ -9,7 +9,7 @@ Usage::
     import math
     mu = [0.0, 0.0, math.radians(15), math.radians(15)]   # mu1..mu4 [rad], + swept back
     p = planform(vehicle(), mu)           # joints, pieces, outline; p.span, p.chord, p.area (SI)
-    geom = lattice_geometry(mu)           # flightdyn.aero.geometry.Geometry for VortexLattice
+    geom = lattice_geometry(mu)           # flightdyn.aero.vlm.Geometry for VortexLattice
     write_avl(mu, "mav.avl")              # the same configuration as an AVL file
     m = mass_model()                      # flightdyn.mass.ConfigurationMass (mu1..mu4)
     s = m.state(0.0, dict(zip(CONFIG_NAMES, mu)), {"mu3": 0.2})    # mass, cg, I, I_dot

@@ -11,7 +11,7 @@ configuration and uses its perturbation (stability-derivative) model there (sec.
   cruise trim) with its own reference area S_i, span b_i and chord c_i (Table 3-1's
   quantities) and the moment reference at the fixed cg.  The derivatives are AVL's full
   stability matrix, the cross-coupling ones of an asymmetric configuration included (CLb,
-  Cmp, Clq, Cnq, ...; :func:`flightdyn.aero.vlm_model.derivatives_from_vlm`), with the static
+  Cmp, Clq, Cnq, ...; :func:`flightdyn.aero.vlm.derivatives_from_vlm`), with the static
   Cl0, Cn0, CY0 of the asymmetric wing.
 * **One reference.** The engine dimensionalises every coefficient with the aircraft's one
   reference, and a table interpolates coefficients, so every node is rescaled to the unswept
@@ -296,8 +296,7 @@ def lattice_derivatives(geom, alpha0: float = 0.0) -> tuple[dict, dict]:
     """Derivative values and control derivatives of the lattice ``geom`` in ITS reference:
     AVL's stability matrix at ``alpha0`` and the Trefftz-plane polar fitted through
     alpha0 and alpha0 +/- 2 deg (``CD0`` is the induced part at zero angle of attack)."""
-    from ..aero.vlm import VortexLattice
-    from ..aero.vlm_model import derivatives_from_vlm
+    from ..aero.vlm import VortexLattice, derivatives_from_vlm
     vl = VortexLattice(geom)
     res = vl.solve(alpha=alpha0)
     lo, hi = vl.solve(alpha=alpha0 - _POLAR_STEP), vl.solve(alpha=alpha0 + _POLAR_STEP)
@@ -399,8 +398,9 @@ def _source_hash() -> str:
     here = Path(__file__).parent
     aero = here.parent / "aero"
     h = hashlib.sha1()
+    vlm = aero / "vlm"
     for p in (here / "aero.py", here / "lattice.py", here / "planform.py", here / "vehicle.py",
-              aero / "vlm.py", aero / "_vlm_kernel.py", aero / "geometry.py", aero / "vlm_model.py",
+              vlm / "solver.py", vlm / "kernel.py", vlm / "geometry.py", vlm / "panelling.py", vlm / "model.py",
               aero / "derivatives.py"):
         try:
             h.update(p.read_bytes())

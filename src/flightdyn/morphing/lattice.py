@@ -1,4 +1,4 @@
-"""The morphing MAV as a vortex-lattice geometry (``flightdyn.aero.geometry.Geometry``) and
+"""The morphing MAV as a vortex-lattice geometry (``flightdyn.aero.vlm.Geometry``) and
 as an AVL file.
 
 Surfaces (AVL geometry axes, x aft, y right, z up, metres; origin at the wing root leading
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aero.geometry import Control, Geometry, Section, Surface, naca4
+from ..aero.vlm.geometry import Control, Geometry, Section, Surface, naca4
 from .planform import Planform, planform
 from .vehicle import Vehicle, parse_config, vehicle as _bundled
 
@@ -129,7 +129,7 @@ def avl_text(geom: Geometry, comments: tuple[str, ...] = ()) -> str:
 
 
 def write_avl(config, path: str | Path, v: Vehicle | None = None) -> Path:
-    """Write the configuration as an AVL file that AVL (and :func:`flightdyn.aero.avl.read_avl`) reads."""
+    """Write the configuration as an AVL file that AVL (and :func:`flightdyn.aero.vlm.read_avl`) reads."""
     v = v or _bundled()
     geom = lattice_geometry(config, v)
     deg = [math.degrees(m) for m in parse_config(config, unit="rad", joint_range=v.joint_range, field="config")]

@@ -50,12 +50,11 @@ from typing import Mapping
 import numpy as np
 import scipy.linalg as sla
 
-from ..errors import GeometryError, InputError
-from . import _vlm_kernel as _kernel
-from .geometry import DEG, Geometry, Lattice, panel
-
-#: use the compiled influence kernel when numba is importable (set False for pure numpy)
-USE_COMPILED = True
+from ...errors import GeometryError, InputError
+from .. import vlm as _package          # holds the USE_COMPILED switch users set
+from . import kernel as _kernel
+from .geometry import DEG, Geometry
+from .panelling import Lattice, panel
 
 _FOUR_PI = 4.0 * math.pi
 
@@ -172,7 +171,7 @@ def _velocities(P: np.ndarray, sources: list, beta: float, comp_p: np.ndarray | 
     N = sources[0][0].A.shape[0]
     vx = np.zeros((M, N)); vy = np.zeros((M, N)); vz = np.zeros((M, N))
     Pt = np.asarray(P, float) * np.array([1.0 / beta, 1.0, 1.0])
-    if _kernel.AVAILABLE and USE_COMPILED:
+    if _kernel.AVAILABLE and _package.USE_COMPILED:
         cp = np.zeros(M, np.int64) if comp_p is None else np.asarray(comp_p, np.int64)
         cs = np.zeros(N, np.int64) if comp_s is None else np.asarray(comp_s, np.int64)
         for src, sign in sources:
@@ -343,7 +342,7 @@ class VortexLattice:
         self._sets = _source_sets(L.rv1, L.rv2, self.beta_pg, L.images, core)
         self._comp = L.component.astype(np.int64) if core is not None else np.zeros(L.n, np.int64)
         self.W = None
-        if _kernel.AVAILABLE and USE_COMPILED:
+        if _kernel.AVAILABLE and _package.USE_COMPILED:
             sx = np.array([1.0 / self.beta_pg, 1.0, 1.0])
             self._Pt_rv = L.rv * sx
             aic = np.zeros((L.n, L.n))
@@ -456,7 +455,7 @@ class VortexLattice:
             if not math.isfinite(float(v)):
                 raise InputError(file="argument", field=nm, value=v, expected="a finite number")
         # outside attached flow at small angles, or beyond Prandtl-Glauert: legal, but say so
-        from .checks import vlm_flow_warnings
+        from ..checks import vlm_flow_warnings
         src = str(self.geometry.source or "the geometry").replace("\\", "/").rsplit("/", 1)[-1]
         for msg in vlm_flow_warnings(alpha, beta, self.mach, where=f"vortex lattice of {src}"):
             warnings.warn(msg, UserWarning, stacklevel=2)

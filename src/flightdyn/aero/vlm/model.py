@@ -39,8 +39,8 @@ from dataclasses import replace
 import numpy as np
 
 from .avl import load_geometry
-from .derivatives import DerivativeModel, StabilityDerivatives
-from .registry import BuildContext, register_aero_model
+from ..derivatives import DerivativeModel, StabilityDerivatives
+from ..registry import BuildContext, register_aero_model
 
 _KEYS = {"geometry", "CD0", "k", "polar", "alpha", "beta", "mach", "length_unit", "controls", "CLmax",
          "origin"}
@@ -97,7 +97,7 @@ def _scaled(geom, unit: float):
 @register_aero_model("vlm")
 def build(data: dict, ctx: BuildContext) -> DerivativeModel:
     """Builder for the aircraft file's ``aerodynamics: {model: vlm, ...}`` block."""
-    from .vlm import VortexLattice
+    from .solver import VortexLattice
     for key in data:
         if key not in _KEYS:
             raise ctx.error(key, data[key], f"one of {sorted(_KEYS)}")
