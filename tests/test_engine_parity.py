@@ -25,7 +25,7 @@ class PythonAero:
     def __init__(self, model):
         self.model = model
         self.reference = model.reference
-        self.uses_alpha_dot = getattr(model, "uses_alpha_dot", True)
+        self.uses_alpha_dot = model.uses_alpha_dot
 
     def coefficients(self, flow, controls):
         return self.model.coefficients(flow, controls)

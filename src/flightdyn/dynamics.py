@@ -31,7 +31,7 @@ from typing import Callable, Mapping
 import numpy as np
 
 from . import atmosphere
-from .aero.base import FlowState
+from .aero.base import FlowState, aero_member
 from .aircraft import Aircraft
 from .frames import quat_normalize
 
@@ -236,7 +236,7 @@ def _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD
            for k, v in controls.items()}
     co = np.zeros((N, L.NAERO_OUT))
     co[:, :6] = np.broadcast_to(ac.aero.coefficients(flow, ctl).as_array(), (N, 6))
-    uses_ad = bool(getattr(ac.aero, "uses_alpha_dot", True))
+    uses_ad = bool(aero_member(ac.aero, "uses_alpha_dot"))
     dco = np.zeros((N, L.NAERO_OUT))
     if uses_ad:
         from dataclasses import replace

@@ -14,7 +14,7 @@ principal moments obey the triangle inequalities I1 + I2 >= I3.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Protocol, runtime_checkable
+from typing import Any, Callable, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -32,12 +32,71 @@ class MassState:
 class MassModel(Protocol):
     """``state(t, config, config_rate)``: the mass state at time t in the configuration
     ``config`` (a mapping name -> value, SI) moving at ``config_rate``; rigid aircraft ignore
-    the configuration.  Compiled models also answer ``pack(ctx) -> (MF, MI)``."""
+    the configuration.  Compiled models also answer ``pack(ctx) -> (MF, MI)``.
+
+    ``time_varying`` and :meth:`inertia_sensitivity` are optional: a model that leaves one
+    out has the default of :class:`MassModelBase` (read them with :func:`mass_member`), and
+    the package's own models derive from that class.
+
+    Attributes
+    ----------
+    time_varying : bool
+        Whether the mass state changes with time or configuration (a linearisation then
+        holds at a frozen instant).  Default False.
+    """
 
     def state(self, t: float, config=None, config_rate=None) -> MassState: ...
 
     @property
     def time_varying(self) -> bool: ...
+
+    def inertia_sensitivity(self, name: str, t: float) -> np.ndarray | None:
+        """dI/d(name) [kg m^2 per unit of the configuration variable ``name``] at time t, for
+        the inertia-rate column of a morphing rate in a linearisation; None where the model
+        does not give it (the default: the linearisation then differences the engine's
+        configuration rate)."""
+        ...
+
+
+class MassModelBase:
+    """The defaults of the optional members of :class:`MassModel`."""
+
+    time_varying: bool = False
+
+    def inertia_sensitivity(self, name: str, t: float) -> np.ndarray | None:
+        """None: the model does not give dI/d(configuration)."""
+        return None
+
+
+_DEFAULTS = MassModelBase()
+_OPTIONAL = ("time_varying", "inertia_sensitivity")
+
+
+def mass_member(model: Any, name: str) -> Any:
+    """An optional member of a mass model, or its default where the model has none.
+
+    Parameters
+    ----------
+    model : MassModel
+        The mass model (a class answering only ``state`` is one).
+    name : str
+        ``'time_varying'`` or ``'inertia_sensitivity'``.
+
+    Returns
+    -------
+    object
+        ``model.<name>`` when the model has it, else the default of :class:`MassModelBase`
+        (a method comes back bound, ready to call).
+
+    Examples
+    --------
+    >>> m = ConstantMass(1000.0, (0, 0, 0), np.diag([1e3, 2e3, 3e3]))
+    >>> mass_member(m, "time_varying"), mass_member(m, "inertia_sensitivity")("mu1", 0.0)
+    (False, None)
+    """
+    if name not in _OPTIONAL:
+        raise ValueError(f"{name!r} is not an optional member of the mass-model protocol ({', '.join(_OPTIONAL)})")
+    return getattr(model, name) if hasattr(model, name) else getattr(_DEFAULTS, name)
 
 
 def state_of(model, t: float, config=None, config_rate=None) -> MassState:
@@ -71,7 +130,7 @@ def check_inertia(I: np.ndarray) -> str | None:
     return None
 
 
-class ConstantMass:
+class ConstantMass(MassModelBase):
     """A rigid aircraft: fixed mass, CG and inertia tensor."""
 
     time_varying = False
@@ -92,7 +151,7 @@ class ConstantMass:
         return np.r_[s.mass, s.cg, s.inertia.ravel(), s.inertia_inv.ravel()], MI
 
 
-class PrescribedInertia:
+class PrescribedInertia(MassModelBase):
     """Inertia given as functions of time, I(t) and dI/dt(t) (tests, scripted morphing).
 
     ``inertia_rate`` defaults to a central difference of ``inertia`` (step 1e-5 s).  On the
@@ -181,7 +240,7 @@ class PointMass:
     chain: tuple[JointRotation, ...] = ()
 
 
-class ConfigurationMass:
+class ConfigurationMass(MassModelBase):
     """Mass properties as a function of the configuration and its rate: a fixed part plus
     point masses moved by joint rotations (the moving wing sections of a morphing aircraft,
     Grant's thesis, eqs. 2-35 to 2-41).

@@ -262,9 +262,10 @@ def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Envi
     specs = getattr(aircraft, "configuration", {}) or {}
     if schedule is not None:
         schedule.check(specs)
-        ranges = getattr(aircraft.aero, "config_ranges", None)
+        from .aero.base import aero_member
+        ranges = aero_member(aircraft.aero, "config_ranges")()
         if ranges is not None:
-            schedule.check_ranges(ranges(), "the range of the aerodynamic table")
+            schedule.check_ranges(ranges, "the range of the aerodynamic table")
     cfg0 = schedule.at(0.0)[0] if schedule is not None else None
     if controllers:
         from .controllers import validate

@@ -12,8 +12,9 @@ together.  The simulator, trim and linearisation never know which model they run
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Mapping, Protocol, runtime_checkable
+from typing import Any, Mapping, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -66,10 +67,82 @@ class AeroCoefficients:
 
 @runtime_checkable
 class AeroModel(Protocol):
-    """What the engine asks of an aerodynamic model."""
+    """What the engine asks of an aerodynamic model.
+
+    ``reference`` and :meth:`coefficients` are required.  The other members are optional: a
+    model that leaves one out has the default of :class:`AeroModelBase` (read them with
+    :func:`aero_member`), and the package's own models derive from that class.
+
+    Attributes
+    ----------
+    reference : Reference
+        Area, span, chord and moment point the coefficients are made dimensionless with.
+    uses_alpha_dot : bool
+        Whether the coefficients depend on ``flow.alpha_dot`` (affine in it: the engine
+        evaluates the model again at alpha-dot = 1 and solves the alpha-dot terms exactly).
+        Default True.
+    a_stall_pos : float
+        Angle of attack [rad] where the lift stalls (the centre of the model's stall blend),
+        ``inf`` for a model without stall; real-time flight's stall warning.  Default inf.
+    """
 
     reference: Reference
+    uses_alpha_dot: bool
+    a_stall_pos: float
 
     def coefficients(self, flow: FlowState, controls: Mapping[str, ArrayLike]) -> AeroCoefficients:
         """Body-axis coefficients at ``flow`` with control deflections ``controls`` [rad]."""
         ...
+
+    def config_ranges(self) -> Mapping[str, tuple[float, float]] | None:
+        """The range [min, max] of each configuration variable the model covers (a schedule
+        that leaves it is refused), or None where any value is valid (the default)."""
+        ...
+
+
+class AeroModelBase:
+    """The defaults of the optional members of :class:`AeroModel`.
+
+    Derive a model from it to inherit them; set ``uses_alpha_dot`` or ``a_stall_pos`` on the
+    class or in ``__init__`` where the model's value differs.
+    """
+
+    uses_alpha_dot: bool = True
+    a_stall_pos: float = math.inf
+
+    def config_ranges(self) -> Mapping[str, tuple[float, float]] | None:
+        """None: the model holds for any configuration."""
+        return None
+
+
+_DEFAULTS = AeroModelBase()
+_OPTIONAL = ("uses_alpha_dot", "a_stall_pos", "config_ranges")
+
+
+def aero_member(model: Any, name: str) -> Any:
+    """An optional member of an aero model, or its default where the model has none.
+
+    Parameters
+    ----------
+    model : AeroModel
+        The aero model (a class answering only ``reference`` and ``coefficients`` is one).
+    name : str
+        ``'uses_alpha_dot'``, ``'a_stall_pos'`` or ``'config_ranges'``.
+
+    Returns
+    -------
+    object
+        ``model.<name>`` when the model has it, else the default of :class:`AeroModelBase`
+        (a method comes back bound, ready to call).
+
+    Examples
+    --------
+    >>> class Flat:
+    ...     reference = Reference(area=1.0, span=1.0, chord=1.0)
+    ...     def coefficients(self, flow, controls): ...
+    >>> aero_member(Flat(), "uses_alpha_dot"), aero_member(Flat(), "config_ranges")()
+    (True, None)
+    """
+    if name not in _OPTIONAL:
+        raise ValueError(f"{name!r} is not an optional member of the aero-model protocol ({', '.join(_OPTIONAL)})")
+    return getattr(model, name) if hasattr(model, name) else getattr(_DEFAULTS, name)

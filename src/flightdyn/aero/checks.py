@@ -54,12 +54,12 @@ def _derivative_models(aero, raw: Mapping | None, field: str = "aerodynamics") -
     """(DerivativeModel, its raw file block, its field path) inside an aircraft's aero model:
     the model itself, or the ``static`` model of a rotary model."""
     from .derivatives import DerivativeModel
+    from .rotary import RotaryModel
     raw = dict(raw or {})
     if isinstance(aero, DerivativeModel):
         yield aero, raw, field
-    static = getattr(aero, "static", None)
-    if isinstance(static, DerivativeModel):
-        yield static, dict(raw.get("static") or {}), f"{field}.static"
+    if isinstance(aero, RotaryModel):          # its static model is a DerivativeModel
+        yield aero.static, dict(raw.get("static") or {}), f"{field}.static"
 
 
 def _suffix_of(control: str) -> str | None:

@@ -22,11 +22,11 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .base import AeroCoefficients, FlowState, Reference
+from .base import AeroCoefficients, AeroModelBase, FlowState, Reference
 from .derivatives import DerivativeModel
 
 
-class ConfigTableModel:
+class ConfigTableModel(AeroModelBase):
     """Derivative models on a grid over configuration variables (answers
     :class:`~flightdyn.aero.base.AeroModel`; ``flow.config`` gives the configuration)."""
 

@@ -59,7 +59,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .base import AeroCoefficients, FlowState, Reference
+from .base import AeroCoefficients, AeroModelBase, FlowState, Reference
 
 #: File suffix of a control derivative -> the control it belongs to (the Navion report / textbook
 #: names; ``df``, the flap, positive trailing edge down: CLdf, CDdf, Cmdf)
@@ -150,21 +150,30 @@ class StabilityDerivatives:
         return cls(**plain, controls=controls, **options)
 
 
-class DerivativeModel:
+class DerivativeModel(AeroModelBase):
     """Aerodynamic model built from :class:`StabilityDerivatives` (answers :class:`AeroModel`).
 
     Its equations are the compiled kernel :func:`flightdyn.engine.models.derivative_coeffs`
     (the module docstring describes them); :meth:`coefficients` runs that kernel over any
     batch, and the simulator runs the same kernel inside its compiled loop.
+
+    Parameters
+    ----------
+    derivatives : StabilityDerivatives
+        The derivative set (``d`` on the model).
+    reference : Reference
+        Reference area, span, chord and moment point of the coefficients.
+    uses_alpha_dot : bool, optional
+        The protocol's flag (:class:`~flightdyn.aero.base.AeroModel`) for a model evaluated
+        in Python; the compiled kernel reads CLad and Cmad themselves.  Default True.
     """
 
-    uses_alpha_dot = True
-
-    def __init__(self, derivatives: StabilityDerivatives, reference: Reference):
+    def __init__(self, derivatives: StabilityDerivatives, reference: Reference, uses_alpha_dot: bool = True):
         if derivatives.axes not in ("stability", "body"):
             raise ValueError(f"axes must be 'stability' or 'body', got {derivatives.axes!r}")
         self.d = derivatives
         self.reference = reference
+        self.uses_alpha_dot = bool(uses_alpha_dot)
         d = derivatives
         self.a_stall_pos, self.a_stall_neg = np.inf, -np.inf
         if np.isfinite(d.CLmax) and d.CLa > 0:

@@ -69,8 +69,6 @@ def build(data: dict, ctx: BuildContext) -> DerivativeModel:
         raise ctx.error("CLmax", data["CLmax"], "a positive maximum lift coefficient")
     derivs = StabilityDerivatives.from_flat(values, axes=axes, **options)
     try:
-        model = DerivativeModel(derivs, ctx.reference)
+        return DerivativeModel(derivs, ctx.reference, uses_alpha_dot=bool(derivs.CLad or derivs.Cmad))
     except InputError as exc:      # the stall cannot be placed: name this file and its CLmax
         raise ctx.error("CLmax", data.get("CLmax"), exc.expected or str(exc)) from None
-    model.uses_alpha_dot = bool(derivs.CLad or derivs.Cmad)
-    return model

@@ -57,7 +57,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .base import AeroCoefficients, FlowState, Reference
+from .base import AeroCoefficients, AeroModelBase, FlowState, Reference
 from .registry import BuildContext, build_aero_model, register_aero_model
 
 _ORDER = ("CX", "CY", "CZ", "Cl", "Cm", "Cn")
@@ -124,7 +124,7 @@ def _smoothstep(x):
     return 0.5 - 0.5 * np.cos(np.pi * x)
 
 
-class RotaryModel:
+class RotaryModel(AeroModelBase):
     """Static model blended with rotary-balance data (answers :class:`~flightdyn.aero.base.AeroModel`).
 
     ``static`` is a :class:`~flightdyn.aero.derivatives.DerivativeModel`;

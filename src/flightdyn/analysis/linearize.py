@@ -479,15 +479,16 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
     if morphing:
         Bm = np.zeros((n, len(morphing)))
         Dm = np.zeros((len(outputs), len(morphing)))
-        from ..mass import state_of
-        sens = getattr(mass, "inertia_sensitivity", None)
+        from ..mass import mass_member, state_of
+        sensitivity = mass_member(mass, "inertia_sensitivity")
         ms = state_of(mass, t, config0)
         w0 = x_trim[6:9]
         rows = [names.index(r) for r in ("p", "q", "r")]
         for k, name in enumerate(morphing):
             Bm[n_phys + k, k] = 1.0
-            if sens is not None:
-                Bm[rows, k] = -ms.inertia_inv @ (np.asarray(sens(name, t), float) @ w0)
+            dI = sensitivity(name, t)
+            if dI is not None:
+                Bm[rows, k] = -ms.inertia_inv @ (np.asarray(dI, float) @ w0)
             elif name in (getattr(aircraft, "configuration", None) or {}):
                 # the engine's mass model sees the configuration rate (I_dot = dI/dmu mu_dot):
                 # the same term by a central difference in the rate
@@ -499,7 +500,8 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
         D = np.concatenate([D, Dm], axis=1)
         inputs = inputs + tuple(f"{k}_rate" for k in morphing)
         u0 = np.concatenate([u0, np.zeros(len(morphing))])
-    tv = bool(getattr(mass, "time_varying", False))
+    from ..mass import mass_member
+    tv = bool(mass_member(mass, "time_varying"))
     return StateSpace(A=A, B=B, C=C, D=D, states=names, inputs=inputs, outputs=outputs, x0=z0, u0=u0, t=float(t),
                       time_varying=tv, step=step, condition=condition, speed=speed,
                       meta={"trim_residual": F[0].tolist(), "aircraft": aircraft.name})

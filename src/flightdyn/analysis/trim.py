@@ -410,7 +410,8 @@ def _clmax_text(ac: Aircraft, clmax: float) -> str:
     """'CLmax 1.47': the lift curve's maximum, which is the declared CLmax of a derivative
     model; when the curve cannot reach the declared value (stall blends that overlap, as with a
     lift slope given per degree by mistake), both are named."""
-    declared = getattr(getattr(ac.aero, "d", None), "CLmax", None)
+    from ..aero.derivatives import DerivativeModel
+    declared = ac.aero.d.CLmax if isinstance(ac.aero, DerivativeModel) else None
     if declared is not None and np.isfinite(declared) and abs(clmax - declared) > 1e-3 * declared:
         return (f"CLmax {clmax:.3g}, the maximum of the lift curve: the declared aerodynamics.CLmax "
                 f"{declared:.3g} is not reached (check CLa and CL0)")

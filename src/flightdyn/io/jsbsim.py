@@ -175,6 +175,7 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
     from ..aero.derivatives import DerivativeModel
     from ..engine import layout as L
     from ..engine.pack import PackContext
+    from ..mass import mass_member
     from ..propulsion import ConstantThrust, MomentumPropeller
     from ..realtime.gear import estimate_gear
     if not isinstance(aircraft.aero, DerivativeModel):
@@ -182,7 +183,7 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
                          value=type(aircraft.aero).__name__,
                          expected="a stability-derivative model (model: derivatives): the JSBSim export writes "
                                   "its equations as JSBSim functions")
-    if getattr(aircraft.mass, "time_varying", False) or getattr(aircraft, "configuration", None):
+    if mass_member(aircraft.mass, "time_varying") or getattr(aircraft, "configuration", None):
         raise InputError(file=aircraft.source or aircraft.name, field="mass", value=type(aircraft.mass).__name__,
                          expected="a constant mass model (a time-varying or morphing mass has no JSBSim form here)")
     if planet not in ("earth", "flat"):

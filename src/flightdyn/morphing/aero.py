@@ -66,6 +66,7 @@ from typing import Sequence
 import numpy as np
 
 from ..aero.base import Reference
+from ..aero.config_table import ConfigTableModel
 from ..aero.derivatives import DERIVATIVE_NAMES, DerivativeModel, StabilityDerivatives
 from ..errors import InputError
 from .vehicle import CONFIG_NAMES, Vehicle, parse_config, vehicle as _bundled
@@ -485,14 +486,44 @@ def _say(text: str) -> None:
         sys.stderr.flush()
 
 
+class MorphingTableModel(ConfigTableModel):
+    """The morphing MAV's configuration table: a :class:`ConfigTableModel` that also knows
+    the vehicle it was built for and how its variables drive the four joints.
+
+    Parameters
+    ----------
+    names, grids, models, reference
+        As :class:`~flightdyn.aero.config_table.ConfigTableModel`.
+    vehicle : Vehicle
+        The vehicle whose lattice the nodes were solved on.
+    family_gains : tuple of four floats or None
+        mu_i = gain_i d for a one-variable family table over ``d``; None for a table over the
+        four angles mu1..mu4.
+    build_seconds : float, optional
+        Time spent solving the nodes, 0 when the table was read from the cache.
+    """
+
+    def __init__(self, names: Sequence[str], grids: Sequence[Sequence[float]], models, reference: Reference, *,
+                 vehicle: Vehicle, family_gains: tuple[float, float, float, float] | None,
+                 build_seconds: float = 0.0):
+        super().__init__(names, grids, models, reference)
+        self.vehicle = vehicle
+        self.family_gains = family_gains
+        self.build_seconds = float(build_seconds)
+
+    @property
+    def config_names(self) -> tuple[str, ...]:
+        """The configuration variables of the table (``names``)."""
+        return self.names
+
+
 def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None, v: Vehicle | None = None, *,
              profile: ProfileDrag | None = None, alpha0: float = 0.0, cache: bool = True):
-    """A :class:`ConfigTableModel` over ``names`` on ``grids`` [rad]: the four angles
+    """A :class:`MorphingTableModel` over ``names`` on ``grids`` [rad]: the four angles
     (``gains`` None, ``names`` = mu1..mu4) or one family variable (``gains``: mu = gains * d).
     ``cache``: read and write the built table in :func:`cache_folder`.  The model carries
     ``config_names`` and ``family_gains`` for :func:`flightdyn.morphing.aircraft.config_for`,
     and ``build_seconds`` (0 when read from the cache)."""
-    from ..aero.config_table import ConfigTableModel
     v = v or _bundled()
     profile = profile or ProfileDrag()
     grids = tuple(np.asarray(g, dtype=float).ravel() for g in grids)
@@ -546,12 +577,8 @@ def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None,
     arr = np.empty(shape, dtype=object)
     arr.reshape(-1)[:] = models
     models = arr
-    table = ConfigTableModel(names, grids, models.tolist() if len(shape) > 1 else list(models), ref)
-    table.config_names = names
-    table.family_gains = gains
-    table.build_seconds = seconds
-    table.vehicle = v
-    return table
+    return MorphingTableModel(names, grids, models.tolist() if len(shape) > 1 else list(models), ref,
+                              vehicle=v, family_gains=gains, build_seconds=seconds)
 
 
 def grid(step: float, joint_range: float) -> np.ndarray:

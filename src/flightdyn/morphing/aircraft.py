@@ -176,15 +176,22 @@ def from_mapping(raw: Mapping, file: str, path) -> object:
 
 
 def is_morphing(ac) -> bool:
-    """Whether ``ac`` was built here (its aerodynamics know the vehicle's angles)."""
-    return getattr(ac.aero, "config_names", None) is not None and hasattr(ac.aero, "family_gains")
+    """Whether ``ac`` was built here (its aerodynamics are a :class:`~flightdyn.morphing.aero.MorphingTableModel`,
+    which knows the vehicle's angles)."""
+    from .aero import MorphingTableModel
+    return isinstance(ac.aero, MorphingTableModel)
+
+
+def vehicle_of(ac) -> Vehicle | None:
+    """The vehicle an aircraft built here was built for; None for any other aircraft."""
+    return ac.aero.vehicle if is_morphing(ac) else None
 
 
 def config_for(ac, config, *, field: str = "config", file: str = "argument") -> dict[str, float]:
     """The aircraft's configuration variables for the four sweep angles ``config`` [rad]
     (a sequence or a mapping mu1..mu4): the angles themselves, or the family variable d, when
     the angles lie on the family (mu = gains x d; otherwise an :class:`InputError`)."""
-    v = getattr(ac.aero, "vehicle", None) or _bundled()
+    v = vehicle_of(ac) or _bundled()
     mu = np.asarray(parse_config(config, unit="rad", joint_range=v.joint_range, file=file, field=field))
     gains = ac.aero.family_gains
     if gains is None:
@@ -209,7 +216,7 @@ def config_option(ac, text: str | None, *, field: str = "--config") -> dict[str,
     if text is None:
         return None
     if is_morphing(ac):
-        v = getattr(ac.aero, "vehicle", None) or _bundled()
+        v = vehicle_of(ac) or _bundled()
         mu = parse_config(text, unit="deg", joint_range=v.joint_range, field=field)
         return config_for(ac, mu, field=field)
     specs = dict(getattr(ac, "configuration", {}) or {})

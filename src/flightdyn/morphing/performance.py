@@ -150,11 +150,11 @@ def crosswind_point(ac, ref, mu, *, speed: float | None = None, altitude: float 
     lattice is solved at ``mu`` and the search is :func:`flightdyn.analysis.trim.max_sideslip`."""
     from ..analysis.trim import max_sideslip
     from .aero import configuration_data
-    from .aircraft import SURFACE_LIMIT, THRUST
+    from .aircraft import SURFACE_LIMIT, THRUST, vehicle_of
     from .sweep import _model, trim_at_thrust
     from .vehicle import CONFIG_NAMES
     limit = SURFACE_LIMIT if limit is None else limit
-    v = getattr(ac.aero, "vehicle", None)
+    v = vehicle_of(ac)
     a = replace(ac, aero=_model(configuration_data(mu, v, reference=ref), ref))
     cfg = dict(zip(CONFIG_NAMES, (float(m) for m in mu)))
     if speed is None:
@@ -327,7 +327,7 @@ def crosswind_map(right: Sequence[float], left: Sequence[float], *, speed: float
     processes (``workers``, default one per core; serial below 3 points) with the same
     result as a serial run.  ``progress(k, n)`` after each row."""
     from .aero import common_reference
-    from .aircraft import SURFACE_LIMIT
+    from .aircraft import SURFACE_LIMIT, vehicle_of
     from .sweep import base_aircraft
     if speed is not None:
         _check_positive(speed, "--speed", "airspeed [m/s]")
@@ -341,7 +341,7 @@ def crosswind_map(right: Sequence[float], left: Sequence[float], *, speed: float
     left = np.asarray(left, float).ravel()
     t0 = time.perf_counter()
     ac = ac or base_aircraft(v)
-    ref = common_reference(getattr(ac.aero, "vehicle", None))
+    ref = common_reference(vehicle_of(ac))
     shape = (right.size, left.size)
     beta = np.full(shape, np.nan)
     speeds = np.full(shape, np.nan)

@@ -213,9 +213,9 @@ def point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE
     None, the state space or None)."""
     from ..analysis.linearize import linearize
     from .aero import configuration_data, configuration_model
-    from .aircraft import THRUST, nelson_state_space
+    from .aircraft import THRUST, nelson_state_space, vehicle_of
     from .vehicle import CONFIG_NAMES
-    v = getattr(ac.aero, "vehicle", None)
+    v = vehicle_of(ac)
     node = configuration_data(mu, v, reference=ref)
     ders = {n: float(node.values[n]) for n in DERIVATIVES}
     model = configuration_model(mu, v, reference=ref) if exact_centres else _model(node, ref)
@@ -450,6 +450,7 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
     ``morphing_sweep_rows.nc`` in the working folder), so that a lost worker loses no row
     and the same sweep again resumes; the maps are the same as the forked workers'."""
     from .aero import common_reference
+    from .aircraft import vehicle_of
     global _WORK
     if mode not in MODES:
         raise InputError(field="mode", value=mode, expected="symmetric or asymmetric")
@@ -461,7 +462,7 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
     outboard = np.asarray(outboard, float).ravel()
     t0 = time.perf_counter()
     ac = ac or base_aircraft(v)
-    vv = getattr(ac.aero, "vehicle", None)
+    vv = vehicle_of(ac)
     ref = common_reference(vv)
     shape = (inboard.size, outboard.size)
     maps = {n: np.full(shape, np.nan) for n in MAPS}

@@ -449,6 +449,7 @@ def _stop_outcome(code, x, out, t, on_ground, aircraft, gear, GS):
 
 
 def _packet(origin, x, out, u, names, aircraft, hg, GS, wheel_idx, steer, packed):
+    from ..aero.base import aero_member
     from ..atmosphere import calibrated_airspeed
     from .flightgear import fdm_values
     ctl = dict(zip(names, u))
@@ -458,7 +459,7 @@ def _packet(origin, x, out, u, names, aircraft, hg, GS, wheel_idx, steer, packed
     wow = [int(GS[i, 1] > 0) for i in wheel_idx[:3]]
     comp = [float(GS[i, 0]) for i in wheel_idx[:3]]
     # the stall warning: 0 three degrees below the stall (the blend centre of the model), 1 at it
-    a_stall = getattr(aircraft.aero, "a_stall_pos", math.inf)
+    a_stall = aero_member(aircraft.aero, "a_stall_pos")
     stall = min(max((o["alpha"] - a_stall) / math.radians(3.0) + 1.0, 0.0), 1.0) if math.isfinite(a_stall) else 0.0
     return fdm_values(origin=origin, x=x[:13], out=o, controls=ctl, aircraft=aircraft, ground_altitude=hg,
                       wow=wow, compression=comp, steer=steer, stall=stall)

@@ -29,18 +29,18 @@ _EXPORTS = {
     "spanwise_spacing": "panelling",
     "SpanLoading": "solver", "VLMResult": "solver", "VortexLattice": "solver", "horseshoe_velocity": "solver",
     "geometry_from_mapping": "avl", "load_geometry": "avl", "read_avl": "avl",
-    "derivatives_from_vlm": "model",
+    "VLMDerivativeModel": "model", "derivatives_from_vlm": "model",
 }
 
 __all__ = ["DEG", "USE_COMPILED", "CamberLine", "Control", "Geometry", "Lattice", "Section", "SpanLoading", "Surface",
-           "VLMResult", "VortexLattice", "camber_from_coordinates", "chordwise_spacing",
+           "VLMDerivativeModel", "VLMResult", "VortexLattice", "camber_from_coordinates", "chordwise_spacing",
            "derivatives_from_vlm", "geometry_from_mapping", "horseshoe_velocity", "load_geometry", "naca4", "panel",
            "read_avl", "spanwise_spacing"]
 
 if TYPE_CHECKING:
     from .avl import geometry_from_mapping, load_geometry, read_avl
     from .geometry import DEG, CamberLine, Control, Geometry, Section, Surface, camber_from_coordinates, naca4
-    from .model import derivatives_from_vlm
+    from .model import VLMDerivativeModel, derivatives_from_vlm
     from .panelling import Lattice, chordwise_spacing, panel, spanwise_spacing
     from .solver import SpanLoading, VLMResult, VortexLattice, horseshoe_velocity
 

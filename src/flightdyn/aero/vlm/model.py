@@ -1,56 +1,80 @@
-"""``aerodynamics: {model: vlm, ...}``: stability derivatives from the vortex lattice.
+"""The aircraft file's ``aerodynamics: {model: vlm, ...}``: a stability-derivative model
+from one vortex-lattice solve at the linearisation point.
 
-Usage (aircraft YAML)::
-
-    aerodynamics:
-      model: vlm
-      geometry: plane.avl        # AVL file or YAML geometry, relative to the aircraft file
-      CD0: 0.025                 # profile drag (or `polar: {CL: [...], CD: [...]}`)
-      k: 0.045                   # optional; default 1/(pi e AR) from the VLM's Trefftz plane
-      alpha: 2 deg               # linearisation point (default 0)
-      mach: 0.1                  # default: the AVL header's Mach
-      length_unit: 1 in          # unit of the AVL lengths (default 1 m)
-      controls: {elevator: elevator, aileron: aileron, rudder: -rudder}   # optional map
-      CLmax: 1.4                 # optional, passed to the derivative model (stall)
-
-What it builds, and why
------------------------
-A :class:`~flightdyn.aero.derivatives.DerivativeModel` whose derivatives come from one
-VLM solve at the linearisation point (CL0 = CL - CLa alpha0, Cm0 likewise; CLa, CLq, Cma,
-Cmq, CYb, CYp, CYr, Clb, Clp, Clr, Cnb, Cnp, Cnr and every control, in AVL's stability
-axes and per radian; CLad and Cmad stay zero, the lattice being quasi-steady like AVL).  It does not re-run the lattice at every call: the VLM is linear in
-the flow angles and rates to within the small Kutta-Joukowski nonlinearity, the
-derivative model is vectorised over any batch of states (simulations of thousands of
-aircraft, trim and linearisation by finite differences), and this is exactly how Grant's thesis
-uses AVL (perturbation models at each configuration).  Profile drag comes from ``CD0`` or a
-parabolic fit of ``polar`` (CD = CD0 + k_p CL^2 is added to the induced k).
-
-Axes and reference: the AVL file's x aft / z up become body x forward / z down; the
-aircraft's body origin is the AVL origin unless ``origin: [x, y, z]`` (AVL coordinates,
-after ``length_unit``) is given.  The aircraft file's ``reference`` (area, span, chord,
-moment point) replaces the AVL header's Sref, Bref, Cref and XYZref, because the engine
-dimensionalises every coefficient with it; the lattice is solved with those values.  A control name prefixed by ``-`` in ``controls`` flips its sign (AVL's
-positive rudder with a hinge along +z is trailing edge right; flightdyn's is left).
+:func:`build` is the registered builder (its block is checked by :func:`check_block`),
+:func:`derivatives_from_vlm` turns a lattice solution into derivatives and
+:class:`VLMDerivativeModel` is the model it returns.  The block's keys, and why the lattice
+is linearised once rather than solved at every call, are in ``docs/vlm.md`` ("In an
+aircraft file").
 """
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
-from .avl import load_geometry
 from ..derivatives import DerivativeModel, StabilityDerivatives
 from ..registry import BuildContext, register_aero_model
+from .avl import load_geometry
 
 _KEYS = {"geometry", "CD0", "k", "polar", "alpha", "beta", "mach", "length_unit", "controls", "CLmax",
          "origin"}
 
 
+class VLMDerivativeModel(DerivativeModel):
+    """The ``model: vlm`` aero model: the derivative model of one lattice solution, which it keeps.
+
+    Parameters
+    ----------
+    derivatives : StabilityDerivatives
+        The derivatives of the solution (:func:`derivatives_from_vlm`).
+    reference : Reference
+        Reference area, span, chord and moment point (the aircraft file's).
+    vlm_result : VLMResult
+        The lattice solution at the linearisation point, for inspection.
+    """
+
+    def __init__(self, derivatives: StabilityDerivatives, reference, vlm_result):
+        super().__init__(derivatives, reference)
+        self.vlm_result = vlm_result
+
+
 def derivatives_from_vlm(result, cd0: float = 0.0, k: float | None = None,
                          control_map: dict[str, str] | None = None, **options) -> StabilityDerivatives:
-    """Turn a :class:`~flightdyn.aero.vlm.VLMResult` into :class:`StabilityDerivatives`.
+    """Stability derivatives of a lattice solution, linear about its alpha and beta.
 
-    ``control_map`` maps model control names to VLM control names (``-name`` flips sign).
+    CL0 = CL - CLa alpha0 (and likewise Cm0, CY0, Cl0, Cn0, with the cross-coupling terms of
+    an asymmetric configuration), every rate and control derivative of the solution, in AVL's
+    stability axes, per radian; CLad and Cmad stay zero (the lattice is quasi-steady).
+
+    Parameters
+    ----------
+    result : VLMResult
+        The solution (:meth:`VortexLattice.solve <flightdyn.aero.vlm.VortexLattice.solve>`).
+    cd0 : float, optional
+        Profile drag coefficient CD0.
+    k : float or None, optional
+        Induced-drag factor of CD = CD0 + k CL^2; None: CDi/CL^2 of the Trefftz plane,
+        1/(pi e AR) (0 when |CL| < 1e-3).
+    control_map : dict or None, optional
+        Model control name -> lattice control name (``-name`` flips the sign); None: every
+        lattice control under its own name.
+    **options
+        Further :class:`StabilityDerivatives` fields (``CLmax``, ...).
+
+    Returns
+    -------
+    StabilityDerivatives
+        With ``axes="stability"``.
+
+    Examples
+    --------
+    >>> from flightdyn.aero.vlm import DEG, VortexLattice, load_geometry
+    >>> res = VortexLattice(load_geometry("vlm-uav.avl")).solve(alpha=2 * DEG)
+    >>> sd = derivatives_from_vlm(res, cd0=0.03)
+    >>> sd.CLa == res.derivatives["CLa"], sorted(sd.controls)
+    (True, ['aileron', 'elevator', 'rudder'])
     """
     d = result.derivatives
     a0 = result.alpha
@@ -94,37 +118,69 @@ def _scaled(geom, unit: float):
                    bref=geom.bref * unit, xyz_ref=tuple(v * unit for v in geom.xyz_ref), zsym=geom.zsym * unit)
 
 
-@register_aero_model("vlm")
-def build(data: dict, ctx: BuildContext) -> DerivativeModel:
-    """Builder for the aircraft file's ``aerodynamics: {model: vlm, ...}`` block."""
-    from .solver import VortexLattice
+@dataclass(frozen=True)
+class VLMBlock:
+    """The ``model: vlm`` block, checked and in SI (:func:`check_block`)."""
+
+    geometry: Path                          # the geometry file, resolved
+    length_unit: float                      # metres per length unit of the file
+    origin: tuple[float, float, float]      # body origin in AVL axes [m]
+    alpha: float                            # linearisation point [rad]
+    beta: float
+    mach: float | None                      # None: the geometry's own
+    cd0: float
+    polar: tuple[np.ndarray, np.ndarray] | None     # (CL, CD) points of the profile polar
+    controls: dict | None                   # model control -> lattice control (unchecked names)
+    k: float | None
+    CLmax: float | None
+
+
+def check_block(data: dict, ctx: BuildContext) -> VLMBlock:
+    """Check the ``aerodynamics`` block of a ``model: vlm`` aircraft file.
+
+    Every check of the mapping itself is here; what needs the geometry (its Mach number,
+    the names of its controls) is checked by :func:`build` once the lattice exists.
+
+    Parameters
+    ----------
+    data : dict
+        The block without its ``model`` key.
+    ctx : BuildContext
+        Where the block came from (errors name its file and fields).
+
+    Returns
+    -------
+    VLMBlock
+        The block in SI.
+
+    Raises
+    ------
+    InputError
+        An unknown key, a missing or absent geometry file, or a value of the wrong kind.
+    """
     for key in data:
         if key not in _KEYS:
             raise ctx.error(key, data[key], f"one of {sorted(_KEYS)}")
     if "geometry" not in data:
         raise ctx.error("geometry", None, "the AVL (.avl) or YAML geometry file of the lifting surfaces")
     path = ctx.path(data["geometry"], "geometry")
-    geom = load_geometry(path)
     unit = ctx.quantity(data.get("length_unit", "1 m"), "length", "length_unit")
-    geom = _scaled(geom, unit)
     origin = (0.0, 0.0, 0.0)
     if "origin" in data:
         v = data["origin"]
         if not isinstance(v, (list, tuple)) or len(v) != 3:
             raise ctx.error("origin", v, "three lengths [x, y, z] in AVL axes")
-        origin = tuple(ctx.quantity(x, "length", "origin", default_unit="m") for x in v)
-    # the engine dimensionalises with the aircraft file's reference (area, span, chord,
-    # moment point), so the lattice is solved with exactly those values
-    R = ctx.reference
-    pt = (origin[0] - R.point[0], origin[1] + R.point[1], origin[2] - R.point[2])
-    geom = replace(geom, sref=R.area, bref=R.span, cref=R.chord, xyz_ref=pt)
+        ox, oy, oz = (ctx.quantity(x, "length", "origin", default_unit="m") for x in v)
+        origin = (ox, oy, oz)
     alpha = ctx.quantity(data.get("alpha", 0.0), "angle", "alpha", default_unit="deg")
     beta = ctx.quantity(data.get("beta", 0.0), "angle", "beta", default_unit="deg")
-    mach = ctx.quantity(data["mach"], "dimensionless", "mach") if "mach" in data else geom.mach
-    if not 0.0 <= mach < 1.0:
-        raise ctx.error("mach", mach, "0 <= Mach < 1")
+    mach = None
+    if "mach" in data:
+        mach = ctx.quantity(data["mach"], "dimensionless", "mach")
+        if not 0.0 <= mach < 1.0:
+            raise ctx.error("mach", mach, "0 <= Mach < 1")
     cd0 = ctx.quantity(data.get("CD0", 0.0), "dimensionless", "CD0")
-    k_extra = 0.0
+    polar = None
     if "polar" in data:
         pol = data["polar"]
         try:
@@ -134,26 +190,71 @@ def build(data: dict, ctx: BuildContext) -> DerivativeModel:
             raise ctx.error("polar", pol, "{CL: [...], CD: [...]} with at least 3 points") from None
         if CL.shape != CD.shape or CL.size < 3 or not (np.all(np.isfinite(CL)) and np.all(np.isfinite(CD))):
             raise ctx.error("polar", pol, "equal-length finite CL and CD lists with at least 3 points")
+        polar = (CL, CD)
+    cmap = data.get("controls")
+    if cmap is not None and not isinstance(cmap, dict):
+        raise ctx.error("controls", cmap, "a mapping model-control-name: AVL-control-name (prefix - to flip)")
+    k = ctx.quantity(data["k"], "dimensionless", "k") if "k" in data else None
+    clmax = ctx.quantity(data["CLmax"], "dimensionless", "CLmax") if "CLmax" in data else None
+    return VLMBlock(geometry=path, length_unit=unit, origin=origin, alpha=alpha, beta=beta, mach=mach, cd0=cd0,
+                    polar=polar, controls=cmap, k=k, CLmax=clmax)
+
+
+@register_aero_model("vlm")
+def build(data: dict, ctx: BuildContext) -> VLMDerivativeModel:
+    """Build the aero model of an aircraft file's ``aerodynamics: {model: vlm, ...}`` block.
+
+    The geometry is scaled to metres, placed with the body origin at ``origin`` and given
+    the aircraft's reference (area, span, chord, moment point: the engine makes every
+    coefficient dimensionless with it), then solved once at ``alpha``, ``beta`` and ``mach``.
+
+    Parameters
+    ----------
+    data : dict
+        The block without its ``model`` key (keys in ``docs/vlm.md``).
+    ctx : BuildContext
+        The aircraft file's name, folder and reference.
+
+    Returns
+    -------
+    VLMDerivativeModel
+        The derivative model of that solution; profile drag from ``CD0`` or the parabolic
+        fit CD = CD0 + k_p CL^2 of ``polar`` (k_p added to the induced k).
+
+    Raises
+    ------
+    InputError
+        A bad block (:func:`check_block`), a Mach number outside 0 <= M < 1, or a control
+        map naming a control the lattice does not have.
+    """
+    from .solver import VortexLattice
+    blk = check_block(data, ctx)
+    geom = _scaled(load_geometry(blk.geometry), blk.length_unit)
+    # the engine dimensionalises with the aircraft file's reference (area, span, chord,
+    # moment point), so the lattice is solved with exactly those values
+    R = ctx.reference
+    o = blk.origin
+    pt = (o[0] - R.point[0], o[1] + R.point[1], o[2] - R.point[2])
+    geom = replace(geom, sref=R.area, bref=R.span, cref=R.chord, xyz_ref=pt)
+    mach = blk.mach if blk.mach is not None else geom.mach
+    if not 0.0 <= mach < 1.0:
+        raise ctx.error("mach", mach, "0 <= Mach < 1")
+    cd0, k_extra = blk.cd0, 0.0
+    if blk.polar is not None:
+        CL, CD = blk.polar
         # least-squares CD = CD0 + k_p CL^2 (parabolic profile polar)
         A = np.stack([np.ones_like(CL), CL**2], axis=1)
         (cd0, k_extra), *_ = np.linalg.lstsq(A, CD, rcond=None)
         cd0, k_extra = float(cd0), float(max(k_extra, 0.0))
-    cmap = data.get("controls")
     vl = VortexLattice(geom, mach=mach)
+    cmap = blk.controls
     if cmap is not None:
-        if not isinstance(cmap, dict):
-            raise ctx.error("controls", cmap, "a mapping model-control-name: AVL-control-name (prefix - to flip)")
         for name, src in cmap.items():
             if not isinstance(src, str) or src.lstrip("-") not in vl.lattice.control_names:
                 raise ctx.error(f"controls.{name}", src, f"one of the AVL controls {list(vl.lattice.control_names)}")
-    res = vl.solve(alpha=alpha, beta=beta)
-    k = ctx.quantity(data["k"], "dimensionless", "k") if "k" in data else None
-    options = {}
-    if "CLmax" in data:
-        options["CLmax"] = ctx.quantity(data["CLmax"], "dimensionless", "CLmax")
-    sd = derivatives_from_vlm(res, cd0=cd0, k=k, control_map=cmap, **options)
+    res = vl.solve(alpha=blk.alpha, beta=blk.beta)
+    options = {} if blk.CLmax is None else {"CLmax": blk.CLmax}
+    sd = derivatives_from_vlm(res, cd0=cd0, k=blk.k, control_map=cmap, **options)
     if k_extra:
         sd = replace(sd, k=sd.k + k_extra)
-    model = DerivativeModel(sd, R)
-    model.vlm_result = res          # for inspection and tests
-    return model
+    return VLMDerivativeModel(sd, R, vlm_result=res)
