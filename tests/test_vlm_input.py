@@ -168,3 +168,27 @@ def test_results_are_finite():
     flat = [d[k] for k in ("CL", "CD", "CDi", "CDi_trefftz", "CY", "Cl", "Cm", "Cn", "e", "Xnp")]
     flat += list(d["derivatives"].values())
     assert np.all(np.isfinite(flat))
+
+
+def test_public_names_of_the_package_and_the_re_exporting_paths():
+    """``flightdyn.aero.vlm`` gives the names of its modules; ``flightdyn.aero.avl`` and
+    ``flightdyn.aero.geometry`` give the same objects."""
+    import importlib
+    import flightdyn.aero.avl as avl_path
+    import flightdyn.aero.geometry as geometry_path
+    import flightdyn.aero.vlm as V
+    for name, module in V._EXPORTS.items():
+        assert getattr(V, name) is getattr(importlib.import_module(f"flightdyn.aero.vlm.{module}"), name)
+    assert set(V.__all__) == set(V._EXPORTS) | {"USE_COMPILED"}
+    for path in (avl_path, geometry_path):
+        for name in path.__all__:
+            assert getattr(path, name) is getattr(V, name)
+
+
+def test_importing_the_geometry_loads_neither_scipy_nor_numba():
+    import subprocess
+    import sys
+    code = ("import sys, flightdyn.aero.vlm, flightdyn.aero.avl, flightdyn.aero.geometry, flightdyn.morphing; "
+            "print(sorted(m for m in ('scipy', 'numba') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

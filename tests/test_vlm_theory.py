@@ -140,6 +140,22 @@ def test_compiled_kernel_matches_numpy_reference():
         np.testing.assert_allclose(out[0], out[1], rtol=1e-10, atol=1e-12)
 
 
+@pytest.mark.skipif(not kernel.AVAILABLE, reason="numba not installed: compiled kernel not used")
+def test_use_compiled_switch_of_the_package_selects_the_kernel(monkeypatch):
+    """``flightdyn.aero.vlm.USE_COMPILED`` decides which path the solver takes (so the
+    comparison above compares two different paths)."""
+    calls = []
+    compiled = kernel.velocities
+    monkeypatch.setattr(kernel, "velocities", lambda *a: (calls.append(1), compiled(*a))[1])
+    P, A, B = [[0.5, 0.5, 0.0]], [[0.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]]
+    monkeypatch.setattr(V, "USE_COMPILED", False)
+    horseshoe_velocity(P, A, B)
+    assert calls == []
+    monkeypatch.setattr(V, "USE_COMPILED", True)
+    horseshoe_velocity(P, A, B)
+    assert calls == [1]
+
+
 def test_spacing_closed_forms():
     e, yc = spanwise_spacing(6, 1.0)          # cosine: (1 - cos(pi t))/2
     np.testing.assert_allclose(e, 0.5 * (1 - np.cos(np.pi * np.arange(7) / 6)))

@@ -1,24 +1,15 @@
-"""Read AVL ``.avl`` geometry files (and the equivalent YAML form) into a :class:`Geometry`.
+"""AVL ``.avl`` geometry files (M. Drela & H. Youngren, *AVL 3.30 User Primer*, "Geometry
+Input File") and the equivalent YAML form, read into a :class:`~flightdyn.aero.vlm.geometry.Geometry`.
+
+BODY blocks are skipped with a warning (slender bodies are not modelled), CDCL and DESIGN
+are read and ignored with a warning; every error names the file, the line and the text.
+The keywords read are listed in ``docs/vlm.md`` ("AVL file support").
 
 Usage::
 
-    from flightdyn.aero.avl import read_avl, load_geometry
+    from flightdyn.aero.vlm import load_geometry, read_avl
     geom = read_avl("plane.avl")              # AVL 3.x format
-    geom = load_geometry("plane.yaml")        # same model, YAML form (see docs/vlm.md)
-
-The format follows M. Drela & H. Youngren, *AVL 3.30 User Primer* (avl_doc.txt),
-"Geometry Input File": a header (title, Mach, iYsym iZsym Zsym, Sref Cref Bref,
-Xref Yref Zref, optional CDp) then SURFACE / BODY blocks with the keywords COMPONENT
-(INDEX), YDUPLICATE, SCALE, TRANSLATE, ANGLE, NOWAKE, NOALBE, NOLOAD, SECTION, NACA,
-AIRFOIL, AFILE, CONTROL, CLAF, CDCL, DESIGN.  Only the first four characters of a keyword
-count; lines starting with ``#`` or ``!`` are comments and ``!`` ends a data line.
-
-BODY blocks are **skipped with a warning** (``Geometry.warnings``): the slender-body
-source+doublet model is not implemented; the primer itself advises leaving a fuselage out
-when its influence is small.  CDCL and DESIGN are read and ignored, also with a warning.
-
-Every error is a :class:`~flightdyn.errors.GeometryError` naming the file, the line number
-and the offending text.
+    geom = load_geometry("plane.yaml")        # same model, YAML form
 """
 from __future__ import annotations
 
@@ -97,7 +88,49 @@ def _is_number_line(text: str) -> bool:
 
 
 def read_avl(path: str | Path, text: str | None = None) -> Geometry:
-    """Parse an AVL geometry file; ``text`` overrides reading ``path`` (for tests)."""
+    """Read an AVL geometry file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.avl`` file (its name is used in messages, and AFILE paths resolve against
+        its folder).
+    text : str or None, optional
+        The file's text, read from ``path`` when None.
+
+    Returns
+    -------
+    Geometry
+        With ``source`` the path and ``warnings`` what was skipped (also issued as
+        ``UserWarning``).
+
+    Raises
+    ------
+    GeometryError
+        A malformed file, naming the line and its text.
+    InputError
+        A file that cannot be read.
+
+    Examples
+    --------
+    >>> g = read_avl("wing.avl", text='''Wing
+    ... 0.0
+    ... 0 0 0.0
+    ... 10.0 1.0 10.0
+    ... 0.25 0 0
+    ... SURFACE
+    ... wing
+    ... 4 1.0 8 1.0
+    ... YDUPLICATE
+    ... 0.0
+    ... SECTION
+    ... 0 0 0 1.0 0
+    ... SECTION
+    ... 0 5 0 1.0 0
+    ... ''')
+    >>> g.title, g.sref, [s.name for s in g.surfaces]
+    ('Wing', 10.0, ['wing'])
+    """
     path = Path(path)
     name = path.name
     if text is None:
@@ -319,9 +352,29 @@ def _read_airfoil_file(fpath: Path, where: str, text: str, x_range) -> CamberLin
 
 # ----------------------------------------------------------------------------- YAML form
 def geometry_from_mapping(data: dict, source: str = "geometry", base_dir: Path | None = None) -> Geometry:
-    """Build a :class:`Geometry` from the YAML form (lengths accept units, angles in deg).
+    """Build a geometry from its YAML form (lengths accept units, angles in degrees).
 
-    ::
+    Parameters
+    ----------
+    data : dict
+        The mapping, laid out as below.
+    source : str, optional
+        Its name, for messages.
+    base_dir : Path or None, optional
+        The folder ``afile`` paths resolve against (the working folder when None).
+
+    Returns
+    -------
+    Geometry
+
+    Raises
+    ------
+    GeometryError
+        A missing or malformed entry, naming its field.
+
+    Notes
+    -----
+    The layout::
 
         title: rectangular wing
         mach: 0.0
@@ -412,7 +465,31 @@ def geometry_from_mapping(data: dict, source: str = "geometry", base_dir: Path |
 
 
 def load_geometry(name_or_path: str | Path) -> Geometry:
-    """Read an ``.avl`` file, a YAML geometry, or a bundled example by name."""
+    """Read a geometry: an ``.avl`` file, a YAML geometry, or a bundled example by name.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A path, or the name of a bundled example (``"vlm-uav.avl"``).  A YAML file holds the
+        geometry's mapping, or an aircraft-style file with it under ``geometry``.
+
+    Returns
+    -------
+    Geometry
+
+    Raises
+    ------
+    InputError
+        No such file, or YAML that does not parse.
+    GeometryError
+        A malformed geometry.
+
+    Examples
+    --------
+    >>> g = load_geometry("vlm-uav.avl")
+    >>> g.control_names
+    ('aileron', 'elevator', 'rudder')
+    """
     from ...examples import resolve
     p = resolve(name_or_path, kind="geometry file")
     if p.suffix.lower() in (".yaml", ".yml"):

@@ -1,46 +1,19 @@
-"""Lifting-surface geometry for the vortex lattice: sections, surfaces, panelling.
+"""The geometry of a vortex-lattice configuration: lifting surfaces, their sections,
+controls and camber lines, and the reference quantities (AVL's header).
+
+Every object is an immutable dataclass in AVL's geometry axes (x downstream, y out the
+right wing, z up; angles in radians); :func:`~flightdyn.aero.vlm.panelling.panel` turns a
+:class:`Geometry` into its lattice.  The conventions and their sources are in
+``docs/vlm.md`` ("Geometry and panelling").
 
 Usage::
 
-    from flightdyn.aero.geometry import DEG, Geometry, Section, Surface, naca4, panel
+    from flightdyn.aero.vlm import DEG, Geometry, Section, Surface, naca4
     wing = Surface(
         name="wing", n_chord=8, c_space=1.0, n_span=12, s_space=-2.0, y_duplicate=0.0,
         sections=(Section(leading_edge=(0, 0, 0), chord=1.0, camber=naca4("2412")),
                   Section(leading_edge=(0.2, 5, 0.3), chord=0.6, incidence=-2 * DEG)))
     geom = Geometry(surfaces=(wing,), sref=8.0, cref=0.8, bref=10.0, xyz_ref=(0.25, 0, 0))
-    lattice = panel(geom)          # arrays of horseshoe vortices, ready for flightdyn.aero.vlm
-
-Axes and units
---------------
-Geometry is described in **AVL's geometry axes** (x downstream, y out the right wing,
-z up), because that is how every ``.avl`` file is written; the solver turns results into
-flightdyn's body axes (x forward, y right, z down).  Lengths are in the file's length unit
-(metres unless the caller scales them); angles inside are radians.
-
-Conventions reproduced from AVL (M. Drela & H. Youngren, *AVL 3.36 User Primer*,
-"Geometry Input File" and "Vortex Lattice Spacing Distributions"; the exact point
-placement was measured from AVL itself through optvl 2.5):
-
-* chord lines stay parallel to x; incidence, camber and control deflections only tilt
-  the normal vector used in the flow-tangency condition (primer, SECTION: "Ainc is used
-  only to modify the flow tangency boundary condition");
-* chord, LE position, incidence, camber slope, hinge position and control gain are
-  interpolated linearly between sections; incidence, camber slope, hinge and gain are
-  **chord-weighted**, ``v(t) = ((1-t) c1 v1 + t c2 v2) / c(t)``;
-* spanwise: strip edges at F(k/N), the control point at F((k-1/2)/N) where F is the
-  blended equal / cosine / sine / -sine spacing function;
-* chordwise: bound vortex and control point positions follow AVL's cosine/sine rules
-  (see :func:`chordwise_spacing`), equal spacing gives the classic 1/4 and 3/4 points;
-* a control deflection rotates the normal about the hinge vector by the right-hand rule,
-  weighted by the fraction of each element's chord that lies on the control surface;
-* the YDUPLICATE image is a mirror copy whose control deflection is multiplied by SgnDup.
-
-Morphing
---------
-Every object is an immutable dataclass; :meth:`Surface.with_joint_sweep` returns a new
-surface whose sections outboard of a joint are rotated in the x-y plane about that joint,
-which is what the inboard/outboard sweep joints of the morphing aircraft of Grant's thesis do
-(Grant, *Modeling and dynamic analysis of a multi-joint morphing aircraft*, 2009, sec. 3.2).
 """
 from __future__ import annotations
 
@@ -58,11 +31,24 @@ DEG = math.pi / 180.0
 # ----------------------------------------------------------------------------- camber lines
 @dataclass(frozen=True)
 class CamberLine:
-    """Camber line z/c(x/c) of a section; ``slope(x)`` is what the lattice uses.
+    """Camber line z/c(x/c) of a section; its :meth:`slope` is what the lattice uses.
 
-    ``x`` and ``z`` are tabulated points (x/c ascending from 0 to 1).  ``name`` is for
-    reports.  ``x_range`` maps the surface chord onto part of the airfoil (AVL's X1 X2).
-    A flat plate is ``CamberLine.flat()``.
+    Parameters
+    ----------
+    name : str
+        For reports (``"flat"``, ``"NACA 2412"``, the airfoil file's stem).
+    x, z : tuple of float
+        Tabulated camber points, x/c ascending from 0 to 1.
+    analytic : (m, p) or None
+        NACA 4-digit maximum camber and its position (chord fractions), for exact slopes;
+        None: the tabulated points are splined.
+    x_range : (float, float)
+        The part of the airfoil the surface chord maps onto (AVL's X1 X2).
+
+    Examples
+    --------
+    >>> float(CamberLine.flat().slope(0.5))
+    0.0
     """
 
     name: str = "flat"
@@ -73,10 +59,22 @@ class CamberLine:
 
     @classmethod
     def flat(cls) -> "CamberLine":
+        """The camber line of a flat plate (zero slope everywhere)."""
         return cls()
 
     def slope(self, xc: np.ndarray) -> np.ndarray:
-        """dz/dx of the camber line at chord fractions ``xc`` (vectorised)."""
+        """Slope dz/dx of the camber line.
+
+        Parameters
+        ----------
+        xc : array_like
+            Chord fractions of the surface (mapped onto ``x_range`` of the airfoil).
+
+        Returns
+        -------
+        numpy.ndarray
+            dz/dx at each ``xc``, same shape.
+        """
         xc = np.asarray(xc, dtype=float)
         x1, x2 = self.x_range
         xa = x1 + (x2 - x1) * xc          # position on the airfoil
@@ -96,7 +94,31 @@ class CamberLine:
 
 
 def naca4(code: str, x_range: tuple[float, float] = (0.0, 1.0)) -> CamberLine:
-    """Camber line of a NACA 4-digit section, e.g. ``naca4("2412")``; raises on bad codes."""
+    """Camber line of a NACA 4-digit section.
+
+    Parameters
+    ----------
+    code : str
+        The four digits, e.g. ``"2412"`` (2 % camber at 40 % chord).
+    x_range : (float, float), optional
+        The part of the airfoil the surface chord maps onto (AVL's X1 X2).
+
+    Returns
+    -------
+    CamberLine
+        With the mean line's exact slopes (Abbott & von Doenhoff, sec. 6.4).
+
+    Raises
+    ------
+    GeometryError
+        A code that is not four digits.
+
+    Examples
+    --------
+    >>> c = naca4("2412")
+    >>> c.name, round(float(c.slope(0.4)), 12)
+    ('NACA 2412', 0.0)
+    """
     digits = str(code).strip()
     if len(digits) != 4 or not digits.isdigit():
         raise GeometryError(field="NACA", value=code, expected="a 4-digit NACA code such as '2412'")
@@ -107,13 +129,32 @@ def naca4(code: str, x_range: tuple[float, float] = (0.0, 1.0)) -> CamberLine:
 
 def camber_from_coordinates(x: Sequence[float], y: Sequence[float], name: str = "airfoil",
                             x_range: tuple[float, float] = (0.0, 1.0), source: str = "airfoil") -> CamberLine:
-    """Camber line of an airfoil given as x/c, y/c points running TE -> LE -> TE.
+    """Camber line of an airfoil given by its contour, as AVL's AIRFOIL and AFILE read it.
 
-    As in AVL (primer, AIRFOIL: "These coordinates are splined, and the slope of the
-    camber y(x) function is obtained from the middle y/c values between top and bottom"):
-    the contour is splined against arc length, split at the leading edge (the smallest x
-    on the splined contour, which reproduces AVL's slopes), each side is sampled finely,
-    and the camber is the mean of the two sides at equal x (slopes relative to the file's x axis).
+    The contour is splined against arc length and split at the leading edge (the smallest
+    x on the splined contour, which reproduces AVL's slopes); the camber is the mean of the
+    two sides at equal x, slopes relative to the file's x axis (``docs/vlm.md``).
+
+    Parameters
+    ----------
+    x, y : sequence of float
+        Contour points x/c, y/c running trailing edge -> leading edge -> trailing edge.
+    name : str, optional
+        For reports.
+    x_range : (float, float), optional
+        The part of the airfoil the surface chord maps onto (AVL's X1 X2).
+    source : str, optional
+        Where the points came from, for error messages.
+
+    Returns
+    -------
+    CamberLine
+        201 cosine-spaced camber points.
+
+    Raises
+    ------
+    GeometryError
+        Fewer than 5 finite points, a degenerate contour or one without a leading edge.
     """
     from scipy.interpolate import CubicSpline
     x = np.asarray(x, dtype=float)
@@ -159,10 +200,19 @@ def camber_from_coordinates(x: Sequence[float], y: Sequence[float], name: str = 
 class Control:
     """A hinged control surface at a section (AVL CONTROL line).
 
-    ``gain`` is degrees of deflection per unit of the control variable; ``x_hinge`` the
-    hinge chord fraction (positive: trailing-edge surface x_hinge..1, negative: leading-edge
-    surface 0..-x_hinge); ``hinge_vector`` (0,0,0) means along the hinge line; ``sgn_dup``
-    the deflection sign on the YDUPLICATE image (+1 elevator, -1 aileron).
+    Parameters
+    ----------
+    name : str
+        The control variable it follows (sections sharing a name form one surface).
+    gain : float
+        Degrees of deflection per unit of the control variable.
+    x_hinge : float
+        Hinge chord fraction: positive, a trailing-edge surface from x_hinge to 1; negative,
+        a leading-edge surface from 0 to -x_hinge.
+    hinge_vector : (float, float, float)
+        The hinge axis; (0, 0, 0) is along the hinge line.
+    sgn_dup : float
+        The deflection sign on the YDUPLICATE image (+1 elevator, -1 aileron).
     """
 
     name: str
@@ -174,7 +224,28 @@ class Control:
 
 @dataclass(frozen=True)
 class Section:
-    """An airfoil section: leading edge [length], chord [length], incidence [rad]."""
+    """An airfoil section of a surface (AVL SECTION).
+
+    Parameters
+    ----------
+    leading_edge : (float, float, float)
+        Leading-edge point [length], geometry axes.
+    chord : float
+        Chord [length], along x.
+    incidence : float
+        Incidence [rad] (tilts the tangency normal only).
+    camber : CamberLine
+        The section's camber line (flat plate by default).
+    n_span, s_space : int or None, float
+        Spanwise vortices and spacing of the interval to the next section (unless the
+        surface sets them).
+    controls : tuple of Control
+        Control surfaces at this section.
+    claf : float
+        AVL's CLAF: the section lift slope over 2 pi (moves the control points).
+    where : str
+        ``"file.avl:line"`` for error messages.
+    """
 
     leading_edge: tuple[float, float, float]
     chord: float
@@ -187,16 +258,33 @@ class Section:
     where: str = ""            # "file.avl:line" for error messages
 
     def moved(self, leading_edge) -> "Section":
+        """A copy with its leading edge at ``leading_edge``."""
         return replace(self, leading_edge=tuple(float(v) for v in leading_edge))
 
 
 @dataclass(frozen=True)
 class Surface:
-    """A lifting surface: ordered sections plus chordwise/spanwise lattice counts.
+    """A lifting surface (AVL SURFACE): ordered sections and the lattice counts.
 
-    ``n_span``/``s_space`` on the surface override the per-section values (AVL rule).
-    ``y_duplicate`` (None: no image) mirrors the surface about the plane y = y_duplicate.
-    ``component`` groups surfaces (AVL COMPONENT); ``nowake``/``noalbe``/``noload`` as in AVL.
+    Parameters
+    ----------
+    name : str
+        The surface's name.
+    sections : tuple of Section
+        Root to tip, at least two.
+    n_chord, c_space : int, float
+        Chordwise vortices and AVL spacing parameter (-3..3).
+    n_span, s_space : int or None, float
+        Spanwise vortices and spacing over the whole surface; they override the per-section
+        values (AVL's rule); None: the sections'.
+    y_duplicate : float or None
+        Mirror the surface about the plane y = y_duplicate (None: no image).
+    component : int or None
+        AVL COMPONENT: surfaces of one component see each other without a finite core.
+    nowake, noalbe, noload : bool
+        As in AVL (NOWAKE is refused by the solver).
+    where : str
+        ``"file.avl:line"`` for error messages.
     """
 
     name: str
@@ -213,11 +301,36 @@ class Surface:
     where: str = ""
 
     def with_joint_sweep(self, joint: int, angle: float) -> "Surface":
-        """Sweep every section outboard of section ``joint`` back by ``angle`` [rad].
+        """Sweep every section outboard of a joint back by an angle.
 
         The outboard leading edges rotate in the x-y plane about the leading edge of
-        section ``joint`` (positive angle moves the tip aft, Grant's mu > 0).  Apply
-        it twice (shoulder at 0, elbow at 1) for the inboard/outboard joints.
+        section ``joint``.  Apply it twice (shoulder at 0, elbow at 1) for the
+        inboard/outboard joints of Grant's morphing wing.
+
+        Parameters
+        ----------
+        joint : int
+            Index of the section the rotation is about, 0 .. len(sections) - 2.
+        angle : float
+            Sweep angle [rad]; positive moves the tip aft (Grant's mu > 0).
+
+        Returns
+        -------
+        Surface
+            A new surface; this one is unchanged.
+
+        Raises
+        ------
+        GeometryError
+            A joint index outside the sections.
+
+        Examples
+        --------
+        >>> import math
+        >>> s = Surface("w", (Section((0, 0, 0), 1.0), Section((0, 1, 0), 1.0)))
+        >>> tip = s.with_joint_sweep(0, math.radians(30)).sections[-1].leading_edge
+        >>> [round(float(v), 6) for v in tip]
+        [0.5, 0.866025, 0.0]
         """
         if not 0 <= joint < len(self.sections) - 1:
             raise GeometryError(field=f"{self.name}.joint", value=joint,
@@ -236,7 +349,27 @@ class Surface:
 
 @dataclass(frozen=True)
 class Geometry:
-    """A configuration: surfaces, reference quantities and symmetry (AVL header)."""
+    """A configuration: surfaces, reference quantities and symmetry (AVL header).
+
+    Parameters
+    ----------
+    surfaces : tuple of Surface
+        The lifting surfaces.
+    sref, cref, bref : float
+        Reference area, chord and span (the whole configuration, also with iYsym).
+    xyz_ref : (float, float, float)
+        Moment reference point, geometry axes.
+    mach : float
+        Mach number (Prandtl-Glauert), 0 <= M < 1.
+    iysym, izsym, zsym : int, int, float
+        AVL's symmetry: -1, 0 or 1 about y = 0 and about z = zsym.
+    cdp : float
+        Profile drag coefficient added along the wind (AVL's header CDp).
+    title, source : str
+        The file's title and name (for messages).
+    warnings : tuple of str
+        What the reader skipped (BODY, CDCL, DESIGN).
+    """
 
     surfaces: tuple[Surface, ...]
     sref: float
@@ -254,6 +387,7 @@ class Geometry:
 
     @property
     def control_names(self) -> tuple[str, ...]:
+        """The control variables in order of first appearance."""
         names: list[str] = []
         for srf in self.surfaces:
             for sec in srf.sections:
@@ -263,7 +397,25 @@ class Geometry:
         return tuple(names)
 
     def replace_surface(self, name: str, surface: Surface) -> "Geometry":
-        """A copy with surface ``name`` replaced (for morphing studies)."""
+        """A copy with one surface replaced (for morphing studies).
+
+        Parameters
+        ----------
+        name : str
+            The name of the surface to replace.
+        surface : Surface
+            Its replacement.
+
+        Returns
+        -------
+        Geometry
+            A new geometry; this one is unchanged.
+
+        Raises
+        ------
+        GeometryError
+            No surface of that name.
+        """
         if name not in [s.name for s in self.surfaces]:
             raise GeometryError(file=self.source, field="surface", value=name,
                                 expected=f"one of {[s.name for s in self.surfaces]}")

@@ -1,11 +1,10 @@
-"""Optional compiled hot path for the vortex-lattice influence (numba, if installed).
+"""Compiled influence kernel of the vortex lattice (numba, when installed), and the BLAS
+thread control of small factorisations.
 
-Same equations as the numpy reference in :mod:`flightdyn.aero.vlm` (Biot-Savart segment
-and semi-infinite legs, Katz & Plotkin eq. 10.115; AVL-style finite core between
-components), evaluated pair by pair (serial loops, no temporaries).  ``AVAILABLE`` is
-False when numba is missing or ``FLIGHTDYN_NO_NUMBA=1``; callers then use numpy.
-Compiled code is cached on disk (numba ``cache=True``), so only the very first use in an
-installation pays the compilation.
+The equations are those of the numpy reference in :mod:`flightdyn.aero.vlm.solver`
+(``docs/vlm.md``, "Method"), evaluated pair by pair.  ``AVAILABLE`` is False when numba is
+missing or ``FLIGHTDYN_NO_NUMBA=1``; the solver then uses numpy.  Compiled code is cached
+next to this file (numba ``cache=True``), so only the first use pays the compilation.
 """
 from __future__ import annotations
 
@@ -162,10 +161,21 @@ def _blas_funcs() -> list:
 
 @contextlib.contextmanager
 def blas_threads(n: int | None):
-    """Temporarily run OpenBLAS with ``n`` threads (None: leave it alone).
+    """Run OpenBLAS with ``n`` threads inside the ``with`` block.
 
     Small dense factorisations are fastest on one thread, and on a shared machine a
-    multi-threaded OpenBLAS can be several times slower than one thread for N ~ 10^3."""
+    multi-threaded OpenBLAS can be several times slower than one thread for N ~ 10^3.
+
+    Parameters
+    ----------
+    n : int or None
+        Threads inside the block; None leaves the setting alone.
+
+    Examples
+    --------
+    >>> with blas_threads(1):
+    ...     pass
+    """
     if n is None:
         yield
         return

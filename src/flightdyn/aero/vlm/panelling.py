@@ -28,11 +28,31 @@ def _blend_weights(space: float) -> tuple[float, float, float]:
 
 
 def spanwise_spacing(n: int, space: float) -> tuple[np.ndarray, np.ndarray]:
-    """Strip edges (n+1) and control-point stations (n) as fractions 0..1.
+    """AVL's spanwise spacing: strip edges and control-point stations.
 
     F(t) = w_eq t + w_cos (1 - cos(pi t))/2 + w_sin S(t), S = 1 - cos(pi t/2) for sine
     (+2) and sin(pi t/2) for -sine (-2) (AVL primer, spacing table); edges at F(k/n),
     control points at F((k - 1/2)/n) (measured from AVL 3.36 via optvl).
+
+    Parameters
+    ----------
+    n : int
+        Number of strips.
+    space : float
+        AVL spacing parameter, -3..3 (0 equal, 1 cosine, 2 sine, -2 -sine, blends between).
+
+    Returns
+    -------
+    edges : numpy.ndarray
+        (n + 1,) strip edges as fractions 0..1.
+    stations : numpy.ndarray
+        (n,) control-point stations.
+
+    Examples
+    --------
+    >>> e, c = spanwise_spacing(4, 0.0)
+    >>> e.tolist(), c.tolist()
+    ([0.0, 0.25, 0.5, 0.75, 1.0], [0.125, 0.375, 0.625, 0.875])
     """
     weq, wcos, wsin = _blend_weights(space)
     def F(t):
@@ -43,7 +63,7 @@ def spanwise_spacing(n: int, space: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def chordwise_spacing(n: int, space: float, claf=1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Panel edges (n+1), bound-vortex (n) and control-point chord fractions.
+    """AVL's chordwise spacing: panel edges, bound vortices and control points.
 
     Equal: vortex at 1/4 and control point at 3/4 of each panel.  Cosine: x = (1-cos th)/2
     with th = pi/(4n+2) times (4i+2) for the vortex and (4i+4) for the control point
@@ -53,6 +73,30 @@ def chordwise_spacing(n: int, space: float, claf=1.0) -> tuple[np.ndarray, np.nd
     from AVL 3.36 through optvl 2.5, which they reproduce to 1e-6).  ``claf`` (AVL CLAF,
     scalar or per strip) scales the vortex-to-control-point offset in each distribution's
     own parameter (th, phi or x), so the control points come out with shape (..., n).
+
+    Parameters
+    ----------
+    n : int
+        Number of chordwise vortices.
+    space : float
+        AVL spacing parameter, -3..3.
+    claf : float or array_like, optional
+        AVL CLAF, scalar or per strip.
+
+    Returns
+    -------
+    edges : numpy.ndarray
+        (n + 1,) panel edges as chord fractions.
+    vortices : numpy.ndarray
+        (n,) bound-vortex chord fractions.
+    controls : numpy.ndarray
+        (..., n) control-point chord fractions (the shape of ``claf`` first).
+
+    Examples
+    --------
+    >>> e, v, c = chordwise_spacing(2, 0.0)
+    >>> v.tolist(), c.tolist()
+    ([0.125, 0.625], [0.375, 0.875])
     """
     weq, wcos, wsin = _blend_weights(space)
     k = np.asarray(claf, dtype=float)[..., None]
@@ -77,7 +121,8 @@ def chordwise_spacing(n: int, space: float, claf=1.0) -> tuple[np.ndarray, np.nd
 # ----------------------------------------------------------------------------- lattice
 @dataclass(frozen=True)
 class Lattice:
-    """Horseshoe vortices of a configuration (arrays, geometry axes, file length unit).
+    """Horseshoe vortices of a configuration (arrays, geometry axes, file length unit),
+    made by :func:`panel`.
 
     Per element (N): ``rv1``, ``rv2`` bound-vortex ends, ``rc`` control point, ``normal``
     (tangency normal at zero deflection), ``strip`` index, ``dcontrol`` (N, ncontrol)
@@ -111,6 +156,7 @@ class Lattice:
 
     @property
     def n(self) -> int:
+        """The number of horseshoe vortices."""
         return int(self.rv1.shape[0])
 
 
@@ -296,7 +342,33 @@ def _mirror(el: dict, y0: float, sgn: np.ndarray) -> dict:
 
 
 def panel(geom: Geometry) -> Lattice:
-    """Discretise ``geom`` into horseshoe vortices (AVL's lattice); raises GeometryError."""
+    """Discretise a geometry into horseshoe vortices, as AVL does.
+
+    Parameters
+    ----------
+    geom : Geometry
+        The configuration; each surface is checked (at least two sections, positive
+        chords, sections at distinct spanwise positions, spanwise counts given, no surface
+        crossing its own YDUPLICATE plane or below y = 0 with iYsym set).
+
+    Returns
+    -------
+    Lattice
+        The elements of every surface and of its YDUPLICATE image, with the symmetry images.
+
+    Raises
+    ------
+    GeometryError
+        A geometry that cannot be panelled, naming the surface and the fix.
+
+    Examples
+    --------
+    >>> from flightdyn.aero.vlm import Geometry, Section, Surface
+    >>> wing = Surface("w", (Section((0, 0, 0), 1.0), Section((0, 5, 0), 1.0)), n_chord=4, n_span=10,
+    ...                y_duplicate=0.0)
+    >>> panel(Geometry((wing,), sref=10.0, cref=1.0, bref=10.0)).n
+    80
+    """
     if not geom.surfaces:
         raise GeometryError(file=geom.source or "geometry", field="surfaces", value=0,
                             expected="at least one SURFACE")

@@ -1,44 +1,17 @@
-"""Vortex-lattice solver that reproduces AVL (Drela & Youngren) on AVL geometry.
+"""The vortex-lattice solver: :class:`VortexLattice` builds and LU-factors the influence
+matrix of a geometry once, then solves any alpha, beta, rates and controls, AVL-style
+(forces in stability axes, exact derivatives, Trefftz-plane drag, span loading).
+
+The method and its sources (Katz & Plotkin, *Low-Speed Aerodynamics*; the AVL 3.36 primer)
+are in ``docs/vlm.md`` ("Method", "AVL conventions").
 
 Usage::
 
-    from flightdyn.aero.avl import load_geometry
-    from flightdyn.aero.geometry import DEG
-    from flightdyn.aero.vlm import VortexLattice
-    vl = VortexLattice(load_geometry("plane.avl"))       # builds and LU-factors once
+    from flightdyn.aero.vlm import DEG, VortexLattice, load_geometry
+    vl = VortexLattice(load_geometry("vlm-uav.avl"))     # builds and LU-factors once
     res = vl.solve(alpha=5 * DEG)                         # forces, derivatives, span loading
     res.CL, res.CDi_trefftz, res.derivatives["Cma"], res.to_dict()
     vl.solve(alpha=2 * DEG)                               # re-solve: no new factorisation
-
-Method (Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed. 2001, sec. 12.3; AVL 3.36)
------------------------------------------------------------------------------------
-* One horseshoe per element: bound leg on the element's 1/4-chord line, trailing legs
-  parallel to +x to infinity (AVL: "trailing legs are assumed to be parallel to the
-  x-axis"); flow tangency at the 3/4-chord control point.  Unit-strength induced velocity
-  of a straight segment from Biot-Savart (Katz & Plotkin eq. 10.115, written in the
-  equivalent form (r1 x r2)(|r1|+|r2|)/(|r1||r2|(|r1||r2|+r1.r2))/4pi) and of a semi-infinite
-  leg (its limit (x^ x r)/(|r|(|r|-r.x^))/4pi).  The influence matrix is built for all
-  pairs at once with numpy broadcasting.
-* Prandtl-Glauert: x is stretched by 1/beta, beta = sqrt(1 - M^2), before Biot-Savart,
-  and the induced x-velocity is divided by beta (u = d(phi)/dx = (1/beta) d(phi)/dx' for
-  the transformed Laplace potential; AVL primer, "Compressibility").
-* Freestream V = (cos a cos b, -sin b, sin a cos b) in AVL geometry axes (x aft, z up);
-  body rates add -Omega x (r - r_ref).  Because the tangency conditions are linear, the
-  circulation is Gamma = G u for u = (Vx, Vy, Vz, Wx, Wy, Wz): **one LU factorisation**
-  solves the six unit right-hand sides (plus one per control), and every later angle of
-  attack, sideslip or rate is a matrix-vector product.
-* Forces: Kutta-Joukowski F = rho Gamma (V x l) on every bound leg, V the total velocity
-  at the leg midpoint (freestream + rotation + all induced).  Derivatives are exact
-  (chain rule on the bilinear force), with respect to alpha, beta, p b/2V, q c/2V,
-  r b/2V in stability axes and each control, named as AVL names them.
-* Trefftz plane: the wake of each strip is a pair of trailing lines; the far-field
-  drag is Di = -(rho/2) sum Gamma w_n ds, i.e. CDi = -(1/S) sum Gamma w_n ds at V = 1
-  (Trefftz-plane analysis, Katz & Plotkin ch. 8; Drela, *Flight Vehicle Aerodynamics*,
-  2014, ch. 5), lift and side force from sum Gamma ds; e = (CL^2+CY^2)/(pi A CDi) (AVL primer).
-
-Outputs follow AVL: forces in stability axes, Cl and Cn in stability axes (Cl', Cn'),
-moments about XYZref, rates p' q' r' in stability axes.  Body-axis coefficients (x fwd,
-y right, z down) are given under their own names.
 """
 from __future__ import annotations
 
@@ -206,12 +179,37 @@ def _source_sets(A, B, beta, images, core):
 def horseshoe_velocity(P: np.ndarray, A: np.ndarray, B: np.ndarray, beta: float = 1.0,
                        images: tuple = (), core: np.ndarray | None = None,
                        comp_p: np.ndarray | None = None, comp_s: np.ndarray | None = None) -> np.ndarray:
-    """Velocity (M, N, 3) at points P (M, 3) of unit horseshoes A->B with legs to +x.
+    """Velocities of unit-strength horseshoe vortices (bound leg A -> B, legs to +x).
 
-    ``beta`` = sqrt(1-M^2) (Prandtl-Glauert); ``images`` (axis, plane, sign) mirror
-    copies (AVL iYsym/iZsym); ``core`` per-source core radii applied where the point's
-    component ``comp_p`` differs from the source's ``comp_s``.  Points on a filament get
-    nothing from it.
+    Parameters
+    ----------
+    P : array_like
+        (M, 3) points.
+    A, B : array_like
+        (N, 3) ends of the bound legs.
+    beta : float, optional
+        sqrt(1 - M^2), Prandtl-Glauert (1: incompressible).
+    images : tuple, optional
+        (axis, plane, sign) mirror copies (AVL iYsym/iZsym: axis 1 about y = 0, 2 about
+        z = plane, 3 both).
+    core : array_like or None, optional
+        (N,) finite-core radii, applied where the point's component differs from the
+        source's.
+    comp_p, comp_s : array_like or None, optional
+        (M,) and (N,) component indices of the points and the sources.
+
+    Returns
+    -------
+    numpy.ndarray
+        (M, N, 3): the velocity at point m of horseshoe n.  A point on a filament gets
+        nothing from it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> v = horseshoe_velocity([[0.5, 0.5, 0.0]], [[0.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    >>> v.shape, bool(v[0, 0, 2] < 0)          # downwash behind a positive bound vortex
+    ((1, 1, 3), True)
     """
     P = np.atleast_2d(np.asarray(P, float))
     if core is not None and (comp_p is None or comp_s is None):
@@ -224,7 +222,8 @@ def horseshoe_velocity(P: np.ndarray, A: np.ndarray, B: np.ndarray, beta: float 
 # ----------------------------------------------------------------------------- results
 @dataclass(frozen=True)
 class SpanLoading:
-    """Per strip: centre y, z [length], chord, width, Gamma (per V), cl, c cl / Cref."""
+    """The span loading of a solution, per strip: the surface name, centre y and z
+    [length], chord, width, circulation Gamma (per unit V), section cl and c cl / Cref."""
 
     surface: tuple[str, ...]
     y: np.ndarray
@@ -236,6 +235,7 @@ class SpanLoading:
     ccl_cref: np.ndarray
 
     def to_dict(self) -> dict:
+        """The fields as a dict (arrays kept as arrays)."""
         return {"surface": list(self.surface), "y": self.y, "z": self.z, "chord": self.chord,
                 "width": self.width, "gamma": self.gamma, "cl": self.cl, "ccl_cref": self.ccl_cref}
 
@@ -292,6 +292,30 @@ class VortexLattice:
     Building factors the influence matrix once (one LU for every right-hand side);
     :meth:`solve` is then cheap for any alpha, beta, rates and controls (a deflected
     setting needs one more multi-column back-substitution, cached per setting).
+
+    Parameters
+    ----------
+    geometry : Geometry
+        The configuration.
+    mach : float or None, optional
+        Mach number, 0 <= M < 1; None: the geometry's.
+    lattice : Lattice or None, optional
+        A lattice of ``geometry`` already made (None: :func:`panel` makes it).
+
+    Raises
+    ------
+    InputError
+        A Mach number outside 0 <= M < 1.
+    GeometryError
+        A NOWAKE surface, a geometry that cannot be panelled or a singular system.
+
+    Examples
+    --------
+    >>> from flightdyn.aero.vlm import DEG, load_geometry
+    >>> vl = VortexLattice(load_geometry("vlm-uav.avl"))
+    >>> res = vl.solve(alpha=4 * DEG)
+    >>> bool(res.CL > 0 and res.derivatives["Cma"] < 0)
+    True
     """
 
     #: finite-core radius / strip width between different COMPONENTs (AVL's VRCOREW = 2;
@@ -447,10 +471,34 @@ class VortexLattice:
     # -- operating point
     def solve(self, alpha: float = 0.0, beta: float = 0.0, p: float = 0.0, q: float = 0.0, r: float = 0.0,
               controls: Mapping[str, float] | None = None) -> VLMResult:
-        """Solve at alpha, beta [rad], nondimensional stability-axis rates p = p'b/2V,
-        q = qc/2V, r = r'b/2V (AVL's defaults) and control deflections [rad] of the control
-        variable (SI as every Python input; for a control of AVL gain g the surface turns
-        g times that angle, as in AVL with the variable in degrees)."""
+        """Solve one operating point.
+
+        Parameters
+        ----------
+        alpha, beta : float, optional
+            Angle of attack and sideslip [rad].
+        p, q, r : float, optional
+            Nondimensional stability-axis rates p'b/2V, qc/2V, r'b/2V (AVL's).
+        controls : mapping or None, optional
+            Control variable name -> deflection [rad] (for a control of AVL gain g the
+            surface turns g times that angle, as in AVL with the variable in degrees).
+
+        Returns
+        -------
+        VLMResult
+            Coefficients, derivatives, control derivatives and span loading.
+
+        Raises
+        ------
+        InputError
+            A non-finite value or an unknown control.
+
+        Warns
+        -----
+        UserWarning
+            |alpha| or |beta| above 20 deg, or Mach above 0.7 (outside the lattice's
+            attached, linear flow).
+        """
         for nm, v in (("alpha", alpha), ("beta", beta), ("p", p), ("q", q), ("r", r)):
             if not math.isfinite(float(v)):
                 raise InputError(file="argument", field=nm, value=v, expected="a finite number")
