@@ -20,6 +20,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from .aero.base import aero_member
 from .aircraft import Aircraft
 from .atmosphere import H_MAX, H_MIN
 from .dynamics import Environment, Evaluation, evaluate, initial_state, normalize_state
@@ -262,7 +263,6 @@ def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Envi
     specs = getattr(aircraft, "configuration", {}) or {}
     if schedule is not None:
         schedule.check(specs)
-        from .aero.base import aero_member
         ranges = aero_member(aircraft.aero, "config_ranges")()
         if ranges is not None:
             schedule.check_ranges(ranges, "the range of the aerodynamic table")

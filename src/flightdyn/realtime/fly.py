@@ -24,6 +24,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from ..aero.base import aero_member
 from ..engine import ground as G
 from ..engine import layout as L
 from ..errors import InputError
@@ -449,7 +450,6 @@ def _stop_outcome(code, x, out, t, on_ground, aircraft, gear, GS):
 
 
 def _packet(origin, x, out, u, names, aircraft, hg, GS, wheel_idx, steer, packed):
-    from ..aero.base import aero_member
     from ..atmosphere import calibrated_airspeed
     from .flightgear import fdm_values
     ctl = dict(zip(names, u))
