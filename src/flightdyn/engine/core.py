@@ -41,7 +41,9 @@ _W_SCR = _W_BUS + NBUS_MAX
 NCFG_MAX = 16
 # the configuration (and rate) of the last point-mass evaluation: [valid, cfg (16), rate (16)]
 _W_MEMO = _W_SCR + 64 + 2 * NU_MAX
-NW = _W_MEMO + 1 + 2 * NCFG_MAX
+# the aero model's work array (models.aero_coeffs: the derivative set at the last configuration)
+_W_AERO = _W_MEMO + 1 + 2 * NCFG_MAX
+NW = _W_AERO + 1 + NCFG_MAX + L.ND + L.NCO * NU_MAX
 
 
 @njit(cache=True, inline="always")
@@ -233,7 +235,8 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     V, alpha, beta = A[3], A[4], A[5]
     span, chord = REF[1], REF[2]
     # the coefficients at zero alpha-dot and their alpha-dot slope, solved for in assemble
-    aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 0.0, span, chord, co, dco)
+    aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 0.0, span, chord, co, dco,
+                W[_W_AERO:NW])
     uses_ad = AI[L.AI_USES_AD] != 0
     assemble(x, A, co, dco, uses_ad, REF, ms, E, u, rho, asound, dwn, ENV[L.ENV_G], xd, out)
 
