@@ -49,6 +49,31 @@ def output_dict(values: dict, units: dict) -> dict:
     return out
 
 
+def jsonable(obj):
+    """A JSON-ready copy of ``obj``: numpy arrays and tuples become lists, numpy scalars
+    Python numbers, non-finite floats None, and an object with ``to_dict`` its dict.
+
+    >>> jsonable({"a": (1.0, float("nan")), "b": np.float64(2.5), "c": np.bool_(True)})
+    {'a': [1.0, None], 'b': 2.5, 'c': True}
+    """
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        f = float(obj)
+        return f if math.isfinite(f) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if hasattr(obj, "to_dict"):
+        return jsonable(obj.to_dict())
+    return obj
+
+
 def control_units(aircraft) -> dict:
     """name -> SI unit of each control of ``aircraft``: 'rad' for a surface, '1' for a throttle."""
     return {name: ("1" if spec.unit == "1" else "rad") for name, spec in aircraft.controls.items()}

@@ -121,23 +121,9 @@ def output_file(path: str | Path, option: str) -> Path:
 
 
 def _jsonable(obj: Any):
-    import numpy as np
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        f = float(obj)
-        return f if math.isfinite(f) else None
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    if hasattr(obj, "to_dict"):
-        return _jsonable(obj.to_dict())
-    return obj
+    """:func:`flightdyn.results.jsonable` (imported when first used: the CLI starts faster)."""
+    from ..results import jsonable
+    return jsonable(obj)
 
 
 def echo_json(obj: Any) -> None:
