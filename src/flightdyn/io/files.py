@@ -11,6 +11,7 @@ See ``docs/aircraft-files.md`` and the bundled examples (``flightdyn examples``)
 """
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import warnings
@@ -354,17 +355,42 @@ def looks_like_scenario(raw) -> bool:
     return isinstance(raw, dict) and "reference" not in raw and "morphing" not in raw and bool(set(raw) & SCENARIO_KEYS)
 
 
-def load_aircraft(name_or_path: str | Path) -> Aircraft:
+def load_aircraft(name_or_path: str | Path, *, tail: int | None = None) -> Aircraft:
     """Load an aircraft file (or a bundled example by name, e.g. ``'navion'``).
 
+    Parameters
+    ----------
+    name_or_path : str or Path
+        The file, or the name of a bundled example.
+    tail : int, optional
+        For rotary aerodynamics built from a spin geometry (``aerodynamics: {model: rotary,
+        spin_geometry: ...}``): the tail arrangement to build them with, in place of the
+        file's ``aerodynamics.tail``; the aircraft is then named ``"<name> (tail N)"``.
+
+    Returns
+    -------
+    Aircraft
+
+    Examples
+    --------
     >>> ac = load_aircraft("navion-textbook")
     >>> round(ac.reference.area, 2)
     17.09
+    >>> load_aircraft("model-a", tail=3).aero.tail
+    3
     """
     path = resolve(name_or_path, kind="aircraft file")
     file = str(name_or_path) if not Path(name_or_path).exists() else str(path)
     raw = read_yaml(path, "an aircraft description (name, reference, mass, aerodynamics, ...)")
-    return aircraft_from_mapping(raw, file, path, name=name_or_path)
+    if tail is None:
+        return aircraft_from_mapping(raw, file, path, name=name_or_path)
+    aero = raw.get("aerodynamics") if isinstance(raw, dict) else None
+    if not (isinstance(aero, dict) and aero.get("model") == "rotary" and "spin_geometry" in aero):
+        raise InputError(file=file, field="aerodynamics.tail", value=tail,
+                         expected="rotary aerodynamics built from a spin geometry (aerodynamics: {model: rotary, "
+                                  "spin_geometry: ...}) to build with another tail")
+    ac = aircraft_from_mapping(dict(raw, aerodynamics=dict(aero, tail=int(tail))), file, path, name=name_or_path)
+    return dataclasses.replace(ac, name=f"{ac.name} (tail {int(tail)})")
 
 
 def aircraft_from_mapping(raw: dict, file: str, path: Path, name: str | Path | None = None) -> Aircraft:
