@@ -300,9 +300,10 @@ def test_spin_modes_pro_spin_controls_are_the_free_spin_test_setting(pro_spin_ta
 def test_spin_modes_equilibria_balance_the_rotary_model_with_those_controls(pro_spin_tail4):
     """Each equilibrium solves the spin balance (pitch: aerodynamic = inertia moment; yaw:
     C_n = 0; Bihrle & Barnhart, AIAA-80-1564) of the rotary 6-DOF model with the deflections."""
-    from flightdyn.aero.rotary import aircraft_with_tail
-    from flightdyn.analysis.spin_equilibrium import mass_data, model_residuals
-    ac = aircraft_with_tail("model-a", 4)
+    from flightdyn.analysis.spin.equilibrium import model_residuals
+    from flightdyn.analysis.spin.mass import mass_data
+    from flightdyn.io.files import load_aircraft
+    ac = load_aircraft("model-a", tail=4)
     ctl = {k: v * DEG for k, v in pro_spin_tail4["controls_deg"].items()}
     assert pro_spin_tail4["equilibria"]
     for e in pro_spin_tail4["equilibria"]:
@@ -332,7 +333,7 @@ def test_spin_modes_anti_spin_controls_leave_no_spin_and_limits_are_enforced(pro
 
 
 def test_spin_controls_follow_the_aircraft_limits():
-    from flightdyn.analysis.spin_equilibrium import spin_controls
+    from flightdyn.analysis.spin.controls import spin_controls
     from flightdyn.io.files import load_aircraft
     navion = load_aircraft("navion")
     pro = spin_controls("pro-spin", navion)

@@ -90,7 +90,7 @@ def test_spin_modes_fly_prints_controls_as_text(monkeypatch, capsys):
     (the 6-DOF flight itself is replaced by a stand-in: this checks the printing)."""
     from types import SimpleNamespace
 
-    from flightdyn.analysis import spin_equilibrium
+    from flightdyn.analysis.spin import entry
     from flightdyn.cli.spin import controls_text
     assert controls_text({"elevator": -25, "rudder": 25.04, "aileron": 0.0}) == \
         "elevator -25.0 deg, rudder +25.0 deg, aileron +0.0 deg"
@@ -98,7 +98,7 @@ def test_spin_modes_fly_prints_controls_as_text(monkeypatch, capsys):
               "descent_speed_mean": 42.4, "spin_rate_deg_s_mean": 90.0, "beta_deg_mean": -13.0}
     fake = SimpleNamespace(window=window, pro_spin_controls_deg={"elevator": -25.0, "rudder": -25.0, "aileron": 0.0},
                            predicted=[], nearest_with_sideslip=None, helical=None, settled=True, recovered=False)
-    monkeypatch.setattr(spin_equilibrium, "simulate_spin_entry", lambda aircraft, tail, **controls: fake)
+    monkeypatch.setattr(entry, "simulate_spin_entry", lambda aircraft, **controls: fake)
     assert main(["spin-modes", "model-a", "--tail", "4", "--no-linear", "--fly"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "pro-spin controls elevator -25.0 deg, rudder -25.0 deg, aileron +0.0 deg:" in out

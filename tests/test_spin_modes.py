@@ -1,4 +1,4 @@
-"""Equilibrium spin modes of model A (flightdyn.analysis.spin_equilibrium) against TP-1009.
+"""Equilibrium spin modes of model A (flightdyn.analysis.spin) against TP-1009.
 
 Stated tolerance for "the prediction finds the observed mode": a predicted *stable*
 equilibrium within 10 deg of alpha and 0.15 of omega.  That is the accuracy rotary-balance
@@ -15,7 +15,9 @@ import numpy as np
 import pytest
 
 from flightdyn.aero.spin import load_spin_airplane
-from flightdyn.analysis.spin_equilibrium import MassData, find_spin_modes, observed_modes, residuals
+from flightdyn.analysis.spin.equilibrium import find_spin_modes, observed_modes, residuals
+from flightdyn.analysis.spin.mass import mass_data
+from flightdyn.io.files import load_aircraft
 
 TOL_ALPHA, TOL_OMEGA = 10.0, 0.15
 
@@ -26,8 +28,12 @@ def ap():
 
 
 @pytest.fixture(scope="module")
-def modes(ap):
-    md = MassData.from_file("model-a")
+def md():
+    return mass_data(load_aircraft("model-a"))
+
+
+@pytest.fixture(scope="module")
+def modes(ap, md):
     return {t: find_spin_modes(ap, md, t, d_alpha=2.0, d_omega=0.02) for t in (3, 4, 5)}
 
 
@@ -38,8 +44,7 @@ def _match(modes, tail, mode):
                for e in cands)
 
 
-def test_equilibria_satisfy_the_balance_equations(ap, modes):
-    md = MassData.from_file("model-a")
+def test_equilibria_satisfy_the_balance_equations(ap, md, modes):
     g = 9.80665
     for t, m in modes.items():
         for e in m.equilibria:
@@ -51,8 +56,7 @@ def test_equilibria_satisfy_the_balance_equations(ap, modes):
             assert e.spin_rate == pytest.approx(2 * e.omega * e.descent_speed / ap.b)
 
 
-def test_left_spin_residuals_mirror(ap):
-    md = MassData.from_file("model-a")
+def test_left_spin_residuals_mirror(ap, md):
     a = np.radians(50.0)
     r = residuals(ap, md, 3, a, 0.4)
     l = residuals(ap, md, 3, a, -0.4)
@@ -85,11 +89,9 @@ PRO = {"elevator": np.radians(-25.0), "rudder": np.radians(-25.0), "aileron": 0.
 
 
 @pytest.fixture(scope="module")
-def pro_modes():
-    from flightdyn.aero.rotary import aircraft_with_tail
-    from flightdyn.analysis.spin_equilibrium import find_spin_modes_model
-    md = MassData.from_file("model-a")
-    return {t: find_spin_modes_model(aircraft_with_tail("model-a", t).aero, md, PRO, d_alpha=2.0, d_omega=0.02)
+def pro_modes(md):
+    from flightdyn.analysis.spin.equilibrium import find_spin_modes_model
+    return {t: find_spin_modes_model(load_aircraft("model-a", tail=t).aero, md, PRO, d_alpha=2.0, d_omega=0.02)
             for t in (3, 4, 5)}
 
 

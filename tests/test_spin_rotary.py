@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 
 from flightdyn.aero.base import FlowState
-from flightdyn.aero.rotary import aircraft_with_tail
 from flightdyn.aero.spin import load_spin_airplane, spin_tables
-from flightdyn.analysis.spin_equilibrium import MassData, find_spin_modes, find_spin_modes_model, simulate_spin_entry
+from flightdyn.analysis.spin.entry import simulate_spin_entry
+from flightdyn.analysis.spin.equilibrium import find_spin_modes, find_spin_modes_model
+from flightdyn.analysis.spin.mass import mass_data
 from flightdyn.io.files import load_aircraft
 
 ZERO = {"elevator": 0.0, "aileron": 0.0, "rudder": 0.0}
@@ -66,9 +67,9 @@ def test_left_spin_mirrors_right_spin_in_the_rotary_model(ac, alpha_deg):
 def test_rotary_model_equilibria_match_the_strip_theory_ones():
     """Zero controls: the tabulated model finds the strip theory's stable tail-3 modes
     (bilinear table, 2.5 deg x 0.05 grid: within 1 deg and 0.01)."""
-    md = MassData.from_file("model-a")
+    md = mass_data(load_aircraft("model-a"))
     ref = [e for e in find_spin_modes(load_spin_airplane("model-a"), md, 3).equilibria if e.stable]
-    got = [e for e in find_spin_modes_model(aircraft_with_tail("model-a", 3).aero, md) if e.stable]
+    got = [e for e in find_spin_modes_model(load_aircraft("model-a", tail=3).aero, md) if e.stable]
     for e in ref:
         assert any(abs(g.alpha_deg - e.alpha_deg) < 1.0 and abs(g.omega - e.omega) < 0.01 for g in got), e
 
@@ -77,7 +78,7 @@ def test_spin_entry_settles_on_the_predicted_equilibrium_and_recovers():
     """Tail 4, stick back and right rudder: the 6-DOF motion settles within 5 deg of alpha and
     0.05 of omega of the stable equilibrium the same model predicts with those controls, and
     opposite rudder with forward stick stops the rotation within 3 s."""
-    r = simulate_spin_entry("model-a", tail=4, duration=32.0, recovery_time=25.0, dt=0.02)
+    r = simulate_spin_entry(load_aircraft("model-a", tail=4), duration=32.0, recovery_time=25.0, dt=0.02)
     assert r.settled, (r.window, r.nearest)
     assert abs(r.nearest["d_alpha_deg"]) <= 5.0 and abs(r.nearest["d_omega"]) <= 0.05
     assert r.window["omega_mean"] > 0.05                      # a right spin
@@ -88,7 +89,7 @@ def test_the_developed_spin_is_the_steady_helical_spin_of_the_model():
     """Consistency of the 6-DOF engine and the helical-spin equations: the motion the simulator
     settles into (tail 4, pro-spin controls) is the steady helical solution of the same model
     (attitude, sideslip and radius included) to within 1.5 deg, 0.01 in omega and 3 % in speed."""
-    r = simulate_spin_entry("model-a", tail=4, duration=32.0, recovery_time=25.0, dt=0.02)
+    r = simulate_spin_entry(load_aircraft("model-a", tail=4), duration=32.0, recovery_time=25.0, dt=0.02)
     h = r.helical
     assert h is not None
     assert abs(h["d_alpha_deg"]) < 1.5 and abs(h["d_omega"]) < 0.01 and abs(h["d_beta_deg"]) < 1.5

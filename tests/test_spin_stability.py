@@ -28,13 +28,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from flightdyn.aero.rotary import aircraft_with_tail
-from flightdyn.analysis.spin_equilibrium import (
-    SPIN_STATES, STABILITY_TOL, constant_density_environment, find_helical_spins, find_spin_modes_model,
-    helical_state, helical_with_linear_stability, linear_spin_stability, mass_data, model_residuals, simulate_spin_entry,
-    spin_state,
-    stationarity_residual, wings_level_state)
+from flightdyn.analysis.spin.entry import simulate_spin_entry
+from flightdyn.analysis.spin.equilibrium import find_spin_modes_model, model_residuals
+from flightdyn.analysis.spin.helical import find_helical_spins
+from flightdyn.analysis.spin.mass import mass_data
+from flightdyn.analysis.spin.stability import (
+    SPIN_STATES, STABILITY_TOL, constant_density_environment, helical_state, helical_with_linear_stability,
+    linear_spin_stability, spin_state, stationarity_residual, wings_level_state)
 from flightdyn.dynamics import initial_state
+from flightdyn.io.files import load_aircraft
 from flightdyn.simulation import StopCriteria, simulate
 
 PRO = {"elevator": np.radians(-25.0), "rudder": np.radians(-25.0), "aileron": 0.0}
@@ -43,13 +45,13 @@ RHO = 1.225
 
 @pytest.fixture(scope="module")
 def aircraft():
-    return {t: aircraft_with_tail("model-a", t) for t in (3, 4, 5)}
+    return {t: load_aircraft("model-a", tail=t) for t in (3, 4, 5)}
 
 
 @pytest.fixture(scope="module")
-def flights():
+def flights(aircraft):
     """The pro-spin entry of tests/test_spin_rotary.py (32 s, dt 0.02 s), tails 3, 4, 5."""
-    return {t: simulate_spin_entry("model-a", tail=t, duration=32.0, recovery_time=25.0, dt=0.02) for t in (3, 4, 5)}
+    return {t: simulate_spin_entry(aircraft[t], duration=32.0, recovery_time=25.0, dt=0.02) for t in (3, 4, 5)}
 
 
 CASES = [(3, None), (3, PRO), (4, PRO), (5, None), (5, PRO)]

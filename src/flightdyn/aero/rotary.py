@@ -19,6 +19,7 @@ Usage (Python)::
     from flightdyn.io.files import load_aircraft
     ac = load_aircraft("model-a")
     co = ac.aero.coefficients(flow, {"elevator": 0.0, "rudder": -0.4})
+    ac3 = load_aircraft("model-a", tail=3)      # the tables of another spin_geometry tail
 
 Model.  The rotary balance turns the airplane about its velocity vector, so its data
 C_rot(alpha, omega) belong to the part of the body rate along V:
@@ -255,18 +256,3 @@ def build(data: dict, ctx: BuildContext) -> RotaryModel:
                          expected="either 'spin_geometry' (strip theory) or 'table' (rotary-balance CSV)")
     return RotaryModel(table, static, ctx.reference, a0, a1, rudder_fraction=frac, spin_airplane=ap, tail=tail)
 
-
-def aircraft_with_tail(name_or_path, tail: int):
-    """Load an aircraft whose rotary model is built from spin_geometry, with another ``tail``."""
-    import dataclasses
-
-    from ..examples import resolve
-    from ..io.files import load_aircraft
-    from ..io.strict_yaml import load_yaml
-    ac = load_aircraft(name_or_path)
-    path = resolve(name_or_path, kind="aircraft file")
-    raw = load_yaml(path.read_text(encoding="utf-8"), str(path))
-    aero = dict(raw["aerodynamics"])
-    aero["tail"] = int(tail)
-    ctx = BuildContext(file=str(path), base_dir=path.parent, reference=ac.reference)
-    return dataclasses.replace(ac, aero=build_aero_model(aero, ctx), name=f"{ac.name} (tail {tail})")

@@ -163,7 +163,9 @@ def spin_modes(
     none are given) is flown and compared with the equilibria of the same rotary model.
     """
     from ..aero.spin import CONFIGURATIONS, load_spin_airplane
-    from ..analysis.spin_equilibrium import MassData, find_spin_modes
+    from ..analysis.spin.controls import spin_setting
+    from ..analysis.spin.survey import survey_spin_modes
+    from ..io.files import load_aircraft
     from ._common import quantity
     if config not in CONFIGURATIONS:
         raise InputError(file="argument", field="--config", value=config, expected=f"one of {', '.join(CONFIGURATIONS)}")
@@ -174,66 +176,33 @@ def spin_modes(
         output_folder(out)                   # before the flight: a bad folder fails at once
     ap = load_spin_airplane(aircraft)
     ap.tail(tail)
-    md = MassData.from_file(aircraft)
     rho = quantity(density, "density", "--density", "kg/m^3") if density is not None else 1.225
-    setting, ctl, ac = _spin_setting(aircraft, tail, config, controls, elevator, rudder, aileron)
-    if ctl is None:
-        modes = find_spin_modes(ap, md, tail, rho=rho, config=config)
-    else:                                    # the rotary 6-DOF model (BWHV) with the deflections
-        from ..analysis.spin_equilibrium import SpinModes, find_spin_modes_model, observed_modes
-        modes = SpinModes(tail=tail, config=config, rho=rho, observed=observed_modes(tail),
-                          equilibria=find_spin_modes_model(ac.aero, md, ctl, rho=rho))
-    linear_note = None
-    if linear and config != "BWHV":
-        linear_note = "dynamic stability: only for BWHV (the build-up the 6-DOF rotary model carries)"
-    elif linear:
-        from ..analysis.spin_equilibrium import with_linear_stability
-        try:
-            modes = with_linear_stability(modes, ac if ac is not None else aircraft, ctl)
-        except (InputError, KeyError, TypeError) as exc:      # no rotary aerodynamics in the file
-            linear_note = f"dynamic stability not assessed: {aircraft} has no rotary 6-DOF aerodynamics ({exc})"
-    helical = None
-    if helix:
-        from ..aero.rotary import aircraft_with_tail
-        from ..analysis.spin_equilibrium import find_helical_spins, helical_with_linear_stability, spin_controls
-        ac = ac or aircraft_with_tail(aircraft, tail)
-        sets = {"zero_controls": None, "pro_spin": spin_controls("pro-spin", ac)}
-        if ctl is not None and not any(ctl == c for c in sets.values()):
-            sets[setting.replace("-", "_") if setting in ("anti-spin",) else "selected_controls"] = ctl
-        helical = {k: [helical_with_linear_stability(ac, h, c, rho) for h in find_helical_spins(ac.aero, md, c, rho)]
-                   for k, c in sets.items()}
-    flight = None
-    if fly:
-        from ..analysis.spin_equilibrium import simulate_spin_entry
-        import math
-        entry = ctl
-        if entry is None:                    # no controls asked for: the pro-spin entry of the tests
-            from ..analysis.spin_equilibrium import spin_controls
-            entry = spin_controls("pro-spin", ac)
-        flight = simulate_spin_entry(aircraft, tail=tail, **{f"{k}_deg": math.degrees(v) for k, v in entry.items()})
-        if plot:
-            from ..aero.spin.plots import plot_spin_entry
-            plot_spin_entry(flight, out / f"spin_entry_tail{tail}.png")
-    shown = ctl or {"elevator": 0.0, "rudder": 0.0, "aileron": 0.0}
+    given = {k: quantity(v, "angle", f"--{k}", "deg") for k, v in
+             (("elevator", elevator), ("rudder", rudder), ("aileron", aileron)) if v is not None}
+    ac = load_aircraft(aircraft, tail=tail)  # the rotary 6-DOF model of the tail: mass, controls, stability
+    setting, ctl = spin_setting(controls, ac, **given, config=config, field_prefix="--")
+    survey = survey_spin_modes(ap, ac, tail, config=config, rho=rho, controls=ctl, setting=setting, linear=linear,
+                               helix=helix, fly=fly)
+    if survey.flight is not None and plot:
+        from ..aero.spin.plots import plot_spin_entry
+        plot_spin_entry(survey.flight, out / f"spin_entry_tail{tail}.png")
     if json_out:
-        import math
-        d = modes.to_dict()
-        d["controls"] = setting
-        d["controls_deg"] = {k: math.degrees(v) for k, v in shown.items()}
-        if helical is not None:
-            d["helical"] = {k: [h.to_dict() for h in v] for k, v in helical.items()}
-        if flight is not None:
-            d["flight"] = flight.to_dict()
-        echo_json(d)
+        echo_json(survey.to_dict())
         return
+    _print_survey(survey, ap.name, tail, config, rho)
+
+
+def _print_survey(survey, name: str, tail: int, config: str, rho: float) -> None:
+    """The tables and lines of ``flightdyn spin-modes`` (without --json)."""
     from rich import box
     from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
+    modes, setting, shown, flight = survey.modes, survey.setting, survey.shown_controls, survey.flight
     yn = lambda v: "-" if v is None else ("yes" if v else "no")  # noqa: E731
     con = Console()
     if modes.equilibria:
-        tab = Table(title=f"{ap.name}, tail {tail}, {config}: equilibrium spins (right spin, rho {rho:.3f} kg/m^3, "
+        tab = Table(title=f"{name}, tail {tail}, {config}: equilibrium spins (right spin, rho {rho:.3f} kg/m^3, "
                           f"{setting} controls: {_deg_text(shown)})",
                     caption="omega = Omega b/2U (reduced spin rate); U descent speed, Omega spin rate, R spin radius")
         for c in ("alpha [deg]", "omega", "U [m/s]", "Omega [deg/s]", "R [m]", "stable", "Cl residual",
@@ -244,10 +213,10 @@ def spin_modes(
                         f"{e.spin_radius:.2f}", yn(e.stable), f"{e.Cl_residual:+.3f}", yn(e.stable_linear))
         con.print(tab)
     else:
-        con.print(f"{ap.name}, tail {tail}, {config}: no equilibrium spin ({setting} controls: {_deg_text(shown)}, "
+        con.print(f"{name}, tail {tail}, {config}: no equilibrium spin ({setting} controls: {_deg_text(shown)}, "
                   f"rho {rho:.3f} kg/m^3) for alpha 15-90 deg and omega 0-1.2.")
-    if linear_note:
-        con.print(linear_note)
+    if survey.linear_note:
+        con.print(survey.linear_note)
     assessed = [e for e in modes.equilibria if e.stable_linear is not None]
     if assessed:
         lt = Table(title="dynamic stability: 6-DOF model linearised about the steady helical spin",
@@ -265,7 +234,7 @@ def spin_modes(
 
     def eig_text(ev):
         return ", ".join(f"{re:+.3f}{im:+.3f}j" if abs(im) > 0 else f"{re:+.3f}" for re, im in ev if im >= 0)
-    if linear and not linear_note and modes.equilibria:
+    if survey.linear_assessed and modes.equilibria:
         con.print("stable: rotary-balance slope criteria; stable linear (stable_linear in --json): no eigenvalue with Re > 1e-3 1/s of the "
                   f"6-DOF model (rotary aerodynamics, {setting} controls) about the steady helical spin (docs/spin.md):")
         for e in modes.equilibria:
@@ -278,10 +247,10 @@ def spin_modes(
                       f"{h['omega']:.3f}, beta {h['beta_deg']:+.1f} deg, bank {h['phi_deg']:+.1f} deg (residual "
                       f"{lp['residual']['max']:.0e}; wings-level state: {e.wings_level_residual['accel_g']:.2f} g): "
                       f"eigenvalues [1/s] {eig_text(e.eigenvalues)}")
-    if helical is not None:
-        for k, v in helical.items():
+    if survey.helical is not None:
+        for k, v in survey.helical.items():
             con.print(f"helical spins, rotary model, {k.replace('_', ' ')}"
-                      f"{'' if k == 'zero_controls' else ' (' + _deg_text(sets[k]) + ')'}:")
+                      f"{'' if k == 'zero_controls' else ' (' + _deg_text(survey.helical_controls[k]) + ')'}:")
             for h in v:
                 con.print(f"  alpha {h.alpha_deg:.1f} deg, omega {h.omega:.3f}, beta {h.beta_deg:+.1f} deg, bank {h.phi_deg:+.1f} deg, "
                           f"V {h.airspeed:.1f} m/s, {h.spin_rate_deg_s:.0f} deg/s, radius {h.spin_radius:.2f} m, "
@@ -293,7 +262,7 @@ def spin_modes(
         con.print(f"observed (free-spinning model, TP-1009): {o['mode']}: alpha {o['alpha_deg']:g} deg, omega {o['omega']:g}")
     if flight is not None:
         w = flight.window
-        con.print(f"6-DOF flight, {setting if ctl is not None else 'pro-spin'} controls "
+        con.print(f"6-DOF flight, {setting if survey.controls is not None else 'pro-spin'} controls "
                   f"{controls_text(flight.pro_spin_controls_deg)}: last 10 s before recovery "
                   f"alpha {w['alpha_deg_mean']:.1f} +- {w['alpha_deg_std']:.1f} deg, omega {w['omega_mean']:.3f} +- "
                   f"{w['omega_std']:.3f}, V {w['descent_speed_mean']:.1f} m/s, spin rate {w['spin_rate_deg_s_mean']:.0f} deg/s")
@@ -323,32 +292,3 @@ def _deg_text(controls_rad: dict) -> str:
     import math
     return controls_text({k: math.degrees(v) for k, v in controls_rad.items()})
 
-
-def _spin_setting(aircraft, tail, config, controls, elevator, rudder, aileron):
-    """(setting name, deflections [rad] or None for all-neutral, the rotary aircraft or None)
-    from --controls and --elevator/--rudder/--aileron; the aircraft (rotary model of ``tail``)
-    is loaded only when a deflection is asked for, and its limits bound them."""
-    from ..analysis.spin_equilibrium import CONTROL_SETS, spin_controls
-    from ._common import quantity
-    name = controls or "neutral"
-    if name not in CONTROL_SETS:
-        raise InputError(file="argument", field="--controls", value=name, expected=f"one of {', '.join(CONTROL_SETS)}")
-    given = {k: quantity(v, "angle", f"--{k}", "deg") for k, v in
-             (("elevator", elevator), ("rudder", rudder), ("aileron", aileron)) if v is not None}
-    if name == "neutral" and not any(given.values()):
-        if given:                        # explicit zeros: the neutral setting, said so
-            spin_controls("neutral", None, **given, field_prefix="--")
-        return name, None, None
-    if config != "BWHV":
-        raise InputError(file="argument", field="--config", value=config,
-                         expected="BWHV with control deflections: the TM-4009 build-ups have no control surfaces; "
-                                  "the rotary 6-DOF model of the tail (BWHV) carries the controls")
-    from ..aero.rotary import aircraft_with_tail
-    try:
-        ac = aircraft_with_tail(aircraft, tail)
-    except (KeyError, TypeError) as exc:
-        raise InputError(f"{aircraft}: control deflections need the rotary 6-DOF aerodynamics "
-                         f"(aerodynamics: {{model: rotary}}) of the aircraft ({exc})") from None
-    ctl = spin_controls(name, ac, **given, field_prefix="--")
-    label = name if not given else ("selected" if name == "neutral" else f"{name} (edited)")
-    return label, ctl, ac

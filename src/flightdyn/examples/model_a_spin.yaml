@@ -6,7 +6,7 @@ description: >
   32 m/s and 8 deg angle of attack: stick full back (elevator -25 deg, trailing edge up) from
   2 s, full right rudder (-25 deg) from 3 s; at 25 s full left rudder for 2 s with the stick
   forward (+5 deg) from 25.5 s to 27 s, then neutral controls.  The same schedule as
-  flightdyn.analysis.spin_equilibrium.simulate_spin_entry; `flightdyn spin-modes model-a --fly`
+  flightdyn.analysis.spin.entry.simulate_spin_entry; `flightdyn spin-modes model-a --fly`
   compares the developed spin with the predicted equilibrium.
 initial:
   state:
