@@ -236,7 +236,7 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     span, chord = REF[1], REF[2]
     # the coefficients at zero alpha-dot and their alpha-dot slope, solved for in assemble
     aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 0.0, span, chord, co, dco,
-                W[_W_AERO:NW])
+                W, _W_AERO)
     uses_ad = AI[L.AI_USES_AD] != 0
     assemble(x, A, co, dco, uses_ad, REF, ms, E, u, rho, asound, dwn, ENV[L.ENV_G], xd, out)
 

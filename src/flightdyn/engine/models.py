@@ -340,11 +340,11 @@ def rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, cho
 
 @njit(cache=True, inline="always")
 def aero_coeffs(AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope,
-                work):
+                work, w0):
     """Dispatch on the aero model type (AI[0]); body-axis coefficients into out[0:6], their
     derivatives with respect to alpha-dot into slope[0:6] (zero for a model without it).
 
-    ``work`` (at least :func:`aero_work_size` values, zero on the first call) keeps the
+    ``work[w0:]`` (at least :func:`aero_work_size` values, zero on the first call) keeps the
     derivative set interpolated at the last configuration: [valid, config (n), set], so a
     configuration that holds (a stepped or fixed schedule) is not interpolated again."""
     kind = AI[L.AI_TYPE]
@@ -358,19 +358,19 @@ def aero_coeffs(AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alp
             slope[k] = 0.0
     else:   # derivative sets over the configuration space, interpolated multilinearly
         n = config.shape[0]
-        o = 1 + n
+        o = w0 + 1 + n
         p = work[o:o + L.ND + L.NCO * nc]
-        same = work[0] == 1.0
+        same = work[w0] == 1.0
         if same:
             for k in range(n):
-                if work[1 + k] != config[k]:
+                if work[w0 + 1 + k] != config[k]:
                     same = False
                     break
         if not same:
             table_lookup(AI[L.AI_TABLE_A], config, TG, TI, TV, p)
-            work[0] = 1.0
+            work[w0] = 1.0
             for k in range(n):
-                work[1 + k] = config[k]
+                work[w0 + 1 + k] = config[k]
         derivative_coeffs(p[0:L.ND], p[L.ND:], deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out,
                           slope)
 
@@ -391,7 +391,7 @@ def aero_batch(AF, AI, TG, TI, TV, deltas, config, flow, span, chord, out):
     for i in range(flow.shape[0]):
         f = flow[i]
         aero_coeffs(AF, AI, TG, TI, TV, deltas[i], config[i], f[0], f[1], f[2], f[3], f[4], f[5], f[6],
-                    span, chord, o, slope, work)
+                    span, chord, o, slope, work, 0)
         for k in range(L.NAERO_OUT):
             out[i, k] = o[k]
 
