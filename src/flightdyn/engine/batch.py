@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import layout as L
-from .core import NW, config_at, rhs, rk4, scratch
+from .core import NW, config_at, dcm, rhs, rk4, scratch
 
 #: the channels of a member's summary, in the order of the summary arrays
 CHANNELS = ("altitude", "north", "east", "V", "alpha", "beta", "nz", "ny", "p", "q", "r", "phi", "theta",
@@ -54,16 +54,7 @@ def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
     CI, TG, TI, TV = M[10], M[7], M[8], M[9]
     config_at(CI, TG, TI, TV, t, cfg, crate)
     rhs(t, x, u, cfg, crate, M, W, S, False, out, ua, xd)
-    q0, q1, q2, q3 = x[9], x[10], x[11], x[12]
-    n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    q0, q1, q2, q3 = q0 / n, q1 / n, q2 / n, q3 / n
-    c00 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    c01 = 2.0 * (q1 * q2 + q0 * q3)
-    c02 = 2.0 * (q1 * q3 - q0 * q2)
-    c10 = 2.0 * (q1 * q2 - q0 * q3)
-    c11 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    c12 = 2.0 * (q2 * q3 + q0 * q1)
-    c22 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
     ct = math.hypot(c00, c01)
     theta = math.atan2(-c02, ct)
     if ct < 1e-8:           # gimbal lock: as frames.dcm_to_euler, psi = 0

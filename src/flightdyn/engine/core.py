@@ -47,8 +47,9 @@ NW = _W_AERO + 1 + NCFG_MAX + L.ND + L.NCO * NU_MAX
 
 
 @njit(cache=True, inline="always")
-def air_data(x, wn, A):
-    """Air data of state x in wind wn (NED) into A (layout NAIR)."""
+def dcm(x):
+    """The direction cosine matrix NED -> body (rows: the body axes in NED) of the quaternion
+    x[9:13], normalised first; its nine elements row by row."""
     q0, q1, q2, q3 = x[9], x[10], x[11], x[12]
     n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
     q0, q1, q2, q3 = q0 / n, q1 / n, q2 / n, q3 / n
@@ -61,6 +62,13 @@ def air_data(x, wn, A):
     c20 = 2.0 * (q1 * q3 + q0 * q2)
     c21 = 2.0 * (q2 * q3 - q0 * q1)
     c22 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    return c00, c01, c02, c10, c11, c12, c20, c21, c22
+
+
+@njit(cache=True, inline="always")
+def air_data(x, wn, A):
+    """Air data of state x in wind wn (NED) into A (layout NAIR)."""
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
     wxb = c00 * wn[0] + c01 * wn[1] + c02 * wn[2]
     wyb = c10 * wn[0] + c11 * wn[1] + c12 * wn[2]
     wzb = c20 * wn[0] + c21 * wn[1] + c22 * wn[2]

@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
-from .core import NW, _stop_code, config_at, rhs, scratch
+from .core import NW, _stop_code, config_at, dcm, rhs, scratch
 
 # contact rows GP[k]: position (3, body axes, from the body origin), spring [N/m], damper
 # [N s/m], rolling friction, side friction, braking friction, steerable (1/0), brake group
@@ -59,19 +59,7 @@ def ground_forces(x, GP, GU, GE, ms, F, Mo, GS):
     """Ground reaction force (body axes) and moment about the cg of every contact of GP at
     state x into F, Mo; compression and normal force of each contact into GS.  Returns the
     stop code of the contacts (0, STOP_STRUCTURE or STOP_GEAR)."""
-    q0, q1, q2, q3 = x[9], x[10], x[11], x[12]
-    n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-    q0, q1, q2, q3 = q0 / n, q1 / n, q2 / n, q3 / n
-    # C: NED -> body (rows: body axes in NED)
-    c00 = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    c01 = 2.0 * (q1 * q2 + q0 * q3)
-    c02 = 2.0 * (q1 * q3 - q0 * q2)
-    c10 = 2.0 * (q1 * q2 - q0 * q3)
-    c11 = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    c12 = 2.0 * (q2 * q3 + q0 * q1)
-    c20 = 2.0 * (q1 * q3 + q0 * q2)
-    c21 = 2.0 * (q2 * q3 - q0 * q1)
-    c22 = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
     ub, vb, wb, P, Q, R = x[3], x[4], x[5], x[6], x[7], x[8]
     cgx, cgy, cgz = ms[L.MS_CG], ms[L.MS_CG + 1], ms[L.MS_CG + 2]
     hg = GE[GE_H]
