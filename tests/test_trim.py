@@ -13,6 +13,7 @@ from flightdyn.cli import main
 from flightdyn.dynamics import evaluate
 from flightdyn.errors import FlightdynError, TrimError
 from flightdyn.io.files import load_aircraft
+from flightdyn.morphing.aircraft import config_for
 
 V0 = 176 * 0.3048
 G = 9.80665
@@ -171,6 +172,33 @@ def test_constant_thrust_below_minimum_drag(navion_prop):
     speeds, T, D, _ = required_thrust_curve(navion_prop, 1000.0, np.linspace(36, 60, 13))
     assert e.value.nearest == pytest.approx(np.nanmin(T), rel=0.02)
 
+
+
+def test_below_the_least_thrust_at_the_lowest_trimmable_speed_says_what_limits_it():
+    """The morphing MAV at 0/0/15/15 deg trims level from about 15.5 m/s up: at the sampled
+    speeds below it the elevator is at its -15 deg limit.  The least required thrust of the
+    trimmable speeds is then at the lowest one, not at the minimum-drag speed (the
+    required thrust still falls towards lower speeds there), and the error says so."""
+    mav = load_aircraft("morphing-mav")
+    cfg = config_for(mav, [0, 0, np.radians(15), np.radians(15)])
+    with pytest.raises(TrimError) as e:
+        trim_constant_thrust(mav, 50.0, thrust=0.5, config=cfg, speed_range=(12.0, 40.0), n_grid=15)
+    speeds, T, _, _ = required_thrust_curve(mav, 50.0, np.geomspace(12.0, 40.0, 15), config=cfg)
+    ok = np.flatnonzero(np.isfinite(T))
+    j = ok[0]
+    assert j > 0 and T[j + 1] > T[j]                     # the curve rises from the lowest trimmable speed
+    assert e.value.constraint == "thrust" and e.value.nearest == T[j]
+    with pytest.raises(TrimError) as below:
+        trim(mav, float(speeds[j - 1]), 50.0, config=cfg, diagnose=False)
+    assert below.value.constraint == "elevator"
+    msg = str(e.value)
+    assert f"at {speeds[j]:.2f} m/s" in msg and "lowest trimmable speed, not the minimum-drag speed" in msg
+    assert f"at {speeds[j - 1]:.2f} m/s the elevator reaches its limit" in msg
+    # a drag polar with its minimum inside the trimmable speeds: the minimum-drag speed
+    navion_prop = load_aircraft("navion")
+    with pytest.raises(TrimError) as e:
+        trim_constant_thrust(navion_prop, 1000.0, thrust=1000.0)
+    assert str(e.value).endswith("(minimum-drag speed)")
 
 def test_constant_throttle(navion_prop):
     res = trim_constant_thrust(navion_prop, 1000.0, throttle=0.6)
@@ -368,3 +396,74 @@ def test_docs_examples_are_real_output(capsys):
     assert "reference README" not in spin_md
     assert "src/flightdyn/data/tm4009/reference/README.md" in spin_md
     assert (root / "src" / "flightdyn" / "data" / "tm4009" / "reference" / "README.md").exists()
+
+
+# Trims of the bundled navion and of the morphing MAV at the configuration 0/0/15/15 deg: the
+# values the solver gave (exactly, as floats), each checked against the steady-flight force
+# balance and the turn kinematics below.
+REFERENCE_TRIMS = {
+    "navion level": ("navion", 60.0, 1000.0, {}, {
+        "alpha": -0.0062819526815270955, "beta": 0.0, "phi": 0.0, "theta": -0.0062819526815270955,
+        "turn_rate": 0.0, "thrust": 2064.3989973505268, "elevator": 0.004648508864007853, "aileron": 0.0,
+        "rudder": 0.0, "throttle": 0.8570526633481536}),
+    "navion climb": ("navion", 55.0, 1000.0, {"gamma": 2.0}, {
+        "alpha": 0.010797863639569966, "beta": 0.0, "phi": 0.0, "theta": 0.045704448679456555,
+        "turn_rate": 0.0, "thrust": 2313.3489781207286, "elevator": -0.007990185120023263, "aileron": 0.0,
+        "rudder": 0.0, "throttle": 0.8975118343195826}),
+    "navion turn": ("navion", 60.0, 1000.0, {"bank": 30.0}, {
+        "alpha": 0.007713015727190621, "beta": -0.004712871472670498, "phi": 0.5235987755982988,
+        "theta": 0.004323249809068604, "turn_rate": 0.09436475510854121, "thrust": 2174.985091019704,
+        "elevator": -0.013080336445375202, "aileron": 0.0065760870736712536, "rudder": -0.01638998614062479,
+        "throttle": 0.9058175981582689}),
+    "mav level": ("morphing-mav", 22.0, 50.0, {}, {
+        "alpha": 0.012737611462086006, "beta": 0.001593240593820445, "phi": 0.0, "theta": 0.012737611462086004,
+        "turn_rate": 0.0, "thrust": 1.9571758007423208, "elevator": -0.08621346020363775,
+        "aileron": -0.024659215913603278, "rudder": 0.0014133003918117219, "throttle": 0.4892939501855802}),
+    "mav climb": ("morphing-mav", 22.0, 50.0, {"gamma": 3.0}, {
+        "alpha": 0.01261965634331416, "beta": 0.0016146253388134245, "phi": 0.0, "theta": 0.06497960221715134,
+        "turn_rate": 0.0, "thrust": 2.262773269850914, "elevator": -0.08588748469568773,
+        "aileron": -0.024621982647325853, "rudder": 0.0014307907586302616, "throttle": 0.5656933174627286}),
+    "mav turn": ("morphing-mav", 22.0, 50.0, {"bank": 20.0}, {
+        "alpha": 0.016209978520707834, "beta": 0.001281962272379632, "phi": 0.3490658503988659,
+        "theta": 0.01567096333697109, "turn_rate": 0.16221980474870495, "thrust": 1.9673427789317002,
+        "elevator": -0.09773723571541536, "aileron": -0.025062789274755467, "rudder": -0.0024729505690576858,
+        "throttle": 0.49183569473292504}),
+}
+
+
+@pytest.mark.parametrize("case", list(REFERENCE_TRIMS))
+def test_reference_trims_are_reproduced_exactly_and_balance_the_forces(case):
+    """Each reference trim is reproduced bit for bit and is a steady flight: every body
+    acceleration vanishes (and the lateral load factor in a turn); along the air path
+    T cos(alpha) cos(beta) = D + W sin(gamma) (thrust along body x); normal to it the force
+    is W cos(gamma) in straight flight, L + T sin(alpha) = W cos(gamma) up to the side force
+    of the MAV's small sideslip; in a level turn of radius R = V/psi_dot the wind-axis bank mu
+    (n = 1/cos(mu)) obeys tan(mu) = V^2/(g R), sin(phi) cos(theta) = cos(beta) sin(mu), so
+    tan(phi) = V^2/(g R) to within (theta^2 + beta^2)/cos^2(phi) (Stevens & Lewis sec. 3.6)."""
+    name, V, h, cond, ref = REFERENCE_TRIMS[case]
+    ac = load_aircraft(name)
+    cfg = config_for(ac, [0, 0, np.radians(15), np.radians(15)]) if name == "morphing-mav" else None
+    kw = {k: np.radians(v) for k, v in cond.items()}
+    tr = trim(ac, V, h, config=cfg, **kw)
+    got = {"alpha": tr.alpha, "beta": tr.beta, "phi": tr.phi, "theta": tr.theta, "turn_rate": tr.turn_rate,
+           "thrust": tr.thrust, **tr.controls}
+    assert got == ref
+    ev = evaluate(0.0, tr.state, tr.controls, ac, config=cfg)
+    assert np.max(np.abs(ev.xdot[3:9])) < 1e-12 and abs(float(ev.ny)) < 1e-12
+    a, b, gam, W = tr.alpha, tr.beta, tr.gamma, tr.weight
+    assert W == pytest.approx(ac.mass.state(0.0).mass * G, rel=1e-12)
+    vhat = np.array([np.cos(a) * np.cos(b), np.sin(b), np.sin(a) * np.cos(b)])
+    Fa, F, T = np.asarray(ev.aero_force), np.asarray(ev.force), float(ev.thrust)
+    D, L = -Fa @ vhat, Fa[0] * np.sin(a) - Fa[2] * np.cos(a)
+    assert T * np.cos(a) * np.cos(b) == pytest.approx(D + W * np.sin(gam), rel=1e-12, abs=1e-12 * W)
+    assert -ev.xdot[2] == pytest.approx(V * np.sin(gam), abs=1e-12)
+    n = np.sqrt(F @ F - (F @ vhat) ** 2) / W           # load factor normal to the path
+    if tr.turn_rate == 0.0:
+        assert n == pytest.approx(np.cos(gam), rel=1e-12)
+        assert L + T * np.sin(a) == pytest.approx(W * np.cos(gam), rel=1e-12 if b == 0.0 else 1e-8)
+    else:
+        R = V / tr.turn_rate
+        mu = np.arccos(1.0 / n)
+        assert np.tan(mu) == pytest.approx(V ** 2 / (G * R), rel=1e-12)
+        assert np.sin(tr.phi) * np.cos(tr.theta) == pytest.approx(np.cos(b) * np.sin(mu), rel=1e-12)
+        assert abs(np.tan(tr.phi) / (V ** 2 / (G * R)) - 1) < (tr.theta ** 2 + b ** 2) / np.cos(tr.phi) ** 2

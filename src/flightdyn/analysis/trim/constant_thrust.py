@@ -170,6 +170,31 @@ def _branch(speeds, excess, ok, tr: TrimResult) -> str | None:
     return "fast" if dT >= 0 else "slow" if dT < 0 else None
 
 
+def _least_thrust_speed(aircraft, altitude, speeds, ok, j, *, gamma, bank, env, config) -> str | None:
+    """What the sampled speed ``speeds[j]`` of the least required thrust is: None for the
+    minimum-drag speed (trimmed speeds on both sides need more), else a text naming it the
+    lowest (or highest) trimmable speed, with what stops the trim at the next sampled speed
+    (a control at its limit, the stall, no equilibrium) or the end of the sampled range."""
+    below = j > 0 and bool(ok[j - 1])
+    above = j + 1 < len(speeds) and bool(ok[j + 1])
+    if below and above:
+        return None
+    if below == above:
+        return "the only sampled speed that trims, not necessarily the minimum-drag speed"
+    edge, k = ("lowest", j - 1) if above else ("highest", j + 1)
+    if not 0 <= k < len(speeds):
+        return f"the {edge} speed sampled, not necessarily the minimum-drag speed"
+    try:
+        trim(aircraft, float(speeds[k]), altitude, gamma=gamma, bank=bank, env=env, diagnose=False, max_nfev=40,
+             config=config)
+    except TrimError as exc:
+        c = exc.constraint
+        reason = ("the wing stalls" if c in ("alpha", "stall") else
+                  f"the {c} reaches its limit" if c in aircraft.controls else "the forces do not balance")
+        return f"the {edge} trimmable speed, not the minimum-drag speed (at {speeds[k]:.2f} m/s {reason})"
+    return f"the {edge} trimmable speed sampled, not necessarily the minimum-drag speed"
+
+
 def _no_crossing(aircraft, altitude, thrust, throttle, speeds, T, trims, excess, ok, *, gamma, bank, env,
                  config) -> TrimError:
     """The error of a thrust (throttle) that meets the curve nowhere: above the requirement
@@ -184,8 +209,12 @@ def _no_crossing(aircraft, altitude, thrust, throttle, speeds, T, trims, excess,
                          constraint="thrust", nearest=float(near))
     j = int(np.nanargmin(np.where(ok, excess, np.inf)))
     near = (T[j] if thrust is not None else trims[j].controls["throttle"])
-    return TrimError(f"{what} is below the minimum drag of steady flight: the least thrust that trims is "
-                     f"{near:.4g}{' N' if thrust is not None else ''} at {speeds[j]:.2f} m/s (minimum-drag speed)",
+    least = f"{near:.4g}{' N' if thrust is not None else ''} at {speeds[j]:.2f} m/s"
+    where = _least_thrust_speed(aircraft, altitude, speeds, ok, j, gamma=gamma, bank=bank, env=env, config=config)
+    if where is None:
+        return TrimError(f"{what} is below the minimum drag of steady flight: the least thrust that trims is "
+                         f"{least} (minimum-drag speed)", constraint="thrust", nearest=float(near))
+    return TrimError(f"{what} is below the least thrust that trims, {least}: {where}",
                      constraint="thrust", nearest=float(near))
 
 
@@ -233,8 +262,10 @@ def trim_constant_thrust(aircraft: Aircraft, altitude: float, *, thrust: float |
     ------
     TrimError
         ``constraint='thrust'`` when the thrust is below the least required thrust of the
-        trimmable speeds (``nearest``: that least value) or above the requirement at every
-        trimmable speed.
+        trimmable speeds (``nearest``: that least value; the message says whether its speed
+        is the minimum-drag speed or the lowest trimmable one, and what stops the trim
+        below it: a control limit such as the elevator's, or the stall) or above the
+        requirement at every trimmable speed.
 
     Examples
     --------
