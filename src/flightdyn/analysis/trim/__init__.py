@@ -16,9 +16,10 @@ from .kinematics import assemble_state, theta_from_gamma
 from .result import TrimResult
 from .sideslip_limit import SideslipLimit, max_sideslip
 from .solver import BANK_MAX, RESIDUAL_TOL, ROLES, solved_controls
-from .stall import _stall_alpha, stall_speed
+from .stall import _stall_alpha as _stall_alpha  # the default start's stall check (flightdyn.simulation)
+from .stall import stall_speed
 from .steady import trim
 
 __all__ = ["trim", "TrimResult", "trim_constant_thrust", "ConstantThrustTrim", "required_thrust_curve",
            "max_sideslip", "SideslipLimit", "stall_speed", "solved_controls", "theta_from_gamma", "assemble_state",
-           "BANK_MAX", "RESIDUAL_TOL", "ROLES", "_stall_alpha"]
+           "BANK_MAX", "RESIDUAL_TOL", "ROLES"]

@@ -123,7 +123,7 @@ def required_thrust_curve(aircraft: Aircraft, altitude: float, speeds, *, gamma:
     speeds = np.asarray(speeds, float)
     T = np.full(len(speeds), np.nan)
     D = np.full(len(speeds), np.nan)
-    trims = [None] * len(speeds)
+    trims: list[TrimResult | None] = [None] * len(speeds)
     guess = None
     fails_after_ok = 0
     last_ok = -1
@@ -292,7 +292,7 @@ def trim_constant_thrust(aircraft: Aircraft, altitude: float, *, thrust: float |
         raise TrimError(f"no trimmable speed between {lo:.2f} and {hi:.2f} m/s at {altitude:.0f} m",
                         constraint="equilibrium")
     found: list[TrimResult] = []
-    guesses = {}
+    guesses: dict[str, dict] = {}
 
     def f(v):
         tr = trim(aircraft, float(v), altitude, gamma=gamma, bank=bank, env=env, x0=guesses.get("x0"),

@@ -20,7 +20,7 @@ from .solver import Infeasible, solve
 from .stall import _clmax_text, _stall_alpha, stall_speed
 
 #: each condition variable's name, unit and conversion in the messages
-_LABELS = {"bank": ("bank", "deg", np.degrees), "turn_rate": ("turn rate", "deg/s", np.degrees),
+_LABELS: dict[str, tuple[str, str, Callable[[float], float]]] = {"bank": ("bank", "deg", np.degrees), "turn_rate": ("turn rate", "deg/s", np.degrees),
            "load_factor": ("load factor", "", float), "sideslip": ("sideslip", "deg", np.degrees),
            "gamma": ("flight-path angle", "deg", np.degrees)}
 
