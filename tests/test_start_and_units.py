@@ -174,6 +174,40 @@ def test_a_scenario_runs_by_its_aircraft_key_and_as_the_aircraft_argument(tmp_pa
     assert "names no aircraft" in capsys.readouterr().err
 
 
+
+def test_the_command_line_flies_the_library_flight_setup(tmp_path, capsys):
+    """`flightdyn simulate` is flightdyn.scenario.flight_setup and simulate_with_warnings: the
+    same flight, exactly, for the default flight of an aircraft and for a scenario named as
+    the aircraft.  The default flight starts in level trim (no climb rate, still none before
+    the input) and its elevator doublet is +2 deg for 0.5 s from 5 s, then -2 deg for 0.5 s,
+    about the trim elevator."""
+    from flightdyn.scenario import apply_overrides, flight_setup, simulate_with_warnings
+    for name in ("navion", "navion-hold"):
+        assert main(["simulate", name, "--duration", "6", "--output-rate", "20", "--out", str(tmp_path / name),
+                     "--json"]) == 0
+        cli = json.loads(capsys.readouterr().out)
+        ac, kw, file, said = flight_setup(name)
+        assert (file is None) == (name == "navion") and said == []
+        res, said = simulate_with_warnings(ac, apply_overrides(kw, {"duration": 6.0, "output_rate": 20.0}))
+        assert said == cli["warnings"] == []
+        assert res.summary()["final"] == cli["final"] and res.summary()["start"] == cli["start"]
+    ac, kw, _, _ = flight_setup("navion")
+    res, _ = simulate_with_warnings(ac, apply_overrides(kw, {"duration": 6.0, "output_rate": 20.0}))
+    h, t = res.history, res.history.t
+    de = np.asarray(h["elevator"]) - h["elevator"][0]
+    assert np.all(de[t < 5.0] == 0.0)
+    assert de[(t > 5.0) & (t < 5.5)] == pytest.approx(math.radians(2.0), abs=1e-12)
+    assert de[(t > 5.5) & (t < 6.0)] == pytest.approx(-math.radians(2.0), abs=1e-12)
+    assert abs(_climb_rate_py(res, 0)) < 1e-9 and abs(_climb_rate_py(res, int(np.searchsorted(t, 4.9)))) < 1e-6
+
+
+def _climb_rate_py(res, k):
+    """-down_dot of sample k of a history in SI (radians)."""
+    h = res.history
+    ph, th = h["phi"][k], h["theta"][k]
+    return (h["u"][k] * math.sin(th) - h["v"][k] * math.sin(ph) * math.cos(th)
+            - h["w"][k] * math.cos(ph) * math.cos(th))
+
 def test_run_scenario_overrides_and_its_errors():
     res = fd.run_scenario("navion-hold", duration=1.0, trim={"speed": "60 m/s"})
     assert res.history["V"][0] == pytest.approx(60.0) and res.history["altitude"][0] == pytest.approx(1000.0)

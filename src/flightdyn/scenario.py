@@ -3,8 +3,9 @@
 A scenario file (docs/aircraft-files.md, "Scenario files") names an ``aircraft:``, a start
 (``initial: {trim: ...}`` or ``initial: {state: ...}``), ``inputs``, ``wind``, ``stop``
 criteria, ``controllers`` and a ``config`` schedule.  :func:`run_scenario` flies it, with
-any keyword of :func:`~flightdyn.simulate` replacing what the file says;
-``flightdyn simulate`` runs the same code.
+any keyword of :func:`~flightdyn.simulate` replacing what the file says.
+:func:`flight_setup` is what ``flightdyn simulate`` flies: a scenario, or an aircraft's
+default flight (:func:`default_flight`), with the warnings of loading it.
 
 >>> import flightdyn as fd
 >>> res = fd.run_scenario("navion-hold", duration=2.0)
@@ -165,4 +166,158 @@ def run_scenario(scenario: str | Path, aircraft: Any = None, **overrides):
     return simulate(ac, **apply_overrides(kw, overrides, file))
 
 
-__all__ = ["run_scenario", "prepare_scenario", "apply_overrides", "scenario_environment"]
+def is_scenario(name: str) -> bool:
+    """Whether ``name`` is a scenario file or a bundled scenario (rather than an aircraft).
+
+    Parameters
+    ----------
+    name
+        A file path or a bundled example name.
+
+    Returns
+    -------
+    bool
+        True for a readable YAML file that holds a scenario's sections; False otherwise
+        (an aircraft file, a file that cannot be read: loading it as an aircraft says what
+        is wrong).
+
+    Examples
+    --------
+    >>> is_scenario("navion-hold"), is_scenario("navion")
+    (True, False)
+    """
+    from .examples import resolve
+    from .io.files import looks_like_scenario
+    from .io.strict_yaml import load_yaml
+    try:
+        p = resolve(name, kind="file")
+        if p.suffix not in (".yaml", ".yml"):
+            return False
+        return looks_like_scenario(load_yaml(p.read_text(encoding="utf-8"), str(p)))
+    except Exception:           # not a readable YAML file: load_aircraft says what is wrong
+        return False
+
+
+def default_flight(aircraft) -> dict:
+    """The keyword arguments of :func:`~flightdyn.simulate` for a flight without a scenario.
+
+    A trim start at the aircraft's default speed and altitude
+    (:func:`flightdyn.simulation.default_start`), the default duration (60 s) at 0.01 s
+    steps of RK4 and, when the aircraft has an elevator, a 2 deg, 1 s elevator doublet at
+    5 s, so that there is something to see.
+
+    Parameters
+    ----------
+    aircraft
+        An :class:`~flightdyn.aircraft.Aircraft`.
+
+    Returns
+    -------
+    dict
+        ``trim`` (empty: the default start), ``duration``, ``dt``, ``integrator`` and, with
+        an elevator, ``inputs``.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> sorted(default_flight(fd.load_aircraft("navion")))
+    ['dt', 'duration', 'inputs', 'integrator', 'trim']
+    """
+    from .simulation import DEFAULT_DURATION
+    kw: dict = {"trim": {}, "duration": DEFAULT_DURATION, "dt": 0.01, "integrator": "rk4"}
+    if "elevator" in aircraft.controls:
+        import numpy as np
+
+        from .inputs import Doublet
+        kw["inputs"] = {"elevator": Doublet(start=5.0, duration=1.0, amplitude=float(np.radians(2.0)))}
+    return kw
+
+
+def _recording_warnings(fn, *args, **kwargs) -> tuple[Any, list[str]]:
+    """``fn(*args, **kwargs)`` and the texts of the UserWarnings it raised, each once, in order."""
+    import warnings
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        value = fn(*args, **kwargs)
+    return value, list(dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, UserWarning)))
+
+
+def flight_setup(aircraft: Any = None, scenario: str | Path | None = None) -> tuple[Any, dict, str | None, list[str]]:
+    """The flight of ``flightdyn simulate``: a scenario, or an aircraft's default flight.
+
+    Parameters
+    ----------
+    aircraft
+        An aircraft file or bundled name (or an :class:`~flightdyn.aircraft.Aircraft`). With
+        ``scenario``, it flies the scenario instead of the one its ``aircraft:`` key names
+        (None or ``'-'``: that one); without, a scenario file or bundled scenario given here
+        is flown as the scenario.
+    scenario
+        A scenario file or bundled scenario name.
+
+    Returns
+    -------
+    aircraft : Aircraft
+        The aircraft to fly.
+    arguments : dict
+        The keyword arguments of :func:`~flightdyn.simulate`: the scenario's
+        (:func:`prepare_scenario`) or :func:`default_flight`; change them with
+        :func:`apply_overrides`.
+    file : str or None
+        The scenario file, None for a default flight.
+    warnings : list of str
+        The warnings of loading the aircraft and the scenario (implausible derivatives...).
+
+    Raises
+    ------
+    InputError
+        No aircraft and no scenario, or a malformed file.
+
+    Examples
+    --------
+    >>> ac, kw, file, said = flight_setup("navion-hold")
+    >>> ac.name, kw["trim"]["altitude"], said
+    ('Ryan Navion', 1000.0, [])
+    """
+    from .io.files import load_aircraft
+    if scenario is None and isinstance(aircraft, str) and aircraft != "-" and is_scenario(aircraft):
+        scenario, aircraft = aircraft, None          # flightdyn simulate navion-hold
+    if scenario is not None:
+        (ac, kw, file), said = _recording_warnings(prepare_scenario, scenario, aircraft)
+        return ac, kw, file, said
+    if aircraft is None or (isinstance(aircraft, str) and aircraft == "-"):
+        raise InputError("give an aircraft (a file or a bundled name such as navion), or a scenario",
+                         field="aircraft")
+    if hasattr(aircraft, "controls"):
+        ac, said = aircraft, []
+    else:
+        ac, said = _recording_warnings(load_aircraft, aircraft)
+    return ac, default_flight(ac), None, said
+
+
+def simulate_with_warnings(aircraft, arguments: dict, progress=None) -> tuple[Any, list[str]]:
+    """Simulate, recording the warnings of the flight.
+
+    Parameters
+    ----------
+    aircraft
+        The :class:`~flightdyn.aircraft.Aircraft`.
+    arguments
+        Keyword arguments of :func:`~flightdyn.simulate` (:func:`flight_setup`).
+    progress
+        Called with the fraction done, as :func:`~flightdyn.simulate` calls it.
+
+    Returns
+    -------
+    result : SimulationResult
+        The flight.
+    warnings : list of str
+        The texts of the UserWarnings the flight raised (clipped inputs, a start at the
+        ground level...), each once, in order.
+    """
+    from .simulation import simulate
+    return _recording_warnings(simulate, aircraft, progress=progress, **arguments)
+
+
+__all__ = ["run_scenario", "prepare_scenario", "apply_overrides", "scenario_environment", "is_scenario",
+           "default_flight", "flight_setup", "simulate_with_warnings"]

@@ -1,4 +1,8 @@
-"""``flightdyn simulate`` and ``flightdyn examples``."""
+"""``flightdyn simulate`` and ``flightdyn examples``.
+
+``simulate`` parses its options, flies the flight of :func:`flightdyn.scenario.flight_setup`
+with them and writes the history, the summary and the plot.
+"""
 from __future__ import annotations
 
 import json
@@ -38,20 +42,6 @@ def _speed_option(text: str | None):
     return v if kind == "TAS" else f"{v!r} m/s {kind}"
 
 
-def _is_scenario(name: str) -> bool:
-    """The AIRCRAFT argument names a scenario file (or a bundled scenario such as navion-hold)."""
-    from ..examples import resolve
-    from ..io.files import looks_like_scenario
-    from ..io.strict_yaml import load_yaml
-    try:
-        p = resolve(name, kind="file")
-        if p.suffix not in (".yaml", ".yml"):
-            return False
-        return looks_like_scenario(load_yaml(p.read_text(encoding="utf-8"), str(p)))
-    except Exception:           # not a readable YAML file: load_aircraft says what is wrong
-        return False
-
-
 @app.command()
 def simulate(
     aircraft: Optional[str] = typer.Argument(None, help="Aircraft file or bundled example name (e.g. navion), or a scenario file or bundled scenario (e.g. navion-hold).  With --scenario it replaces the scenario's 'aircraft:' (omit it, or '-', to fly that one)."),
@@ -85,38 +75,24 @@ def simulate(
     refused before flying.
     """
     from ..errors import InputError
-    from ..inputs import Doublet
-    from ..scenario import prepare_scenario
-    from ..simulation import DEFAULT_DURATION, simulate as run
-    from ._common import load_aircraft_warned, recorded_warnings
+    from ..scenario import apply_overrides, flight_setup, simulate_with_warnings
 
-    if scenario is None and aircraft not in (None, "-") and _is_scenario(aircraft):
-        scenario, aircraft = aircraft, None          # flightdyn simulate navion-hold
     start = {k: v for k, v in (("speed", _speed_option(speed)),
                                ("altitude", quantity(altitude, "length", "--altitude")),
                                ("gamma", quantity(climb_angle, "angle", "--climb-angle", "deg")),
                                ("bank", quantity(bank, "angle", "--bank", "deg")),
                                ("sideslip", quantity(sideslip, "angle", "--sideslip", "deg"))) if v is not None}
-    said_at_load: list[str] = []           # implausible derivatives and the like, reported with the run's
-    if scenario is not None:
-        with recorded_warnings() as said:
-            ac, kw, sc_file = prepare_scenario(scenario, aircraft)
-        said_at_load.extend(said)
-        if start:
-            if "x0" in kw:
-                raise InputError(f"{sc_file}: the scenario starts from a state (initial.state); --speed, "
-                                 f"--altitude, --climb-angle, --bank and --sideslip set a trim start: edit the "
-                                 f"scenario's 'initial' section instead", field="--speed")
-            kw["trim"] = {**kw.get("trim", {}), **start}
-    else:
-        if aircraft in (None, "-"):
-            raise InputError("give an AIRCRAFT (a file or a bundled name such as navion), or a scenario with "
-                             "--scenario FILE", field="AIRCRAFT")
-        ac = load_aircraft_warned(aircraft, into=said_at_load)
-        kw = {"trim": start, "duration": DEFAULT_DURATION, "dt": 0.01, "integrator": "rk4"}
-        if "elevator" in ac.controls:
-            import numpy as np
-            kw["inputs"] = {"elevator": Doublet(start=5.0, duration=1.0, amplitude=float(np.radians(2.0)))}
+    if scenario is None and aircraft in (None, "-"):
+        raise InputError("give an AIRCRAFT (a file or a bundled name such as navion), or a scenario with "
+                         "--scenario FILE", field="AIRCRAFT")
+    # a scenario (--scenario, or given as AIRCRAFT: flightdyn simulate navion-hold) or the default flight
+    ac, kw, sc_file, said_at_load = flight_setup(aircraft, scenario)
+    if start:
+        if "x0" in kw:
+            raise InputError(f"{sc_file}: the scenario starts from a state (initial.state); --speed, "
+                             f"--altitude, --climb-angle, --bank and --sideslip set a trim start: edit the "
+                             f"scenario's 'initial' section instead", field="--speed")
+        kw = apply_overrides(kw, {"trim": start}, sc_file)
     T = kw["duration"] if duration is None else quantity(duration, "time", "--duration")
     step = kw["dt"] if dt is None else quantity(dt, "time", "--dt")
     if T <= 0:
@@ -132,19 +108,16 @@ def simulate(
     out = output_folder(out)                  # before flying: a bad --out is refused at once
 
     import contextlib
-    import warnings
 
     with contextlib.ExitStack() as stack:
-        caught = stack.enter_context(warnings.catch_warnings(record=True))
-        warnings.simplefilter("always", UserWarning)
         progress = None
         if not json_out and T / step >= 20000:      # a progress bar on long runs only
             from rich.progress import Progress
             bar = stack.enter_context(Progress(transient=True))
             task = bar.add_task(f"simulating {ac.name}", total=1.0)
             progress = lambda f: bar.update(task, completed=f)  # noqa: E731
-        res = run(ac, progress=progress, **kw)
-    said = list(dict.fromkeys(said_at_load + [str(w.message) for w in caught if issubclass(w.category, UserWarning)]))
+        res, said_in_flight = simulate_with_warnings(ac, kw, progress=progress)
+    said = list(dict.fromkeys(said_at_load + said_in_flight))
     for text in said:
         typer.secho(f"warning: {text}", err=True, fg="yellow")
     res.history.to_csv(out / "history.csv")
