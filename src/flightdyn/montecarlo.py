@@ -204,12 +204,8 @@ def _dimension_of(tokens: tuple, aero_model: str | None) -> str | None:
         if re.match(pat, text):
             return dim
     if tokens[0] == "aerodynamics" and len(tokens) == 2 and aero_model == "derivatives":
-        from .aero.derivatives_file import _ANGLE_FREE, ALL_NAMES, OPTIONS
-        name = str(tokens[1])
-        if name in OPTIONS:
-            return OPTIONS[name]
-        if name in ALL_NAMES and name != "axes":
-            return "dimensionless" if name in _ANGLE_FREE else "per_angle"
+        from .io.schema.derivatives import dimension
+        return dimension(str(tokens[1]))
     return None
 
 
@@ -232,7 +228,7 @@ def _candidates(aircraft_raw: dict, scenario_raw: dict | None) -> list[str]:
     names |= {k for k in _DIMS if "*" not in k}
     aero = aircraft_raw.get("aerodynamics")
     if isinstance(aero, dict) and aero.get("model") == "derivatives":
-        from .aero.derivatives_file import ALL_NAMES
+        from .io.schema.derivatives import ALL_NAMES
         names |= {f"aerodynamics.{n}" for n in ALL_NAMES if n != "axes"}
     return sorted(names)
 
@@ -386,7 +382,7 @@ def load_dispersions(source: str | Path | Mapping, *, aircraft_raw: dict, scenar
                 raise InputError(f"{file}: field '{name}' is not a value of the {what}{hint}", file=file, field=name)
             nominal = default
             if head == "aerodynamics" and aero_model == "derivatives":      # a derivative the file leaves at 0
-                from .aero.derivatives_file import OPTIONS
+                from .io.schema.derivatives import OPTIONS
                 nominal = None if str(tokens[1]) in OPTIONS else 0.0
         else:
             nominal = None
@@ -631,21 +627,9 @@ class Study:
 
 def _mass_only(nominal, raw: dict, file: str):
     """The aircraft with only its mass section rebuilt (as load_aircraft builds it)."""
-    from pydantic import ValidationError
-
-    from .io.files import MassSpec, _error_from_validation
-    from .mass import ConstantMass, check_inertia, inertia_tensor
-    try:
-        m = MassSpec.model_validate(raw["mass"])
-    except ValidationError as exc:
-        raise _error_from_validation(file, exc, raw["mass"]) from None
-    I = inertia_tensor(m.Ixx, m.Iyy, m.Izz, m.Ixy, m.Ixz, m.Iyz)
-    why = check_inertia(I)
-    if why:
-        raise InputError(file=file, field="mass", value={k: getattr(m, k) for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz",
-                                                                                    "Iyz")},
-                         expected=f"a physically possible inertia tensor: {why}")
-    return replace(nominal, mass=ConstantMass(m.mass, m.cg, I))
+    from .io.build import mass_model
+    from .io.schema import MassSpec, validate
+    return replace(nominal, mass=mass_model(validate(MassSpec, raw["mass"], file=file, field="mass")))
 
 
 def _written(p: Parameter, v: float):

@@ -1,18 +1,21 @@
 """Aerodynamic model registry: the aircraft file's ``aerodynamics: {model: NAME, ...}``.
 
-A builder takes the ``aerodynamics`` mapping of the file (without ``model``) and a
-:class:`BuildContext`, and returns an object answering :class:`~flightdyn.aero.base.AeroModel`.
-Builders raise :class:`~flightdyn.errors.InputError` (use ``ctx.error``) for bad data.
+A model registers a builder, and, if it has one, the schema of its section (a pydantic
+model of :mod:`flightdyn.io.schema`, whose ``model`` field is the model's name).  With a
+schema, the section is validated before the builder runs and the builder receives the
+validated spec; without, it receives the mapping of the file (without ``model``).  Either
+returns an object answering :class:`~flightdyn.aero.base.AeroModel` and raises
+:class:`~flightdyn.errors.InputError` (use ``ctx.error``) for data it cannot accept.
 
 Register with::
 
-    @register_aero_model("vlm")
-    def build(data: dict, ctx: BuildContext) -> AeroModel: ...
+    @register_aero_model("rotary", schema=RotarySpec)
+    def build(spec: RotarySpec, ctx: BuildContext) -> AeroModel: ...
 """
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable
 
@@ -29,6 +32,10 @@ class BuildContext:
     base_dir: Path           # relative paths (geometry files, tables) resolve against this
     reference: Reference     # the aircraft's reference area/span/chord/point, SI
     field: str = "aerodynamics"
+
+    def at(self, subfield: str) -> "BuildContext":
+        """The context of a section inside this one (a rotary model's ``static``)."""
+        return replace(self, field=f"{self.field}.{subfield}")
 
     def error(self, subfield: str, value: Any, expected: str) -> InputError:
         return InputError(file=self.file, field=f"{self.field}.{subfield}", value=value, expected=expected)
@@ -48,8 +55,9 @@ class BuildContext:
         return p
 
 
-Builder = Callable[[dict, BuildContext], AeroModel]
+Builder = Callable[[Any, BuildContext], AeroModel]
 _BUILDERS: dict[str, Builder] = {}
+_SCHEMAS: dict[str, type] = {}
 
 #: modules that register builders when imported (import lazily: the VLM is not needed to fly)
 _PROVIDERS = {
@@ -59,23 +67,55 @@ _PROVIDERS = {
 }
 
 
-def register_aero_model(name: str) -> Callable[[Builder], Builder]:
+def register_aero_model(name: str, schema: type | None = None) -> Callable[[Builder], Builder]:
+    """Register the builder of ``aerodynamics: {model: name}`` (a decorator), with the
+    schema of its section if it has one."""
     def deco(fn: Builder) -> Builder:
         _BUILDERS[name] = fn
+        if schema is not None:
+            _SCHEMAS[name] = schema
         return fn
     return deco
 
 
-def build_aero_model(data: dict, ctx: BuildContext) -> AeroModel:
-    if not isinstance(data, dict):
-        raise InputError(file=ctx.file, field=ctx.field, value=data, expected="a mapping with a 'model' key")
-    name = data.get("model")
-    if name not in _BUILDERS and name in _PROVIDERS:
+def _load(name: Any) -> bool:
+    """Whether a builder of ``name`` is registered (its provider imported if need be)."""
+    if isinstance(name, str) and name not in _BUILDERS and name in _PROVIDERS:
         try:
             importlib.import_module(_PROVIDERS[name])
         except ModuleNotFoundError:
             pass
-    if name not in _BUILDERS:
-        raise ctx.error("model", name, f"one of {sorted(set(_BUILDERS) | set(_PROVIDERS))}")
-    rest = {k: v for k, v in data.items() if k != "model"}
-    return _BUILDERS[name](rest, ctx)
+    return isinstance(name, str) and name in _BUILDERS
+
+
+def known_models() -> list[str]:
+    """The names ``aerodynamics.model`` accepts."""
+    return sorted(set(_BUILDERS) | set(_PROVIDERS))
+
+
+def schema_of(name: Any) -> type | None:
+    """The schema of the section of model ``name``; None for a model registered without
+    one.  Raises ``KeyError`` for a name no builder is registered under."""
+    if not _load(name):
+        raise KeyError(name)
+    return _SCHEMAS.get(name)
+
+
+def build_aero_model(data: Any, ctx: BuildContext) -> AeroModel:
+    """The aero model of an ``aerodynamics`` section: the file's mapping (validated here
+    with its model's schema) or a spec already validated by it."""
+    from pydantic import BaseModel
+    if isinstance(data, BaseModel):
+        return _BUILDERS[getattr(data, "model")](data, ctx)
+    if not isinstance(data, dict):
+        raise InputError(file=ctx.file, field=ctx.field, value=data, expected="a mapping with a 'model' key")
+    name = data.get("model")
+    if not _load(name):
+        raise ctx.error("model", name, f"one of {known_models()}")
+    assert isinstance(name, str)
+    schema = _SCHEMAS.get(name)
+    if schema is None:
+        return _BUILDERS[name]({k: v for k, v in data.items() if k != "model"}, ctx)
+    from ..io.schema import validate
+    spec = validate(schema, data, file=ctx.file, field=ctx.field, context={"base_dir": ctx.base_dir})
+    return _BUILDERS[name](spec, ctx)

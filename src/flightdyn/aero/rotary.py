@@ -58,6 +58,7 @@ from typing import Mapping
 
 import numpy as np
 
+from ..io.schema.rotary import RotarySpec
 from .base import AeroCoefficients, AeroModelBase, FlowState, Reference
 from .registry import BuildContext, build_aero_model, register_aero_model
 
@@ -207,52 +208,49 @@ class RotaryModel(AeroModelBase):
         return aero_coefficients(self, replace(flow, alpha_dot=0.0), controls, names)[0]
 
 
-@register_aero_model("rotary")
-def build(data: dict, ctx: BuildContext) -> RotaryModel:
-    from ..errors import InputError
-    from ..units import to_si
-    allowed = {"tail", "alpha_grid", "omega_grid", "spin_geometry", "table", "static", "blend", "rudder_shielding"}
-    for k in data:
-        if k not in allowed:
-            raise ctx.error(k, data[k], f"a key of the rotary model: {', '.join(sorted(allowed))}")
-    if "static" not in data:
-        raise ctx.error("static", None, "the conventional aerodynamic model for attached flow, e.g. "
-                                        "{model: derivatives, CL0: 0.4, CLa: 4.5, ...}")
-    static = build_aero_model(dict(data["static"]), replace(ctx, field=f"{ctx.field}.static"))
-    bl = data.get("blend", {}) or {}
-    a0 = to_si(bl.get("alpha_start", "12 deg"), "angle", field=f"{ctx.field}.blend.alpha_start", file=ctx.file)
-    a1 = to_si(bl.get("alpha_full", "20 deg"), "angle", field=f"{ctx.field}.blend.alpha_full", file=ctx.file)
-    if not 0 <= a0 < a1 <= np.pi / 2:
-        raise ctx.error("blend", bl, "0 <= alpha_start < alpha_full <= 90 deg")
+@register_aero_model("rotary", schema=RotarySpec)
+def build(spec: RotarySpec, ctx: BuildContext) -> RotaryModel:
+    """The :class:`RotaryModel` of a validated ``aerodynamics: {model: rotary, ...}`` section.
+
+    Parameters
+    ----------
+    spec : RotarySpec
+        The section, validated (:mod:`flightdyn.io.schema.rotary`; angles SI).
+    ctx : BuildContext
+        The aircraft's reference, the file's folder and where the section is.
+
+    Returns
+    -------
+    RotaryModel
+        Its static model built from ``spec.static``; its rotary table read from
+        ``spec.table`` or computed by strip theory from ``spec.spin_geometry``.
+
+    Raises
+    ------
+    InputError
+        For a table or a spin geometry that cannot be read, or a tail it does not define.
+    """
+    static = build_aero_model(spec.static, ctx.at("static"))
     ap = None
     tail = None
     frac = None
-    if "table" in data:
-        table = RotaryTable.from_csv(ctx.path(data["table"], "table"), ctx.file)
-    elif "spin_geometry" in data:
+    if spec.table is not None:
+        table = RotaryTable.from_csv(spec.table, ctx.file)
+    else:
         from .spin.geometry import spin_airplane_from_dict
+        assert spec.spin_geometry is not None           # the schema asks for it without a table
         ref = ctx.reference
-        ap = spin_airplane_from_dict(data["spin_geometry"], file=ctx.file, base=ctx.base_dir,
+        ap = spin_airplane_from_dict(spec.spin_geometry, file=ctx.file, base=ctx.base_dir,
                                      reference=(ref.area, ref.span, ref.chord))
-        try:
-            tail = int(data.get("tail", min(ap.tails)))
-        except (TypeError, ValueError):
-            raise ctx.error("tail", data.get("tail"), "a tail number defined under spin_geometry.tails") from None
+        tail = min(ap.tails) if spec.tail is None else spec.tail
         ap.tail(tail)
-        ag = data.get("alpha_grid", list(range(0, 91, 5)))
-        og = data.get("omega_grid", [round(-1 + 0.1 * i, 1) for i in range(21)])
-        for name, g in (("alpha_grid", ag), ("omega_grid", og)):
-            if not isinstance(g, list) or len(g) < 2 or np.any(np.diff(np.asarray(g, float)) <= 0):
-                raise ctx.error(name, g, "a list of at least 2 increasing numbers")
-        table = RotaryTable.from_strip_theory(ap, tail, ag, og)
-        if data.get("rudder_shielding", True):
+        table = RotaryTable.from_strip_theory(ap, tail, spec.alpha_grid, spec.omega_grid)
+        if spec.rudder_shielding:
             from .spin.vtail import shielded_area
             tc = ap.tail(tail)
             ag_f = np.radians(np.arange(0.0, 180.01, 0.5))
             fr_tab = 1.0 - shielded_area(ap, tc, ag_f) / ap.fin.area      # tabulated once (0.5 deg)
             frac = (ag_f, fr_tab)
-    else:
-        raise InputError(file=ctx.file, field=ctx.field, value=sorted(data),
-                         expected="either 'spin_geometry' (strip theory) or 'table' (rotary-balance CSV)")
-    return RotaryModel(table, static, ctx.reference, a0, a1, rudder_fraction=frac, spin_airplane=ap, tail=tail)
+    return RotaryModel(table, static, ctx.reference, spec.blend.alpha_start, spec.blend.alpha_full,
+                       rudder_fraction=frac, spin_airplane=ap, tail=tail)
 
