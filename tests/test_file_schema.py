@@ -8,6 +8,7 @@ expectation, so a message that loses any of them fails.
 from __future__ import annotations
 
 import copy
+import shutil
 from pathlib import Path
 
 import pytest
@@ -44,8 +45,10 @@ AIRCRAFT = {
                                     ["'reference.span'", "'-3 ft'", "a positive value"]),
     "reference chord bare": ("navion-textbook", ("reference", "chord"), 5.7,
                              ["'reference.chord'", "5.7", "a length", "a bare number is ambiguous"]),
-    "reference point of two": ("navion-textbook", ("reference", "point"), "x",
-                               ["'reference.point'", "'x'", "a list [x, y, z] of three values with units"]),
+    "reference point of two": ("navion-textbook", ("reference", "point"), ["1 m", "2 m"],
+                               ["'reference.point'", "['1 m', '2 m']", "a list [x, y, z] of three values with units"]),
+    "reference point not a list": ("navion-textbook", ("reference", "point"), "x",
+                                   ["'reference.point'", "'x'", "a list [x, y, z] of three values with units"]),
     "reference misspelt key": ("navion-textbook", ("reference", "chrod"), "5.7 ft",
                                ["'reference.chrod' is not a known key of 'reference'", "did you mean 'chord'?"]),
     # mass
@@ -139,6 +142,32 @@ AIRCRAFT = {
                               ["'aerodynamics'", "'static'", "either 'spin_geometry' (strip theory) or 'table'"]),
     "rotary table not there": ("model-a", ("aerodynamics", "table"), "nope.csv",
                                ["'aerodynamics.table'", "'nope.csv'", "an existing file (looked for"]),
+    # vortex lattice
+    "vlm misspelt key": ("vlm-uav", ("aerodynamics", "cd0"), 0.03,
+                         ["'aerodynamics.cd0' is not a known key of 'aerodynamics'", "did you mean 'CD0'?"]),
+    "vlm without geometry": ("vlm-uav", ("aerodynamics", "geometry"), GONE,
+                             ["'aerodynamics.geometry' is missing", "the AVL (.avl) or YAML geometry file"]),
+    "vlm geometry not there": ("vlm-uav", ("aerodynamics", "geometry"), "nope.avl",
+                               ["'aerodynamics.geometry'", "'nope.avl'", "an existing file (looked for"]),
+    "vlm length unit": ("vlm-uav", ("aerodynamics", "length_unit"), "1 kg",
+                        ["'aerodynamics.length_unit'", "'1 kg'", "a length", "wrong dimension"]),
+    "vlm origin of two": ("vlm-uav", ("aerodynamics", "origin"), ["1 m", "0 m"],
+                          ["'aerodynamics.origin'", "['1 m', '0 m']", "three lengths [x, y, z] in AVL axes"]),
+    "vlm origin text": ("vlm-uav", ("aerodynamics", "origin"), ["x", "0 m", "0 m"],
+                        ["'aerodynamics.origin[0]'", "'x'", "a finite value: a length"]),
+    "vlm alpha unit": ("vlm-uav", ("aerodynamics", "alpha"), "2 m",
+                       ["'aerodynamics.alpha'", "'2 m'", "an angle such as '5 deg'", "wrong dimension"]),
+    "vlm mach": ("vlm-uav", ("aerodynamics", "mach"), 1.2, ["'aerodynamics.mach'", "1.2", "0 <= Mach < 1"]),
+    "vlm polar keys": ("vlm-uav", ("aerodynamics", "polar"), {"CL": [0, 1]},
+                       ["'aerodynamics.polar'", "{'CL': [0, 1]}", "{CL: [...], CD: [...]} with at least 3 points"]),
+    "vlm polar short": ("vlm-uav", ("aerodynamics", "polar"), {"CL": [0, 1], "CD": [0.02, 0.03]},
+                        ["'aerodynamics.polar'", "equal-length finite CL and CD lists with at least 3 points"]),
+    "vlm controls not a mapping": ("vlm-uav", ("aerodynamics", "controls"), ["elevator"],
+                                   ["'aerodynamics.controls'", "['elevator']",
+                                    "a mapping model-control-name: AVL-control-name"]),
+    "vlm control the lattice lacks": ("vlm-uav", ("aerodynamics", "controls"), {"elevator": "flap"},
+                                      ["'aerodynamics.controls.elevator'", "'flap'", "one of the AVL controls"]),
+    "vlm k": ("vlm-uav", ("aerodynamics", "k"), "x", ["'aerodynamics.k'", "'x'", "a finite value: a number"]),
 }
 
 SCENARIO = {
@@ -178,6 +207,8 @@ SCENARIO = {
 def _file(tmp_path: Path, case) -> Path:
     base, path, value, _ = case
     p = tmp_path / "bad.yaml"
+    if base == "vlm-uav":
+        shutil.copy(HERE / "vlm_uav.avl", tmp_path / "vlm_uav.avl")
     p.write_text(yaml.safe_dump(_changed(base, path, value), sort_keys=False), encoding="utf-8")
     return p
 

@@ -62,13 +62,13 @@ def test_builder_errors_are_clear(tmp_path):
     from flightdyn.aero.registry import BuildContext, build_aero_model
     from flightdyn.aero.base import Reference
     ctx = BuildContext(file="plane.yaml", base_dir=EXAMPLES, reference=Reference(0.56, 2.0, 0.285))
-    with pytest.raises(InputError, match="aerodynamics.geometry"):
+    with pytest.raises(InputError, match=r"'aerodynamics\.geometry' is missing; it is required: the AVL \(\.avl\)"):
         build_aero_model({"model": "vlm"}, ctx)
     with pytest.raises(InputError, match="existing file"):
         build_aero_model({"model": "vlm", "geometry": "nope.avl"}, ctx)
     with pytest.raises(InputError, match="aerodynamics.controls.elevator"):
         build_aero_model({"model": "vlm", "geometry": "vlm_uav.avl", "controls": {"elevator": "flap"}}, ctx)
-    with pytest.raises(InputError, match="aerodynamics.cd0"):
+    with pytest.raises(InputError, match=r"'aerodynamics\.cd0' is not a known key of 'aerodynamics'; did you mean 'CD0'"):
         build_aero_model({"model": "vlm", "geometry": "vlm_uav.avl", "cd0": 0.02}, ctx)
     m = build_aero_model({"model": "vlm", "geometry": "vlm_uav.avl", "controls": {"rudder": "-rudder"},
                           "polar": {"CL": [0.0, 0.5, 1.0], "CD": [0.02, 0.025, 0.04]}}, ctx)

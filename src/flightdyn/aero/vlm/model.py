@@ -1,26 +1,22 @@
 """The aircraft file's ``aerodynamics: {model: vlm, ...}``: a stability-derivative model
 from one vortex-lattice solve at the linearisation point.
 
-:func:`build` is the registered builder (its block is checked by :func:`check_block`),
-:func:`derivatives_from_vlm` turns a lattice solution into derivatives and
-:class:`VLMDerivativeModel` is the model it returns.  The block's keys, and why the lattice
+:func:`build` is the registered builder (the block's schema is
+:class:`flightdyn.io.schema.vlm.VlmSpec`), :func:`derivatives_from_vlm` turns a lattice
+solution into derivatives and :class:`VLMDerivativeModel` is the model it returns.  The block's keys, and why the lattice
 is linearised once rather than solved at every call, are in ``docs/vlm.md`` ("In an
 aircraft file").
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from pathlib import Path
+from dataclasses import replace
 
 import numpy as np
 
+from ...io.schema.vlm import VlmSpec
 from ..derivatives import DerivativeModel, StabilityDerivatives
 from ..registry import BuildContext, register_aero_model
 from .avl import load_geometry
-
-_KEYS = {"geometry", "CD0", "k", "polar", "alpha", "beta", "mach", "length_unit", "controls", "CLmax",
-         "origin"}
-
 
 class VLMDerivativeModel(DerivativeModel):
     """The ``model: vlm`` aero model: the derivative model of one lattice solution, which it keeps.
@@ -118,90 +114,8 @@ def _scaled(geom, unit: float):
                    bref=geom.bref * unit, xyz_ref=tuple(v * unit for v in geom.xyz_ref), zsym=geom.zsym * unit)
 
 
-@dataclass(frozen=True)
-class VLMBlock:
-    """The ``model: vlm`` block, checked and in SI (:func:`check_block`)."""
-
-    geometry: Path                          # the geometry file, resolved
-    length_unit: float                      # metres per length unit of the file
-    origin: tuple[float, float, float]      # body origin in AVL axes [m]
-    alpha: float                            # linearisation point [rad]
-    beta: float
-    mach: float | None                      # None: the geometry's own
-    cd0: float
-    polar: tuple[np.ndarray, np.ndarray] | None     # (CL, CD) points of the profile polar
-    controls: dict | None                   # model control -> lattice control (unchecked names)
-    k: float | None
-    CLmax: float | None
-
-
-def check_block(data: dict, ctx: BuildContext) -> VLMBlock:
-    """Check the ``aerodynamics`` block of a ``model: vlm`` aircraft file.
-
-    Every check of the mapping itself is here; what needs the geometry (its Mach number,
-    the names of its controls) is checked by :func:`build` once the lattice exists.
-
-    Parameters
-    ----------
-    data : dict
-        The block without its ``model`` key.
-    ctx : BuildContext
-        Where the block came from (errors name its file and fields).
-
-    Returns
-    -------
-    VLMBlock
-        The block in SI.
-
-    Raises
-    ------
-    InputError
-        An unknown key, a missing or absent geometry file, or a value of the wrong kind.
-    """
-    for key in data:
-        if key not in _KEYS:
-            raise ctx.error(key, data[key], f"one of {sorted(_KEYS)}")
-    if "geometry" not in data:
-        raise ctx.error("geometry", None, "the AVL (.avl) or YAML geometry file of the lifting surfaces")
-    path = ctx.path(data["geometry"], "geometry")
-    unit = ctx.quantity(data.get("length_unit", "1 m"), "length", "length_unit")
-    origin = (0.0, 0.0, 0.0)
-    if "origin" in data:
-        v = data["origin"]
-        if not isinstance(v, (list, tuple)) or len(v) != 3:
-            raise ctx.error("origin", v, "three lengths [x, y, z] in AVL axes")
-        ox, oy, oz = (ctx.quantity(x, "length", "origin", default_unit="m") for x in v)
-        origin = (ox, oy, oz)
-    alpha = ctx.quantity(data.get("alpha", 0.0), "angle", "alpha", default_unit="deg")
-    beta = ctx.quantity(data.get("beta", 0.0), "angle", "beta", default_unit="deg")
-    mach = None
-    if "mach" in data:
-        mach = ctx.quantity(data["mach"], "dimensionless", "mach")
-        if not 0.0 <= mach < 1.0:
-            raise ctx.error("mach", mach, "0 <= Mach < 1")
-    cd0 = ctx.quantity(data.get("CD0", 0.0), "dimensionless", "CD0")
-    polar = None
-    if "polar" in data:
-        pol = data["polar"]
-        try:
-            CL = np.asarray(pol["CL"], dtype=float)
-            CD = np.asarray(pol["CD"], dtype=float)
-        except (TypeError, KeyError, ValueError):
-            raise ctx.error("polar", pol, "{CL: [...], CD: [...]} with at least 3 points") from None
-        if CL.shape != CD.shape or CL.size < 3 or not (np.all(np.isfinite(CL)) and np.all(np.isfinite(CD))):
-            raise ctx.error("polar", pol, "equal-length finite CL and CD lists with at least 3 points")
-        polar = (CL, CD)
-    cmap = data.get("controls")
-    if cmap is not None and not isinstance(cmap, dict):
-        raise ctx.error("controls", cmap, "a mapping model-control-name: AVL-control-name (prefix - to flip)")
-    k = ctx.quantity(data["k"], "dimensionless", "k") if "k" in data else None
-    clmax = ctx.quantity(data["CLmax"], "dimensionless", "CLmax") if "CLmax" in data else None
-    return VLMBlock(geometry=path, length_unit=unit, origin=origin, alpha=alpha, beta=beta, mach=mach, cd0=cd0,
-                    polar=polar, controls=cmap, k=k, CLmax=clmax)
-
-
-@register_aero_model("vlm")
-def build(data: dict, ctx: BuildContext) -> VLMDerivativeModel:
+@register_aero_model("vlm", schema=VlmSpec)
+def build(spec: VlmSpec, ctx: BuildContext) -> VLMDerivativeModel:
     """Build the aero model of an aircraft file's ``aerodynamics: {model: vlm, ...}`` block.
 
     The geometry is scaled to metres, placed with the body origin at ``origin`` and given
@@ -210,8 +124,8 @@ def build(data: dict, ctx: BuildContext) -> VLMDerivativeModel:
 
     Parameters
     ----------
-    data : dict
-        The block without its ``model`` key (keys in ``docs/vlm.md``).
+    spec : VlmSpec
+        The block, validated (:mod:`flightdyn.io.schema.vlm`; keys in ``docs/vlm.md``).
     ctx : BuildContext
         The aircraft file's name, folder and reference.
 
@@ -224,37 +138,36 @@ def build(data: dict, ctx: BuildContext) -> VLMDerivativeModel:
     Raises
     ------
     InputError
-        A bad block (:func:`check_block`), a Mach number outside 0 <= M < 1, or a control
-        map naming a control the lattice does not have.
+        What needs the geometry: a Mach number outside 0 <= M < 1 (the geometry's own), or
+        a control map naming a control the lattice does not have.
     """
     from .solver import VortexLattice
-    blk = check_block(data, ctx)
-    geom = _scaled(load_geometry(blk.geometry), blk.length_unit)
+    geom = _scaled(load_geometry(spec.geometry), spec.length_unit)
     # the engine dimensionalises with the aircraft file's reference (area, span, chord,
     # moment point), so the lattice is solved with exactly those values
     R = ctx.reference
-    o = blk.origin
+    o = spec.origin
     pt = (o[0] - R.point[0], o[1] + R.point[1], o[2] - R.point[2])
     geom = replace(geom, sref=R.area, bref=R.span, cref=R.chord, xyz_ref=pt)
-    mach = blk.mach if blk.mach is not None else geom.mach
+    mach = spec.mach if spec.mach is not None else geom.mach
     if not 0.0 <= mach < 1.0:
         raise ctx.error("mach", mach, "0 <= Mach < 1")
-    cd0, k_extra = blk.cd0, 0.0
-    if blk.polar is not None:
-        CL, CD = blk.polar
+    cd0, k_extra = spec.CD0, 0.0
+    if spec.polar is not None:
+        CL, CD = spec.polar
         # least-squares CD = CD0 + k_p CL^2 (parabolic profile polar)
         A = np.stack([np.ones_like(CL), CL**2], axis=1)
         (cd0, k_extra), *_ = np.linalg.lstsq(A, CD, rcond=None)
         cd0, k_extra = float(cd0), float(max(k_extra, 0.0))
     vl = VortexLattice(geom, mach=mach)
-    cmap = blk.controls
+    cmap = spec.controls
     if cmap is not None:
         for name, src in cmap.items():
             if not isinstance(src, str) or src.lstrip("-") not in vl.lattice.control_names:
                 raise ctx.error(f"controls.{name}", src, f"one of the AVL controls {list(vl.lattice.control_names)}")
-    res = vl.solve(alpha=blk.alpha, beta=blk.beta)
-    options = {} if blk.CLmax is None else {"CLmax": blk.CLmax}
-    sd = derivatives_from_vlm(res, cd0=cd0, k=blk.k, control_map=cmap, **options)
+    res = vl.solve(alpha=spec.alpha, beta=spec.beta)
+    options = {} if spec.CLmax is None else {"CLmax": spec.CLmax}
+    sd = derivatives_from_vlm(res, cd0=cd0, k=spec.k, control_map=cmap, **options)
     if k_extra:
         sd = replace(sd, k=sd.k + k_extra)
     return VLMDerivativeModel(sd, R, vlm_result=res)

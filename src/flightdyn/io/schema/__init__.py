@@ -1,6 +1,6 @@
 """The schemas of flightdyn's files: one pydantic model per section of the aircraft file
 (:mod:`.aircraft`; the ``aerodynamics`` section by its model: :mod:`.derivatives`,
-:mod:`.rotary`, ...) and of the scenario file (:mod:`.scenario`), the unit-carrying field
+:mod:`.rotary`, :mod:`.vlm`) and of the scenario file (:mod:`.scenario`), the unit-carrying field
 types (:mod:`.units`), and the translation of their errors into messages that name the
 file, the field, the value and the expectation (:mod:`.errors`).
 

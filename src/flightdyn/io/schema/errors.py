@@ -206,6 +206,10 @@ def _problem(err, root: type[BaseModel], raw: Any) -> tuple[tuple, str, Any, str
     if isinstance(found, Problem):
         loc = loc + found.at
         return loc, "value", err.get("input") if found.value is _RAW else found.value, found.expected
+    if kind == "missing" and loc and isinstance(loc[-1], int):      # a short list [x, y]: the list is wrong
+        told = _metadata(_annotation_at(root, loc[:-1], raw), Expect)
+        if told is not None:
+            return loc[:-1], "value", err.get("input"), told.text
     if kind == "missing":
         info = _field_info(root, loc, raw)
         return loc, "missing", None, (info.description or "") if info is not None else ""
