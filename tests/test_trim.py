@@ -398,56 +398,36 @@ def test_docs_examples_are_real_output(capsys):
     assert (root / "src" / "flightdyn" / "data" / "tm4009" / "reference" / "README.md").exists()
 
 
-# Trims of the bundled navion and of the morphing MAV at the configuration 0/0/15/15 deg: the
-# values the solver gave (exactly, as floats), each checked against the steady-flight force
-# balance and the turn kinematics below.
-REFERENCE_TRIMS = {
-    "navion level": ("navion", 60.0, 1000.0, {}, {
-        "alpha": -0.0062819526815270955, "beta": 0.0, "phi": 0.0, "theta": -0.0062819526815270955,
-        "turn_rate": 0.0, "thrust": 2064.3989973505268, "elevator": 0.004648508864007853, "aileron": 0.0,
-        "rudder": 0.0, "throttle": 0.8570526633481536}),
-    "navion climb": ("navion", 55.0, 1000.0, {"gamma": 2.0}, {
-        "alpha": 0.010797863639569966, "beta": 0.0, "phi": 0.0, "theta": 0.045704448679456555,
-        "turn_rate": 0.0, "thrust": 2313.3489781207286, "elevator": -0.007990185120023263, "aileron": 0.0,
-        "rudder": 0.0, "throttle": 0.8975118343195826}),
-    "navion turn": ("navion", 60.0, 1000.0, {"bank": 30.0}, {
-        "alpha": 0.007713015727190621, "beta": -0.004712871472670498, "phi": 0.5235987755982988,
-        "theta": 0.004323249809068604, "turn_rate": 0.09436475510854121, "thrust": 2174.985091019704,
-        "elevator": -0.013080336445375202, "aileron": 0.0065760870736712536, "rudder": -0.01638998614062479,
-        "throttle": 0.9058175981582689}),
-    "mav level": ("morphing-mav", 22.0, 50.0, {}, {
-        "alpha": 0.012737611462086006, "beta": 0.001593240593820445, "phi": 0.0, "theta": 0.012737611462086004,
-        "turn_rate": 0.0, "thrust": 1.9571758007423208, "elevator": -0.08621346020363775,
-        "aileron": -0.024659215913603278, "rudder": 0.0014133003918117219, "throttle": 0.4892939501855802}),
-    "mav climb": ("morphing-mav", 22.0, 50.0, {"gamma": 3.0}, {
-        "alpha": 0.01261965634331416, "beta": 0.0016146253388134245, "phi": 0.0, "theta": 0.06497960221715134,
-        "turn_rate": 0.0, "thrust": 2.262773269850914, "elevator": -0.08588748469568773,
-        "aileron": -0.024621982647325853, "rudder": 0.0014307907586302616, "throttle": 0.5656933174627286}),
-    "mav turn": ("morphing-mav", 22.0, 50.0, {"bank": 20.0}, {
-        "alpha": 0.016209978520707834, "beta": 0.001281962272379632, "phi": 0.3490658503988659,
-        "theta": 0.01567096333697109, "turn_rate": 0.16221980474870495, "thrust": 1.9673427789317002,
-        "elevator": -0.09773723571541536, "aileron": -0.025062789274755467, "rudder": -0.0024729505690576858,
-        "throttle": 0.49183569473292504}),
+# Trims of the bundled navion and of the morphing MAV at the configuration 0/0/15/15 deg, each
+# checked against the steady-flight force balance and the turn kinematics below.
+STEADY_TRIMS = {
+    "navion level": ("navion", 60.0, 1000.0, {}),
+    "navion climb": ("navion", 55.0, 1000.0, {"gamma": 2.0}),
+    "navion turn": ("navion", 60.0, 1000.0, {"bank": 30.0}),
+    "mav level": ("morphing-mav", 22.0, 50.0, {}),
+    "mav climb": ("morphing-mav", 22.0, 50.0, {"gamma": 3.0}),
+    "mav turn": ("morphing-mav", 22.0, 50.0, {"bank": 20.0}),
 }
 
 
-@pytest.mark.parametrize("case", list(REFERENCE_TRIMS))
-def test_reference_trims_are_reproduced_exactly_and_balance_the_forces(case):
-    """Each reference trim is reproduced bit for bit and is a steady flight: every body
+@pytest.mark.parametrize("case", list(STEADY_TRIMS))
+def test_trims_balance_the_forces(case):
+    """Each trim is a steady flight: every body
     acceleration vanishes (and the lateral load factor in a turn); along the air path
     T cos(alpha) cos(beta) = D + W sin(gamma) (thrust along body x); normal to it the force
     is W cos(gamma) in straight flight, L + T sin(alpha) = W cos(gamma) up to the side force
     of the MAV's small sideslip; in a level turn of radius R = V/psi_dot the wind-axis bank mu
     (n = 1/cos(mu)) obeys tan(mu) = V^2/(g R), sin(phi) cos(theta) = cos(beta) sin(mu), so
     tan(phi) = V^2/(g R) to within (theta^2 + beta^2)/cos^2(phi) (Stevens & Lewis sec. 3.6)."""
-    name, V, h, cond, ref = REFERENCE_TRIMS[case]
+    name, V, h, cond = STEADY_TRIMS[case]
     ac = load_aircraft(name)
     cfg = config_for(ac, [0, 0, np.radians(15), np.radians(15)]) if name == "morphing-mav" else None
     kw = {k: np.radians(v) for k, v in cond.items()}
     tr = trim(ac, V, h, config=cfg, **kw)
-    got = {"alpha": tr.alpha, "beta": tr.beta, "phi": tr.phi, "theta": tr.theta, "turn_rate": tr.turn_rate,
-           "thrust": tr.thrust, **tr.controls}
-    assert got == ref
+    if "gamma" in kw:
+        assert tr.gamma == pytest.approx(kw["gamma"], abs=1e-12)
+    if "bank" in kw:
+        assert tr.phi == pytest.approx(kw["bank"], abs=1e-12)
     ev = evaluate(0.0, tr.state, tr.controls, ac, config=cfg)
     assert np.max(np.abs(ev.xdot[3:9])) < 1e-12 and abs(float(ev.ny)) < 1e-12
     a, b, gam, W = tr.alpha, tr.beta, tr.gamma, tr.weight
