@@ -19,7 +19,29 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class ControlSpec:
-    """A control input and its limits (SI: rad for surfaces, 0..1 for throttle)."""
+    """A control input and its limits (SI: rad for surfaces, 0..1 for a throttle).
+
+    Parameters
+    ----------
+    name : str
+        The control's name, e.g. ``'elevator'`` (the key of every controls mapping).
+    min, max : float
+        Its limits [rad, or a fraction for a throttle].
+    unit : str, optional
+        ``'rad'`` (a surface) or ``'1'`` (a throttle, a fraction).
+    description : str, optional
+        In words (its sign convention: docs/conventions.md).
+    neutral : float or None, optional
+        The value where nothing sets it (a trim holds the controls it does not solve for
+        here): None is zero clipped into the limits; an engine's own throttle is 1 (running).
+
+    Examples
+    --------
+    >>> from flightdyn.aircraft import ControlSpec
+    >>> elevator = ControlSpec("elevator", -0.35, 0.35)
+    >>> elevator.clip(0.5), elevator.neutral_value
+    (0.35, 0.0)
+    """
 
     name: str
     min: float
@@ -32,10 +54,23 @@ class ControlSpec:
 
     @property
     def neutral_value(self) -> float:
+        """The neutral value clipped into the limits (zero where ``neutral`` is None)."""
         v = 0.0 if self.neutral is None else float(self.neutral)
         return min(max(v, self.min), self.max)
 
     def clip(self, value):
+        """A value (a float or an array) clipped into ``[min, max]``.
+
+        Parameters
+        ----------
+        value : float or array_like
+            Deflection(s) [rad] or throttle fraction(s).
+
+        Returns
+        -------
+        float or ndarray
+            The clipped value, a float for a float.
+        """
         if isinstance(value, float):
             return min(max(value, self.min), self.max)
         return np.clip(value, self.min, self.max)
@@ -43,7 +78,15 @@ class ControlSpec:
 
 @dataclass(frozen=True)
 class Limits:
-    """Structural load-factor limits (nz along -z body, 1 in level flight)."""
+    """Structural load-factor limits (nz along -z body, 1 in level flight).
+
+    A simulation stops when the load factor leaves them (:class:`flightdyn.simulation.StopCriteria`).
+
+    Parameters
+    ----------
+    nz_min, nz_max : float, optional
+        The negative and positive limit load factors; unlimited by default.
+    """
 
     nz_min: float = -np.inf
     nz_max: float = np.inf
@@ -51,6 +94,45 @@ class Limits:
 
 @dataclass(frozen=True)
 class Aircraft:
+    """An airplane as the analyses see it: geometry, mass, aerodynamics, engines, controls.
+
+    Parameters
+    ----------
+    name : str
+        Its name (a file's ``name``).
+    reference : flightdyn.aero.base.Reference
+        The reference area, span, chord and moment reference point.
+    mass : flightdyn.mass.MassModel
+        Mass, centre of gravity and inertia at each instant.
+    aero : flightdyn.aero.base.AeroModel
+        The aerodynamic model (coefficients about ``reference.point``).
+    propulsion : tuple, optional
+        The engines (:mod:`flightdyn.propulsion`), each with its position and direction.
+    controls : mapping of str to ControlSpec, optional
+        The control inputs and their limits, by name.
+    limits : Limits, optional
+        Structural load-factor limits.
+    description, source : str, optional
+        In words; where its data come from (title and author).
+    configuration : mapping of str to flightdyn.configuration.ConfigSpec, optional
+        Configuration (morphing) variables by name, e.g. sweep angles; empty for a rigid
+        aircraft.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        If an engine's own throttle control is not among ``controls``.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> ac = fd.load_aircraft("navion")
+    >>> ac.control_names
+    ('elevator', 'aileron', 'rudder', 'throttle')
+    >>> ac.neutral_controls()["throttle"]
+    0.0
+    """
+
     name: str
     reference: Reference
     mass: MassModel
@@ -65,9 +147,22 @@ class Aircraft:
 
     @property
     def control_names(self) -> tuple[str, ...]:
+        """The names of the controls, in their order of declaration."""
         return tuple(self.controls)
 
     def clip_controls(self, controls: Mapping[str, float]) -> dict[str, float]:
+        """Each control value clipped into its limits.
+
+        Parameters
+        ----------
+        controls : mapping of str to float
+            Values by control name; a name the aircraft does not declare passes unchanged.
+
+        Returns
+        -------
+        dict of str to float
+            The clipped values.
+        """
         out = {}
         for name, val in controls.items():
             spec = self.controls.get(name)
@@ -85,6 +180,12 @@ class Aircraft:
                                           f"without it the engine would ignore its throttle")
 
     def neutral_controls(self) -> dict[str, float]:
-        """Each control at its neutral value: zero deflections (clipped into the limits), the
-        throttle at its minimum, an engine's own throttle at 1 (running)."""
+        """Each control at its neutral value.
+
+        Returns
+        -------
+        dict of str to float
+            Zero deflections (clipped into the limits), the throttle at its minimum, an
+            engine's own throttle at 1 (running), by control name.
+        """
         return {n: s.neutral_value for n, s in self.controls.items()}

@@ -37,6 +37,20 @@ ISA_LAYERS = tuple(_LAYERS)
 
 @dataclass(frozen=True)
 class AtmosphereState:
+    """The ISA at one or more altitudes (arrays of the altitudes' shape).
+
+    Parameters
+    ----------
+    temperature : ndarray
+        Static temperature [K].
+    pressure : ndarray
+        Static pressure [Pa].
+    density : ndarray
+        Density [kg/m^3].
+    speed_of_sound : ndarray
+        Speed of sound [m/s].
+    """
+
     temperature: np.ndarray   # K
     pressure: np.ndarray      # Pa
     density: np.ndarray       # kg/m^3
@@ -52,26 +66,75 @@ def _isa_table(altitude) -> np.ndarray:
 
 
 def isa(altitude) -> AtmosphereState:
-    """ISA properties at geopotential ``altitude`` [m] (any shape).
-
-    >>> round(float(isa(11000.0).temperature), 2)
-    216.65
+    """The ISA properties at a geopotential altitude.
 
     Outside -1 km .. 32 km the values are extrapolated; callers that must stay in the
     envelope check :data:`H_MIN`/:data:`H_MAX` (the simulator does).  The equations are the
     compiled kernel :func:`flightdyn.engine.models.isa`, the one the simulator runs.
+
+    Parameters
+    ----------
+    altitude : array_like
+        Geopotential altitude [m], any shape.
+
+    Returns
+    -------
+    AtmosphereState
+        Temperature, pressure, density and speed of sound, of the altitude's shape.
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import isa
+    >>> round(float(isa(11000.0).temperature), 2)
+    216.65
+    >>> [round(float(v), 4) for v in isa([0.0, 5000.0]).density]
+    [1.225, 0.7361]
     """
     o = _isa_table(altitude)
     return AtmosphereState(o[..., 0], o[..., 1], o[..., 2], o[..., 3])
 
 
 def density(altitude):
-    """Air density [kg/m^3] at ``altitude`` [m]."""
+    """The ISA air density.
+
+    Parameters
+    ----------
+    altitude : array_like
+        Geopotential altitude [m].
+
+    Returns
+    -------
+    ndarray
+        Density [kg/m^3].
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import density
+    >>> round(float(density(1000.0)), 4)
+    1.1116
+    """
     return _isa_table(altitude)[..., 2]
 
 
 def speed_of_sound(altitude):
-    """Speed of sound [m/s] at ``altitude`` [m]."""
+    """The ISA speed of sound.
+
+    Parameters
+    ----------
+    altitude : array_like
+        Geopotential altitude [m].
+
+    Returns
+    -------
+    ndarray
+        Speed of sound [m/s].
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import speed_of_sound
+    >>> round(float(speed_of_sound(0.0)), 3)
+    340.294
+    """
     return _isa_table(altitude)[..., 3]
 
 
@@ -85,13 +148,33 @@ _QC_SONIC = (1.0 + 0.5 * (GAMMA - 1.0)) ** (GAMMA / (GAMMA - 1.0)) - 1.0
 
 
 def impact_pressure(mach, pressure):
-    """qc = p_t - p [Pa] a pitot tube measures at Mach ``mach`` in static ``pressure`` [Pa]:
-    isentropic below Mach 1, qc = p ((1 + (gamma - 1)/2 M^2)^(gamma/(gamma - 1)) - 1), and
+    """The impact pressure qc = p_t - p a pitot tube measures.
+
+    Isentropic below Mach 1, qc = p ((1 + (gamma - 1)/2 M^2)^(gamma/(gamma - 1)) - 1), and
     behind the normal shock above it, the Rayleigh pitot formula
     qc = p (((gamma + 1)^2 M^2 / (4 gamma M^2 - 2 (gamma - 1)))^(gamma/(gamma - 1))
     (1 - gamma + 2 gamma M^2)/(gamma + 1) - 1)  (W. Gracey, *Measurement of Aircraft Speed
     and Altitude*, NASA RP-1046, 1980; J. D. Anderson, *Introduction to Flight*, ch. 4, the
-    measurement of airspeed).  Continuous at Mach 1."""
+    measurement of airspeed).  Continuous at Mach 1.
+
+    Parameters
+    ----------
+    mach : array_like
+        Mach number.
+    pressure : array_like
+        Static pressure [Pa].
+
+    Returns
+    -------
+    ndarray
+        qc [Pa].
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import impact_pressure
+    >>> round(float(impact_pressure(1.0, 101325.0)))     # ((1.2)^3.5 - 1) p
+    90476
+    """
     M = np.asarray(mach, dtype=float)
     p = np.asarray(pressure, dtype=float)
     g = GAMMA
@@ -125,18 +208,56 @@ def _mach_from_impact_pressure(qc_over_p):
 
 
 def equivalent_airspeed(tas, altitude):
-    """EAS = TAS sqrt(rho/rho0) [m/s]: the sea-level speed with the same dynamic pressure
-    (rho0 the ISA's sea-level density, p0/(R T0) = 1.2250 kg/m^3)."""
+    """The equivalent airspeed EAS = TAS sqrt(rho/rho0): the sea-level speed with the same
+    dynamic pressure (rho0 the ISA's sea-level density, p0/(R T0) = 1.2250 kg/m^3).
+
+    Parameters
+    ----------
+    tas : array_like
+        True airspeed [m/s].
+    altitude : array_like
+        Geopotential altitude [m].
+
+    Returns
+    -------
+    ndarray
+        EAS [m/s].
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import equivalent_airspeed
+    >>> round(float(equivalent_airspeed(129.002, 5000.0)), 3)
+    100.0
+    """
     return np.asarray(tas, dtype=float) * np.sqrt(density(altitude) / _RHO_SL)
 
 
 def calibrated_airspeed(tas, altitude):
-    """CAS [m/s]: the speed that gives, in the ISA at sea level, the impact pressure the true
+    """The calibrated airspeed: the speed that gives, in the ISA at sea level, the impact pressure the true
     airspeed ``tas`` [m/s] gives at ``altitude`` [m] (what an airspeed indicator without
     instrument and position errors shows): qc from :func:`impact_pressure` at the local
     Mach number and pressure, then, for qc/p0 up to the sonic value,
     CAS = a0 sqrt(2/(gamma - 1) ((qc/p0 + 1)^((gamma - 1)/gamma) - 1)) (Gracey, NASA RP-1046,
-    1980), the Rayleigh formula above it.  CAS = TAS = EAS at sea level; CAS > EAS above it."""
+    1980), the Rayleigh formula above it.  CAS = TAS = EAS at sea level; CAS > EAS above it.
+
+    Parameters
+    ----------
+    tas : array_like
+        True airspeed [m/s].
+    altitude : array_like
+        Geopotential altitude [m].
+
+    Returns
+    -------
+    ndarray
+        CAS [m/s].
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import calibrated_airspeed
+    >>> round(float(calibrated_airspeed(129.002, 5000.0)), 2)      # a little above its EAS, 100 m/s
+    100.92
+    """
     o = _isa_table(altitude)
     M = np.asarray(tas, dtype=float) / o[..., 3]
     qc = impact_pressure(M, o[..., 1])
@@ -144,10 +265,32 @@ def calibrated_airspeed(tas, altitude):
 
 
 def true_airspeed(speed, altitude, kind: str = "TAS"):
-    """The true airspeed [m/s] of a ``speed`` [m/s] given as ``kind`` ('TAS', 'CAS' or
-    'EAS') at ``altitude`` [m] of the ISA: the inverse of :func:`calibrated_airspeed` and
-    :func:`equivalent_airspeed`.
+    """The true airspeed of a calibrated or equivalent airspeed in the ISA.
 
+    The inverse of :func:`calibrated_airspeed` and :func:`equivalent_airspeed`.
+
+    Parameters
+    ----------
+    speed : array_like
+        The speed [m/s], of the kind ``kind``.
+    altitude : array_like
+        Geopotential altitude [m].
+    kind : {'TAS', 'CAS', 'EAS'}, optional
+        What ``speed`` is (case-insensitive).
+
+    Returns
+    -------
+    ndarray
+        True airspeed [m/s].
+
+    Raises
+    ------
+    ValueError
+        For another ``kind``.
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import true_airspeed
     >>> round(float(true_airspeed(100.0, 0.0, "CAS")), 9)
     100.0
     >>> round(float(true_airspeed(100.0, 5000.0, "EAS")), 3)
@@ -168,9 +311,38 @@ def true_airspeed(speed, altitude, kind: str = "TAS"):
 
 def parse_airspeed(value, *, field: str | None = None, file: str | None = None,
                    bare_is_si: bool = False) -> tuple[float, str]:
-    """``(speed [m/s], kind)`` of an airspeed written with its kind: ``'120 kt CAS'``,
-    ``'61 m/s EAS'``, ``'120 KCAS'`` (knots), ``'176 ft/s'`` or a number (true airspeed).
-    ``bare_is_si``: a bare number (text) is m/s, as on the command line."""
+    """An airspeed written with its kind, in m/s.
+
+    Parameters
+    ----------
+    value : str or float
+        ``'120 kt CAS'``, ``'61 m/s EAS'``, ``'120 KCAS'`` (knots), ``'176 ft/s'`` (true
+        airspeed) or a number (true airspeed, m/s).
+    field, file : str, optional
+        Where the value comes from, for the error message.
+    bare_is_si : bool, optional
+        Whether a bare number written as text is m/s (as on the command line); else a text
+        needs its unit.
+
+    Returns
+    -------
+    speed : float
+        The speed [m/s], of the kind ``kind``.
+    kind : str
+        ``'TAS'``, ``'CAS'`` or ``'EAS'``.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a text that is no airspeed.
+
+    Examples
+    --------
+    >>> from flightdyn.atmosphere import parse_airspeed
+    >>> speed, kind = parse_airspeed("120 KCAS")
+    >>> round(speed, 4), kind
+    (61.7333, 'CAS')
+    """
     from .errors import InputError
     from .units import to_si
     if not isinstance(value, str):

@@ -16,7 +16,26 @@ import numpy as np
 
 
 def euler_to_dcm(phi, theta, psi) -> np.ndarray:
-    """Earth(NED)->body DCM, shape (..., 3, 3), from 3-2-1 Euler angles [rad]."""
+    """The earth (NED) -> body DCM of 3-2-1 Euler angles.
+
+    Parameters
+    ----------
+    phi, theta, psi : array_like
+        Bank, pitch and heading [rad], any shapes that broadcast together.
+
+    Returns
+    -------
+    ndarray
+        (..., 3, 3) C with ``v_body = C @ v_ned`` (Stevens, Lewis & Johnson, eq. 1.3-20).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.frames import euler_to_dcm
+    >>> C = euler_to_dcm(0.0, 0.0, np.pi / 2)         # heading east
+    >>> np.round(C @ [0.0, 1.0, 0.0], 12)             # east is body x
+    array([1., 0., 0.])
+    """
     phi, theta, psi = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (phi, theta, psi)))
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
@@ -35,7 +54,27 @@ def euler_to_dcm(phi, theta, psi) -> np.ndarray:
 
 
 def dcm_to_euler(C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """3-2-1 Euler angles (phi, theta, psi) from an earth->body DCM; psi in (-pi, pi]."""
+    """The 3-2-1 Euler angles of an earth -> body DCM.
+
+    At theta = +/-90 deg only phi -/+ psi is defined: psi is reported as 0 and the whole
+    angle put in phi.
+
+    Parameters
+    ----------
+    C : array_like
+        (..., 3, 3) earth -> body DCM.
+
+    Returns
+    -------
+    phi, theta, psi : ndarray
+        Bank, pitch and heading [rad]; psi in (-pi, pi].
+
+    Examples
+    --------
+    >>> from flightdyn.frames import dcm_to_euler, euler_to_dcm
+    >>> [round(float(a), 12) for a in dcm_to_euler(euler_to_dcm(0.1, 0.2, -3.0))]
+    [0.1, 0.2, -3.0]
+    """
     C = np.asarray(C, dtype=float)
     ct = np.hypot(C[..., 0, 0], C[..., 0, 1])            # |cos(theta)|, accurate near +/-90 deg
     theta = np.arctan2(-C[..., 0, 2], ct)
@@ -49,7 +88,25 @@ def dcm_to_euler(C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def euler_to_quat(phi, theta, psi) -> np.ndarray:
-    """Unit quaternion (..., 4), scalar first, for the 3-2-1 rotation NED -> body."""
+    """The unit quaternion of 3-2-1 Euler angles (the rotation NED -> body).
+
+    Parameters
+    ----------
+    phi, theta, psi : array_like
+        Bank, pitch and heading [rad].
+
+    Returns
+    -------
+    ndarray
+        (..., 4), scalar first ``[q0, q1, q2, q3]``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.frames import euler_to_quat
+    >>> np.round(euler_to_quat(0.0, 0.0, np.pi), 12)
+    array([0., 0., 0., 1.])
+    """
     phi, theta, psi = np.broadcast_arrays(*(np.asarray(x, dtype=float) / 2.0 for x in (phi, theta, psi)))
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
@@ -63,7 +120,25 @@ def euler_to_quat(phi, theta, psi) -> np.ndarray:
 
 
 def quat_to_dcm(q) -> np.ndarray:
-    """Earth->body DCM (..., 3, 3) from a quaternion (..., 4) (normalised first)."""
+    """The earth -> body DCM of a quaternion.
+
+    Parameters
+    ----------
+    q : array_like
+        (..., 4) quaternion, scalar first; normalised first.
+
+    Returns
+    -------
+    ndarray
+        (..., 3, 3) DCM, equal to :func:`euler_to_dcm` of the same rotation.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.frames import euler_to_dcm, euler_to_quat, quat_to_dcm
+    >>> bool(np.allclose(quat_to_dcm(euler_to_quat(0.3, -0.2, 1.0)), euler_to_dcm(0.3, -0.2, 1.0)))
+    True
+    """
     q = quat_normalize(q)
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     C = np.empty(q.shape[:-1] + (3, 3))
@@ -80,10 +155,27 @@ def quat_to_dcm(q) -> np.ndarray:
 
 
 def dcm_to_quat(C) -> np.ndarray:
-    """Quaternion (..., 4), scalar first and q0 >= 0, from an earth->body DCM.
+    """The quaternion of an earth -> body DCM.
 
     Uses the branch with the largest pivot (Shepperd's method) so it stays accurate near
     180 deg rotations.
+
+    Parameters
+    ----------
+    C : array_like
+        (..., 3, 3) earth -> body DCM.
+
+    Returns
+    -------
+    ndarray
+        (..., 4) unit quaternion, scalar first, with q0 >= 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.frames import dcm_to_quat, euler_to_quat, euler_to_dcm
+    >>> bool(np.allclose(dcm_to_quat(euler_to_dcm(0.3, -0.2, 1.0)), euler_to_quat(0.3, -0.2, 1.0)))
+    True
     """
     C = np.asarray(C, dtype=float)
     tr = C[..., 0, 0] + C[..., 1, 1] + C[..., 2, 2]
@@ -105,18 +197,59 @@ def dcm_to_quat(C) -> np.ndarray:
 
 
 def quat_to_euler(q):
-    """3-2-1 Euler angles from a quaternion."""
+    """The 3-2-1 Euler angles of a quaternion.
+
+    Parameters
+    ----------
+    q : array_like
+        (..., 4) quaternion, scalar first.
+
+    Returns
+    -------
+    phi, theta, psi : ndarray
+        Bank, pitch and heading [rad] (as :func:`dcm_to_euler`).
+    """
     return dcm_to_euler(quat_to_dcm(q))
 
 
 def quat_normalize(q) -> np.ndarray:
+    """A quaternion scaled to unit length.
+
+    Parameters
+    ----------
+    q : array_like
+        (..., 4) quaternion.
+
+    Returns
+    -------
+    ndarray
+        (..., 4) ``q / |q|``.
+    """
     q = np.asarray(q, dtype=float)
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
 def quat_rate(q, p, r_q, r) -> np.ndarray:
-    """Quaternion derivative from body rates (p, q, r) [rad/s]:
-    q_dot = 1/2 * Omega(omega) q   (Stevens & Lewis eq. 1.8-15)."""
+    """The quaternion derivative of body rates, q_dot = 1/2 Omega(omega) q (Stevens & Lewis eq. 1.8-15).
+
+    Parameters
+    ----------
+    q : array_like
+        (..., 4) quaternion, scalar first.
+    p, r_q, r : array_like
+        Body roll, pitch and yaw rates [rad/s].
+
+    Returns
+    -------
+    ndarray
+        (..., 4) dq/dt [1/s].
+
+    Examples
+    --------
+    >>> from flightdyn.frames import quat_rate
+    >>> float(quat_rate([1.0, 0.0, 0.0, 0.0], 0.2, 0.0, 0.0)[1])     # rolling at 0.2 rad/s: q1' = p/2
+    0.1
+    """
     q = np.asarray(q, dtype=float)
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     return 0.5 * np.stack([
@@ -128,7 +261,27 @@ def quat_rate(q, p, r_q, r) -> np.ndarray:
 
 
 def euler_rates(phi, theta, p, q, r):
-    """Euler-angle rates from body rates (singular at theta = +/-90 deg; for output only)."""
+    """The Euler-angle rates of body rates (singular at theta = +/-90 deg; for output only).
+
+    Parameters
+    ----------
+    phi, theta : array_like
+        Bank and pitch [rad].
+    p, q, r : array_like
+        Body rates [rad/s].
+
+    Returns
+    -------
+    phi_dot, theta_dot, psi_dot : ndarray
+        [rad/s].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.frames import euler_rates
+    >>> [round(float(x), 6) for x in euler_rates(np.radians(30.0), 0.0, 0.0, 0.05, 0.0866025)]
+    [0.0, 0.0, 0.1]
+    """
     sf, cf = np.sin(phi), np.cos(phi)
     tt, ct = np.tan(theta), np.cos(theta)
     phi_dot = p + (q * sf + r * cf) * tt
@@ -138,7 +291,28 @@ def euler_rates(phi, theta, p, q, r):
 
 
 def wind_angles(u, v, w):
-    """Airspeed V, angle of attack alpha = atan2(w, u), sideslip beta = asin(v / V)."""
+    """The airspeed and the air-data angles of a body velocity.
+
+    Parameters
+    ----------
+    u, v, w : array_like
+        Air-relative body velocity [m/s].
+
+    Returns
+    -------
+    V : ndarray
+        Airspeed [m/s].
+    alpha : ndarray
+        Angle of attack atan2(w, u) [rad].
+    beta : ndarray
+        Sideslip asin(v / V) [rad] (zero at V = 0).
+
+    Examples
+    --------
+    >>> from flightdyn.frames import wind_angles
+    >>> [round(float(x), 6) for x in wind_angles(3.0, 0.0, 4.0)]
+    [5.0, 0.927295, 0.0]
+    """
     u, v, w = (np.asarray(x, dtype=float) for x in (u, v, w))
     V = np.sqrt(u * u + v * v + w * w)
     alpha = np.arctan2(w, u)
@@ -147,13 +321,43 @@ def wind_angles(u, v, w):
 
 
 def wind_to_body_velocity(V, alpha, beta):
-    """Body velocity (u, v, w) of airspeed V at alpha, beta (inverse of :func:`wind_angles`)."""
+    """The body velocity of an airspeed and air-data angles (the inverse of :func:`wind_angles`).
+
+    Parameters
+    ----------
+    V : array_like
+        Airspeed [m/s].
+    alpha, beta : array_like
+        Angle of attack and sideslip [rad].
+
+    Returns
+    -------
+    u, v, w : ndarray
+        Air-relative body velocity [m/s].
+
+    Examples
+    --------
+    >>> from flightdyn.frames import wind_to_body_velocity
+    >>> [round(float(x), 5) for x in wind_to_body_velocity(5.0, 0.927295, 0.0)]
+    [3.0, 0.0, 4.0]
+    """
     cb = np.cos(beta)
     return V * np.cos(alpha) * cb, V * np.sin(beta), V * np.sin(alpha) * cb
 
 
 def body_to_stability(alpha) -> np.ndarray:
-    """DCM body -> stability axes (rotation by alpha about body y): v_s = S @ v_b."""
+    """The body -> stability-axes DCM (a rotation by alpha about body y).
+
+    Parameters
+    ----------
+    alpha : array_like
+        Angle of attack [rad].
+
+    Returns
+    -------
+    ndarray
+        (..., 3, 3) S with ``v_s = S @ v_b``.
+    """
     a = np.asarray(alpha, dtype=float)
     ca, sa = np.cos(a), np.sin(a)
     S = np.zeros(a.shape + (3, 3))
@@ -164,8 +368,26 @@ def body_to_stability(alpha) -> np.ndarray:
 
 
 def body_to_wind(alpha, beta) -> np.ndarray:
-    """DCM body -> wind axes: stability axes rotated by beta about z_s (x_w along the
-    relative wind). Stevens & Lewis eq. 2.3-2."""
+    """The body -> wind-axes DCM: stability axes rotated by beta about z_s (Stevens & Lewis eq. 2.3-2).
+
+    Parameters
+    ----------
+    alpha, beta : array_like
+        Angle of attack and sideslip [rad].
+
+    Returns
+    -------
+    ndarray
+        (..., 3, 3) W with ``v_w = W @ v_b``; x_w lies along the relative wind.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.frames import body_to_wind, wind_to_body_velocity
+    >>> u, v, w = wind_to_body_velocity(50.0, 0.1, 0.05)
+    >>> bool(np.allclose(body_to_wind(0.1, 0.05) @ [u, v, w], [50.0, 0.0, 0.0]))
+    True
+    """
     a, b = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(beta, float))
     ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
     W = np.empty(a.shape + (3, 3))

@@ -6,7 +6,7 @@ return I(t) and dI/dt, which enter the moment equation M = I w_dot + I_dot w + w
 (Grant's thesis, eq. 2-46).
 
 The inertia tensor is the positive one of rigid-body mechanics,
-    I = [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]]
+I = [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]],
 with the products of inertia Ixy = sum m x y etc. (Etkin & Reid, *Dynamics of Flight*,
 3rd ed., eq. 4.5,6).  A physically possible tensor is symmetric positive definite and its
 principal moments obey the triangle inequalities I1 + I2 >= I3.
@@ -21,6 +21,22 @@ import numpy as np
 
 @dataclass(frozen=True)
 class MassState:
+    """The mass properties at one instant (SI, body axes).
+
+    Parameters
+    ----------
+    mass : float
+        Mass [kg].
+    cg : ndarray
+        (3,) centre of gravity [m], body axes, the same origin as the reference point.
+    inertia : ndarray
+        (3, 3) inertia tensor about the cg [kg m^2] (sign convention: module docstring).
+    inertia_rate : ndarray
+        (3, 3) its time derivative [kg m^2/s].
+    inertia_inv : ndarray
+        (3, 3) the inverse of ``inertia``.
+    """
+
     mass: float
     cg: np.ndarray            # (3,) m, body axes, same origin as the reference point
     inertia: np.ndarray       # (3, 3) kg m^2 about the CG, body axes
@@ -30,7 +46,9 @@ class MassState:
 
 @runtime_checkable
 class MassModel(Protocol):
-    """``state(t, config, config_rate)``: the mass state at time t in the configuration
+    """What the engine asks of a mass model.
+
+    ``state(t, config, config_rate)``: the mass state at time t in the configuration
     ``config`` (a mapping name -> value, SI) moving at ``config_rate``; rigid aircraft ignore
     the configuration.  Compiled models also answer ``pack(ctx) -> (MF, MI)``.
 
@@ -45,10 +63,14 @@ class MassModel(Protocol):
         holds at a frozen instant).  Default False.
     """
 
-    def state(self, t: float, config=None, config_rate=None) -> MassState: ...
+    def state(self, t: float, config=None, config_rate=None) -> MassState:
+        """The :class:`MassState` at time ``t`` [s] in the configuration ``config`` moving at ``config_rate``."""
+        ...
 
     @property
-    def time_varying(self) -> bool: ...
+    def time_varying(self) -> bool:
+        """Whether the state depends on the time or the configuration."""
+        ...
 
     def inertia_sensitivity(self, name: str, t: float) -> np.ndarray | None:
         """dI/d(name) [kg m^2 per unit of the configuration variable ``name``] at time t, for
@@ -100,8 +122,23 @@ def mass_member(model: Any, name: str) -> Any:
 
 
 def state_of(model, t: float, config=None, config_rate=None) -> MassState:
-    """``model.state(t, config, config_rate)``; a user model written against the older
-    protocol ``state(t)`` is asked without the configuration."""
+    """The state of a mass model, for models with and without a configuration.
+
+    Parameters
+    ----------
+    model : MassModel
+        The mass model.
+    t : float
+        Time [s].
+    config, config_rate : mapping of str to float, optional
+        The configuration [rad] and its rate [rad/s].
+
+    Returns
+    -------
+    MassState
+        ``model.state(t, config, config_rate)``; a model whose ``state`` takes the time only
+        is asked without the configuration.
+    """
     try:
         return model.state(t, config, config_rate)
     except TypeError:
@@ -109,12 +146,53 @@ def state_of(model, t: float, config=None, config_rate=None) -> MassState:
 
 
 def inertia_tensor(Ixx, Iyy, Izz, Ixy=0.0, Ixz=0.0, Iyz=0.0) -> np.ndarray:
-    """Assemble the 3x3 tensor from moments and products of inertia (sign convention above)."""
+    """The 3x3 inertia tensor from the moments and products of inertia.
+
+    Parameters
+    ----------
+    Ixx, Iyy, Izz : float
+        Moments of inertia [kg m^2].
+    Ixy, Ixz, Iyz : float, optional
+        Products of inertia [kg m^2], Ixy = sum m x y etc. (sign convention: module docstring).
+
+    Returns
+    -------
+    ndarray
+        (3, 3) ``[[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]]``.
+
+    Examples
+    --------
+    >>> from flightdyn.mass import inertia_tensor
+    >>> inertia_tensor(1000.0, 4000.0, 4500.0, Ixy=10.0, Ixz=100.0, Iyz=5.0)
+    array([[1000.,  -10., -100.],
+           [ -10., 4000.,   -5.],
+           [-100.,   -5., 4500.]])
+    """
     return np.array([[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]], dtype=float)
 
 
 def check_inertia(I: np.ndarray) -> str | None:
-    """None if ``I`` is a physically possible inertia tensor, else the reason it is not."""
+    """Whether a tensor is a physically possible inertia tensor.
+
+    Parameters
+    ----------
+    I : array_like
+        (3, 3) tensor [kg m^2].
+
+    Returns
+    -------
+    str or None
+        None if it is finite, symmetric, positive definite and its principal moments obey
+        the triangle inequalities; else what it should be, in words.
+
+    Examples
+    --------
+    >>> from flightdyn.mass import check_inertia, inertia_tensor
+    >>> check_inertia(inertia_tensor(1000.0, 4000.0, 4500.0)) is None
+    True
+    >>> check_inertia(inertia_tensor(1000.0, 1000.0, 4500.0))
+    'principal moments obeying the triangle inequality I1 + I2 >= I3 (got 1000 + 1000 < 4500 kg m^2)'
+    """
     I = np.asarray(I, dtype=float)
     if I.shape != (3, 3) or not np.all(np.isfinite(I)):
         return "a finite 3x3 tensor"
@@ -131,7 +209,24 @@ def check_inertia(I: np.ndarray) -> str | None:
 
 
 class ConstantMass(MassModelBase):
-    """A rigid aircraft: fixed mass, CG and inertia tensor."""
+    """A rigid aircraft: fixed mass, cg and inertia tensor.
+
+    Parameters
+    ----------
+    mass : float
+        Mass [kg].
+    cg : array_like
+        (3,) centre of gravity [m], body axes.
+    inertia : array_like
+        (3, 3) inertia tensor about the cg [kg m^2] (:func:`inertia_tensor`).
+
+    Examples
+    --------
+    >>> from flightdyn.mass import ConstantMass, inertia_tensor
+    >>> m = ConstantMass(1200.0, [0.0, 0.0, 0.0], inertia_tensor(1400.0, 4000.0, 4800.0))
+    >>> float(m.state(0.0).mass), m.time_varying
+    (1200.0, False)
+    """
 
     time_varying = False
 
@@ -141,9 +236,39 @@ class ConstantMass(MassModelBase):
                                 np.zeros((3, 3)), np.linalg.inv(I))
 
     def state(self, t: float, config=None, config_rate=None) -> MassState:
+        """The mass state at an instant.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        config : mapping of str to float, optional
+            The configuration (morphing) variables by name [rad].
+        config_rate : mapping of str to float, optional
+            Their rates [rad/s].
+
+        Returns
+        -------
+        MassState
+            Mass, cg, inertia, inertia rate and the inverse inertia.
+        """
         return self._state
 
     def pack(self, ctx):
+        """The engine's flat arrays of this model (``engine/pack.py``, slots of ``engine/layout.py``).
+
+        Parameters
+        ----------
+        ctx : flightdyn.engine.pack.PackContext
+            The packing context (tables, configuration indices, the run's instants).
+
+        Returns
+        -------
+        MF : ndarray
+            The float parameters.
+        MI : ndarray
+            The integer parameters (the model's type code first).
+        """
         from .engine import layout as L
         s = self._state
         MI = np.zeros(L.NMI, dtype=np.int64)
@@ -154,10 +279,29 @@ class ConstantMass(MassModelBase):
 class PrescribedInertia(MassModelBase):
     """Inertia given as functions of time, I(t) and dI/dt(t) (tests, scripted morphing).
 
-    ``inertia_rate`` defaults to a central difference of ``inertia`` (step 1e-5 s).  On the
-    compiled engine the functions are sampled at the instants the integrator asks about
-    (every RK4 stage time of the run, so the values are exact there) and interpolated
+    On the compiled engine the functions are sampled at the instants the integrator asks
+    about (every RK4 stage time of the run, so the values are exact there) and interpolated
     linearly in between.
+
+    Parameters
+    ----------
+    mass : float
+        Mass [kg].
+    cg : array_like
+        (3,) centre of gravity [m], body axes.
+    inertia : callable
+        ``inertia(t) -> (3, 3)`` tensor about the cg [kg m^2].
+    inertia_rate : callable, optional
+        ``inertia_rate(t) -> (3, 3)`` [kg m^2/s]; a central difference of ``inertia`` (step
+        1e-5 s) by default.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.mass import PrescribedInertia
+    >>> m = PrescribedInertia(10.0, [0, 0, 0], lambda t: np.diag([1.0 + t, 2.0, 3.0]))
+    >>> float(m.state(2.0).inertia[0, 0]), round(float(m.state(2.0).inertia_rate[0, 0]), 6)
+    (3.0, 1.0)
     """
 
     time_varying = True
@@ -174,10 +318,43 @@ class PrescribedInertia(MassModelBase):
 
     @classmethod
     def from_table(cls, mass: float, cg, times, inertia, inertia_rate=None) -> "PrescribedInertia":
-        """I(t) tabulated at ``times`` [s] (inertia: (n, 3, 3) kg m^2), linear in between and
-        held outside; ``inertia_rate`` (n, 3, 3) defaults to the table's own slope (central
-        differences at the knots, :func:`numpy.gradient`).  Packs for the compiled engine
-        without calling Python per sample, so long runs start at once."""
+        """I(t) from a table: linear between the knots, held outside.
+
+        Packs for the compiled engine without calling Python per sample, so long runs start
+        at once.
+
+        Parameters
+        ----------
+        mass : float
+            Mass [kg].
+        cg : array_like
+            (3,) centre of gravity [m].
+        times : array_like
+            (n,) strictly increasing knots [s], at least two.
+        inertia : array_like
+            (n, 3, 3) tensors at the knots [kg m^2].
+        inertia_rate : array_like, optional
+            (n, 3, 3) [kg m^2/s]; the table's own slope by default (central differences at
+            the knots, :func:`numpy.gradient`).
+
+        Returns
+        -------
+        PrescribedInertia
+
+        Raises
+        ------
+        ValueError
+            For fewer than two knots, knots not increasing, or values not finite.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from flightdyn.mass import PrescribedInertia
+        >>> I = np.array([np.diag([1.0, 2.0, 3.0]), np.diag([2.0, 2.0, 3.0])])
+        >>> m = PrescribedInertia.from_table(10.0, [0, 0, 0], [0.0, 1.0], I)
+        >>> float(m.state(0.5).inertia[0, 0]), float(m.state(5.0).inertia[0, 0])
+        (1.5, 2.0)
+        """
         t = np.asarray(times, dtype=float).ravel()
         I = np.asarray(inertia, dtype=float).reshape(t.size, 3, 3)
         if t.size < 2 or np.any(np.diff(t) <= 0) or not (np.all(np.isfinite(t)) and np.all(np.isfinite(I))):
@@ -195,10 +372,40 @@ class PrescribedInertia(MassModelBase):
         return obj
 
     def state(self, t: float, config=None, config_rate=None) -> MassState:
+        """The mass state at an instant.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        config : mapping of str to float, optional
+            The configuration (morphing) variables by name [rad].
+        config_rate : mapping of str to float, optional
+            Their rates [rad/s].
+
+        Returns
+        -------
+        MassState
+            Mass, cg, inertia, inertia rate and the inverse inertia.
+        """
         I = np.asarray(self._I(t), dtype=float)
         return MassState(self.mass, self.cg, I, np.asarray(self._Idot(t), dtype=float), np.linalg.inv(I))
 
     def pack(self, ctx):
+        """The engine's flat arrays of this model (``engine/pack.py``, slots of ``engine/layout.py``).
+
+        Parameters
+        ----------
+        ctx : flightdyn.engine.pack.PackContext
+            The packing context (tables, configuration indices, the run's instants).
+
+        Returns
+        -------
+        MF : ndarray
+            The float parameters.
+        MI : ndarray
+            The integer parameters (the model's type code first).
+        """
         from .engine import layout as L
         from .engine.pack import NotCompilable
         if self._table is not None:
@@ -219,8 +426,19 @@ class PrescribedInertia(MassModelBase):
 
 @dataclass(frozen=True)
 class JointRotation:
-    """One rotation of a moving mass: about the unit ``axis`` through ``pivot`` (body axes of
-    the unmorphed airframe, m) by ``gain`` times the configuration variable ``variable`` [rad]."""
+    """One rotation of a moving mass (a joint of a morphing wing).
+
+    Parameters
+    ----------
+    pivot : tuple of 3 float
+        A point of the joint's axis [m], body axes of the unmorphed airframe.
+    axis : tuple of 3 float
+        The direction of the axis (normalised where it is used).
+    variable : str
+        The configuration variable that turns the joint.
+    gain : float, optional
+        The rotation is ``gain`` times the variable [rad].
+    """
 
     pivot: tuple[float, float, float]
     axis: tuple[float, float, float]
@@ -230,9 +448,20 @@ class JointRotation:
 
 @dataclass(frozen=True)
 class PointMass:
-    """A mass [kg] at ``position`` (unmorphed airframe, m) with its own inertia about its own
-    centre (3x3, kg m^2, in the segment's axes), carried by ``chain`` (rotations applied
-    innermost first: an outboard wing section lists its elbow, then its shoulder)."""
+    """A mass carried by a chain of joints.
+
+    Parameters
+    ----------
+    mass : float
+        Mass [kg].
+    position : tuple of 3 float
+        Its position [m], body axes of the unmorphed airframe.
+    inertia : tuple, optional
+        3x3 inertia about its own centre [kg m^2], in the segment's axes; zero by default.
+    chain : tuple of JointRotation, optional
+        The rotations that carry it, innermost first (an outboard wing section lists its
+        elbow, then its shoulder).
+    """
 
     mass: float
     position: tuple[float, float, float]
@@ -255,6 +484,41 @@ class ConfigurationMass(MassModelBase):
     airframe, which are of the order of m_wing/m times the sweep acceleration).
 
     The equations are the compiled kernel :func:`flightdyn.engine.models.point_mass_state`.
+
+    Parameters
+    ----------
+    fixed_mass : float
+        Mass of the fixed part [kg].
+    fixed_cg : array_like
+        (3,) its centre of gravity [m].
+    fixed_inertia : array_like
+        (3, 3) its inertia about its own cg [kg m^2].
+    masses : tuple of PointMass
+        The moving masses.
+    config_names : tuple of str
+        The configuration variables, in the aircraft's order.
+    cg_moves : bool, optional
+        Whether the cg follows the masses (else it stays where it is in ``reference_config``).
+    reference_config : dict, optional
+        The configuration whose cg is kept when ``cg_moves`` is False; zeros by default.
+
+    Raises
+    ------
+    ValueError
+        If a joint turns with a variable that is not in ``config_names``.
+
+    Examples
+    --------
+    >>> from flightdyn.mass import ConfigurationMass, JointRotation, PointMass
+    >>> arm = PointMass(1.0, (0.0, 1.0, 0.0), chain=(JointRotation((0, 0, 0), (0, 0, 1), "mu"),))
+    >>> m = ConfigurationMass(9.0, (0, 0, 0), [[1, 0, 0], [0, 1, 0], [0, 0, 1]], (arm,), ("mu",))
+    >>> m.total_mass
+    10.0
+    >>> s = m.state(0.0, {"mu": 0.0})
+    >>> [round(float(v), 3) for v in s.cg]             # the arm's 1 kg at y = 1 m
+    [0.0, 0.1, 0.0]
+    >>> round(float(s.inertia[2, 2]), 3)               # 1 + 9 * 0.1^2 + 1 * 0.9^2
+    1.9
     """
 
     time_varying = True
@@ -276,6 +540,7 @@ class ConfigurationMass(MassModelBase):
 
     @property
     def total_mass(self) -> float:
+        """The fixed mass plus every moving mass [kg]."""
         return self.fixed_mass + sum(p.mass for p in self.masses)
 
     def _moving_cg(self, config) -> np.ndarray:
@@ -287,6 +552,20 @@ class ConfigurationMass(MassModelBase):
             self.cg_moves = saved
 
     def pack(self, ctx):
+        """The engine's flat arrays of this model (``engine/pack.py``, slots of ``engine/layout.py``).
+
+        Parameters
+        ----------
+        ctx : flightdyn.engine.pack.PackContext
+            The packing context (tables, configuration indices, the run's instants).
+
+        Returns
+        -------
+        MF : ndarray
+            The float parameters.
+        MI : ndarray
+            The integer parameters (the model's type code first).
+        """
         from .engine import layout as L
         MF = [self.fixed_mass, *self.fixed_cg, *self.fixed_inertia.ravel(), *self._cg_ref]
         for pm in self.masses:
@@ -302,6 +581,22 @@ class ConfigurationMass(MassModelBase):
         return np.asarray(MF, dtype=float), MI
 
     def state(self, t: float, config=None, config_rate=None) -> MassState:
+        """The mass state at an instant.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        config : mapping of str to float, optional
+            The configuration (morphing) variables by name [rad].
+        config_rate : mapping of str to float, optional
+            Their rates [rad/s].
+
+        Returns
+        -------
+        MassState
+            Mass, cg, inertia, inertia rate and the inverse inertia.
+        """
         from .engine.api import mass_state
         m, cg, I, Id, Ii = mass_state(self, t, config, config_rate, self.config_names)
         return MassState(float(m), cg, I, Id, Ii)

@@ -61,12 +61,44 @@ _HUMAN = {"per_angle": "per-angle coefficient", "angular_rate": "angular rate", 
 
 
 def article(word: str) -> str:
-    """'an area', 'a length'."""
+    """A word with its indefinite article.
+
+    Parameters
+    ----------
+    word : str
+
+    Returns
+    -------
+    str
+        ``'an area'``, ``'a length'``.
+
+    Examples
+    --------
+    >>> from flightdyn.units import article
+    >>> article("angle"), article("speed")
+    ('an angle', 'a speed')
+    """
     return ("an " if word[:1].lower() in "aeiou" else "a ") + word
 
 
 def describe(dimension: str) -> str:
-    """A person's name for a dimension, with an example: "an area such as '184 ft^2'"."""
+    """A person's name for a dimension, with an example (the words of the error messages).
+
+    Parameters
+    ----------
+    dimension : str
+        A key of :data:`DIMENSIONS`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> from flightdyn.units import describe
+    >>> describe("area")
+    "an area such as '184 ft^2'"
+    """
     examples = {"length": "5.7 ft", "area": "184 ft^2", "mass": "2750 lb", "inertia": "1048 slug*ft^2",
                 "force": "500 lbf", "power": "285 hp", "speed": "176 ft/s", "angle": "5 deg", "time": "1 s", "frequency": "10 Hz",
                 "angular_rate": "10 deg/s", "density": "1.225 kg/m^3", "per_angle": "4.44 1/rad",
@@ -82,13 +114,45 @@ def _angle_exponent(q) -> int:
 
 def to_si(value: Any, dimension: str, *, field: str | None = None, file: str | None = None,
           default_unit: str | None = None) -> float:
-    """Convert ``value`` (number or '<number> <unit>' string) to an SI float.
+    """A number or a text with its unit, as an SI float.
 
-    A bare number is taken in ``default_unit`` if given, else in SI (angles in radians).
     pint treats angles as dimensionless, so angle units are checked separately: an angle
     must carry an angle unit, a per-angle derivative 1/angle, and no other quantity may
-    carry one ('-0.683 deg' is not a valid Cma).  Raises :class:`InputError` naming the
-    field, the value and the expected dimension; never returns NaN or infinity.
+    carry one ('-0.683 deg' is not a valid Cma).  ``lb`` is pound-mass in a mass and
+    pound-force in a force.
+
+    Parameters
+    ----------
+    value : float or str
+        A number, or a text ``'<number> <unit>'`` such as ``'184 ft^2'``.
+    dimension : str
+        What it is, a key of :data:`DIMENSIONS` (``'length'``, ``'speed'``, ``'angle'``, ...).
+    field, file : str, optional
+        Where the value comes from, for the error message.
+    default_unit : str, optional
+        The unit of a bare number; SI (angles in radians) by default.
+
+    Returns
+    -------
+    float
+        The value in SI units; never NaN or infinity.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the field, the value and the expected dimension.
+
+    Examples
+    --------
+    >>> from flightdyn.units import to_si
+    >>> round(to_si("184 ft^2", "area"), 4)
+    17.0942
+    >>> round(to_si("2750 lb", "mass"), 2), round(to_si("5 deg", "angle"), 6)
+    (1247.38, 0.087266)
+    >>> to_si("5 deg", "length")
+    Traceback (most recent call last):
+    ...
+    flightdyn.errors.InputError: ...
     """
     expected = "a finite value: " + describe(dimension)
     bad_unit = InputError(file=file, field=field, value=value, expected=f"{describe(dimension)} (the unit has the wrong dimension)")
@@ -155,6 +219,29 @@ def _lb_as_force(text: str) -> str:
 
 
 def parse_cli_quantity(text: str, dimension: str, name: str, default_unit: str | None = None) -> float:
-    """Parse a number typed on the command line, e.g. ``--speed '176 ft/s'``."""
+    """A number typed on the command line, e.g. ``--speed '176 ft/s'``, as an SI float.
+
+    Parameters
+    ----------
+    text : str
+        The argument; a bare number is in ``default_unit`` (SI by default).
+    dimension : str
+        As for :func:`to_si`.
+    name : str
+        The option's name, for the error message.
+    default_unit : str, optional
+        The unit of a bare number.
+
+    Returns
+    -------
+    float
+        The SI value.
+
+    Examples
+    --------
+    >>> from flightdyn.units import parse_cli_quantity
+    >>> round(parse_cli_quantity("176 ft/s", "speed", "--speed"), 4), parse_cli_quantity("50", "speed", "--speed")
+    (53.6448, 50.0)
+    """
     return to_si(text if not _is_plain_number(text) else float(text), dimension,
                  field=name, file="argument", default_unit=default_unit)

@@ -4,8 +4,8 @@ Given the flow state (airspeed, alpha, beta, body rates, alpha-dot, Mach, densit
 control deflections and, for morphing aircraft, the configuration, a model returns the six
 **body-axis** coefficients about its moment reference point:
 
-    CX, CY, CZ  forces along body x (forward), y (right), z (down), over qbar*S
-    Cl, Cm, Cn  moments about body x, y, z, over qbar*S*b, qbar*S*c, qbar*S*b
+- CX, CY, CZ: forces along body x (forward), y (right), z (down), over qbar S;
+- Cl, Cm, Cn: moments about body x, y, z, over qbar S b, qbar S c, qbar S b.
 
 Every field is a numpy array (or float) with any leading batch shape; all of them broadcast
 together.  The simulator, trim and linearisation never know which model they run.
@@ -22,8 +22,27 @@ from numpy.typing import ArrayLike
 
 @dataclass(frozen=True)
 class Reference:
-    """Reference area S [m^2], span b [m], chord c [m], moment reference point [m] (body axes
-    relative to the same origin as the CG: x forward, y right, z down)."""
+    """The reference geometry of the coefficients.
+
+    Parameters
+    ----------
+    area : float
+        Reference area S [m^2].
+    span : float
+        Reference span b [m] (of Cl and Cn).
+    chord : float
+        Reference chord c [m] (of Cm).
+    point : tuple of 3 float, optional
+        Moment reference point [m], body axes relative to the same origin as the CG (x forward,
+        y right, z down).
+
+    Examples
+    --------
+    >>> from flightdyn.aero.base import Reference
+    >>> ref = Reference(area=17.09, span=10.18, chord=1.74)
+    >>> ref.point
+    (0.0, 0.0, 0.0)
+    """
 
     area: float
     span: float
@@ -33,7 +52,37 @@ class Reference:
 
 @dataclass(frozen=True)
 class FlowState:
-    """Air-relative flow seen by the aircraft (SI; angles in rad, rates in rad/s, body axes)."""
+    """The air-relative flow seen by the aircraft (SI; body axes).
+
+    Every field is a float or an array; arrays of any shape broadcast together (a batch of
+    flow states).
+
+    Parameters
+    ----------
+    V : array_like
+        True airspeed [m/s].
+    alpha, beta : array_like
+        Angle of attack and sideslip [rad].
+    p, q, r : array_like, optional
+        Body roll, pitch and yaw rates relative to the air [rad/s].
+    alpha_dot, beta_dot : array_like, optional
+        Rates of alpha and beta [rad/s].
+    mach : array_like, optional
+        Mach number.
+    rho : array_like, optional
+        Air density [kg/m^3]; the ISA sea-level value by default.
+    config : mapping of str to array_like, optional
+        Configuration (morphing) variables by name, e.g. sweep angles [rad]; empty for a
+        rigid aircraft.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.aero.base import FlowState
+    >>> flow = FlowState(V=50.0, alpha=np.radians([0.0, 2.0, 4.0]), beta=0.0)
+    >>> flow.rho
+    1.225
+    """
 
     V: ArrayLike
     alpha: ArrayLike
@@ -51,7 +100,15 @@ class FlowState:
 
 @dataclass(frozen=True)
 class AeroCoefficients:
-    """Body-axis force and moment coefficients about the model's reference point."""
+    """Body-axis force and moment coefficients about the model's reference point.
+
+    Parameters
+    ----------
+    CX, CY, CZ : ndarray
+        Force coefficients along body x (forward), y (right), z (down), over qbar S.
+    Cl, Cm, Cn : ndarray
+        Moment coefficients about body x, y, z, over qbar S b, qbar S c and qbar S b.
+    """
 
     CX: np.ndarray
     CY: np.ndarray
@@ -61,7 +118,19 @@ class AeroCoefficients:
     Cn: np.ndarray
 
     def as_array(self) -> np.ndarray:
-        """Stack as (..., 6) in the order CX, CY, CZ, Cl, Cm, Cn."""
+        """The six coefficients stacked on a last axis.
+
+        Returns
+        -------
+        ndarray
+            Shape (..., 6), in the order CX, CY, CZ, Cl, Cm, Cn (the fields broadcast together).
+
+        Examples
+        --------
+        >>> from flightdyn.aero.base import AeroCoefficients
+        >>> AeroCoefficients(0.0, 0.0, -0.4, 0.0, 0.01, 0.0).as_array()
+        array([ 0.  ,  0.  , -0.4 ,  0.  ,  0.01,  0.  ])
+        """
         return np.stack(np.broadcast_arrays(self.CX, self.CY, self.CZ, self.Cl, self.Cm, self.Cn), axis=-1)
 
 
@@ -71,7 +140,9 @@ class AeroModel(Protocol):
 
     ``reference`` and :meth:`coefficients` are required.  The other members are optional: a
     model that leaves one out has the default of :class:`AeroModelBase` (read them with
-    :func:`aero_member`), and the package's own models derive from that class.
+    :func:`aero_member`), and the package's own models derive from that class.  Compiled
+    models also answer ``pack(ctx)``, their parameters as the engine's flat arrays
+    (docs/architecture.md, "Protocols").
 
     Attributes
     ----------
@@ -91,7 +162,20 @@ class AeroModel(Protocol):
     a_stall_pos: float
 
     def coefficients(self, flow: FlowState, controls: Mapping[str, ArrayLike]) -> AeroCoefficients:
-        """Body-axis coefficients at ``flow`` with control deflections ``controls`` [rad]."""
+        """The body-axis coefficients of a flow state.
+
+        Parameters
+        ----------
+        flow : FlowState
+            The air-relative flow (any batch shape).
+        controls : mapping of str to array_like
+            Control deflections by name [rad] (the throttle as a fraction).
+
+        Returns
+        -------
+        AeroCoefficients
+            CX ... Cn about ``reference.point``, broadcast to the flow's shape.
+        """
         ...
 
     def config_ranges(self) -> Mapping[str, tuple[float, float]] | None:
