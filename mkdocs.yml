@@ -9,7 +9,7 @@ theme:
   navigation_depth: 3
   collapse_navigation: true
 hooks:
-  - docs/hooks/sphinx_roles.py
+  - docs/hooks/api_links.py
 exclude_docs: |
   hooks/
 plugins:
@@ -47,6 +47,7 @@ nav:
       - Missions: missions.md
       - Scale: scale.md
       - Real time and JSBSim export: realtime.md
+      - Turbulence: turbulence.md
       - References: references.md
   - Validation:
       - Core engine: validation/core.md

@@ -1,64 +1,10 @@
 """Atmospheric turbulence: the Dryden and von Karman forms of MIL-F-8785C and MIL-HDBK-1797.
 
-Continuous random turbulence is a stationary Gaussian velocity field of the air, frozen in
-space (Taylor's hypothesis): the airplane flies through it at its airspeed V, so a spatial
-frequency Omega [rad/m] is felt at the circular frequency omega = Omega V.  Each of the
-three components u_g (longitudinal), v_g (lateral) and w_g (vertical) has an intensity
-sigma [m/s] and a scale length L [m], and the one-sided spectra of MIL-F-8785C, sec. 3.7.2
-(*Flying Qualities of Piloted Airplanes*, U.S. Department of Defense, 1980), with
-sigma^2 = int_0^inf Phi(Omega) dOmega, are
-
-    Dryden       Phi_u = sigma_u^2 (2 L_u/pi) / (1 + (L_u Omega)^2)
-                 Phi_v = sigma_v^2 (L_v/pi) (1 + 3 (L_v Omega)^2) / (1 + (L_v Omega)^2)^2      (w alike)
-    von Karman   Phi_u = sigma_u^2 (2 L_u/pi) / (1 + (1.339 L_u Omega)^2)^(5/6)
-                 Phi_v = sigma_v^2 (L_v/pi) (1 + 8/3 (1.339 L_v Omega)^2) / (1 + (1.339 L_v Omega)^2)^(11/6)
-
-(MIL-F-8785C's scale lengths, L_v = L_u; MIL-HDBK-1797, *Flying Qualities of Piloted
-Aircraft*, 1997, writes the same spectra with L_v = L_u/2 and 2 L_v in place of L_v.)
-
-Scale lengths and intensities (MIL-F-8785C, sec. 3.7.2.1 and 3.7.2.3, figs. 7, 10 and 11),
-h the altitude above the ground in feet (held at 10 ft and above):
-
-* low altitude, h < 1000 ft: L_w = h, L_u = L_v = h / (0.177 + 0.000823 h)^1.2 [ft];
-  sigma_w = 0.1 W20, sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4, with W20 the
-  wind speed at 20 ft (light 15 kt, moderate 30 kt, severe 45 kt);
-* medium and high altitude, h > 2000 ft: isotropic, L = 1750 ft (Dryden) or 2500 ft (von
-  Karman); sigma from fig. 7, the intensity exceeded with a given probability at each
-  altitude (light 10^-2, moderate 10^-3, severe 10^-5; table :data:`POE_TABLE`);
-* in between, each sigma and L is interpolated linearly in altitude between its values at
-  1000 ft and 2000 ft (MIL-HDBK-1797, sec. 4.9.1).
-
-Realisation.  A record is generated as filtered white noise, before the run, on the time
-grid of the integration: each component is the output of a forming filter H(s) driven by
-white noise of intensity pi (so that its one-sided spectrum is |H(j omega)|^2 = Phi(omega/V)/V).
-The filter's state-space model is discretised exactly (the transition matrix and the noise
-covariance over one step, Van Loan, *Computing integrals involving the matrix exponential*,
-IEEE Trans. Automatic Control 23(3), 1978), and the first state is drawn from the
-stationary covariance (the Lyapunov equation), so the samples have exactly the filter's
-statistics from t = 0 on.  The Dryden filters are exact:
-
-    H_u = sigma_u sqrt(2 L_u/(pi V)) / (1 + T_u s),   H_v = sigma_v sqrt(L_v/(pi V)) (1 + sqrt(3) T_v s) / (1 + T_v s)^2
-
-(T = L/V); the von Karman spectra are irrational and use the rational approximations of
-MIL-HDBK-1797 (sec. 4.9.1, written here with MIL-F-8785C's L_v):
-
-    H_u = sigma_u sqrt(2 L_u/(pi V)) (1 + 0.25 T_u s) / (1 + 1.357 T_u s + 0.1987 T_u^2 s^2)
-    H_v = sigma_v sqrt(L_v/(pi V)) (1 + 2.7478 T_v s + 0.3398 T_v^2 s^2)
-                                   / (1 + 2.9958 T_v s + 1.9754 T_v^2 s^2 + 0.1539 T_v^3 s^3)
-
-whose spectra are within 5 % of the von Karman forms for L omega/V up to 10 (3.3 % for u,
-4.5 % for v and w) and then fall off as omega^-2 instead of omega^-5/3; the missing tail makes their variance 0.969 sigma_u^2
-and 0.962 sigma_v^2 (:func:`filter_variance`; the filters are used as published, not
-rescaled).  The simulator interpolates the record linearly in time (its rate, the slope,
-enters the exact alpha-dot).
-
-Assumptions (stated, as MIL-F-8785C makes them): frozen turbulence; the scale lengths and
-intensities are those of the start of the run (the altitude and airspeed of the trim) and
-are held for the whole record; the components are taken along the axes of the initial
-flight path (u_g along the horizontal air-relative track, v_g to its right, w_g down) and
-held fixed in the earth frame; the airplane is small against the scale lengths (the gust
-is felt at the cg; no rotational gust components p_g, q_g, r_g).  The ground is at
-altitude 0 (flightdyn's flat earth).
+A :class:`Turbulence` describes it (model, intensity, seed); the simulator realises it at
+the start of a run as a :class:`TurbulenceRecord`, filtered white noise with the spectra of
+MIL-F-8785C (*Flying Qualities of Piloted Airplanes*, 1980, sec. 3.7.2) on the run's time
+grid.  The spectra, the scale lengths and intensities, the forming filters and the
+assumptions are in docs/turbulence.md.
 """
 from __future__ import annotations
 
@@ -111,9 +57,31 @@ def _model_name(model: str) -> str:
 
 
 def high_altitude_intensity(altitude: float, probability: float) -> float:
-    """sigma [m/s] of MIL-F-8785C fig. 7 at ``altitude`` [m] for a probability of exceedance
-    among :data:`PROBABILITIES` (linear in altitude between the tabulated points, held
-    outside them)."""
+    """The medium/high-altitude intensity of MIL-F-8785C fig. 7.
+
+    Parameters
+    ----------
+    altitude : float
+        Altitude above the ground [m].
+    probability : float
+        Probability of exceedance, one of :data:`PROBABILITIES`.
+
+    Returns
+    -------
+    float
+        sigma [m/s], linear in altitude between the tabulated points, held outside them.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a probability that is not one of fig. 7's curves.
+
+    Examples
+    --------
+    >>> from flightdyn.turbulence import high_altitude_intensity
+    >>> round(high_altitude_intensity(3750 * 0.3048, 1e-3), 3)       # 10.6 ft/s
+    3.231
+    """
     k = _probability_index(probability)
     h_ft = float(altitude) / FT
     return float(np.interp(h_ft, POE_ALTITUDES_FT, POE_TABLE[k])) * FT
@@ -131,8 +99,21 @@ def _probability_index(probability: float) -> int:
 
 @dataclass(frozen=True)
 class TurbulenceParameters:
-    """Intensities ``sigma`` (u, v, w) [m/s] and scale lengths ``scale`` (u, v, w) [m] of one
-    flight condition, with the ``speed`` [m/s] and ``altitude`` [m] they were taken at."""
+    """The intensities and scale lengths of one flight condition.
+
+    Parameters
+    ----------
+    model : str
+        ``'dryden'`` or ``'von-karman'``.
+    sigma : tuple of 3 float
+        Intensities of u, v, w [m/s].
+    scale : tuple of 3 float
+        Scale lengths of u, v, w [m].
+    speed : float
+        The airspeed they were taken at [m/s].
+    altitude : float
+        The altitude they were taken at [m].
+    """
 
     model: str
     sigma: tuple[float, float, float]
@@ -141,15 +122,50 @@ class TurbulenceParameters:
     altitude: float
 
     def time_constants(self) -> tuple[float, float, float]:
-        """T = L/V [s] of the three components."""
+        """The time constants T = L/V of the three components.
+
+        Returns
+        -------
+        tuple of 3 float
+            [s].
+        """
         return tuple(L / self.speed for L in self.scale)
 
 
 def scales_and_intensities(model: str, altitude: float, *, wind_20ft: float | None = None,
                            probability: float | None = None) -> tuple[tuple, tuple]:
-    """(sigma_u, sigma_v, sigma_w) [m/s] and (L_u, L_v, L_w) [m] of MIL-F-8785C at ``altitude``
-    [m above the ground] (module docstring).  ``wind_20ft`` [m/s] is needed below 2000 ft,
-    ``probability`` above 1000 ft."""
+    """The intensities and scale lengths of MIL-F-8785C at an altitude (docs/turbulence.md).
+
+    Parameters
+    ----------
+    model : {'dryden', 'von-karman'}
+        The model (its high-altitude scale length).
+    altitude : float
+        Altitude above the ground [m].
+    wind_20ft : float, optional
+        Wind speed at 20 ft [m/s]; needed below 2000 ft.
+    probability : float, optional
+        Probability of exceedance (one of :data:`PROBABILITIES`); needed above 1000 ft.
+
+    Returns
+    -------
+    sigma : tuple of 3 float
+        (sigma_u, sigma_v, sigma_w) [m/s].
+    scale : tuple of 3 float
+        (L_u, L_v, L_w) [m].
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For an unknown model, or a value the altitude needs that is missing.
+
+    Examples
+    --------
+    >>> from flightdyn.turbulence import scales_and_intensities
+    >>> sigma, scale = scales_and_intensities("dryden", 100 * 0.3048, wind_20ft=15.43)
+    >>> [round(s, 3) for s in sigma], [round(L, 1) for L in scale]
+    ([2.648, 2.648, 1.543], [154.0, 154.0, 30.5])
+    """
     model = _model_name(model)
     h = max(float(altitude) / FT, MIN_ALTITUDE_FT)
 
@@ -189,8 +205,36 @@ def scales_and_intensities(model: str, altitude: float, *, wind_20ft: float | No
 
 # ------------------------------------------------------------------------------ spectra and filters
 def spectrum(model: str, component: str, omega, sigma: float, scale: float, speed: float) -> np.ndarray:
-    """The one-sided temporal spectrum Phi(omega) = Phi(Omega = omega/V)/V [(m/s)^2 s/rad] of
-    MIL-F-8785C (module docstring), closed form; sigma^2 = int_0^inf Phi d omega."""
+    """The one-sided temporal spectrum Phi(omega) = Phi(Omega = omega/V)/V of MIL-F-8785C, closed form.
+
+    sigma^2 = int_0^inf Phi d omega (docs/turbulence.md, "Spectra").
+
+    Parameters
+    ----------
+    model : {'dryden', 'von-karman'}
+        The model.
+    component : {'u', 'v', 'w'}
+        The component (w has the spectrum of v).
+    sigma : float
+        Its intensity [m/s].
+    scale : float
+        Its scale length [m].
+    omega : array_like
+        Circular frequency [rad/s].
+    speed : float
+        The airspeed [m/s].
+
+    Returns
+    -------
+    ndarray
+        Phi(omega) [(m/s)^2 s/rad].
+
+    Examples
+    --------
+    >>> from flightdyn.turbulence import spectrum
+    >>> round(float(spectrum("dryden", "u", 0.0, 2.0, 533.4, 60.0)), 4)      # 2 sigma^2 L / (pi V)
+    22.6382
+    """
     model = _model_name(model)
     x = np.asarray(omega, dtype=float) * scale / speed
     if model == "dryden":
@@ -208,9 +252,42 @@ def spectrum(model: str, component: str, omega, sigma: float, scale: float, spee
 
 
 def forming_filter(model: str, component: str, sigma: float, scale: float, speed: float):
-    """(numerator, denominator) coefficients in s (highest power first) of the forming filter
-    H(s) whose output, for white noise of intensity :data:`NOISE_INTENSITY`, has the one-sided
-    spectrum |H(j omega)|^2: exact for Dryden, MIL-HDBK-1797's approximation for von Karman."""
+    """The forming filter H(s) of a component (docs/turbulence.md, "Realisation").
+
+    Its output, for white noise of intensity :data:`NOISE_INTENSITY`, has the one-sided
+    spectrum |H(j omega)|^2: exactly the spectrum for Dryden, MIL-HDBK-1797's approximation
+    for von Karman.
+
+    Parameters
+    ----------
+    model : {'dryden', 'von-karman'}
+        The model.
+    component : {'u', 'v', 'w'}
+        The component (w has the spectrum of v).
+    sigma : float
+        Its intensity [m/s].
+    scale : float
+        Its scale length [m].
+    speed : float
+        The airspeed [m/s].
+
+    Returns
+    -------
+    num, den : ndarray
+        Coefficients in s, highest power first.
+
+    Raises
+    ------
+    ValueError
+        For another component.
+
+    Examples
+    --------
+    >>> from flightdyn.turbulence import forming_filter
+    >>> num, den = forming_filter("dryden", "u", 1.0, 100.0, 50.0)      # T = L/V = 2 s
+    >>> den.tolist()
+    [2.0, 1.0]
+    """
     model = _model_name(model)
     T = scale / speed
     if component not in COMPONENTS:
@@ -227,7 +304,36 @@ def forming_filter(model: str, component: str, sigma: float, scale: float, speed
 
 
 def filter_spectrum(model: str, component: str, omega, sigma: float, scale: float, speed: float) -> np.ndarray:
-    """|H(j omega)|^2 of :func:`forming_filter`: the spectrum a realised record has."""
+    """|H(j omega)|^2 of :func:`forming_filter`: the spectrum a realised record has.
+
+    Parameters
+    ----------
+    model : {'dryden', 'von-karman'}
+        The model.
+    component : {'u', 'v', 'w'}
+        The component (w has the spectrum of v).
+    sigma : float
+        Its intensity [m/s].
+    scale : float
+        Its scale length [m].
+    omega : array_like
+        Circular frequency [rad/s].
+    speed : float
+        The airspeed [m/s].
+
+    Returns
+    -------
+    ndarray
+        [(m/s)^2 s/rad].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.turbulence import filter_spectrum, spectrum
+    >>> w = np.array([0.01, 0.1, 1.0])
+    >>> bool(np.allclose(filter_spectrum("dryden", "v", w, 2.0, 500.0, 60.0), spectrum("dryden", "v", w, 2.0, 500.0, 60.0)))
+    True
+    """
     num, den = forming_filter(model, component, sigma, scale, speed)
     s = 1j * np.asarray(omega, dtype=float)
     return np.abs(np.polyval(num, s) / np.polyval(den, s)) ** 2
@@ -240,8 +346,33 @@ def _state_space(num, den):
 
 
 def filter_variance(model: str, component: str, sigma: float, scale: float, speed: float) -> float:
-    """Variance of the forming filter's output (C P C^T, P the stationary state covariance):
-    sigma^2 for Dryden; 0.969 sigma_u^2 and 0.962 sigma_v^2 for the von Karman approximations."""
+    """The variance of the forming filter's output, C P C^T (P the stationary state covariance).
+
+    Parameters
+    ----------
+    model : {'dryden', 'von-karman'}
+        The model.
+    component : {'u', 'v', 'w'}
+        The component (w has the spectrum of v).
+    sigma : float
+        Its intensity [m/s].
+    scale : float
+        Its scale length [m].
+    speed : float
+        The airspeed [m/s].
+
+    Returns
+    -------
+    float
+        [(m/s)^2]: sigma^2 for Dryden; 0.969 sigma_u^2 and 0.962 sigma_v^2 for the von
+        Karman approximations.
+
+    Examples
+    --------
+    >>> from flightdyn.turbulence import filter_variance
+    >>> round(filter_variance("dryden", "w", 1.0, 500.0, 60.0), 9), round(filter_variance("von-karman", "u", 1.0, 500.0, 60.0), 3)
+    (1.0, 0.969)
+    """
     from scipy.linalg import solve_continuous_lyapunov
     A, B, C, _ = _state_space(*forming_filter(model, component, sigma, scale, speed))
     P = solve_continuous_lyapunov(A, -NOISE_INTENSITY * (B @ B.T))
@@ -255,8 +386,43 @@ def _psd_sqrt(S):
 
 def sample_filter(model: str, component: str, sigma: float, scale: float, speed: float, dt: float, n: int,
                   rng: np.random.Generator) -> np.ndarray:
-    """n samples, dt apart, of the stationary output of the forming filter (exactly
-    discretised, first state from the stationary covariance; module docstring)."""
+    """Samples of the stationary output of the forming filter.
+
+    Exactly discretised, the first state from the stationary covariance
+    (docs/turbulence.md, "Realisation").
+
+    Parameters
+    ----------
+    model : {'dryden', 'von-karman'}
+        The model.
+    component : {'u', 'v', 'w'}
+        The component (w has the spectrum of v).
+    sigma : float
+        Its intensity [m/s].
+    scale : float
+        Its scale length [m].
+    speed : float
+        The airspeed [m/s].
+    dt : float
+        Sample interval [s].
+    n : int
+        Number of samples.
+    rng : numpy.random.Generator
+        The random stream.
+
+    Returns
+    -------
+    ndarray
+        (n,) the component at t = k dt [m/s].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.turbulence import sample_filter
+    >>> x = sample_filter("dryden", "w", 2.0, 500.0, 60.0, 0.1, 200000, np.random.default_rng(0))
+    >>> round(float(x.std()), 1)
+    2.0
+    """
     from scipy.linalg import expm, schur, solve_continuous_lyapunov
     from scipy.signal import lfilter
     if sigma == 0.0:
@@ -293,16 +459,36 @@ def sample_filter(model: str, component: str, sigma: float, scale: float, speed:
 # ------------------------------------------------------------------------------ the description
 @dataclass(frozen=True)
 class Turbulence:
-    """Continuous turbulence of MIL-F-8785C / MIL-HDBK-1797 (module docstring): a description,
-    realised by :func:`flightdyn.simulation.simulate` at the start of each run (frozen at the
-    trim's altitude and airspeed) or by :meth:`realise`.
+    """Continuous turbulence of MIL-F-8785C / MIL-HDBK-1797 (docs/turbulence.md), as a description.
 
-    ``model``: ``"dryden"`` or ``"von-karman"``.  Give either ``intensity`` (``"light"``,
-    ``"moderate"``, ``"severe"``: the wind at 20 ft and the probability of exceedance
-    together) or ``probability`` (of exceedance, one of :data:`PROBABILITIES`, for the
-    medium/high-altitude intensity) and/or ``wind_20ft`` [m/s] (the low-altitude model).
-    ``seed``: the same seed gives the same record.
+    Realised by :func:`flightdyn.simulation.simulate` at the start of each run (frozen at the
+    trim's altitude and airspeed) or by :meth:`realise`.  Give either ``intensity`` or
+    ``probability`` and/or ``wind_20ft``.
 
+    Parameters
+    ----------
+    model : {'dryden', 'von-karman'}, optional
+        The spectra.
+    intensity : {'light', 'moderate', 'severe'}, optional
+        The wind at 20 ft and the probability of exceedance together (15 kt and 1e-2, 30 kt
+        and 1e-3, 45 kt and 1e-5).
+    probability : float, optional
+        Probability of exceedance, one of :data:`PROBABILITIES` (the medium/high-altitude
+        intensity).
+    wind_20ft : float, optional
+        Wind speed at 20 ft [m/s] (the low-altitude model).
+    seed : int, optional
+        The same seed gives the same record.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For an unknown model or intensity, an intensity together with a probability or a
+        wind, neither, or a negative seed.
+
+    Examples
+    --------
+    >>> from flightdyn.turbulence import Turbulence
     >>> t = Turbulence("dryden", intensity="moderate", seed=1)
     >>> p = t.parameters(speed=60.0, altitude=3000.0)
     >>> [round(s, 2) for s in p.sigma], [round(L, 1) for L in p.scale]
@@ -343,6 +529,7 @@ class Turbulence:
 
     @property
     def realised(self) -> bool:
+        """False: a description, not yet a record."""
         return False
 
     def _w20_and_probability(self):
@@ -351,7 +538,19 @@ class Turbulence:
         return self.wind_20ft, self.probability
 
     def parameters(self, speed: float, altitude: float) -> TurbulenceParameters:
-        """Intensities and scale lengths at ``altitude`` [m] for the airspeed ``speed`` [m/s]."""
+        """The intensities and scale lengths of a flight condition.
+
+        Parameters
+        ----------
+        speed : float
+            Airspeed [m/s], positive.
+        altitude : float
+            Altitude above the ground [m].
+
+        Returns
+        -------
+        TurbulenceParameters
+        """
         if not (math.isfinite(speed) and speed > 0):
             raise InputError(field="turbulence", value=speed, expected="a positive airspeed to fly through it")
         w20, prob = self._w20_and_probability()
@@ -360,10 +559,35 @@ class Turbulence:
 
     def realise(self, speed: float, altitude: float, duration: float, dt: float,
                 heading: float = 0.0) -> TurbulenceRecord:
-        """A record from t = 0 to past ``duration`` [s] on a grid of ``dt`` [s], for flight at
-        ``speed`` [m/s] and ``altitude`` [m] along ``heading`` [rad] (the direction of u_g).
+        """A record of this turbulence for a flight condition.
+
         Each component has its own random stream from ``seed``: a longer record starts with
-        the samples of a shorter one (same speed, altitude and dt)."""
+        the samples of a shorter one (same speed, altitude and dt).
+
+        Parameters
+        ----------
+        speed : float
+            Airspeed [m/s].
+        altitude : float
+            Altitude above the ground [m].
+        duration : float
+            The record covers t = 0 to past ``duration`` [s].
+        dt : float
+            Its time step [s].
+        heading : float, optional
+            The direction of u_g [rad] (0: north).
+
+        Returns
+        -------
+        TurbulenceRecord
+
+        Examples
+        --------
+        >>> from flightdyn.turbulence import Turbulence
+        >>> rec = Turbulence("dryden", intensity="light", seed=3).realise(50.0, 300.0, 10.0, 0.01)
+        >>> rec.components.shape, rec.end >= 10.0
+        ((1002, 3), True)
+        """
         if not (dt > 0 and duration > 0):
             raise InputError(field="turbulence", value={"duration": duration, "dt": dt},
                              expected="a positive duration and step")
@@ -378,9 +602,23 @@ class Turbulence:
 
 @dataclass(frozen=True, eq=False)
 class TurbulenceRecord:
-    """A realised turbulence record: ``components`` (n, 3) = u_g, v_g, w_g [m/s] along the
-    turbulence axes (u_g along ``heading``, v_g to its right, w_g down) at t = k dt; the
-    simulator interpolates it linearly in time and adds it to the steady wind (NED)."""
+    """A realised turbulence record; the simulator interpolates it linearly in time and adds
+    it to the steady wind (NED).
+
+    Parameters
+    ----------
+    dt : float
+        Time step [s]; sample k is at t = k dt.
+    components : ndarray
+        (n, 3) u_g, v_g, w_g [m/s] along the turbulence axes (u_g along ``heading``, v_g to
+        its right, w_g down).
+    heading : float, optional
+        The direction of u_g [rad].
+    parameters : TurbulenceParameters, optional
+        The intensities and scale lengths it was realised with.
+    spec : Turbulence, optional
+        The description it was realised from.
+    """
 
     dt: float
     components: np.ndarray
@@ -391,14 +629,17 @@ class TurbulenceRecord:
 
     @property
     def realised(self) -> bool:
+        """True: a record."""
         return True
 
     @property
     def t(self) -> np.ndarray:
+        """(n,) the sample times [s]."""
         return np.arange(self.components.shape[0]) * self.dt
 
     @property
     def end(self) -> float:
+        """The time of the last sample [s]."""
         return (self.components.shape[0] - 1) * self.dt
 
     @property
@@ -409,7 +650,17 @@ class TurbulenceRecord:
         return np.column_stack([c * u - s * v, s * u + c * v, w])
 
     def pack(self, tables) -> int:
-        """Add the NED record to a :class:`flightdyn.engine.pack.TableStore`; its table id."""
+        """Add the NED record to the engine's tables.
+
+        Parameters
+        ----------
+        tables : flightdyn.engine.pack.TableStore
+
+        Returns
+        -------
+        int
+            Its table id.
+        """
         return tables.add([self.t], self.ned)
 
     def _arrays(self):
@@ -421,8 +672,18 @@ class TurbulenceRecord:
         return self._cache["arrays"]
 
     def sample(self, t) -> tuple[np.ndarray, np.ndarray]:
-        """(velocity, rate) NED at the times ``t`` (any shape): (..., 3) each, with the kernel
-        the simulator runs (linear in time, held outside the record)."""
+        """The air velocity and its rate at some times, with the kernel the simulator runs.
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s], any shape.
+
+        Returns
+        -------
+        velocity, rate : ndarray
+            (..., 3) each, NED [m/s] and [m/s^2]; linear in time, held outside the record.
+        """
         from .engine.models import turbulence_batch
         tid, TG, TI, TV = self._arrays()
         ts = np.asarray(t, dtype=float)
@@ -436,13 +697,36 @@ class TurbulenceRecord:
         return self.sample(t)[0]
 
     def rate(self, t) -> np.ndarray:
+        """(..., 3) the rate of the air velocity at the times ``t`` [m/s^2], NED."""
         return self.sample(t)[1]
 
 
 def realise_for_run(env, x0, duration: float, dt: float):
-    """``env`` with its turbulence description realised for a run from the state ``x0``: at
-    the airspeed and altitude of x0 (frozen turbulence), along its air-relative track.  An
-    environment without turbulence, or with a record already, is returned as it is."""
+    """An environment with its turbulence description realised for a run.
+
+    Parameters
+    ----------
+    env : flightdyn.dynamics.Environment
+        The environment.
+    x0 : array_like
+        The initial state (13,): the record is realised at its airspeed and altitude
+        (frozen turbulence), along its air-relative track.
+    duration : float
+        The run's length [s].
+    dt : float
+        Its time step [s].
+
+    Returns
+    -------
+    flightdyn.dynamics.Environment
+        ``env`` with a :class:`TurbulenceRecord`; one without turbulence, or with a record
+        already, as it is.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        If a given record is shorter than the run.
+    """
     from dataclasses import replace
 
     from .frames import quat_to_dcm, quat_to_euler
