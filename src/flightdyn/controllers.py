@@ -24,7 +24,7 @@ loop): t, north, east, altitude, u, v, w, p, q, r, phi, theta, psi, V, alpha, be
 mach, h_dot, phi_dot, theta_dot, psi_dot, north_dot, east_dot, gamma, the aircraft's
 configuration variables, and the outputs of earlier filters.  ``psi`` wraps at +/-180 deg.
 
-File form (scenario)::
+File form (scenario):
 
     controllers:
       - {type: pid, measure: theta, setpoint: 5 deg, control: elevator, kp: -2.0, ki: -0.5, kd: -0.3}
@@ -45,9 +45,29 @@ from .errors import InputError
 
 @dataclass(frozen=True)
 class GainSchedule:
-    """Gains as a function of the signal ``variable``: ``gains[k]`` at ``points[k]``,
-    interpolated linearly (held beyond the ends) or, with ``interpolation='step'``, the set of
-    the last point at or below the signal's value (a switch)."""
+    """A block's gains as a function of a bus signal.
+
+    Parameters
+    ----------
+    variable : str
+        The signal scheduled on (a flight condition, a configuration variable, ``t``).
+    points : tuple of float
+        Increasing values of the signal [SI].
+    gains : ndarray
+        ``gains[k]`` the gain set at ``points[k]``: (n_points, 3) kp, ki, kd for a
+        :class:`PID`, (n_points, n_controls, n_states + n_integrators) for a
+        :class:`StateFeedback`, (n_points, n_gains) for a :class:`LinearSystem`.
+    interpolation : {'linear', 'step'}, optional
+        Linear between the points (held beyond the ends), or the set of the last point at or
+        below the signal's value (a switch).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.controllers import PID, GainSchedule
+    >>> sched = GainSchedule("V", (40.0, 60.0), np.array([[-3.0, -1.0, -0.5], [-1.5, -0.5, -0.25]]))
+    >>> pitch = PID("theta", "elevator", setpoint=0.05, schedule=sched)
+    """
 
     variable: str
     points: tuple[float, ...]
@@ -57,7 +77,15 @@ class GainSchedule:
 
 @dataclass(frozen=True)
 class Integrator:
-    """An integral state xi_dot = setpoint - measure (setpoint None: the initial value)."""
+    """An integral state of a :class:`StateFeedback`, xi_dot = setpoint - measure.
+
+    Parameters
+    ----------
+    measure : str
+        The bus signal.
+    setpoint : float or None, optional
+        [SI]; None: the signal's initial value.
+    """
 
     measure: str
     setpoint: float | None = None
@@ -65,6 +93,43 @@ class Integrator:
 
 @dataclass(frozen=True)
 class PID:
+    """A PID loop: ``u = u_trim + kp e + ki int(e) dt + kd de/dt``, ``e = setpoint - measure``.
+
+    Output limits with anti-windup by conditional integration (Astrom & Hagglund, *Advanced
+    PID Control*, 2006, sec. 3.5).  de/dt is the exact kinematic rate of the measure where the
+    state gives one (altitude, north, east and the Euler angles), else the rate of a
+    first-order filter of e.
+
+    Parameters
+    ----------
+    measure : str
+        The bus signal measured (module docstring).
+    control : str
+        The control it moves.
+    kp, ki, kd : float, optional
+        Gains in SI units (radians for angles): control per unit of e, of e s, of e/s.
+    setpoint : float or None, optional
+        [SI]; None: the measure's initial value.
+    output_min, output_max : float or None, optional
+        Absolute control values; None: the control's limits.
+    derivative_filter : float, optional
+        Time constant [s] of the filter of e, when the measure has no exact rate.
+    schedule : GainSchedule or None, optional
+        Gains (n_points, 3), kp ki kd, over a signal.
+    name : str, optional
+        A label (of its states in a history).
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.controllers import PID
+    >>> pitch = PID("theta", "elevator", kp=-2.0, ki=-1.0, kd=-0.5, setpoint=0.05)     # hold 2.9 deg
+    >>> res = fd.simulate(fd.load_aircraft("navion"), duration=60.0, trim={"speed": 53.64, "altitude": 1000.0},
+    ...                   controllers=[pitch], output_rate=10.0)
+    >>> round(float(res.history["theta"][-1]), 3)
+    0.05
+    """
+
     measure: str
     control: str
     kp: float = 0.0
@@ -78,11 +143,35 @@ class PID:
     name: str = ""
 
     def n_states(self) -> int:
+        """The number of states the block adds to the aircraft's 13 (the integral and the derivative filter)."""
         return 2
 
 
 @dataclass(frozen=True)
 class StateFeedback:
+    """State feedback with integral action: ``u = u_trim - K [x - x_ref; xi]``, ``xi_dot = setpoint - measure``.
+
+    An LQR design (:func:`flightdyn.analysis.control_design.lqr` gives ``K`` and the block
+    directly).
+
+    Parameters
+    ----------
+    states : tuple of str
+        The bus signals fed back (x).
+    controls : tuple of str
+        The controls it moves (u).
+    K : ndarray
+        (n_controls, n_states + n_integrators) gains [SI].
+    integrators : tuple of Integrator, optional
+        The integral states (xi).
+    reference : mapping of str to float, optional
+        x_ref by state; the initial values by default.
+    schedule : GainSchedule or None, optional
+        Gains (n_points, n_controls, n_states + n_integrators) over a signal.
+    name : str, optional
+        A label (of its states in a history).
+    """
+
     states: tuple[str, ...]
     controls: tuple[str, ...]
     K: np.ndarray                              # (n_controls, n_states + n_integrators)
@@ -92,26 +181,49 @@ class StateFeedback:
     name: str = ""
 
     def n_states(self) -> int:
+        """The number of states the block adds to the aircraft's 13 (one per integrator)."""
         return len(self.integrators)
 
 
 @dataclass(frozen=True)
 class FirstOrderFilter:
+    """A first-order lag ``y_dot = (input - y)/tau``, its output a new bus signal.
+
+    Later blocks may measure it (a sensor lag, a washout's low-pass part); it starts at its
+    input's initial value.
+
+    Parameters
+    ----------
+    input : str
+        The bus signal filtered.
+    output : str
+        The name of the new signal.
+    tau : float
+        Time constant [s].
+    name : str, optional
+        A label.
+
+    Examples
+    --------
+    >>> from flightdyn.controllers import PID, FirstOrderFilter
+    >>> blocks = [FirstOrderFilter("q", "q_f", 0.05), PID("q_f", "elevator", kp=-0.5, setpoint=0.0)]
+    """
+
     input: str
     output: str
     tau: float
     name: str = ""
 
     def n_states(self) -> int:
+        """The number of states the block adds to the aircraft's 13 (its output)."""
         return 1
 
 
 @dataclass(frozen=True)
 class LinearSystem:
-    """A linear time-invariant controller (python-control's state-space form)::
+    """A linear time-invariant controller (python-control's state-space form).
 
-        xc_dot = A xc + B (y - y_ref),     u += C xc + D (y - y_ref) + u_bias
-
+    xc_dot = A xc + B (y - y_ref) and u += C xc + D (y - y_ref) + u_bias,
     with ``y`` the bus signals ``inputs``, ``u`` the ``controls`` (added to their trim and
     open-loop values), ``xc`` the controller's own ``n`` states (starting at zero).
     ``reference`` (y_ref; default: the inputs' initial values) and ``bias`` (u_bias; default
@@ -121,6 +233,33 @@ class LinearSystem:
     :meth:`scheduled`).  This is how a designed loop (an LQR tracker with its filters and
     feedforwards, trim re-referencing per configuration) flies on the compiled engine.
     No anti-windup: keep the loop inside the control limits.
+
+    Parameters
+    ----------
+    inputs : tuple of str
+        The bus signals y.
+    controls : tuple of str
+        The controls u.
+    A, B, C, D : ndarray
+        (n, n), (n, m), (p, n), (p, m) with m inputs and p controls.
+    reference : mapping of str to float, optional
+        y_ref by input; the initial values by default.
+    bias : mapping of str to float, optional
+        u_bias by control; zero by default.
+    schedule : GainSchedule or None, optional
+        Gain vectors (n_points, n_gains) over a signal (:meth:`scheduled`).
+    state_names : tuple of str, optional
+        Names of the n states (in a history).
+    name : str, optional
+        A label.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.controllers import LinearSystem
+    >>> lag = LinearSystem(("theta",), ("elevator",), A=[[-2.0]], B=[[2.0]], C=[[-1.5]], D=[[0.0]])
+    >>> lag.n_states(), lag.n_gains()
+    (1, 6)
     """
 
     inputs: tuple[str, ...]
@@ -136,23 +275,72 @@ class LinearSystem:
     name: str = ""
 
     def n_states(self) -> int:
+        """The number of controller states n (the size of A)."""
         import math
         return math.isqrt(np.asarray(self.A).size)
 
     def n_gains(self) -> int:
+        """The length of :meth:`gain_vector`: n^2 + n m + p n + p m + m + p."""
         n, m, p = self.n_states(), len(self.inputs), len(self.controls)
         return n * n + n * m + p * n + p * m + m + p
 
     @staticmethod
     def gain_vector(A, B, C, D, y_ref, u_bias) -> np.ndarray:
-        """The flat gain vector of one system (the layout the kernel reads)."""
+        """The flat gain vector of one system (the layout the kernel reads).
+
+        Parameters
+        ----------
+        A, B, C, D : array_like
+            The system matrices.
+        y_ref : array_like
+            (m,) the input references.
+        u_bias : array_like
+            (p,) the control biases.
+
+        Returns
+        -------
+        ndarray
+            ``[A, B, C, D (row-major), y_ref, u_bias]``.
+        """
         return np.concatenate([np.asarray(v, float).ravel() for v in (A, B, C, D, y_ref, u_bias)])
 
     @classmethod
     def scheduled(cls, variable: str, points, systems, *, inputs, controls, interpolation: str = "step",
                   state_names=(), name: str = "") -> "LinearSystem":
-        """A system switched (``interpolation='step'``) or blended (``'linear'``) over the
-        signal ``variable``: ``systems[k] = (A, B, C, D, y_ref, u_bias)`` at ``points[k]``."""
+        """A system switched or blended over a signal.
+
+        Parameters
+        ----------
+        variable : str
+            The bus signal scheduled on.
+        points : sequence of float
+            Its values at the systems.
+        systems : sequence of tuple
+            ``systems[k] = (A, B, C, D, y_ref, u_bias)`` at ``points[k]``, all of one shape.
+        inputs, controls : sequence of str
+            The bus signals y and the controls u.
+        interpolation : {'step', 'linear'}, optional
+            Switched (the system of the last point at or below the signal) or blended.
+        state_names : sequence of str, optional
+            Names of the states.
+        name : str, optional
+            A label.
+
+        Returns
+        -------
+        LinearSystem
+            With the first system's matrices and a :class:`GainSchedule` of all of them.
+
+        Examples
+        --------
+        >>> from flightdyn.controllers import LinearSystem
+        >>> s = LinearSystem.scheduled("V", [40.0, 60.0],
+        ...                            [([[-2.0]], [[2.0]], [[-1.5]], [[0.0]], [0.0], [0.0]),
+        ...                             ([[-2.0]], [[2.0]], [[-1.0]], [[0.0]], [0.0], [0.01])],
+        ...                            inputs=["theta"], controls=["elevator"])
+        >>> s.schedule.gains.shape
+        (2, 6)
+        """
         vecs = np.array([cls.gain_vector(*sys_) for sys_ in systems])
         A, B, C, D, y_ref, u_bias = systems[0]
         return cls(inputs=tuple(inputs), controls=tuple(controls), A=np.asarray(A, float),
@@ -173,7 +361,33 @@ def _finite(v, field_, file):
 
 
 def validate(blocks: Sequence, aircraft, file: str | None = None, field_: str = "controllers") -> None:
-    """Refuse unknown signals or controls, gain matrices of the wrong shape, non-finite gains."""
+    """Check controller blocks against an aircraft before they fly.
+
+    Parameters
+    ----------
+    blocks : sequence of PID, StateFeedback, FirstOrderFilter or LinearSystem
+        The blocks, in the order they run.
+    aircraft : flightdyn.aircraft.Aircraft
+        The aircraft (its controls and configuration variables).
+    file : str, optional
+        The file they come from, for the error message.
+    field_ : str, optional
+        Their field in the file.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For an unknown signal or control, a gain matrix of the wrong shape, non-finite gains.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.controllers import PID, validate
+    >>> validate([PID("theta", "flaps", kp=-1.0)], fd.load_aircraft("navion"))
+    Traceback (most recent call last):
+    ...
+    flightdyn.errors.InputError: ...
+    """
     cfg = tuple(getattr(aircraft, "configuration", {}) or {})
     signals = list(L.BUS_NAMES) + list(cfg)
     for k, b in enumerate(blocks):
@@ -297,10 +511,34 @@ def _check_schedule(s: GainSchedule, shape, signals, where, file):
 
 
 def pack_controllers(blocks, ctx, bus_names, CI, model_of, *, t0, x0, controls0):
-    """Controller arrays for the kernels (engine/control.py) and the initial controller states.
+    """The controller arrays of the kernels (``engine/control.py``) and the initial controller states.
 
-    ``model_of(TG, TI, TV, CI)`` gives a model tuple (without controllers) to evaluate the
-    initial bus with, for the reference values and the filters' initial outputs.
+    Parameters
+    ----------
+    blocks : sequence
+        The controller blocks.
+    ctx : flightdyn.engine.pack.PackContext
+        The packing context of the aircraft.
+    bus_names : sequence of str
+        The signals of the bus before the filters' outputs.
+    CI : ndarray
+        The engine's integer configuration row.
+    model_of : callable
+        ``model_of(TG, TI, TV, CI)``: a model tuple (without controllers) to evaluate the
+        initial bus with, for the reference values and the filters' initial outputs.
+    t0 : float
+        Initial time [s].
+    x0 : ndarray
+        Initial state (13,).
+    controls0 : mapping
+        Initial control values.
+
+    Returns
+    -------
+    tuple
+        ``(KI, KF, KL, bus_names, xc0, state_names, CI)``: the blocks' integer, float and
+        link arrays, every bus signal, the initial controller states and their names, the
+        updated configuration row.
     """
     from .engine.core import bus_batch
     bus_names = list(bus_names)
@@ -418,8 +656,40 @@ def _signal_kind(name: str) -> str:
 
 
 def from_spec(specs: Any, aircraft, file: str | None = None, field_: str = "controllers") -> tuple:
-    """Controller blocks from a scenario file's ``controllers:`` list (units accepted on
-    setpoints, limits and time constants; gains are SI numbers)."""
+    """Controller blocks from a scenario file's ``controllers:`` list (module docstring).
+
+    Units are accepted on setpoints, limits and time constants; gains are SI numbers.
+
+    Parameters
+    ----------
+    specs : list of dict or None
+        The list; None: no controllers.
+    aircraft : flightdyn.aircraft.Aircraft
+        The aircraft (its controls and signals).
+    file : str, optional
+        The file, for the error message.
+    field_ : str, optional
+        The field of the list in the file.
+
+    Returns
+    -------
+    tuple
+        The blocks, validated (:func:`validate`).
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the field: an unknown type or key, a value of the wrong dimension.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.controllers import from_spec
+    >>> (pid,) = from_spec([{"type": "pid", "measure": "V", "setpoint": "176 ft/s", "control": "throttle",
+    ...                      "kp": 0.1, "ki": 0.02}], fd.load_aircraft("navion"))
+    >>> round(pid.setpoint, 4)
+    53.6448
+    """
     if specs is None:
         return ()
     if not isinstance(specs, list):

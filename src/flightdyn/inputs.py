@@ -4,7 +4,7 @@ Each signal is a callable ``signal(t, state) -> value`` [SI: rad for surfaces, f
 throttle].  Signals add: ``Step(1.0, 0.02) + Doublet(5.0, 2.0, 0.03)``.  The simulator clips
 the sum of trim value and signal at the control's limits.
 
-File form (scenario ``inputs:``), one spec or a list of specs (summed) per control::
+File form (scenario ``inputs:``), one spec or a list of specs (summed) per control:
 
     elevator: {type: doublet, start: 1 s, duration: 1 s, amplitude: 2 deg}
     aileron:  [{type: pulse, start: 2 s, duration: 0.5 s, amplitude: 5 deg},
@@ -25,6 +25,19 @@ from .units import describe, to_si
 
 
 class Signal:
+    """A control input: ``signal(t, state) -> value`` [rad for surfaces, a fraction for a throttle].
+
+    Signals add (``a + b`` is a :class:`Sum`).  ``absolute``: the signal is the control
+    value itself rather than an increment on the initial (trim) value.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import Doublet, Step
+    >>> u = Step(1.0, 0.02) + Doublet(5.0, 2.0, 0.03)
+    >>> [round(u(t), 3) for t in (0.0, 2.0, 5.5, 6.5, 8.0)]
+    [0.0, 0.02, 0.05, -0.01, 0.02]
+    """
+
     absolute: bool = False
 
     def __call__(self, t: float, state=None) -> float:  # pragma: no cover - interface
@@ -34,7 +47,18 @@ class Signal:
         return Sum((self, other))
 
     def sample(self, t: np.ndarray) -> np.ndarray:
-        """Values on a time grid (open-loop signals only; used by the compiled integrator)."""
+        """The values on a time grid (open-loop signals only; what the compiled integrator flies).
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s], any shape.
+
+        Returns
+        -------
+        ndarray
+            The values, of the shape of ``t``.
+        """
         t = np.asarray(t, dtype=float)
         vec = getattr(self, "_vector", None)
         if vec is not None:
@@ -43,11 +67,22 @@ class Signal:
 
     @property
     def state_dependent(self) -> bool:
+        """Whether the value depends on the state (a Python function); such a signal is not sampled."""
         return False
 
 
 @dataclass(frozen=True)
 class Constant(Signal):
+    """A constant value.
+
+    Parameters
+    ----------
+    value : float
+        [rad] or a fraction.
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment.
+    """
+
     value: float
     absolute: bool = False
 
@@ -60,6 +95,24 @@ class Constant(Signal):
 
 @dataclass(frozen=True)
 class Step(Signal):
+    """``amplitude`` from ``start`` on.
+
+    Parameters
+    ----------
+    start : float
+        When it steps [s].
+    amplitude : float
+        [rad] or a fraction.
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import Step
+    >>> Step(1.0, 0.02).sample([0.5, 1.0]).tolist()
+    [0.0, 0.02]
+    """
+
     start: float
     amplitude: float
     absolute: bool = False
@@ -91,38 +144,131 @@ class _Shaped(Signal):
 
 
 class Pulse(_Shaped):
-    """+amplitude from ``start`` for ``duration``."""
+    """+amplitude from ``start`` for ``duration``.
+
+    Parameters
+    ----------
+    start : float
+        When it begins [s].
+    duration : float
+        Its length [s].
+    amplitude : float
+        [rad] for a surface, a fraction for a throttle.
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment on the initial value.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import Pulse
+    >>> Pulse(start=2.0, duration=0.5, amplitude=0.1).sample([1.9, 2.0, 2.4, 2.5]).tolist()
+    [0.0, 0.1, 0.1, 0.0]
+    """
 
     def shape(self, tau):
+        """The unit pulse of tau = (t - start) / duration: 1 on [0, 1), 0 elsewhere."""
         return np.where((tau >= 0) & (tau < 1), 1.0, 0.0)
 
 
 class Doublet(_Shaped):
-    """+amplitude for duration/2, then -amplitude for duration/2."""
+    """+amplitude for duration/2, then -amplitude for duration/2.
+
+    Parameters
+    ----------
+    start : float
+        When it begins [s].
+    duration : float
+        Its length [s].
+    amplitude : float
+        [rad] for a surface, a fraction for a throttle.
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment on the initial value.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import Doublet
+    >>> Doublet(start=1.0, duration=1.0, amplitude=0.035).sample([1.2, 1.7, 2.1]).tolist()
+    [0.035, -0.035, 0.0]
+    """
 
     def shape(self, tau):
+        """The unit doublet of tau = (t - start) / duration: 1 on [0, 0.5), -1 on [0.5, 1)."""
         return np.select([(tau >= 0) & (tau < 0.5), (tau >= 0.5) & (tau < 1)], [1.0, -1.0], 0.0)
 
 
 class Multistep3211(_Shaped):
-    """The 3-2-1-1 input: +A for 3 units, -A for 2, +A for 1, -A for 1; ``duration`` = 7 units."""
+    """The 3-2-1-1 input: +A for 3 units, -A for 2, +A for 1, -A for 1; ``duration`` = 7 units.
+
+    Parameters
+    ----------
+    start : float
+        When it begins [s].
+    duration : float
+        Its length [s].
+    amplitude : float
+        [rad] for a surface, a fraction for a throttle.
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment on the initial value.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import Multistep3211
+    >>> Multistep3211(start=0.0, duration=7.0, amplitude=1.0).sample([0.5, 3.5, 5.5, 6.5, 7.5]).tolist()
+    [1.0, -1.0, 1.0, -1.0, 0.0]
+    """
 
     def shape(self, tau):
+        """The unit 3-2-1-1 of tau = (t - start) / duration."""
         k = 7.0 * tau
         return np.select([(k >= 0) & (k < 3), (k >= 3) & (k < 5), (k >= 5) & (k < 6), (k >= 6) & (k < 7)],
                          [1.0, -1.0, 1.0, -1.0], 0.0)
 
 
 class Ramp(_Shaped):
-    """Linear from 0 at ``start`` to ``amplitude`` at ``start + duration``, then held."""
+    """Linear from 0 at ``start`` to ``amplitude`` at ``start + duration``, then held.
+
+    Parameters
+    ----------
+    start : float
+        When it begins [s].
+    duration : float
+        Its length [s].
+    amplitude : float
+        [rad] for a surface, a fraction for a throttle.
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment on the initial value.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import Ramp
+    >>> Ramp(start=10.0, duration=2.0, amplitude=0.05).sample([9.0, 11.0, 20.0]).tolist()
+    [0.0, 0.025, 0.05]
+    """
 
     def shape(self, tau):
+        """The unit ramp of tau = (t - start) / duration: tau clipped into [0, 1]."""
         return np.clip(tau, 0.0, 1.0)
 
 
 @dataclass(frozen=True)
 class Table(Signal):
-    """Piecewise-linear through (time, value) points, held constant outside them."""
+    """Piecewise-linear through (time, value) points, held constant outside them.
+
+    Parameters
+    ----------
+    time : tuple of float
+        Increasing times [s].
+    value : tuple of float
+        The values there [rad or a fraction].
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import Table
+    >>> throttle = Table(time=(0.0, 10.0, 20.0), value=(0.0, 0.2, 0.2), absolute=True)
+    >>> throttle(5.0), throttle(30.0)
+    (0.1, 0.2)
+    """
 
     time: tuple[float, ...]
     value: tuple[float, ...]
@@ -137,26 +283,47 @@ class Table(Signal):
 
 @dataclass(frozen=True)
 class Sum(Signal):
+    """The sum of signals (what ``a + b`` makes); absolute if one of them is.
+
+    Parameters
+    ----------
+    parts : tuple of Signal
+    """
+
     parts: tuple[Signal, ...]
 
     @property
     def absolute(self):  # type: ignore[override]
+        """Whether one of the parts is absolute."""
         return any(p.absolute for p in self.parts)
 
     def __call__(self, t, state=None):
         return sum(p(t, state) for p in self.parts)
 
     def sample(self, t):
+        """The sum of the parts' samples at the times ``t`` [s]."""
         return sum(p.sample(t) for p in self.parts)
 
     @property
     def state_dependent(self):
+        """Whether one of the parts depends on the state."""
         return any(p.state_dependent for p in self.parts)
 
 
 @dataclass(frozen=True)
 class Callback(Signal):
-    """Any Python callable ``fn(t, state) -> value`` (closed loops, joysticks)."""
+    """Any Python callable ``fn(t, state) -> value`` (closed loops, joysticks).
+
+    A run with one is integrated in Python (the compiled engine samples open-loop signals
+    only).
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(t, state) -> value``; ``state`` is the (13,) state vector.
+    absolute : bool, optional
+        Whether it is the control value itself rather than an increment.
+    """
 
     fn: Callable[[float, Any], float]
     absolute: bool = False
@@ -166,11 +333,28 @@ class Callback(Signal):
 
     @property
     def state_dependent(self):
+        """True: a Python function of the state."""
         return True
 
 
 def as_signal(obj) -> Signal:
-    """Numbers become :class:`Constant`, callables :class:`Callback`, signals pass."""
+    """A signal of a number, a callable or a signal.
+
+    Parameters
+    ----------
+    obj : Signal, callable or float
+
+    Returns
+    -------
+    Signal
+        A :class:`Constant` of a number, a :class:`Callback` of a callable, a signal as it is.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import as_signal
+    >>> as_signal(0.1)
+    Constant(value=0.1, absolute=False)
+    """
     if isinstance(obj, Signal):
         return obj
     if callable(obj):
@@ -186,7 +370,38 @@ _FIELDS = {Constant: ("value",), Step: ("start", "amplitude"), Pulse: ("start", 
 
 
 def signal_from_spec(spec: Any, *, control: str, file: str, throttle: bool = False) -> Signal:
-    """Build a signal from its file form; errors name the file and the field."""
+    """A signal from its file form (the module docstring): one spec or a list (summed).
+
+    Parameters
+    ----------
+    spec : dict or list of dict
+        ``{type: doublet, start: 1 s, duration: 1 s, amplitude: 2 deg}``; times and angles
+        with their units.
+    control : str
+        The control's name, for the error message.
+    file : str
+        The file, for the error message.
+    throttle : bool, optional
+        Whether the control is a throttle (values are fractions, not angles).
+
+    Returns
+    -------
+    Signal
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the file and the field: an unknown type or key, a missing field, a bare
+        number for a time or an angle, a non-positive duration, a table of unequal lengths.
+
+    Examples
+    --------
+    >>> from flightdyn.inputs import signal_from_spec
+    >>> sig = signal_from_spec({"type": "doublet", "start": "1 s", "duration": "1 s", "amplitude": "2 deg"},
+    ...                        control="elevator", file="scenario.yaml")
+    >>> type(sig).__name__, round(sig.amplitude, 6)
+    ('Doublet', 0.034907)
+    """
     field = f"inputs.{control}"
     if isinstance(spec, list):
         if not spec:
@@ -278,6 +493,8 @@ def _fmt(value: float, spec) -> str:
 def check_signals(signals: dict, base: dict, controls: dict, duration: float) -> list[str]:
     """Warnings for inputs the run would not fly as written, one line per control.
 
+    What is warned about:
+
     * A control value (initial value plus the input, or the absolute input) outside the
       control's limits: the simulator clips it silently.  The signal is sampled on a grid of
       the run (4001 points) and at its breakpoints (just before and after each), and the
@@ -286,6 +503,30 @@ def check_signals(signals: dict, base: dict, controls: dict, duration: float) ->
       a step is already on at t = 0).
 
     Python-function inputs (``f(t, state)``) depend on the state and are not sampled.
+
+    Parameters
+    ----------
+    signals : dict of str to Signal
+        The inputs, by control.
+    base : dict of str to float
+        The initial control values.
+    controls : dict of str to flightdyn.aircraft.ControlSpec
+        The aircraft's controls and limits.
+    duration : float
+        The run's length [s].
+
+    Returns
+    -------
+    list of str
+        The warnings; empty when every input flies as written.
+
+    Examples
+    --------
+    >>> from flightdyn.aircraft import ControlSpec
+    >>> from flightdyn.inputs import Step, check_signals
+    >>> w = check_signals({"elevator": Step(1.0, 0.3)}, {"elevator": 0.1}, {"elevator": ControlSpec("elevator", -0.35, 0.35)}, 10.0)
+    >>> w[0][:61]
+    "input 'elevator' reaches 22.9 deg at t = 1 s, 2.86 deg beyond"
     """
     out: list[str] = []
     T = float(duration)
@@ -331,8 +572,28 @@ def check_signals(signals: dict, base: dict, controls: dict, duration: float) ->
 
 
 def check_run(aircraft, x0, env, signals: dict, base: dict, duration: float) -> list[str]:
-    """Everything :func:`flightdyn.simulation.simulate` warns about before flying:
+    """Everything :func:`flightdyn.simulation.simulate` warns about before flying.
+
     :func:`check_signals`, and a start at a Mach number where the aerodynamic model does not
-    hold (:func:`flightdyn.aero.checks.mach_warnings`; once per run, from the initial state)."""
+    hold (:func:`flightdyn.aero.checks.mach_warnings`; once per run, from the initial state).
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    x0 : array_like
+        (13,) initial state.
+    env : flightdyn.dynamics.Environment
+    signals : dict of str to Signal
+        The inputs, by control.
+    base : dict of str to float
+        The initial control values.
+    duration : float
+        The run's length [s].
+
+    Returns
+    -------
+    list of str
+        The warnings.
+    """
     from .aero.checks import mach_warnings
     return check_signals(signals, base, aircraft.controls, duration) + mach_warnings(aircraft, x0, env)

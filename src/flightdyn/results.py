@@ -5,11 +5,6 @@ Also the one unit rule of every file and JSON flightdyn writes (docs/conventions
 and angular rates, in deg/s under ``_deg_s`` (``alpha_deg``, ``elevator_deg``, ``p_deg_s``);
 a fraction such as the throttle is a number 0..1 of unit ``"1"``.  CSV headers say
 ``name [unit]``.  Python objects and their attributes stay SI.
-
->>> output_value("alpha", 0.1, "rad")
-('alpha_deg', 5.729577951308233, 'deg')
->>> output_value("throttle", 0.5, "1")
-('throttle', 0.5, '1')
 """
 from __future__ import annotations
 
@@ -30,9 +25,34 @@ OUTPUT_UNITS = {"rad": ("_deg", 180.0 / math.pi, "deg"), "rad/s": ("_deg_s", 180
 
 
 def output_value(name: str, value, unit: str):
-    """``(name, value, unit)`` as files and JSON write them: an angle [rad] becomes
-    ``name_deg`` in degrees, an angular rate [rad/s] ``name_deg_s`` in deg/s; any other
-    value is written as it is (SI), under its own name."""
+    """A value as files and JSON write it: the unit rule of the module.
+
+    Parameters
+    ----------
+    name : str
+        The value's name in Python.
+    value : float, ndarray or None
+        The SI value.
+    unit : str
+        Its SI unit (``'rad'``, ``'rad/s'``, ``'m/s'``, ``'1'``, ...).
+
+    Returns
+    -------
+    name : str
+        ``name_deg`` for an angle, ``name_deg_s`` for an angular rate, else ``name``.
+    value : float, ndarray or None
+        In degrees or deg/s for those, else as it is (SI).
+    unit : str
+        The unit written.
+
+    Examples
+    --------
+    >>> from flightdyn.results import output_value
+    >>> output_value("alpha", 0.1, "rad")
+    ('alpha_deg', 5.729577951308233, 'deg')
+    >>> output_value("throttle", 0.5, "1")
+    ('throttle', 0.5, '1')
+    """
     rule = OUTPUT_UNITS.get(unit)
     if rule is None:
         return name, value, unit
@@ -41,7 +61,26 @@ def output_value(name: str, value, unit: str):
 
 
 def output_dict(values: dict, units: dict) -> dict:
-    """A mapping name -> SI value as files and JSON write it (:func:`output_value`)."""
+    """A mapping of SI values as files and JSON write it (:func:`output_value`).
+
+    Parameters
+    ----------
+    values : dict
+        Name -> SI value.
+    units : dict
+        Name -> SI unit; a name without one is written as it is.
+
+    Returns
+    -------
+    dict
+        Output name -> output value.
+
+    Examples
+    --------
+    >>> from flightdyn.results import output_dict
+    >>> output_dict({"theta": 0.0, "V": 50.0}, {"theta": "rad", "V": "m/s"})
+    {'theta_deg': 0.0, 'V': 50.0}
+    """
     out = {}
     for name, value in values.items():
         key, val, _ = output_value(name, value, units.get(name, ""))
@@ -75,13 +114,53 @@ def jsonable(obj):
 
 
 def control_units(aircraft) -> dict:
-    """name -> SI unit of each control of ``aircraft``: 'rad' for a surface, '1' for a throttle."""
+    """The SI unit of each control of an aircraft.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+
+    Returns
+    -------
+    dict of str to str
+        Control name -> ``'rad'`` for a surface, ``'1'`` for a throttle.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.results import control_units
+    >>> control_units(fd.load_aircraft("navion"))
+    {'elevator': 'rad', 'aileron': 'rad', 'rudder': 'rad', 'throttle': '1'}
+    """
     return {name: ("1" if spec.unit == "1" else "rad") for name, spec in aircraft.controls.items()}
 
 
 @dataclass
 class TimeHistory:
-    """``t`` [s] and named channels (SI: m, m/s, rad, rad/s, N, N m) with their units."""
+    """The recorded channels of a run, SI, with their units.
+
+    ``history["alpha"]`` is a channel, ``history["t"]`` the time.  The channels of a
+    simulation: north, east, altitude, u, v, w, p, q, r, phi, theta, psi, V, alpha, beta, nz,
+    ny, qbar, mach, thrust, CAS, EAS, Fx, Fy, Fz, L, M, N, each control and each
+    configuration variable.
+
+    Parameters
+    ----------
+    t : ndarray
+        (n,) time [s].
+    channels : dict of str to ndarray
+        (n,) each, SI (m, m/s, rad, rad/s, N, N m).
+    units : dict of str to str
+        The SI unit of each channel.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.results import TimeHistory
+    >>> h = TimeHistory(np.array([0.0, 0.1]), {"alpha": np.array([0.05, 0.06])}, {"alpha": "rad"})
+    >>> h["alpha"].tolist(), h.to_pandas().index.name
+    ([0.05, 0.06], 't')
+    """
 
     t: np.ndarray
     channels: dict[str, np.ndarray]
@@ -93,12 +172,32 @@ class TimeHistory:
         return self.channels[name]
 
     def to_pandas(self):
+        """The channels as a :class:`pandas.DataFrame` indexed by ``t`` (SI, as in Python).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         import pandas as pd
         df = pd.DataFrame({"t": self.t, **self.channels})
         return df.set_index("t")
 
     def to_csv(self, path: str | Path) -> Path:
-        """CSV with a header ``name [unit]``; SI, except angles and angular rates in degrees."""
+        """Write the history as CSV with a header ``name [unit]``.
+
+        SI, except angles and angular rates, in degrees and deg/s (the unit rule of the
+        module; the header keeps the Python names, ``alpha [deg]``).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file.
+
+        Returns
+        -------
+        pathlib.Path
+            The file written.
+        """
         path = Path(path)
         names = ["t"] + list(self.channels)
         cols, heads = [self.t], ["t [s]"]
@@ -117,8 +216,29 @@ _UNITS = {"north": "m", "east": "m", "altitude": "m", "u": "m/s", "v": "m/s", "w
 
 
 def build_history(ac, env: Environment, ts, xs, controls: dict[str, np.ndarray], schedule=None) -> TimeHistory:
-    """Evaluate the model once more along the stored trajectory to record every channel
-    (one batched call of the engine at each sample's own time and configuration)."""
+    """The time history of a stored trajectory: every channel, from the model evaluated once more.
+
+    One batched call of the engine at each sample's own time and configuration.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        The aircraft flown.
+    env : flightdyn.dynamics.Environment
+        Its environment.
+    ts : array_like
+        (n,) sample times [s].
+    xs : array_like
+        (n, 13) states.
+    controls : dict of str to ndarray
+        (n,) each, the controls at the samples [rad or fraction].
+    schedule : flightdyn.configuration.ConfigSchedule, optional
+        The configuration over time (a morphing aircraft).
+
+    Returns
+    -------
+    TimeHistory
+    """
     ts, xs = np.asarray(ts, dtype=float), np.asarray(xs, dtype=float)
     cfg, crate = {}, {}
     if schedule is not None:

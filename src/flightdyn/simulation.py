@@ -1,12 +1,6 @@
-"""Time integration of the 6-DOF model: inputs, integrators, stop criteria, recording.
+"""Time integration of the 6-DOF model: starts, inputs, integrators, stop criteria, recording.
 
->>> import flightdyn as fd
->>> ac = fd.load_aircraft("navion-textbook")
->>> res = fd.simulate(ac, duration=2.0, trim={"speed": 53.64, "altitude": 1000.0})
->>> res.stop_reason
-'duration'
-
-Integrators: ``rk4`` (fixed step, deterministic, real-time capable; the quaternion is
+:func:`simulate` flies an aircraft and returns a :class:`SimulationResult`.  Integrators: ``rk4`` (fixed step, deterministic, real-time capable; the quaternion is
 renormalised after every step) and ``adaptive`` (scipy ``solve_ivp``, RK45/DOP853 with
 tolerances).  Stop criteria (the Navion report): ground impact (altitude <= ``altitude_min``),
 load factor outside the structural limits, non-finite or diverging state, leaving the
@@ -46,14 +40,42 @@ TRIM_KEYS = {"speed": "speed", "altitude": "length", "gamma": "angle", "bank": "
 
 def default_start(aircraft: Aircraft, altitude: float | None = None, *, env: Environment = Environment(),
                   config=None) -> dict:
-    """The start of a run that gives no speed or altitude: ``{'speed', 'altitude', 'basis'}``.
+    """The start of a run that gives no speed or altitude.
 
     Altitude: 100 m for a small unmanned aircraft (under 25 kg, the small-UAS class of the
     FAA's 14 CFR Part 107, below its 400 ft ceiling), 1000 m otherwise.  Airspeed: 1.3 times
     the stall speed at that altitude (the approach-speed margin; Anderson, *Aircraft
     Performance and Design*, 1999), V_s = sqrt(2 W / (rho S CLmax)) with CLmax the maximum of
     the lift curve (:func:`flightdyn.analysis.trim.stall_speed`); for a model without a stall,
-    the speed of the best lift-to-drag ratio.  ``basis`` says which, in words.
+    the speed of the best lift-to-drag ratio.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    altitude : float, optional
+        [m]; by the aircraft's mass by default.
+    env : flightdyn.dynamics.Environment, optional
+        The atmosphere.
+    config : mapping of str to float, optional
+        The configuration of a morphing aircraft [rad].
+
+    Returns
+    -------
+    dict
+        ``{'speed': m/s, 'altitude': m, 'basis': str}``; ``basis`` says which speed, in words.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a lift curve with no stall and no positive lift-to-drag ratio.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.simulation import default_start
+    >>> start = default_start(fd.load_aircraft("navion"))
+    >>> start["altitude"], start["basis"][:24]
+    (1000.0, '1.3 x the stall speed 30')
     """
     from .analysis.trim import _stall_alpha, stall_speed
     if altitude is None:
@@ -87,15 +109,43 @@ def default_start(aircraft: Aircraft, altitude: float | None = None, *, env: Env
 
 def trim_condition(aircraft: Aircraft, trim: Mapping, *, env: Environment = Environment(), config=None,
                    file: str | None = None, field: str = "trim") -> dict:
-    """A trim start as SI floats: ``speed``, ``altitude`` and the given ``gamma``, ``bank``,
-    ``sideslip``, ``heading``.
+    """A trim start as SI floats.
 
     Numbers are SI (m/s, m, rad); a text (``'176 ft/s'``, ``'5 deg'``) or a pint quantity
     carries its unit (:func:`flightdyn.units.to_si`).  An unknown key is an
     :class:`~flightdyn.errors.InputError` that names the nearest known one (``'alt'``: did
     you mean 'altitude'?).  A missing speed or altitude comes from :func:`default_start`.
 
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    trim : mapping
+        ``speed`` (true airspeed, or ``'120 kt CAS'`` / ``'61 m/s EAS'``), ``altitude``,
+        ``gamma``, ``bank``, ``sideslip``, ``heading``.
+    env : flightdyn.dynamics.Environment, optional
+        The atmosphere.
+    config : mapping of str to float, optional
+        The configuration of a morphing aircraft.
+    file : str, optional
+        The file, for the error message.
+    field : str, optional
+        The field of the mapping in the file.
+
+    Returns
+    -------
+    dict
+        ``speed`` (true airspeed, m/s), ``altitude`` (m), the given angles (rad); ``basis``
+        where the default start filled in, ``speed_cas`` / ``speed_eas`` as given.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For an unknown key, a value of the wrong dimension or a speed that is not positive.
+
+    Examples
+    --------
     >>> import flightdyn as fd
+    >>> from flightdyn.simulation import trim_condition
     >>> round(trim_condition(fd.load_aircraft("navion-textbook"), {"speed": "176 ft/s", "altitude": 0})["speed"], 6)
     53.6448
     """
@@ -138,6 +188,35 @@ def trim_condition(aircraft: Aircraft, trim: Mapping, *, env: Environment = Envi
 
 @dataclass(frozen=True)
 class StopCriteria:
+    """When a run stops before its end (the result's ``stop_reason`` says which).
+
+    Parameters
+    ----------
+    altitude_min : float, optional
+        The ground level [m]: ``'ground_impact'`` at or below it.
+    altitude_max : float, optional
+        [m]: ``'altitude_max'`` above it (the top of the atmosphere model by default).
+    nz_min, nz_max : float or None, optional
+        Load-factor limits (``'load_factor'``); None: the aircraft's structural limits.
+    speed_max : float, optional
+        [m/s]: ``'diverged'`` above it.
+    rate_max : float, optional
+        [rad/s], any body rate: ``'diverged'`` above it.
+    events : tuple of callable, optional
+        ``event(t, x, evaluation) -> str | None``: a text stops the run (``'event'``, the
+        text its message).  A run with events is integrated in Python.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.inputs import Step
+    >>> from flightdyn.simulation import StopCriteria
+    >>> res = fd.simulate(fd.load_aircraft("navion"), duration=30.0, inputs={"elevator": Step(1.0, 0.05)},
+    ...                   stop=StopCriteria(altitude_min=950.0))       # nose down from 1000 m
+    >>> res.stop_reason, round(res.stop_time, 2)
+    ('ground_impact', 8.96)
+    """
+
     altitude_min: float = 0.0
     altitude_max: float = 32000.0
     nz_min: float | None = None       # None: the aircraft's structural limits
@@ -151,10 +230,37 @@ class StopCriteria:
 class SimulationResult:
     """A run: its :class:`~flightdyn.results.TimeHistory` (SI), why and when it stopped.
 
-    Attributes are SI (``initial_controls``: rad for surfaces, a fraction 0..1 for the
-    throttle, ``initial_controls_units`` says which); :meth:`summary` (= :meth:`to_dict`,
-    what ``summary.json`` holds) follows the unit rule of every file and JSON: angles in
-    degrees under ``*_deg``, angular rates in deg/s under ``*_deg_s``, the rest SI.
+    Attributes are SI; :meth:`summary` (= :meth:`to_dict`, what ``summary.json`` holds)
+    follows the unit rule of every file and JSON: angles in degrees under ``*_deg``, angular
+    rates in deg/s under ``*_deg_s``, the rest SI.
+
+    Parameters
+    ----------
+    history : flightdyn.results.TimeHistory
+        Every channel at the recorded times (SI).
+    stop_reason : str
+        ``'duration'`` (the end of the run), ``'ground_impact'``, ``'altitude_max'``,
+        ``'load_factor'``, ``'diverged'``, ``'non_finite'`` or ``'event'``.
+    stop_time : float
+        When it stopped [s].
+    message : str
+        Why, in words.
+    aircraft : str, optional
+        The aircraft's name.
+    initial_controls : dict, optional
+        The controls at t = 0: rad for surfaces, a fraction 0..1 for a throttle.
+    initial_controls_units : dict, optional
+        Control name -> ``'rad'`` or ``'1'``.
+    controller_states : dict, optional
+        Controller state name -> its values at the recorded times.
+    compiled : bool, optional
+        Whether it ran on the compiled engine.
+    python_path_reason : str or None, optional
+        Why not, if it did not.
+    start : dict, optional
+        The trim start (SI) and how it was chosen.
+    turbulence : flightdyn.turbulence.TurbulenceRecord or None, optional
+        The turbulence record flown.
     """
 
     history: TimeHistory
@@ -171,10 +277,25 @@ class SimulationResult:
     turbulence: object | None = None                        # the turbulence record flown (TurbulenceRecord)
 
     def summary(self) -> dict:
-        """JSON-ready: ``final`` (last sample of every channel), ``extremes`` (min, max of the
-        main channels) and ``initial_controls``, each named and converted by the unit rule
-        (``alpha_deg``, ``p_deg_s``, ``elevator_deg``, ``throttle``), and ``units`` for every
-        name of ``final``."""
+        """The run as JSON writes it (``summary.json``).
+
+        Returns
+        -------
+        dict
+            ``aircraft``, ``stop_reason``, ``stop_time``, ``message``, ``samples``, ``final``
+            (the last sample of every channel), ``units`` (of every name of ``final``),
+            ``extremes`` (min, max of the main channels), ``initial_controls``, ``start`` and
+            ``engine``; names and values by the unit rule (``alpha_deg``, ``p_deg_s``,
+            ``elevator_deg``, ``throttle``).
+
+        Examples
+        --------
+        >>> import flightdyn as fd
+        >>> res = fd.simulate(fd.load_aircraft("navion"), duration=2.0)
+        >>> s = res.summary()
+        >>> s["stop_reason"], s["units"]["theta_deg"], s["engine"]
+        ('duration', 'deg', 'compiled')
+        """
         from .results import output_value
         h = self.history
         final, units = {}, {}
@@ -197,6 +318,7 @@ class SimulationResult:
                 "engine": "compiled" if self.compiled else f"python ({self.python_path_reason})"}
 
     def to_dict(self) -> dict:
+        """The same as :meth:`summary`."""
         return self.summary()
 
 
@@ -251,13 +373,41 @@ def _check_stop(t, x, ev: Evaluation, ac: Aircraft, stop: StopCriteria) -> tuple
 
 def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Environment, stop: StopCriteria,
                   controllers: Sequence = (), stacklevel: int = 2):
-    """The checks and the start of a run, for :func:`simulate` and the batch
-    (:func:`flightdyn.batch.simulate_batch`): the configuration schedule against the aircraft's
-    variables and its aerodynamic table, the controllers, the start state (a trim, with
-    ``heading``, or ``x0``) and the base controls, the altitude against the atmosphere and the
-    ground level (a start on the ground level lowers it by :data:`GROUND_MARGIN`, with a
-    warning).  Returns (the configuration at t = 0, the controllers, x0, the base controls, the
-    start record, the stop criteria)."""
+    """The checks and the start of a run, for :func:`simulate` and the batch (:func:`flightdyn.batch.simulate_batch`).
+
+    Checks the configuration schedule against the aircraft's variables and its aerodynamic
+    table, the controllers, the altitude against the atmosphere and the ground level (a start
+    on the ground level lowers it by :data:`GROUND_MARGIN`, with a warning); solves the start
+    state (a trim, with ``heading``, or ``x0``) and the base controls.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    schedule : flightdyn.configuration.ConfigSchedule or None
+        The configuration over time.
+    trim : mapping or None
+        A trim start (:func:`trim_condition`); None with ``x0`` None: the default start.
+    x0 : array_like or None
+        A (13,) initial state instead.
+    controls : mapping or None
+        Controls held in the trim, or the controls of ``x0``.
+    env : flightdyn.dynamics.Environment
+    stop : StopCriteria
+    controllers : sequence, optional
+        Controller blocks, validated here.
+    stacklevel : int, optional
+        Of the ground-level warning.
+
+    Returns
+    -------
+    tuple
+        ``(config at t = 0, controllers, x0, base controls, start record, stop criteria)``.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For both a trim and ``x0``, an altitude outside the atmosphere or below the ground.
+    """
     import warnings
     from dataclasses import replace
     specs = getattr(aircraft, "configuration", {}) or {}
@@ -327,7 +477,7 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
              rtol: float = 1e-8, atol: float = 1e-8, record_every: int = 1, output_rate: float | None = None,
              config=None, controllers: Sequence = (), inertia_rates: bool = True,
              progress: Callable[[float], None] | None = None) -> SimulationResult:
-    """Fly ``aircraft`` for ``duration`` seconds (default :data:`DEFAULT_DURATION`, 60 s).
+    """Fly an aircraft for ``duration`` seconds on the 6-DOF equations of motion.
 
     Start from ``x0`` (13-state vector) with ``controls``, or from a trim
     ``trim={'speed': V, 'altitude': h}``, optionally with ``gamma`` (climb), ``bank``
@@ -355,6 +505,68 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
     written in Python, an input given as a Python callable ``f(t, state)``, a user event or
     the adaptive integrator run in Python instead: exact, but hundreds of times slower (a
     warning says so on long runs).
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+        The aircraft (:func:`flightdyn.io.files.load_aircraft`).
+    duration : float, optional
+        [s]; :data:`DEFAULT_DURATION` (60 s) by default.
+    dt : float, optional
+        Integration step [s] (RK4), or the first step of the adaptive integrator; refused
+        beyond RK4's stability limit for the airplane at the start.
+    x0 : array_like, optional
+        (13,) initial state: north, east, down [m], u, v, w [m/s], p, q, r [rad/s],
+        q0..q3 (the attitude quaternion).
+    trim : mapping, optional
+        A trim start: ``speed``, ``altitude``, ``gamma``, ``bank``, ``sideslip``, ``heading``.
+    controls : mapping of str to float, optional
+        With a trim: the controls held in it; with ``x0``: the controls at the start.
+    inputs : mapping, optional
+        Control name -> a :class:`~flightdyn.inputs.Signal`, a number or ``f(t, state)``.
+    integrator : {'rk4', 'adaptive'}, optional
+        Fixed-step RK4 or scipy's ``solve_ivp``.
+    env : flightdyn.dynamics.Environment, optional
+        Atmosphere, wind, gusts, turbulence.
+    stop : StopCriteria, optional
+        When to stop before the end.
+    rtol, atol : float, optional
+        Tolerances of the adaptive integrator.
+    record_every : int, optional
+        Record every n-th step.
+    output_rate : float, optional
+        Record at this rate [Hz] instead.
+    config : ConfigSchedule or mapping, optional
+        The configuration of a morphing aircraft.
+    controllers : sequence, optional
+        Controller blocks (:mod:`flightdyn.controllers`).
+    inertia_rates : bool, optional
+        Whether the I_dot w term of the moment equation is kept.
+    progress : callable, optional
+        ``progress(t)`` during a Python-path run.
+
+    Returns
+    -------
+    SimulationResult
+        The history, why and when the run stopped.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a bad duration, step, integrator, start, input or controller.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.inputs import Doublet
+    >>> ac = fd.load_aircraft("navion-textbook")
+    >>> res = fd.simulate(ac, duration=2.0, trim={"speed": 53.64, "altitude": 1000.0})
+    >>> res.stop_reason
+    'duration'
+    >>> res = fd.simulate(ac, duration=10.0, trim={"speed": "176 ft/s", "altitude": "1000 ft"},
+    ...                   inputs={"elevator": Doublet(start=1.0, duration=1.0, amplitude=0.035)})
+    >>> round(float(res.history["alpha"].max()), 3), len(res.history.t)
+    (0.019, 1001)
     """
     import warnings
 
@@ -476,9 +688,27 @@ def _rk4_amplification(z):
 
 
 def rk4_step_limit(lam: complex) -> float:
-    """The largest step [s] for which RK4 keeps the mode ``lam`` (Re < 0) from growing,
-    |R(dt lam)| <= 1 (Butcher, *Numerical Methods for Ordinary Differential Equations*, 2016,
-    sec. 238: the stability region reaches -2.785 on the real axis, +/-2.83i on the imaginary)."""
+    """The largest step for which RK4 keeps a mode from growing, |R(dt lam)| <= 1.
+
+    Butcher, *Numerical Methods for Ordinary Differential Equations*, 2016, sec. 238: the
+    stability region reaches -2.785 on the real axis, +/-2.83i on the imaginary.
+
+    Parameters
+    ----------
+    lam : complex
+        The eigenvalue [1/s].
+
+    Returns
+    -------
+    float
+        The step [s]; infinite for Re(lam) >= 0.
+
+    Examples
+    --------
+    >>> from flightdyn.simulation import rk4_step_limit
+    >>> round(rk4_step_limit(-100.0), 5)
+    0.02785
+    """
     lam = complex(lam)
     if lam.real >= 0:
         return float("inf")
@@ -493,9 +723,28 @@ def rk4_step_limit(lam: complex) -> float:
 
 
 def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
-    """Refuse a fixed step beyond RK4's stability limit for a mode of the airplane linearised
-    at the start (the run would diverge numerically, not physically); warn when the step
-    is more than half of it (the modes are then badly resolved)."""
+    """Check a fixed step against RK4's stability limit for the modes of the airplane at the start.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    x0 : array_like
+        (13,) initial state (linearised there).
+    controls : mapping
+        The controls at the start.
+    env : flightdyn.dynamics.Environment
+    dt : float
+        The step [s].
+    config : mapping, optional
+        The configuration at the start.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a step beyond the limit of a mode (the run would diverge numerically, not
+        physically); a warning when the step is more than half of it (the mode is then
+        badly resolved).
+    """
     import warnings
 
     from .analysis.linearize import linearize
@@ -522,10 +771,30 @@ def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
 
 
 def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
-    """The RK4 step check of :func:`check_step` on the closed loop: the eigenvalues of the
-    Jacobian of the compiled right-hand side with the controllers in (aircraft and
-    controller states together, central differences at the start), so that a high-gain
-    loop stiffer than the airplane is refused before it diverges numerically."""
+    """The RK4 step check of :func:`check_step` on the closed loop.
+
+    The eigenvalues of the Jacobian of the compiled right-hand side with the controllers in
+    (aircraft and controller states together, central differences at the start), so that a
+    high-gain loop stiffer than the airplane is refused before it diverges numerically.
+
+    Parameters
+    ----------
+    packed : flightdyn.engine.pack.PackedAircraft
+        The packed aircraft with its controllers.
+    x0 : array_like
+        (13,) initial state.
+    controls : mapping
+        The controls at the start.
+    dt : float
+        The step [s].
+    schedule : flightdyn.configuration.ConfigSchedule, optional
+        The configuration over time.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a step beyond the closed loop's limit.
+    """
     from .engine import layout as L
     from .engine.core import evaluate_batch
     xa = np.r_[np.asarray(x0, float), packed.x_c0]
@@ -563,8 +832,29 @@ def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
 
 
 def steps_for(duration: float, dt: float) -> tuple[int, float]:
-    """Number of fixed steps and the step that ends exactly at ``duration`` (dt is shortened
-    by less than one part in n when duration is not a multiple of it)."""
+    """The number of fixed steps and the step that ends exactly at ``duration``.
+
+    Parameters
+    ----------
+    duration : float
+        [s].
+    dt : float
+        The requested step [s].
+
+    Returns
+    -------
+    n : int
+        Number of steps.
+    dt : float
+        The step [s], shortened by less than one part in n when ``duration`` is not a
+        multiple of it.
+
+    Examples
+    --------
+    >>> from flightdyn.simulation import steps_for
+    >>> steps_for(1.0, 0.3)
+    (4, 0.25)
+    """
     n = max(1, int(np.ceil(duration / dt - 1e-9)))
     return n, duration / n
 
