@@ -1,15 +1,5 @@
 """Batched flights: N variants of a flight integrated at once on the compiled engine, in
-parallel over the cores of the machine.
-
->>> import flightdyn as fd
->>> from flightdyn.batch import simulate_batch
->>> ac = fd.load_aircraft("navion")
->>> b = simulate_batch(ac, [{"trim": {"speed": v, "altitude": 1000.0}} for v in (50.0, 55.0, 60.0)],
-...                    duration=2.0)
->>> b.stop_reason
-['duration', 'duration', 'duration']
->>> [round(float(v), 1) for v in b.channel("V", "final")]
-[50.0, 55.0, 60.0]
+parallel over the cores of the machine (:func:`simulate_batch`; docs/scale.md).
 
 A batch is one flight setting (duration, step, input signals, configuration schedule,
 output rate) flown by N *members*, each of which may have its own
@@ -58,7 +48,25 @@ STOP_REASONS = {-1: "failed", 0: "duration", 1: "ground_impact", 2: "load_factor
 
 @dataclass
 class Member:
-    """One prepared member: what :func:`flightdyn.simulate` would fly."""
+    """One prepared member: what :func:`flightdyn.simulation.simulate` would fly.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    env : flightdyn.dynamics.Environment
+        Its environment, turbulence realised.
+    x0 : ndarray
+        (13 + controller states,) initial state.
+    base : dict
+        The base (trim) controls.
+    packed : flightdyn.engine.pack.PackedAircraft
+        The aircraft packed for the engine.
+    limits : ndarray
+        The kernel's stop criteria.
+    stop : flightdyn.simulation.StopCriteria
+    start : dict
+        The start record.
+    """
 
     aircraft: Any
     env: Any
@@ -110,9 +118,34 @@ def _prepare(aircraft, *, duration, dt, x0, trim, controls, signals, env, stop, 
 
 
 def signal_grid(control_names, signals, n: int, dt: float, every: int = 1, chunk: int = CHUNK):
-    """The shared input signals on the run's stage grid (n, 3, nu) and each control's mode
-    (0 no signal, 1 added to the base value, 2 absolute), sampled in the chunks of
-    :func:`flightdyn.engine.run.run_rk4`, on the same instants."""
+    """The shared input signals on the run's RK4 stage grid.
+
+    Sampled in the chunks of :func:`flightdyn.engine.run.run_rk4`, on the same instants.
+
+    Parameters
+    ----------
+    control_names : sequence of str
+        The packed aircraft's controls, in order.
+    signals : mapping of str to flightdyn.inputs.Signal
+        The inputs.
+    n : int
+        Number of steps.
+    dt : float
+        Step [s].
+    every : int, optional
+        Recording interval (steps); the chunk is a multiple of it.
+    chunk : int, optional
+        Chunk length (steps).
+
+    Returns
+    -------
+    SIG : ndarray
+        (n, 3, nu) the signals at t, t + dt/2 and t + dt of every step.
+    mode : ndarray
+        (nu,) 0 no signal, 1 added to the base value, 2 absolute.
+    chunk : int
+        The chunk length used.
+    """
     every = max(1, int(every))
     chunk = max(every, (chunk // every) * every)
     nu = len(control_names)
@@ -141,13 +174,44 @@ def signal_grid(control_names, signals, n: int, dt: float, every: int = 1, chunk
 class BatchResult:
     """The flights of a batch, members in the order given.
 
-    ``stop_code``/``stop_reason`` (as :class:`~flightdyn.simulation.SimulationResult` names
-    it), ``stop_time`` [s], ``steps``, ``final_state`` (N, 13), ``final_controls`` (per
-    control name, SI), the summary channels (:meth:`channel`), and with histories
-    :meth:`history` / :meth:`result` per member.  ``bytes_per_member``: the memory of the
-    stacked models and the results of one member (histories included when kept);
-    ``seconds`` the whole call, ``kernel_seconds`` the part in the compiled kernel (the rest
-    prepares the members: trims, step checks, packing)."""
+    The summary channels by :meth:`channel`, and with histories :meth:`history` /
+    :meth:`result` per member.
+
+    Parameters
+    ----------
+    members : list
+        The prepared members (kept with the histories only).
+    stop_code : ndarray
+        (N,) the kernel's stop codes (:attr:`stop_reason` in words).
+    stop_time : ndarray
+        (N,) [s].
+    steps : ndarray
+        (N,) steps flown.
+    final_state : ndarray
+        (N, 13) the last state.
+    final_controls : list
+        Per member, control name -> value (SI).
+    summary_min, summary_max, summary_final : ndarray
+        (N, len(CHANNELS)) the summary channels over the recorded points.
+    schedule : flightdyn.configuration.ConfigSchedule, optional
+        The shared configuration schedule.
+    histories : list or None, optional
+        Per member ``(t, x, u)``, when kept.
+    seconds : float, optional
+        The whole call [s].
+    groups : int, optional
+        Number of kernel calls (one per structure).
+    bytes_per_member : float, optional
+        The memory of the stacked models and the results of one member (histories included
+        when kept).
+    starts : list, optional
+        Per member, its start record.
+    errors : dict, optional
+        Member index -> why it could not be flown (``on_error='skip'``).
+    kernel_seconds : float, optional
+        Of ``seconds``, the part in the compiled kernel (the rest prepares the members:
+        trims, step checks, packing).
+    """
 
     members: list               # the prepared members (kept with the histories only)
     stop_code: np.ndarray
@@ -169,15 +233,35 @@ class BatchResult:
 
     @property
     def n(self) -> int:
+        """The number of members."""
         return len(self.stop_code)
 
     @property
     def stop_reason(self) -> list[str]:
+        """Each member's stop reason, as :class:`~flightdyn.simulation.SimulationResult` names it
+        (``'failed'`` for a member that could not be flown)."""
         return [STOP_REASONS[int(c)] for c in self.stop_code]
 
     def channel(self, name: str, stat: str = "final") -> np.ndarray:
-        """A summary channel (:data:`CHANNELS`, SI) of every member: its ``'min'``,
-        ``'max'`` or ``'final'`` value over the recorded points."""
+        """A summary channel of every member.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`CHANNELS`.
+        stat : {'final', 'min', 'max'}, optional
+            Its value over the recorded points.
+
+        Returns
+        -------
+        ndarray
+            (N,) SI.
+
+        Raises
+        ------
+        flightdyn.errors.InputError
+            For another channel or statistic.
+        """
         if name not in CHANNELS:
             from .io.files import _suggest
             raise InputError(f"'{name}' is not a summary channel{_suggest(name, CHANNELS)} "
@@ -188,7 +272,22 @@ class BatchResult:
         return arr[:, CHANNELS.index(name)]
 
     def history(self, i: int):
-        """Member i's :class:`~flightdyn.results.TimeHistory`, every channel of a single run."""
+        """Member i's time history, every channel of a single run.
+
+        Parameters
+        ----------
+        i : int
+            The member.
+
+        Returns
+        -------
+        flightdyn.results.TimeHistory
+
+        Raises
+        ------
+        flightdyn.errors.InputError
+            For a batch flown with ``summary_only=True``.
+        """
         from .results import build_history
         if self.histories is None:
             raise InputError(field="summary_only", value=True,
@@ -199,8 +298,18 @@ class BatchResult:
         return build_history(m.aircraft, m.env, ts, xs[:, :13], controls, schedule=self.schedule)
 
     def result(self, i: int):
-        """Member i as a :class:`~flightdyn.simulation.SimulationResult` (its history, stop
-        reason and time; the message names the reason and the time)."""
+        """Member i as a single run's result.
+
+        Parameters
+        ----------
+        i : int
+            The member.
+
+        Returns
+        -------
+        flightdyn.simulation.SimulationResult
+            Its history, stop reason and time; the message names the reason and the time.
+        """
         from .simulation import SimulationResult, _control_unit
         m = self.members[i]
         h = self.history(i)
@@ -218,9 +327,19 @@ class BatchResult:
         return res
 
     def to_dataset(self, coords: Mapping[str, np.ndarray] | None = None):
-        """An :class:`xarray.Dataset` over ``member``: the stop code and time, and every
-        summary channel's min, max and final value (SI); ``coords`` adds per-member
-        coordinates (the parameters that vary)."""
+        """The summaries as a dataset over ``member``.
+
+        Parameters
+        ----------
+        coords : mapping of str to ndarray, optional
+            Per-member coordinates to add (the parameters that vary).
+
+        Returns
+        -------
+        xarray.Dataset
+            The stop code and time, and every summary channel's min, max and final value
+            (SI, ``V_final`` ...).
+        """
         import xarray as xr
         data = {"stop_code": ("member", self.stop_code.astype(np.int64),
                               {"long_name": "stop code: " + ", ".join(f"{k} {v}" for k, v in STOP_REASONS.items())}),
@@ -268,25 +387,25 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
 
     Parameters
     ----------
-    aircraft
+    aircraft : flightdyn.aircraft.Aircraft
         The aircraft every member flies unless it names its own.
-    members
+    members : list of dict or int
         A list of mappings, one per member, each with any of :data:`MEMBER_KEYS`
         (``aircraft``, ``x0``, ``trim``, ``controls``, ``env``, ``controllers``, ``stop``)
         that replace the shared value for that member; or a number of identical members.
     duration, dt, x0, trim, controls, inputs, env, stop, record_every, output_rate, config, controllers, inertia_rates
-        As :func:`flightdyn.simulate` takes them; shared by the members (a member's own
+        As :func:`flightdyn.simulation.simulate` takes them; shared by the members (a member's own
         setting replaces the shared one).
-    summary_only
+    summary_only : bool, optional
         Keep no histories: the stop reason and time, the final state and the summary
         channels only (the memory of a member is then its packed model and a few hundred
         bytes).
-    threads
+    threads : int or None, optional
         Threads of the parallel kernel (None: numba's default, one per core; 1: one thread,
         for a worker process of a cluster).
-    check_steps
+    check_steps : bool, optional
         Refuse a step beyond RK4's stability limit for each member (as ``simulate`` does).
-    on_error
+    on_error : {'raise', 'skip'}, optional
         ``'raise'``: a member that cannot be flown (no trim, a bad start) is an error naming
         the member; ``'skip'``: it is recorded as failed (stop code -1, reason ``'failed'``,
         NaN values, its message in ``BatchResult.errors``) and the others fly.
@@ -294,6 +413,18 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
     Returns
     -------
     BatchResult
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.batch import simulate_batch
+    >>> ac = fd.load_aircraft("navion")
+    >>> b = simulate_batch(ac, [{"trim": {"speed": v, "altitude": 1000.0}} for v in (50.0, 55.0, 60.0)],
+    ...                    duration=2.0)
+    >>> b.stop_reason
+    ['duration', 'duration', 'duration']
+    >>> [round(float(v), 1) for v in b.channel("V", "final")]
+    [50.0, 55.0, 60.0]
     """
     from .configuration import as_schedule
     from .dynamics import Environment

@@ -7,10 +7,6 @@ any keyword of :func:`~flightdyn.simulate` replacing what the file says.
 :func:`flight_setup` is what ``flightdyn simulate`` flies: a scenario, or an aircraft's
 default flight (:func:`default_flight`), with the warnings of loading it.
 
->>> import flightdyn as fd
->>> res = fd.run_scenario("navion-hold", duration=2.0)
->>> res.stop_reason, float(res.history.t[-1])
-('duration', 2.0)
 """
 from __future__ import annotations
 
@@ -22,8 +18,28 @@ from .errors import InputError
 
 
 def scenario_environment(sc, file: str | None = None):
-    """The :class:`~flightdyn.dynamics.Environment` of a scenario's ``wind`` section (steady
-    wind, its 1-cosine gust and, where given, continuous turbulence)."""
+    """The environment of a scenario's ``wind`` section.
+
+    Parameters
+    ----------
+    sc : flightdyn.io.files.ScenarioSpec
+        The scenario, as :func:`flightdyn.io.files.load_scenario` reads it.
+    file : str, optional
+        Its file, for the error message.
+
+    Returns
+    -------
+    flightdyn.dynamics.Environment
+        The steady wind, its 1-cosine gust and, where given, continuous turbulence.
+
+    Examples
+    --------
+    >>> from flightdyn.io.files import load_scenario
+    >>> from flightdyn.scenario import scenario_environment
+    >>> sc, file = load_scenario("navion-altitude-hold")
+    >>> scenario_environment(sc, file).gust is not None
+    True
+    """
     from .dynamics import Environment, OneMinusCosineGust
     g = sc.wind.gust
     extra = {}
@@ -43,14 +59,40 @@ def _check_control(ac, name: str, field: str, file: str) -> None:
 
 
 def prepare_scenario(scenario: str | Path | tuple, aircraft: Any = None) -> tuple[Any, dict, str]:
-    """``(aircraft, keyword arguments of simulate, file)`` for a scenario file or bundled
-    scenario name (or the ``(spec, file)`` pair of :func:`flightdyn.io.files.load_scenario`
-    for a scenario changed in Python).
+    """The aircraft and the arguments of :func:`flightdyn.simulation.simulate` of a scenario.
 
-    ``aircraft`` (an :class:`~flightdyn.aircraft.Aircraft`, a file or a bundled name) flies
-    the scenario instead of the one its ``aircraft:`` key names.  Values are SI; a trim
-    start holds only the keys the file gives (speed and altitude default to the aircraft's
-    start, :func:`flightdyn.simulation.default_start`).
+    Values are SI; a trim start holds only the keys the file gives (speed and altitude
+    default to the aircraft's start, :func:`flightdyn.simulation.default_start`).
+
+    Parameters
+    ----------
+    scenario : str, pathlib.Path or tuple
+        A scenario file, a bundled scenario's name, or the ``(spec, file)`` pair of
+        :func:`flightdyn.io.files.load_scenario` (a scenario changed in Python).
+    aircraft : Aircraft, str or pathlib.Path, optional
+        Flies the scenario instead of the one its ``aircraft:`` key names (an aircraft, a
+        file or a bundled name).
+
+    Returns
+    -------
+    aircraft : flightdyn.aircraft.Aircraft
+        The aircraft.
+    kwargs : dict
+        Keyword arguments of :func:`flightdyn.simulation.simulate`.
+    file : str
+        The scenario's file.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        A malformed scenario, no aircraft, a control the aircraft does not have.
+
+    Examples
+    --------
+    >>> from flightdyn.scenario import prepare_scenario
+    >>> ac, kw, file = prepare_scenario("navion-hold")
+    >>> ac.name, sorted(kw["trim"]), len(kw["controllers"])
+    ('Ryan Navion', ['altitude', 'heading', 'speed'], 2)
     """
     from .io.files import load_aircraft, load_scenario
     from .simulation import DEFAULT_DURATION, StopCriteria
@@ -108,10 +150,37 @@ def prepare_scenario(scenario: str | Path | tuple, aircraft: Any = None) -> tupl
 
 
 def apply_overrides(kw: dict, overrides: dict, file: str | None = None) -> dict:
-    """The scenario's arguments ``kw`` with ``overrides`` (keywords of simulate) in their
-    place.  A ``trim`` override keeps the scenario's trim keys it does not name and replaces a
-    start from a state; an ``x0`` override replaces a trim start.  An unknown keyword is an
-    :class:`InputError` naming the nearest one."""
+    """A scenario's arguments with keywords of simulate in their place.
+
+    A ``trim`` override keeps the scenario's trim keys it does not name and replaces a start
+    from a state; an ``x0`` override replaces a trim start.
+
+    Parameters
+    ----------
+    kw : dict
+        The scenario's arguments (:func:`prepare_scenario`).
+    overrides : dict
+        Keywords of :func:`flightdyn.simulation.simulate`.
+    file : str, optional
+        The scenario's file.
+
+    Returns
+    -------
+    dict
+        The arguments to fly.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a keyword that is not an argument of simulate, naming the nearest one.
+
+    Examples
+    --------
+    >>> from flightdyn.scenario import apply_overrides
+    >>> apply_overrides({"trim": {"speed": 50.0, "altitude": 300.0}, "duration": 60.0},
+    ...                 {"trim": {"speed": "60 m/s"}, "duration": 10.0})
+    {'duration': 10.0, 'trim': {'speed': '60 m/s', 'altitude': 300.0}}
+    """
     from .simulation import simulate
     known = [p for p in inspect.signature(simulate).parameters if p != "aircraft"]
     out = dict(kw)
@@ -140,9 +209,9 @@ def run_scenario(scenario: str | Path, aircraft: Any = None, **overrides):
 
     Parameters
     ----------
-    scenario
+    scenario : str or pathlib.Path
         Path of a scenario YAML file, or the name of a bundled one (``flightdyn examples``).
-    aircraft
+    aircraft : Aircraft, str or pathlib.Path, optional
         Fly this aircraft (an :class:`~flightdyn.aircraft.Aircraft`, a file or a bundled
         name) instead of the one the scenario's ``aircraft:`` key names.
     **overrides
@@ -157,9 +226,16 @@ def run_scenario(scenario: str | Path, aircraft: Any = None, **overrides):
 
     Raises
     ------
-    InputError
+    flightdyn.errors.InputError
         A malformed scenario (naming the file, field and value), an aircraft it cannot fly
         (a control it does not have), or an unknown override.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> res = fd.run_scenario("navion-hold", duration=2.0)
+    >>> res.stop_reason, float(res.history.t[-1])
+    ('duration', 2.0)
     """
     from .simulation import simulate
     ac, kw, file = prepare_scenario(scenario, aircraft)
