@@ -4,45 +4,12 @@ batches (:func:`flightdyn.batch.simulate_batch`), in this process or on a Dask c
 their confidence intervals.
 
 A dispersion file (YAML) maps dotted paths into the aircraft file (``mass.mass``,
-``mass.Ixx``, ``aerodynamics.Cma``, ``propulsion.rated_power``, ``propulsion[1].diameter``,
-``reference.point[0]``) or into the scenario (``initial.trim.speed``, ``wind.east``,
-``wind.gust.amplitude``, ``initial.state.q``, ``stop.nz_max``) to a distribution::
-
-    mass.mass: {normal: {std: 5 %}}                 # mean: the nominal value
-    mass.Iyy: {normal: {std: 100 slug*ft^2, mean: 2800 slug*ft^2}}
-    aerodynamics.Cma: {uniform: {low: -10 %, high: +10 %}}
-    wind.east: {normal: {std: 2 m/s}}
-    correlation:
-      - [mass.mass, mass.Iyy, 0.8]
-
-Values carry units (a bare number only where the field is dimensionless, a derivative or
-zero).  A ``%`` is relative to the nominal value of the field: for ``std`` a fraction of its
-magnitude, for ``mean``, ``low`` and ``high`` a change of it (``-10 %``: 0.9 times the
-nominal; for a negative nominal, ``low: -10 %, high: +10 %`` is the interval from 1.1 to
-0.9 times it).  ``mean`` defaults to the nominal value.  ``correlation:`` lists pairs with their
-correlation coefficient; the parameters are then drawn as correlated standard normals
-(Cholesky factor of the correlation matrix), a uniform one through the normal distribution
-function (a Gaussian copula: its rank correlation is close to, not equal to, the one given).
-Two optional keys: ``outcomes:`` (names of result variables whose statistics are reported,
-besides the default ones) and ``events:`` (``name: "altitude_min < 900 m"``: the probability
-of each, with its confidence interval).
-
-Reproducible: the parameters of run i are the i-th row of draws from
-``numpy.random.default_rng`` seeded with a child of ``SeedSequence(seed)``; a scenario with
-continuous turbulence gives each run its own record, its seed drawn from a second child.  A
-study with more runs extends one with fewer (the same first runs); serial and distributed
-studies are identical (tested).
-
-Not dispersed, shared by every run: the duration, the step, the input signals, the
-configuration schedule, the output rate and the controllers (designed once, on the nominal
-aircraft: a Monte Carlo asks how that design copes with the dispersed airplane).
-
-Statistics (:func:`statistics`): for a probability (a stop reason, an event) the Wilson score
-interval (E. B. Wilson, "Probable inference, the law of succession, and statistical
-inference", *J. Am. Stat. Assoc.* 22, 1927); for a mean the normal interval of the central
-limit theorem, for a standard deviation the chi-square interval (exact for a normal
-outcome), for a quantile the distribution-free interval between two order statistics
-(binomial ranks; G. J. Hahn and W. Q. Meeker, *Statistical Intervals*, Wiley, 1991).
+``aerodynamics.Cma``) or into the scenario (``initial.trim.speed``, ``wind.east``) to a
+distribution (``{normal: {std: 5 %}}``, ``{uniform: {low: -10 %, high: +10 %}}``), with
+optional ``correlation``, ``outcomes`` and ``events``.  The file form, the random streams
+(reproducible: a study with more runs extends one with fewer) and the statistics (Wilson
+score intervals of probabilities, intervals of means, standard deviations and quantiles)
+are in docs/scale.md, "Monte Carlo".
 """
 from __future__ import annotations
 
@@ -111,9 +78,27 @@ _PERCENT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*%\s*$"
 # ----------------------------------------------------------------------------- dispersions
 @dataclass(frozen=True)
 class Parameter:
-    """One dispersed field: where (``target`` aircraft or scenario, ``path`` its tokens),
-    its distribution (``normal``: ``a`` mean, ``b`` std; ``uniform``: ``a`` low, ``b``
-    high; SI), the nominal value (SI, None if the file gives none) and its dimension."""
+    """One dispersed field of a dispersion file.
+
+    Parameters
+    ----------
+    name : str
+        Its dotted path as the file writes it (``'mass.mass'``).
+    target : {'aircraft', 'scenario'}
+        The file it disperses.
+    path : tuple
+        The path's tokens (``('propulsion', 1, 'diameter')``).
+    kind : {'normal', 'uniform'}
+        The distribution.
+    a, b : float
+        ``normal``: the mean and the standard deviation; ``uniform``: the bounds (SI).
+    nominal : float or None
+        The nominal value (SI), None if the files give none.
+    dimension : str
+        Its dimension (:data:`flightdyn.units.DIMENSIONS`).
+    speed_kind : str, optional
+        A trim speed given as CAS or EAS keeps its kind.
+    """
 
     name: str
     target: str
@@ -127,9 +112,11 @@ class Parameter:
 
     @property
     def unit(self) -> str:
+        """Its SI unit (``'kg'``, ``'rad'``, ``'1'``)."""
         return _SI.get(self.dimension, "")
 
     def describe(self) -> str:
+        """The distribution in words, SI (``'normal, mean 1247 kg, std 62.4 kg'``)."""
         u = f" {self.unit}" if self.unit not in ("", "1") else ""
         if self.kind == "normal":
             return f"normal, mean {self.a:.6g}{u}, std {self.b:.6g}{u}"
@@ -138,8 +125,23 @@ class Parameter:
 
 @dataclass
 class Dispersions:
-    """The parameters of a dispersion file, their correlation matrix, the extra outcomes and
-    events it asks for."""
+    """The parameters of a dispersion file (:func:`load_dispersions`).
+
+    Parameters
+    ----------
+    parameters : list of Parameter
+        The dispersed fields, in the file's order.
+    correlation : ndarray
+        (k, k) their correlation matrix.
+    file : str
+        The file.
+    outcomes : tuple of str, optional
+        Extra result variables whose statistics are reported.
+    events : dict, optional
+        Name -> a parsed condition (:func:`parse_event`).
+    raw : dict, optional
+        The file's mapping.
+    """
 
     parameters: list[Parameter]
     correlation: np.ndarray
@@ -150,10 +152,27 @@ class Dispersions:
 
     @property
     def names(self) -> list[str]:
+        """The parameters' names."""
         return [p.name for p in self.parameters]
 
     def sample(self, runs: int, seed: int) -> np.ndarray:
-        """(runs, k) parameter values, SI (see the module docstring for the stream)."""
+        """Draw the parameter values of a study.
+
+        Run i's values are the i-th row of the draws of ``numpy.random.default_rng`` seeded
+        with the first child of ``SeedSequence(seed)`` (docs/scale.md, "Reproducible").
+
+        Parameters
+        ----------
+        runs : int
+            Number of runs.
+        seed : int
+            The study's seed.
+
+        Returns
+        -------
+        ndarray
+            (runs, k) values, SI.
+        """
         k = len(self.parameters)
         ss = np.random.SeedSequence(int(seed)).spawn(2)[0]
         rng = np.random.default_rng(ss)
@@ -168,7 +187,20 @@ class Dispersions:
 
 
 def turbulence_seeds(runs: int, seed: int) -> np.ndarray:
-    """The turbulence record's seed of each run (the second child stream of the seed)."""
+    """The turbulence record's seed of each run (the second child stream of the seed).
+
+    Parameters
+    ----------
+    runs : int
+        Number of runs.
+    seed : int
+        The study's seed.
+
+    Returns
+    -------
+    ndarray
+        (runs,) integer seeds.
+    """
     rng = np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[1])
     return rng.integers(0, 2 ** 31 - 1, size=runs)
 
@@ -323,10 +355,42 @@ def _dispersion_path(source) -> Path:
 
 def load_dispersions(source: str | Path | Mapping, *, aircraft_raw: dict, scenario_raw: dict | None = None,
                      file: str | None = None, mission: bool = False) -> Dispersions:
-    """Read and check a dispersion file (a path, or a mapping as read from one) against the
-    aircraft file's mapping and the scenario's (their nominal values).  Every problem is an
-    :class:`InputError` naming the file, the field, the value and what was expected (an
-    unknown path names the nearest known one)."""
+    """Read and check a dispersion file against the aircraft file and the scenario (their nominal values).
+
+    Parameters
+    ----------
+    source : str, pathlib.Path or mapping
+        A dispersion file, a bundled one by name (``'navion-dispersions'``), or a mapping as
+        read from one.
+    aircraft_raw : dict
+        The aircraft file's mapping.
+    scenario_raw : dict, optional
+        The scenario's mapping.
+    file : str, optional
+        The name of a mapping's file, for the error messages.
+    mission : bool, optional
+        Whether it disperses a window mission (its outcomes and paths).
+
+    Returns
+    -------
+    Dispersions
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the file, the field, the value and what was expected (an unknown path names
+        the nearest known one).
+
+    Examples
+    --------
+    >>> from flightdyn.montecarlo import load_dispersions
+    >>> d = load_dispersions({"mass.mass": {"normal": {"std": "5 %"}}},
+    ...                      aircraft_raw={"mass": {"mass": "2750 lb"}})
+    >>> d.parameters[0].describe()
+    'normal, mean 1247.38 kg, std 62.369 kg'
+    >>> d.sample(3, seed=1).shape
+    (3, 1)
+    """
     from .io.files import _suggest, read_yaml
     if isinstance(source, Mapping):
         raw = dict(source)
@@ -530,16 +594,34 @@ _OWN_UNITS = {"stop_time": "s", "start_speed": "m/s", "start_altitude": "m", "mi
 
 
 def outcome_names(mission: bool = False) -> list[str]:
-    """The result variables of a run (SI): stop time, the start's speed and altitude (a
-    mission run: its outcome code, the miss distance at the window plane, the closest
-    approach to the window centre, the impact time), and the min, max and final value of
-    every summary channel."""
+    """The result variables of a run (SI), the variables of a study's dataset.
+
+    Parameters
+    ----------
+    mission : bool, optional
+        Of a window-mission run.
+
+    Returns
+    -------
+    list of str
+        The stop time, the start's speed and altitude (a mission run: its outcome code, the
+        miss distance at the window plane, the closest approach to the window centre, the
+        impact time), and the min, max and final value of every summary channel
+        (``altitude_min``, ``V_max``, ...).
+
+    Examples
+    --------
+    >>> from flightdyn.montecarlo import outcome_names
+    >>> outcome_names()[:5]
+    ['stop_time', 'start_speed', 'start_altitude', 'altitude_min', 'altitude_max']
+    """
     own = ["stop_time", "outcome", "miss_distance", "closest_approach", "impact_time"] if mission else \
         ["stop_time", "start_speed", "start_altitude"]
     return own + [f"{c}_{s}" for c in CHANNELS for s in ("min", "max", "final")]
 
 
 def outcome_unit(name: str) -> str:
+    """The SI unit of a result variable (:func:`outcome_names`)."""
     if name in _OWN_UNITS:
         return _OWN_UNITS[name]
     return CHANNEL_UNITS[name.rsplit("_", 1)[0]]
@@ -551,7 +633,35 @@ _EVENT = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(<=|>=|==|!=|<|>)\s*(.+?)\s
 
 
 def parse_event(text, *, file: str, fld: str, mission: bool = False) -> tuple:
-    """``'altitude_min < 900 m'`` -> (name, op, SI value); ``'stop_reason == ground_impact'``."""
+    """An event of a dispersion file: a condition on a result variable.
+
+    Parameters
+    ----------
+    text : str
+        ``'altitude_min < 900 m'`` (a value with its unit) or ``'stop_reason == ground_impact'``.
+    file : str
+        The file, for the error message.
+    fld : str
+        The field, for the error message.
+    mission : bool, optional
+        Of a window mission (its outcomes).
+
+    Returns
+    -------
+    tuple
+        ``(name, operator, value)``, the value SI.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a text that is no condition, an unknown variable, a value of the wrong dimension.
+
+    Examples
+    --------
+    >>> from flightdyn.montecarlo import parse_event
+    >>> parse_event("altitude_min < 900 m", file="dispersions.yaml", fld="events.low")
+    ('altitude_min', '<', 900.0)
+    """
     from .io.files import _suggest
     m = _EVENT.match(str(text)) if isinstance(text, str) else None
     if m is None:
@@ -578,7 +688,20 @@ def parse_event(text, *, file: str, fld: str, mission: bool = False) -> tuple:
 
 
 def event_mask(ds, event: tuple) -> np.ndarray:
-    """Which runs satisfy the event (failed runs never do)."""
+    """Which runs of a study satisfy an event.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A study's dataset.
+    event : tuple
+        As :func:`parse_event` returns it.
+
+    Returns
+    -------
+    ndarray
+        (runs,) bool; a failed run never satisfies it.
+    """
     name, op, value = event
     ok = ds["stop_code"].values >= 0
     if name == "stop_reason":
@@ -595,9 +718,36 @@ def event_mask(ds, event: tuple) -> np.ndarray:
 # ----------------------------------------------------------------------------- the study
 @dataclass
 class Study:
-    """Everything a run of the study needs, picklable (sent to the workers): the nominal
-    files' mappings, the nominal aircraft and the shared flight settings, the dispersions
-    and the drawn parameter values."""
+    """Everything a run of a study needs, picklable (sent to the workers); made by :func:`prepare_study`.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+        The nominal aircraft.
+    aircraft_raw : dict
+        The aircraft file's mapping.
+    aircraft_file, aircraft_path : str
+        The aircraft as given and its file.
+    scenario_raw : dict or None
+        The scenario's mapping.
+    scenario_file, scenario_path : str or None
+        The scenario as given and its file.
+    shared : dict
+        Keywords of :func:`flightdyn.batch.simulate_batch` shared by the runs.
+    base : dict
+        The nominal member (start, env, stop).
+    dispersions : Dispersions
+    runs : int
+    seed : int
+    values : ndarray
+        (runs, k) the drawn parameter values, SI.
+    seeds : ndarray or None
+        The turbulence seeds, or None.
+    key : str
+        The study's key (:func:`flightdyn.distributed.study_key`).
+    summary_rate : float, optional
+        The rate of the summary points [Hz].
+    """
 
     aircraft: Any
     aircraft_raw: dict
@@ -618,6 +768,7 @@ class Study:
 
     @property
     def names(self) -> list[str]:
+        """The dispersed parameters' names."""
         return self.dispersions.names
 
     def member(self, i: int) -> dict:
@@ -642,8 +793,21 @@ def _written(p: Parameter, v: float):
 
 
 def build_member(study: Study, i: int) -> dict:
-    """The member settings of run i: the dispersed aircraft (only its mass section rebuilt
-    when only the mass is dispersed, else the whole file), start, wind and stop criteria."""
+    """The member settings of run i of a study.
+
+    Parameters
+    ----------
+    study : Study
+    i : int
+        The run.
+
+    Returns
+    -------
+    dict
+        Member settings of :func:`flightdyn.batch.simulate_batch`: the dispersed aircraft
+        (only its mass section rebuilt when only the mass is dispersed, else the whole
+        file), start, wind and stop criteria.
+    """
     from .io.files import aircraft_from_mapping, scenario_from_mapping
     vals = study.values[i]
     params = study.dispersions.parameters
@@ -693,9 +857,40 @@ def _start_of(kw: dict) -> dict:
 
 def prepare_study(aircraft: str | Path, dispersions: str | Path | Mapping, *, scenario: str | Path | None = None,
                   runs: int = 100, seed: int = 0, duration: float | None = None) -> Study:
-    """A study of ``runs`` runs of ``aircraft`` (a file or bundled name) flying ``scenario``
-    (a file or bundled name; None: a level flight from the aircraft's default start) with
-    the dispersions of the file ``dispersions``.  ``duration`` replaces the scenario's."""
+    """A Monte Carlo study: an aircraft flying a scenario with the dispersions of a file.
+
+    Parameters
+    ----------
+    aircraft : str or pathlib.Path
+        An aircraft file or a bundled name.
+    dispersions : str, pathlib.Path or mapping
+        A dispersion file, a bundled name or a mapping (:func:`load_dispersions`).
+    scenario : str or pathlib.Path, optional
+        A scenario file or a bundled name; None: a level flight from the aircraft's default
+        start.
+    runs : int, optional
+        Number of runs, 1 or more.
+    seed : int, optional
+        The seed of the draws, 0 or more.
+    duration : float, optional
+        Replaces the scenario's [s].
+
+    Returns
+    -------
+    Study
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a bad number of runs or seed, or a problem of the files.
+
+    Examples
+    --------
+    >>> from flightdyn.montecarlo import prepare_study
+    >>> study = prepare_study("navion", "navion-dispersions", scenario="navion-scenario", runs=8, duration=5.0)
+    >>> study.values.shape[0], study.names[:2]
+    (8, ['mass.mass', 'mass.Iyy'])
+    """
     from .examples import resolve
     from .io.files import read_yaml, scenario_from_mapping
     from .scenario import prepare_scenario
@@ -746,8 +941,22 @@ def prepare_study(aircraft: str | Path, dispersions: str | Path | Mapping, *, sc
 
 
 def run_chunk(study: Study, items, threads: int | None = None):
-    """The results of the runs ``items`` of ``study`` as an :class:`xarray.Dataset` over
-    ``run`` (what :func:`flightdyn.distributed.map_chunks` gathers)."""
+    """Fly some runs of a study (the chunk function :func:`flightdyn.distributed.map_chunks` calls).
+
+    Parameters
+    ----------
+    study : Study
+    items : array_like
+        The runs' indices.
+    threads : int or None, optional
+        Threads of the batch kernel.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``run``: every result variable (:func:`outcome_names`), the stop code and the
+        dispersed parameters as coordinates.
+    """
     import warnings
 
     import xarray as xr
@@ -804,8 +1013,18 @@ def run_chunk(study: Study, items, threads: int | None = None):
 
 @dataclass
 class MonteCarloResult:
-    """A finished study: its dataset (one row per run, the dispersed parameters as
-    coordinates), the file it is stored in, and how it was computed."""
+    """A finished study.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        One row per run, the dispersed parameters as coordinates.
+    file : pathlib.Path
+        The netCDF file it is stored in.
+    study : Study or MissionStudy
+    info : dict
+        How it was computed (:func:`flightdyn.distributed.map_chunks`).
+    """
 
     dataset: Any
     file: Path
@@ -814,14 +1033,18 @@ class MonteCarloResult:
 
     @property
     def mission(self) -> bool:
+        """Whether it is a window-mission study."""
         return isinstance(self.study, MissionStudy)
 
     def statistics(self) -> dict:
+        """The study's statistics (:func:`statistics`) with the default outcomes, the file's
+        outcomes and events and the parameters."""
         base = MISSION_DEFAULT_OUTCOMES if self.mission else DEFAULT_OUTCOMES
         return statistics(self.dataset, outcomes=base + tuple(self.study.dispersions.outcomes),
                           events=self.study.dispersions.events, parameters=self.study.dispersions.parameters)
 
     def plot(self, folder: str | Path) -> list[Path]:
+        """The study's plots (:func:`plot`) in ``folder``; the files written."""
         base = ("miss_distance", "closest_approach", "nz_max") if self.mission else \
             ("altitude_min", "nz_max", "V_min", "alpha_max")
         return plot(self.dataset, folder, outcomes=tuple(self.study.dispersions.outcomes) or base,
@@ -831,10 +1054,46 @@ class MonteCarloResult:
 def run_montecarlo(study: Study, *, out: str | Path = "out", scheduler: str | None = None,
                    workers: int | None = None, chunk: int | None = None, retries: int = 2,
                    progress: Callable[[int, int], None] | None = None, keep_chunks: bool = False) -> MonteCarloResult:
-    """Fly the study: chunks of runs in this process or on a Dask cluster
-    (:func:`flightdyn.distributed.map_chunks`), gathered into ``OUT/montecarlo.nc``; a second
-    call with the same folder and study resumes (returns the finished file, or computes only
-    the runs an interrupted call did not finish)."""
+    """Fly a study: chunks of runs in this process or on a Dask cluster.
+
+    The chunks (:func:`flightdyn.distributed.map_chunks`) are gathered into
+    ``OUT/montecarlo.nc``; a second call with the same folder and study resumes (returns the
+    finished file, or computes only the runs an interrupted call did not finish).
+
+    Parameters
+    ----------
+    study : Study
+        From :func:`prepare_study`.
+    out : str or pathlib.Path, optional
+        The folder.
+    scheduler : str or None, optional
+        A Dask scheduler's address, ``'local'`` (a local cluster) or None (this process).
+    workers : int or None, optional
+        Workers of a local cluster.
+    chunk : int or None, optional
+        Runs per chunk.
+    retries : int, optional
+        Retries of a failed chunk on a cluster.
+    progress : callable, optional
+        ``progress(done, total)`` after each chunk.
+    keep_chunks : bool, optional
+        Keep the chunk files after gathering.
+
+    Returns
+    -------
+    MonteCarloResult
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from flightdyn.montecarlo import prepare_study, run_montecarlo
+    >>> study = prepare_study("navion", "navion-dispersions", scenario="navion-scenario", runs=8, duration=5.0)
+    >>> with tempfile.TemporaryDirectory() as out:
+    ...     result = run_montecarlo(study, out=out)
+    ...     stats = result.statistics()
+    >>> stats["runs"], stats["failed"], sorted(stats["stop_reasons"])
+    (8, 0, ['duration'])
+    """
     from .distributed import map_chunks
     out = Path(out)
     file = out / "montecarlo.nc"
@@ -856,9 +1115,33 @@ MISSION_OUTCOMES = {0: "hit-window", 1: "hit-building", 2: "miss"}
 
 @dataclass
 class MissionStudy:
-    """A Monte Carlo of a window mission of the morphing MAV (:mod:`flightdyn.morphing.mission`):
-    the mission, its design (controllers designed once, on the linear models of the
-    undisturbed airplane), the flight variant, and the dispersed environment of each run."""
+    """A Monte Carlo of a window mission of the morphing MAV (:mod:`flightdyn.morphing.mission`).
+
+    Made by :func:`mission_study`.
+
+    Parameters
+    ----------
+    mission : flightdyn.morphing.mission.Mission
+    design : flightdyn.morphing.mission.Design
+        Its controllers, designed once, on the linear models of the undisturbed airplane.
+    variant : str
+        The schedule flown.
+    environment_raw : dict
+        The nominal wind section (north, east, down, gust, turbulence).
+    file : str
+        The dispersion file.
+    dispersions : Dispersions
+    runs : int
+    seed : int
+    values : ndarray
+        (runs, k) the drawn values, SI.
+    seeds : ndarray or None
+        The turbulence seeds.
+    key : str
+        The study's key.
+    output_rate : float, optional
+        [Hz] of the recorded points.
+    """
 
     mission: Any
     design: Any
@@ -875,10 +1158,11 @@ class MissionStudy:
 
     @property
     def names(self) -> list[str]:
+        """The dispersed parameters' names."""
         return self.dispersions.names
 
     def env(self, i: int):
-        """Run i's environment."""
+        """Run i's environment (:class:`flightdyn.dynamics.Environment`), its turbulence seed its own."""
         from .io.files import scenario_from_mapping
         from .scenario import scenario_environment
         raw = {"wind": copy.deepcopy(self.environment_raw)}
@@ -891,8 +1175,14 @@ class MissionStudy:
         return env
 
     def flight(self) -> dict:
-        """What every run shares: the start state and controls, the schedule, the controllers,
-        as :func:`flightdyn.morphing.mission.fly` flies them."""
+        """What every run shares, as :func:`flightdyn.morphing.mission.fly` flies them.
+
+        Returns
+        -------
+        dict
+            Keywords of :func:`flightdyn.batch.simulate_batch`: the start state and controls,
+            the schedule, the controllers, the duration, step, output rate and stop criteria.
+        """
         from dataclasses import replace as dc_replace
 
         from .morphing.mission import _start_state, config_schedule, profile
@@ -909,13 +1199,34 @@ class MissionStudy:
 
 def mission_study(mission: str | Path, dispersions: str | Path | Mapping, *, runs: int = 100, seed: int = 0,
                   variant: str = "fast", vehicle: str | Path | None = None, design=None) -> MissionStudy:
-    """A Monte Carlo of the mission (``'dive'``, ``'turn'`` or a mission file) flown by the
-    morphing MAV (``vehicle``: a vehicle file, default the bundled one) in the ``variant``
-    schedule, with the environment dispersed: the dispersion file's ``environment:`` key is
-    the nominal wind section (as a scenario's ``wind:``: ``north``, ``east``, ``down``,
-    ``gust``, ``turbulence``), its paths ``wind.east``, ``wind.gust.amplitude``, ... disperse
-    it; a turbulence record of its own seed per run.  ``design``: a
-    :func:`flightdyn.morphing.mission.design` made already."""
+    """A Monte Carlo of a window mission flown by the morphing MAV, with the environment dispersed.
+
+    The dispersion file's ``environment:`` key is the nominal wind section (as a scenario's
+    ``wind:``: ``north``, ``east``, ``down``, ``gust``, ``turbulence``), its paths
+    ``wind.east``, ``wind.gust.amplitude``, ... disperse it; a turbulence record of its own
+    seed per run.
+
+    Parameters
+    ----------
+    mission : str or pathlib.Path
+        ``'dive'``, ``'turn'`` or a mission file.
+    dispersions : str, pathlib.Path or mapping
+        The dispersion file.
+    runs : int, optional
+        Number of runs.
+    seed : int, optional
+        The seed of the draws.
+    variant : str, optional
+        The schedule flown (:func:`flightdyn.morphing.mission.profile`).
+    vehicle : str or pathlib.Path, optional
+        A vehicle file; the bundled one by default.
+    design : flightdyn.morphing.mission.Design, optional
+        A :func:`flightdyn.morphing.mission.design` made already.
+
+    Returns
+    -------
+    MissionStudy
+    """
     from .io.files import _suggest, read_yaml
     from .morphing.mission import load_mission
     from .morphing.mission import design as make_design
@@ -961,10 +1272,23 @@ def _vehicle(name):
 
 
 def run_mission_chunk(study: MissionStudy, items, threads: int | None = None):
-    """The outcomes of the mission runs ``items`` as an :class:`xarray.Dataset` over ``run``:
-    ``outcome`` (0 hit-window, 1 hit-building, 2 miss), the miss distance at the window
-    plane and the closest approach to the window centre [m], the impact time [s], the stop
-    code and the summary channels."""
+    """Fly some runs of a mission study (the chunk function of :func:`run_mission_montecarlo`).
+
+    Parameters
+    ----------
+    study : MissionStudy
+    items : array_like
+        The runs' indices.
+    threads : int or None, optional
+        Threads of the batch kernel.
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``run``: ``outcome`` (0 hit-window, 1 hit-building, 2 miss), the miss distance at
+        the window plane and the closest approach to the window centre [m], the impact time
+        [s], the stop code and the summary channels.
+    """
     import warnings
 
     import xarray as xr
@@ -1009,7 +1333,18 @@ def run_mission_chunk(study: MissionStudy, items, threads: int | None = None):
 def run_mission_montecarlo(study: MissionStudy, *, out: str | Path = "out", scheduler: str | None = None,
                            workers: int | None = None, chunk: int | None = None, retries: int = 2,
                            progress: Callable[[int, int], None] | None = None) -> MonteCarloResult:
-    """Fly the mission study (as :func:`run_montecarlo`), into ``OUT/montecarlo_MISSION.nc``."""
+    """Fly a mission study (as :func:`run_montecarlo`), into ``OUT/montecarlo_MISSION.nc``.
+
+    Parameters
+    ----------
+    study : MissionStudy
+    out, scheduler, workers, chunk, retries, progress
+        As for :func:`run_montecarlo`.
+
+    Returns
+    -------
+    MonteCarloResult
+    """
     from .distributed import map_chunks
     file = Path(out) / f"montecarlo_{study.mission.name}.nc"
     attrs = {"title": f"Monte Carlo: the {study.mission.kind} mission ({study.mission.name}), {study.variant} schedule",
@@ -1023,7 +1358,28 @@ def run_mission_montecarlo(study: MissionStudy, *, out: str | Path = "out", sche
 
 # ----------------------------------------------------------------------------- statistics
 def wilson(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The Wilson score interval of a probability from k successes in n trials (Wilson 1927)."""
+    """The Wilson score interval of a probability from k successes in n trials (Wilson 1927).
+
+    Parameters
+    ----------
+    k : int
+        Successes.
+    n : int
+        Trials.
+    confidence : float, optional
+        The confidence level.
+
+    Returns
+    -------
+    tuple of float
+        (low, high); NaN for no trials.
+
+    Examples
+    --------
+    >>> from flightdyn.montecarlo import wilson
+    >>> [round(v, 4) for v in wilson(0, 100)]          # none in 100: still up to 3.7 %
+    [0.0, 0.037]
+    """
     from scipy.stats import norm
     if n <= 0:
         return (math.nan, math.nan)
@@ -1036,7 +1392,27 @@ def wilson(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float
 
 
 def mean_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The normal (central-limit) interval of the mean: mean +/- z s / sqrt(n)."""
+    """The normal (central-limit) interval of the mean: mean +/- z s / sqrt(n).
+
+    Parameters
+    ----------
+    x : ndarray
+        The sample.
+    confidence : float, optional
+        The confidence level.
+
+    Returns
+    -------
+    tuple of float
+        (low, high); NaN for fewer than two values.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.montecarlo import mean_interval
+    >>> [round(v, 3) for v in mean_interval(np.array([1.0, 2.0, 3.0, 4.0]))]
+    [1.235, 3.765]
+    """
     from scipy.stats import norm
     n = x.size
     if n < 2:
@@ -1047,7 +1423,20 @@ def mean_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float,
 
 
 def std_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The chi-square interval of the standard deviation (exact for a normal sample)."""
+    """The chi-square interval of the standard deviation (exact for a normal sample).
+
+    Parameters
+    ----------
+    x : ndarray
+        The sample.
+    confidence : float, optional
+        The confidence level.
+
+    Returns
+    -------
+    tuple of float
+        (low, high); NaN for fewer than two values.
+    """
     from scipy.stats import chi2
     n = x.size
     if n < 2:
@@ -1058,8 +1447,32 @@ def std_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float, 
 
 
 def quantile_interval(x: np.ndarray, q: float, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """The distribution-free interval of the q-quantile between two order statistics whose
-    ranks bracket n q with binomial probability >= confidence (Hahn & Meeker 1991)."""
+    """The distribution-free interval of a quantile between two order statistics.
+
+    Their ranks bracket n q with binomial probability >= confidence (Hahn & Meeker 1991).
+
+    Parameters
+    ----------
+    x : ndarray
+        The sample.
+    q : float
+        The quantile, 0 < q < 1.
+    confidence : float, optional
+        The confidence level.
+
+    Returns
+    -------
+    tuple of float
+        (low, high); infinite where the sample is too small to bound it, NaN for fewer than
+        two values.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.montecarlo import quantile_interval
+    >>> quantile_interval(np.arange(1.0, 101.0), 0.5)
+    (40.0, 61.0)
+    """
     from scipy.stats import binom
     n = x.size
     if n < 2:
@@ -1078,12 +1491,30 @@ def _output(name: str, unit: str, value):
 
 def statistics(ds, *, outcomes: Sequence[str] = DEFAULT_OUTCOMES, events: Mapping | None = None,
                parameters: Sequence[Parameter] = (), confidence: float = CONFIDENCE) -> dict:
-    """Summary statistics of a study's dataset, JSON-ready by the unit rule (angles in
-    degrees under ``*_deg``): ``runs``, ``failed``, ``stop_reasons`` and ``events``
-    (count, probability and its Wilson interval), ``outcomes`` (mean and its interval,
-    standard deviation and its chi-square interval, min, max, the 5, 50 and 95 % quantiles
-    with their order-statistic intervals; over the runs that flew), ``parameters`` (the
-    sample's mean and standard deviation against the distribution's)."""
+    """Summary statistics of a study's dataset, JSON-ready by the unit rule (angles in degrees under ``*_deg``).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A study's dataset.
+    outcomes : sequence of str, optional
+        The result variables to report.
+    events : mapping, optional
+        Name -> a parsed event (:func:`parse_event`).
+    parameters : sequence of Parameter, optional
+        The dispersed parameters.
+    confidence : float, optional
+        The confidence level of the intervals.
+
+    Returns
+    -------
+    dict
+        ``runs``, ``flown``, ``failed``, ``stop_reasons`` and ``events`` (count, probability
+        and its Wilson interval), ``outcomes`` (mean and its interval, standard deviation and
+        its chi-square interval, min, max, the 5, 50 and 95 % quantiles with their
+        order-statistic intervals; over the runs that flew), ``parameters`` (the sample's
+        mean and standard deviation against the distribution's).
+    """
     code = ds["stop_code"].values
     n = int(code.size)
     flew = code >= 0
@@ -1161,9 +1592,26 @@ def statistics(ds, *, outcomes: Sequence[str] = DEFAULT_OUTCOMES, events: Mappin
 
 # ----------------------------------------------------------------------------- plots
 def plot(ds, folder: str | Path, *, outcomes: Sequence[str], parameters: Sequence[str]) -> list[Path]:
-    """Histograms of the outcomes (``montecarlo_histograms.png``) and scatter plots of each
-    outcome against each dispersed parameter (``montecarlo_scatter.png``), SI except angles
-    in degrees."""
+    """Plots of a study: histograms of the outcomes and scatter plots against the parameters.
+
+    SI except angles, in degrees.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A study's dataset.
+    folder : str or pathlib.Path
+        Where to write them.
+    outcomes : sequence of str
+        The result variables (the first six).
+    parameters : sequence of str
+        The dispersed parameters (the first six).
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``montecarlo_histograms.png`` and ``montecarlo_scatter.png``.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
