@@ -2,27 +2,9 @@
 file that survives a lost worker and resumes an interrupted study.
 
 A study (a Monte Carlo, a sweep) is ``n`` independent items (runs, points) and a function
-``fn(payload, items, threads) -> xarray.Dataset`` that computes the results of a chunk of
-items along one dimension (``dim``, its coordinate the item numbers).  :func:`map_chunks`
-
-* runs the chunks in this process (``scheduler="serial"``), on a local Dask cluster over
-  the cores of the machine (``"local"``: a ``distributed.LocalCluster`` of one-thread
-  worker processes) or on any running cluster (``"tcp://HOST:PORT"``), with retries of
-  failed tasks (Dask's ``retries``; a task whose worker dies is rescheduled by the
-  scheduler on another worker);
-* writes every finished chunk at once, from the client, as its own netCDF file in the
-  folder ``OUT.chunks/`` next to the output file (written to a temporary name and renamed,
-  so a file is whole or absent): a worker that dies, or a client that is stopped, loses no
-  finished chunk;
-* on a second run with the same output file, reads what is there: a complete output of the
-  same study (the same ``key``, a hash of everything that defines it) is returned as it
-  is, and finished chunks of an interrupted run are kept, only the missing items computed;
-* gathers the chunks into one dataset ordered by item and writes it as ``OUT`` (netCDF,
-  scipy engine), then removes the chunk folder.
-
-Results do not depend on the scheduler, the number of workers or the chunking (each item is
-computed on its own: :func:`flightdyn.batch.simulate_batch` flies each member
-independently), so the serial and the distributed outputs are identical (tested).
+that computes the results of a chunk of them as an ``xarray.Dataset``; :func:`map_chunks`
+runs the chunks, writes each finished one at once and gathers them (docs/scale.md, "On a
+cluster").
 """
 from __future__ import annotations
 
@@ -44,8 +26,27 @@ SCHEDULERS = ("local", "serial")
 
 
 def study_key(*parts: Any) -> str:
-    """A hash of everything that defines a study (JSON-serialisable parts; numpy arrays by
-    their bytes), the name under which its results are stored and recognised."""
+    """A hash of everything that defines a study: the name under which its results are stored and recognised.
+
+    Parameters
+    ----------
+    *parts
+        JSON-serialisable parts; numpy arrays by their bytes and shape.
+
+    Returns
+    -------
+    str
+        20 hexadecimal digits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.distributed import study_key
+    >>> study_key("navion", {"runs": 8}, np.zeros(3)) == study_key("navion", {"runs": 8}, np.zeros(3))
+    True
+    >>> len(study_key("navion"))
+    20
+    """
     h = hashlib.sha256()
     for p in parts:
         if isinstance(p, np.ndarray):
@@ -57,8 +58,32 @@ def study_key(*parts: Any) -> str:
 
 
 def check_scheduler(scheduler: str | None, option: str = "--scheduler") -> str | None:
-    """``None`` (the default), ``'local'``, ``'serial'`` or a Dask scheduler address
-    (``tcp://HOST:PORT``, ``tls://...``, ``ucx://...``, ``inproc://...``); else an InputError."""
+    """Check a scheduler option.
+
+    Parameters
+    ----------
+    scheduler : str or None
+        None (the default), ``'local'``, ``'serial'`` or a Dask scheduler address
+        (``tcp://HOST:PORT``, ``tls://...``, ``ucx://...``, ``inproc://...``).
+    option : str, optional
+        The option's name, for the error message.
+
+    Returns
+    -------
+    str or None
+        The scheduler.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For anything else.
+
+    Examples
+    --------
+    >>> from flightdyn.distributed import check_scheduler
+    >>> check_scheduler("tcp://10.0.0.5:8786")
+    'tcp://10.0.0.5:8786'
+    """
     if scheduler is None or scheduler in SCHEDULERS:
         return scheduler
     s = str(scheduler)
@@ -70,7 +95,18 @@ def check_scheduler(scheduler: str | None, option: str = "--scheduler") -> str |
 
 
 def default_workers() -> int:
-    """The cores this process may use (``FLIGHTDYN_WORKERS`` overrides)."""
+    """The number of worker processes of a local cluster: the cores this process may use.
+
+    Returns
+    -------
+    int
+        The environment variable ``FLIGHTDYN_WORKERS`` where set, else the cores.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a ``FLIGHTDYN_WORKERS`` that is not a whole number 1 or more.
+    """
     env = os.environ.get("FLIGHTDYN_WORKERS")
     if env:
         try:
@@ -101,9 +137,27 @@ def _write(ds, path: Path) -> None:
 
 
 def existing(out: Path, key: str, dim: str) -> tuple[Any, set[int]]:
-    """What a previous run of the study ``key`` left at ``out``: (the complete dataset or
-    None, the items of its finished chunks).  Files of another study are set aside with a
-    warning (a complete output of another study is replaced when this one completes)."""
+    """What a previous run of a study left at its output file.
+
+    Files of another study are set aside with a warning (a complete output of another study
+    is replaced when this one completes).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output file (its chunks in ``OUT.chunks/``).
+    key : str
+        The study's key (:func:`study_key`).
+    dim : str
+        The dimension of the items.
+
+    Returns
+    -------
+    dataset : xarray.Dataset or None
+        The complete output of this study, or None.
+    done : set of int
+        The items of its finished chunks.
+    """
     out = Path(out)
     if out.is_file():
         try:
@@ -131,14 +185,50 @@ def existing(out: Path, key: str, dim: str) -> tuple[Any, set[int]]:
 
 
 def split(items, chunk: int) -> list[np.ndarray]:
-    """Consecutive chunks of at most ``chunk`` items."""
+    """Consecutive chunks of at most ``chunk`` items.
+
+    Parameters
+    ----------
+    items : iterable of int
+        The items (sorted here).
+    chunk : int
+        The largest chunk.
+
+    Returns
+    -------
+    list of ndarray
+
+    Examples
+    --------
+    >>> from flightdyn.distributed import split
+    >>> [c.tolist() for c in split([4, 0, 1, 2, 3], 2)]
+    [[0, 1], [2, 3], [4]]
+    """
     items = np.asarray(sorted(items), dtype=np.int64)
     return [items[k:k + chunk] for k in range(0, items.size, chunk)]
 
 
 def default_chunk(n: int) -> int:
-    """Items per chunk: about 16 chunks, 10 to 500 items each (finer chunks cost a task and a
-    file each; coarser ones balance badly and lose more to a dead worker)."""
+    """The items per chunk of a study of n items: about 16 chunks, 10 to 500 items each.
+
+    Finer chunks cost a task and a file each; coarser ones balance badly and lose more to a
+    dead worker.
+
+    Parameters
+    ----------
+    n : int
+        Number of items.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> from flightdyn.distributed import default_chunk
+    >>> default_chunk(40), default_chunk(1000), default_chunk(100000)
+    (10, 63, 500)
+    """
     return int(min(500, max(10, math.ceil(n / 16))))
 
 
@@ -164,17 +254,89 @@ def map_chunks(fn: Callable, payload: Any, n: int, *, out: str | Path, key: str,
                chunk: int | None = None, scheduler: str | None = "serial", workers: int | None = None,
                retries: int = 2, progress: Callable[[int, int], None] | None = None, attrs: dict | None = None,
                keep_chunks: bool = False, connect_timeout: float = 30.0):
-    """The results of items 0..n-1 (see the module docstring) as one ``xarray.Dataset``,
-    written to ``out``; returns ``(dataset, info)`` with ``info`` = {"computed": items
-    computed now, "reused": items read from a previous run, "chunks", "scheduler",
-    "workers", "seconds"}.
+    """The results of items 0..n-1 of a study as one dataset, written to a netCDF file.
 
-    ``fn(payload, items, threads)`` computes a chunk (``threads``: None in this process,
-    1 on a worker).  ``progress(done, n)`` after each chunk (reused items count as done).
-    ``scheduler``: ``'serial'``, ``'local'`` (``workers`` processes, default one per core)
-    or an address; None: ``'local'`` when there are at least two chunks to compute and two
-    cores, else ``'serial'``.  ``connect_timeout`` [s]: how long to try a scheduler's address.
-    ``keep_chunks``: leave the chunk files once the study is gathered.
+    ``map_chunks``
+
+    * runs the chunks in this process (``scheduler="serial"``), on a local Dask cluster over
+      the cores of the machine (``"local"``: a ``distributed.LocalCluster`` of one-thread
+      worker processes) or on any running cluster (``"tcp://HOST:PORT"``), with retries of
+      failed tasks (Dask's ``retries``; a task whose worker dies is rescheduled by the
+      scheduler on another worker);
+    * writes every finished chunk at once, from the client, as its own netCDF file in the
+      folder ``OUT.chunks/`` next to the output file (written to a temporary name and
+      renamed, so a file is whole or absent): a worker that dies, or a client that is
+      stopped, loses no finished chunk;
+    * on a second run with the same output file, reads what is there: a complete output of
+      the same study (the same ``key``) is returned as it is, and finished chunks of an
+      interrupted run are kept, only the missing items computed;
+    * gathers the chunks into one dataset ordered by item and writes it as ``OUT`` (netCDF,
+      scipy engine), then removes the chunk folder.
+
+    Results do not depend on the scheduler, the number of workers or the chunking (each
+    item is computed on its own: :func:`flightdyn.batch.simulate_batch` flies each member
+    independently), so the serial and the distributed outputs are identical (tested).
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(payload, items, threads) -> xarray.Dataset``: the results of a chunk of items
+        along ``dim`` (its coordinate the item numbers); ``threads`` is None in this
+        process, 1 on a worker.
+    payload : object
+        What ``fn`` needs (picklable: it is sent to the workers).
+    n : int
+        Number of items.
+    out : str or pathlib.Path
+        The output file.
+    key : str
+        The study's key (:func:`study_key`), a hash of everything that defines it.
+    dim : str, optional
+        The dimension of the items.
+    chunk : int or None, optional
+        Items per chunk; :func:`default_chunk` by default.
+    scheduler : str or None, optional
+        ``'serial'``, ``'local'`` (``workers`` processes, default one per core) or an
+        address; None: ``'local'`` when there are at least two chunks to compute and two
+        cores, else ``'serial'``.
+    workers : int or None, optional
+        Worker processes of a local cluster.
+    retries : int, optional
+        Retries of a failed task on a cluster.
+    progress : callable, optional
+        ``progress(done, n)`` after each chunk (reused items count as done).
+    attrs : dict, optional
+        Attributes of the output file.
+    keep_chunks : bool, optional
+        Leave the chunk files once the study is gathered.
+    connect_timeout : float, optional
+        How long to try a scheduler's address [s].
+
+    Returns
+    -------
+    dataset : xarray.Dataset
+        Every item's results, ordered by item.
+    info : dict
+        ``computed`` (items computed now), ``reused`` (items read from a previous run),
+        ``chunks``, ``scheduler``, ``workers``, ``seconds``.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a bad scheduler, number of items, chunk or retries.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np, xarray as xr
+    >>> from flightdyn.distributed import map_chunks
+    >>> def squares(payload, items, threads):
+    ...     return xr.Dataset({"y": ("run", items.astype(float) ** 2)}, coords={"run": items})
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     ds, info = map_chunks(squares, None, 25, out=f"{folder}/squares.nc", key="squares", chunk=10)
+    ...     again, info2 = map_chunks(squares, None, 25, out=f"{folder}/squares.nc", key="squares", chunk=10)
+    >>> ds["y"].values[:4].tolist(), info["chunks"], info2["reused"]
+    ([0.0, 1.0, 4.0, 9.0], 3, 25)
     """
     import xarray as xr
     t0 = time.perf_counter()

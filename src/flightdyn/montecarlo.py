@@ -1067,11 +1067,13 @@ def run_montecarlo(study: Study, *, out: str | Path = "out", scheduler: str | No
     out : str or pathlib.Path, optional
         The folder.
     scheduler : str or None, optional
-        A Dask scheduler's address, ``'local'`` (a local cluster) or None (this process).
+        ``'serial'`` (this process), ``'local'`` (a Dask cluster over this machine's cores) or
+        a Dask scheduler's address; None: ``'local'`` when there are two chunks to compute and
+        two cores, else this process.
     workers : int or None, optional
         Workers of a local cluster.
     chunk : int or None, optional
-        Runs per chunk.
+        Runs per chunk (:func:`flightdyn.distributed.default_chunk`).
     retries : int, optional
         Retries of a failed chunk on a cluster.
     progress : callable, optional
