@@ -1,60 +1,11 @@
 """Numerical linearisation of the nonlinear 6-DOF model about a trim.
 
->>> from flightdyn.io.files import load_aircraft
->>> from flightdyn.analysis.trim import trim
->>> ac = load_aircraft("navion-textbook")
->>> ss = linearize(ac, trim(ac, 53.6448, 0.0))
->>> ss.states
-('u', 'w', 'q', 'theta', 'v', 'p', 'r', 'phi', 'psi')
->>> ss.decoupled
-True
-
-Method
-------
-The engine integrates the 13-state vector ``[north, east, down, u, v, w, p, q, r, q0..q3]``
-(quaternion attitude).  The linear model uses a *reduced* state ``z`` of the classical
-small-disturbance theory (Etkin & Reid, *Dynamics of Flight*, 3rd ed., ch. 4; Nelson,
-*Flight Stability and Automatic Control*, 2nd ed., ch. 4-5; Stevens, Lewis & Johnson,
-*Aircraft Control and Simulation*, 3rd ed., ch. 3):
-
-* ``velocity="body"``  : u, w | v                  (body-axis inertial velocity, m/s)
-* ``velocity="angles"``: u, alpha | beta           (forward speed and flow angles, as in
-  Grant's thesis, Tables 3-4 and 3-6)
-* ``velocity="wind"``  : V, alpha | beta           (airspeed and flow angles)
-
-then q, theta | p, r, phi, psi, and optionally the position north, east, altitude.
-A map ``x(z)`` builds the 13-state vector (Euler angles 3-2-1 -> quaternion; flow angles
--> air-relative velocity, plus the wind), and ``z_dot`` follows *exactly* from the engine's
-``x_dot``: velocities and rates directly, the flow-angle rates from the air-relative
-acceleration, the Euler-angle rates from the body rates (Grant's thesis, eq. 2-53),
-``altitude_dot = -down_dot``.  So  ``z_dot = f(z, u)`` is the full nonlinear model in
-these coordinates and
-
-    A = df/dz,  B = df/du          (central differences, O(h^2) truncation error)
-    C = dy/dz,  D = dy/du          (outputs y: the states and, on request, V, alpha, beta,
-                                    nx, ny, nz, gamma)
-
-are evaluated at the trim in **one batched call** of :func:`flightdyn.dynamics.evaluate`
-(2 (n + m) perturbed states).  The alpha-dot dependence of the aerodynamics is solved
-exactly inside ``evaluate`` (the implicit equation is affine in alpha-dot), so A and B are
-the explicit-form matrices E^-1 A', E^-1 B' of the textbooks (Nelson ch. 4, with the
-Z_wdot / M_wdot terms).
-
-Step sizes: ``h_j = step * max(1, |z_j|)`` in SI units (m/s, rad, rad/s, m), default
-``step = 1e-5`` -- near the optimum (3 eps)^(1/3) ~ 1e-5 of a central difference whose
-function values carry round-off eps ~ 2.2e-16 relative; the truncation error is then about
-1e-10 relative for this smooth model.  Throttle and surface inputs use the same rule.
-
-Time-varying mass models (morphing aircraft, Grant's thesis)
-------------------------------------------------------
-The model is linearised at the frozen instant ``t`` with the mass state ``I(t)``,
-``I_dot(t)`` of the mass model.  The moment equation of the engine,
-``I w_dot + I_dot w + w x (I w) = M`` (Grant's thesis, eq. 2-46), perturbed about the trim, gives
-the inertia-rate terms of Grant's thesis, eqs. 2-62 to 2-66: the rows of p, q, r in A gain
-``-I^-1 (I_dot + [w0 x] I - [(I w0) x])``, i.e. ``-I^-1 I_dot`` about a trim with no
-angular velocity (eq. 2-63).  They come out of the finite differences because ``evaluate``
-carries the ``I_dot w`` term; :func:`inertia_rate_terms` returns the analytic block for
-checks.  The result says ``time_varying=True`` and records ``t``.
+:func:`linearize` gives a :class:`StateSpace` (A, B, C, D with named states, inputs and
+outputs, SI) in the reduced states of small-disturbance theory (u, w, q, theta | v, p, r,
+phi, psi, or with flow angles), by central differences of the exact nonlinear model in
+those coordinates, one batched call of the engine; a time-varying mass model is linearised
+at a frozen instant (Grant's thesis, eqs. 2-62 to 2-66).  The method, the step sizes and
+the coupling measures are in docs/analysis.md, "Linearisation".
 """
 from __future__ import annotations
 
@@ -84,7 +35,36 @@ DEFAULT_STEP = 1e-5
 
 
 def state_names(velocity: str = "body", position: bool = False, heading: bool = True) -> tuple[str, ...]:
-    """Reduced state names: longitudinal block first, then lateral-directional."""
+    """The reduced state names: the longitudinal block first, then the lateral-directional one.
+
+    Parameters
+    ----------
+    velocity : {'body', 'angles', 'wind'}, optional
+        u, w | v (body-axis inertial velocity); u, alpha | beta (forward speed and flow
+        angles, Grant's thesis, Tables 3-4 and 3-6); V, alpha | beta (airspeed and flow
+        angles).
+    position : bool, optional
+        Add altitude, north | east.
+    heading : bool, optional
+        Keep psi.
+
+    Returns
+    -------
+    tuple of str
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For another ``velocity``.
+
+    Examples
+    --------
+    >>> from flightdyn.analysis.linearize import state_names
+    >>> state_names()
+    ('u', 'w', 'q', 'theta', 'v', 'p', 'r', 'phi', 'psi')
+    >>> state_names("wind", position=True, heading=False)
+    ('V', 'alpha', 'q', 'theta', 'altitude', 'north', 'beta', 'p', 'r', 'phi', 'east')
+    """
     if velocity not in VELOCITY_CHOICES:
         raise InputError(field="velocity", value=velocity, expected=" or ".join(repr(v) for v in VELOCITY_CHOICES))
     a, b, c = VELOCITY_CHOICES[velocity]
@@ -95,9 +75,40 @@ def state_names(velocity: str = "body", position: bool = False, heading: bool = 
 
 @dataclass(frozen=True)
 class StateSpace:
-    """x_dot = A x + B u,  y = C x + D u  in perturbations about ``x0``, ``u0`` (SI units).
+    """A linear model x_dot = A x + B u, y = C x + D u in perturbations about ``x0``, ``u0`` (SI units).
 
-    ``states``, ``inputs``, ``outputs`` name the rows/columns; ``units`` gives their units.
+    Parameters
+    ----------
+    A, B, C, D : ndarray
+        (n, n), (n, m), (p, n), (p, m).
+    states, inputs, outputs : tuple of str
+        The names of the rows and columns (:meth:`to_dict` gives their units).
+    x0 : ndarray
+        (n,) the operating point of the states (SI).
+    u0 : ndarray
+        (m,) the operating point of the inputs.
+    t : float, optional
+        The instant of a time-varying mass model [s].
+    time_varying : bool, optional
+        Whether the mass model is time-varying (linearised at the frozen instant ``t``).
+    step : float, optional
+        The relative finite-difference step.
+    condition : str, optional
+        The trim condition (``'level'``, ``'turn'``, ...).
+    speed : float, optional
+        The trim airspeed [m/s].
+    meta : dict, optional
+        The trim residual and the aircraft's name.
+
+    Examples
+    --------
+    >>> from flightdyn.io.files import load_aircraft
+    >>> from flightdyn.analysis.linearize import linearize
+    >>> from flightdyn.analysis.trim import trim
+    >>> ac = load_aircraft("navion-textbook")
+    >>> ss = linearize(ac, trim(ac, 53.6448, 0.0))
+    >>> ss.longitudinal().states, ss.lateral().inputs
+    (('u', 'w', 'q', 'theta'), ('aileron', 'rudder'))
     """
 
     A: np.ndarray
@@ -118,6 +129,7 @@ class StateSpace:
 
     # -- structure --------------------------------------------------------------------
     def index(self, name: str) -> int:
+        """The row of a state; an unknown name is an :class:`~flightdyn.errors.InputError`."""
         try:
             return self.states.index(name)
         except ValueError:
@@ -125,27 +137,35 @@ class StateSpace:
 
     @property
     def longitudinal_states(self) -> tuple[str, ...]:
+        """The longitudinal states of the model (u, V, w, alpha, q, theta, north, altitude)."""
         return tuple(s for s in self.states if s in LONGITUDINAL)
 
     @property
     def lateral_states(self) -> tuple[str, ...]:
+        """The lateral-directional states (v, beta, p, r, phi, psi, east)."""
         return tuple(s for s in self.states if s in LATERAL)
 
     @property
     def longitudinal_inputs(self) -> tuple[str, ...]:
+        """The longitudinal inputs (elevator, stabilizer, elevon_sym, throttle, flap)."""
         return tuple(i for i in self.inputs if i in LONGITUDINAL_INPUTS)
 
     @property
     def lateral_inputs(self) -> tuple[str, ...]:
+        """The other inputs (aileron, rudder, ...)."""
         return tuple(i for i in self.inputs if i not in LONGITUDINAL_INPUTS)
 
     def coupling(self) -> dict[str, float]:
-        """Size of the longitudinal <-> lateral coupling blocks.
+        """The size of the longitudinal <-> lateral coupling blocks.
 
-        ``A_lon_lat`` is the Frobenius norm of the rows of the longitudinal states in the
-        columns of the lateral ones (and vice versa), each relative to ||A||_F; likewise the
-        B blocks relative to ||B||_F.  ``norm`` is the largest of the four; a symmetric
-        aircraft in straight flight gives zero to numerical precision.
+        Returns
+        -------
+        dict of str to float
+            ``A_lon_lat``: the Frobenius norm of the rows of the longitudinal states in the
+            columns of the lateral ones, relative to ||A||_F; ``A_lat_lon`` the other way;
+            ``B_lon_lat``, ``B_lat_lon`` likewise relative to ||B||_F.  ``norm``: the largest
+            of the four; a symmetric aircraft in straight flight gives zero to numerical
+            precision.
         """
         L = [self.states.index(s) for s in self.longitudinal_states]
         X = [self.states.index(s) for s in self.lateral_states]
@@ -168,7 +188,25 @@ class StateSpace:
         return self.coupling()["norm"] < 1e-7
 
     def subsystem(self, states: Sequence[str], inputs: Sequence[str] | None = None) -> "StateSpace":
-        """The model restricted to ``states`` and ``inputs`` (outputs: those states)."""
+        """The model restricted to some states and inputs.
+
+        Parameters
+        ----------
+        states : sequence of str
+            The states kept, in this order.
+        inputs : sequence of str, optional
+            The inputs kept; all by default.
+
+        Returns
+        -------
+        StateSpace
+            Its outputs are those states (C the identity, D zero).
+
+        Raises
+        ------
+        flightdyn.errors.InputError
+            For an unknown state or input.
+        """
         si = [self.index(s) for s in states]
         inputs = tuple(self.inputs if inputs is None else inputs)
         for i in inputs:
@@ -182,14 +220,31 @@ class StateSpace:
                           step=self.step, condition=self.condition, speed=self.speed, meta=dict(self.meta))
 
     def longitudinal(self) -> "StateSpace":
+        """The longitudinal subsystem (:attr:`longitudinal_states`, :attr:`longitudinal_inputs`)."""
         return self.subsystem(self.longitudinal_states, self.longitudinal_inputs)
 
     def lateral(self) -> "StateSpace":
+        """The lateral-directional subsystem (:attr:`lateral_states`, :attr:`lateral_inputs`)."""
         return self.subsystem(self.lateral_states, self.lateral_inputs)
 
 
     def select(self, name: str) -> "StateSpace":
-        """'full' (this model), 'longitudinal' or 'lateral'; an unknown name is an InputError."""
+        """A subsystem by name.
+
+        Parameters
+        ----------
+        name : {'full', 'longitudinal', 'lateral'}
+            ``'full'`` is this model.
+
+        Returns
+        -------
+        StateSpace
+
+        Raises
+        ------
+        flightdyn.errors.InputError
+            For another name.
+        """
         if name == "full":
             return self
         if name in ("longitudinal", "lateral"):
@@ -197,6 +252,15 @@ class StateSpace:
         from ..errors import InputError
         raise InputError(field="subsystem", value=name, expected="full, longitudinal or lateral")
     def to_dict(self) -> dict:
+        """The model as JSON writes it (SI, ``flightdyn linearize --json``).
+
+        Returns
+        -------
+        dict
+            ``states``, ``inputs``, ``outputs``, ``units``, ``A``, ``B``, ``C``, ``D``,
+            ``x0``, ``u0``, ``coupling``, ``decoupled``, ``t``, ``time_varying``, ``step``,
+            ``condition``, ``method``.
+        """
         return {"states": list(self.states), "inputs": list(self.inputs), "outputs": list(self.outputs),
                 "units": {n: UNITS.get(n, "1" if n == "throttle" else "rad/s" if n.endswith("_rate") else "rad")
                           for n in
@@ -229,6 +293,7 @@ class StateSpace:
         Examples
         --------
         >>> import numpy as np
+        >>> from flightdyn.analysis.linearize import StateSpace
         >>> ss = StateSpace(A=np.array([[0.0, 1.0], [0.0, 0.0]]), B=np.array([[0.0], [1.0]]),
         ...                 C=np.eye(2), D=np.zeros((2, 1)), states=("h", "hdot"), inputs=("a",),
         ...                 outputs=("h", "hdot"), x0=np.zeros(2), u0=np.zeros(1))
@@ -263,9 +328,17 @@ class StateSpace:
 
         Raises
         ------
-        InputError
+        flightdyn.errors.InputError
             ``sys`` is not a continuous-time ``control.StateSpace``, or ``x0``/``u0`` have
             the wrong length or are not finite.
+
+        Examples
+        --------
+        >>> import control
+        >>> from flightdyn.analysis.linearize import StateSpace
+        >>> sys = control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], states=["q"], inputs=["elevator"], outputs=["q"])
+        >>> StateSpace.from_control(sys, x0=[0.0], u0=[0.02]).u0.tolist()
+        [0.02]
         """
         import control
 
@@ -371,18 +444,14 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
               inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None,
               t: float = 0.0, env: Environment | None = None, step: float = DEFAULT_STEP,
               morphing: Sequence[str] = ()) -> StateSpace:
-    """Linearise ``aircraft`` about ``trim`` (a :class:`~flightdyn.analysis.trim.TrimResult`, or a
-    mapping with ``state`` (13-vector) and ``controls``).
+    """Linearise an aircraft about a trim (docs/analysis.md, "Linearisation").
 
-    ``velocity``: 'body' (u, w, v), 'angles' (u, alpha, beta) or 'wind' (V, alpha, beta);
-    ``position``: add altitude, north, east; ``heading``: keep psi; ``inputs``: controls to
-    use (default: all the aircraft's controls; configuration -- morphing -- variables of the
-    trim's ``config`` may be named too, giving the B columns of the configuration);
-    ``outputs``: output names (default: the
-    states) from the states and V, alpha, beta, nx, ny, nz, gamma; ``t``: the instant of a
-    time-varying mass model; ``step``: relative finite-difference step (see module doc).
+    A = df/dz, B = df/du, C = dy/dz, D = dy/du by central differences with steps
+    h_j = step max(1, |z_j|) (SI), all 2 (n + m) perturbed states in one batched call of the
+    engine; the alpha-dot dependence is solved exactly, so A and B are the explicit-form
+    matrices of the textbooks (with the Z_wdot and M_wdot terms).
 
-    ``morphing``: configuration variables of the trim made *states* driven by their rates:
+    The configuration variables named in ``morphing`` become *states* driven by their rates:
     each adds a state ``name`` (integrator, ``name_dot = name_rate``) and an input
     ``name_rate``.  The A columns of such a state are the aerodynamic effect of the
     configuration (finite differences); the B column of its rate is 1 in its own row and,
@@ -390,6 +459,59 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
     inertia-rate term -I^-1 (dI/d(name)) omega0 in the p, q, r rows (Grant's thesis, eqs. 2-62 to
     2-64 with I_dot = dI/d(name) * rate); without it that term is taken as zero, which is
     exact about a trim with no angular velocity.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    trim : flightdyn.analysis.trim.TrimResult or mapping
+        The operating point: a trim result, or a mapping with ``state`` (13-vector),
+        ``controls`` and optionally ``config``, ``condition``, ``environment``.
+    velocity : {'body', 'angles', 'wind'}, optional
+        The velocity states (:func:`state_names`).
+    position : bool, optional
+        Add altitude, north, east.
+    heading : bool, optional
+        Keep psi.
+    inputs : sequence of str, optional
+        The controls to use; all the aircraft's by default.  Configuration (morphing)
+        variables of the trim's ``config`` may be named too, giving the B columns of the
+        configuration.
+    outputs : sequence of str, optional
+        Output names from the states and V, alpha, beta, nx, ny, nz, gamma; the states by
+        default.
+    t : float, optional
+        The instant of a time-varying mass model [s].
+    env : flightdyn.dynamics.Environment, optional
+        The environment; the trim's by default.
+    step : float, optional
+        The relative finite-difference step, between 0 and 0.1 (default 1e-5, near the
+        optimum (3 eps)^(1/3) of a central difference).
+    morphing : sequence of str, optional
+        Configuration variables made states.
+
+    Returns
+    -------
+    StateSpace
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a trim state that is not a finite 13-vector, a bad step, an unknown input,
+        output or velocity choice.
+
+    Examples
+    --------
+    >>> from flightdyn.io.files import load_aircraft
+    >>> from flightdyn.analysis.linearize import linearize
+    >>> from flightdyn.analysis.trim import trim
+    >>> ac = load_aircraft("navion-textbook")
+    >>> ss = linearize(ac, trim(ac, 53.6448, 0.0))
+    >>> ss.states
+    ('u', 'w', 'q', 'theta', 'v', 'p', 'r', 'phi', 'psi')
+    >>> ss.decoupled
+    True
+    >>> linearize(ac, trim(ac, 53.6448, 0.0), velocity="wind", outputs=["nz"]).outputs
+    ('nz',)
     """
     if isinstance(trim, Mapping):
         x_trim = np.asarray(trim["state"], float)
@@ -508,12 +630,31 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
 
 
 def inertia_rate_terms(aircraft: Aircraft, omega0=(0.0, 0.0, 0.0), t: float = 0.0) -> np.ndarray:
-    """Analytic d(omega_dot)/d(omega) of the inertial terms at ``omega0`` (3x3):
+    """The analytic d(omega_dot)/d(omega) of the inertial terms, -I^-1 (I_dot + [w0 x] I - [(I w0) x]).
 
-        -I^-1 (I_dot + [w0 x] I - [(I w0) x])
+    Grant's thesis, eqs. 2-62/2-63 solved for p_dot, q_dot, r_dot as in eq. 2-64; with w0 = 0
+    it is -I^-1 I_dot.  Aerodynamic damping is not included.
 
-    (Grant's thesis, eqs. 2-62/2-63 solved for p_dot, q_dot, r_dot as in eq. 2-64; with w0 = 0 it
-    is -I^-1 I_dot).  Aerodynamic damping is not included.
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    omega0 : array_like, optional
+        (3,) body rates of the operating point [rad/s].
+    t : float, optional
+        The instant of the mass model [s].
+
+    Returns
+    -------
+    ndarray
+        (3, 3) [1/s].
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.analysis.linearize import inertia_rate_terms
+    >>> J = inertia_rate_terms(fd.load_aircraft("navion"), omega0=(0.0, 0.0, 0.1))
+    >>> round(float(J[1, 0]), 4)                  # pitch from roll in a yaw rate: (Izz - Ixx) r / Iyy
+    0.0704
     """
     ms = aircraft.mass.state(t)
     w0 = np.asarray(omega0, float)

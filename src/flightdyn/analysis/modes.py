@@ -1,55 +1,14 @@
 """Modal analysis of a linear model: eigenvalues, modal parameters, mode shapes, names.
 
->>> from flightdyn.io.files import load_aircraft
->>> from flightdyn.analysis.trim import trim
->>> from flightdyn.analysis.linearize import linearize
->>> ac = load_aircraft("navion-textbook")
->>> m = modes(linearize(ac, trim(ac, 53.6448, 0.0)))
->>> [md.name for md in m.modes]
-['roll', 'short period', 'Dutch roll', 'phugoid', 'spiral', 'heading']
-
-Definitions (Etkin & Reid, *Dynamics of Flight*, 3rd ed., ch. 6; Nelson, *Flight Stability
-and Automatic Control*, 2nd ed., ch. 4-5), for an eigenvalue
-lambda = n + i w:
-
-* natural frequency  wn = |lambda|,   damping ratio  zeta = -n / |lambda|
-  (a real root has zeta = +1 if stable, -1 if unstable);
-* damped period      T = 2 pi / w  (oscillatory modes only);
-* time constant      tau = -1 / n  (negative for a divergence, as in Grant's thesis, Table 3-3);
-* time to half amplitude  t_half = ln 2 / (-n)  (stable),  time to double  ln 2 / n  (unstable).
-
-Mode shapes are the right eigenvectors, scaled to unit 2-norm with the largest component at
-phase 0 (Grant's thesis, Tables 3-4 and 3-6 use the same normalisation); magnitudes are in the
-states' own SI units.
-
-Naming (also for coupled models, where a mode is only "similar in nature" to a classical
-one, Grant's thesis, sec. 3.3.2.2) is done on the decoupled blocks and carried to the coupled model
-by continuation.  On a block (longitudinal: u|V, w|alpha, q, theta, altitude, north;
-lateral: v|beta, p, r, phi, psi, east) the eigenvector is made dimensionless -- velocities
-over the trim speed, angular rates over |lambda| (the angle they integrate to), positions
-over V/|lambda| -- and
-
-* neutral roots (|lambda| ~ 0) are named after their dominant state: heading, altitude,
-  position;
-* longitudinal oscillations: the fastest is the short period and the slowest the phugoid;
-  a single one is the phugoid when its speed component exceeds its angle-of-attack one;
-* lateral oscillations: the one with most sideslip and yaw is the Dutch roll, any other the
-  roll-spiral oscillation (lateral phugoid);
-* lateral real roots: the fastest is the roll subsidence, the slowest the spiral;
-* with altitude among the states, a real longitudinal root dominated by altitude or ten
-  times slower than the phugoid (the density-gradient root): "height mode";
-* longitudinal real roots: "short period (real)" or "phugoid (real)" by the same speed test
-  (heavily damped short periods and phugoids split into two real roots).
-
-The eigenvalues of A(s) = A0 + s (A - A0), A0 the block-diagonal part, are then followed
-from s = 0 to 1 in 40 steps (minimum-distance assignment, neutral roots held at zero), and
-each eigenvalue of A takes the name of the block eigenvalue it continues; a pair that
-merges from two real roots is named after both (e.g. "roll-spiral oscillation"), a pair
-that splits gets " (real)".  A decoupled model (symmetric aircraft, straight flight) is
-named directly.
-
-Each mode reports its ``longitudinal_fraction`` and ``coupled = True`` when more than 10 %
-of its energy lies in the other plane.
+:func:`modes` gives a :class:`ModalAnalysis` of a :class:`~flightdyn.analysis.linearize.StateSpace`:
+each :class:`Mode` with its natural frequency, damping ratio, period, time constant and
+times to half or double amplitude (Etkin & Reid, *Dynamics of Flight*, 3rd ed., ch. 6;
+Nelson, *Flight Stability and Automatic Control*, 2nd ed., ch. 4-5), its shape (the right
+eigenvector of unit 2-norm, largest component at phase 0, as in Grant's thesis, Tables 3-4
+and 3-6) and its name: short period, phugoid, roll, spiral, Dutch roll, also in coupled
+models, named on the decoupled blocks and carried to the coupled model by continuation
+(Grant's thesis, sec. 3.3.2.2).  The definitions and the naming rules are in
+docs/analysis.md, "Modes".
 """
 from __future__ import annotations
 
@@ -67,6 +26,39 @@ POSITION_STATES = ("north", "east", "altitude")
 
 @dataclass(frozen=True)
 class Mode:
+    """One mode of a linear model (an eigenvalue, or a complex pair, with its eigenvector).
+
+    Parameters
+    ----------
+    name : str
+        ``'short period'``, ``'phugoid'``, ``'roll'``, ``'spiral'``, ``'Dutch roll'``,
+        ``'roll-spiral oscillation'``, ``'heading'``, ``'altitude'``, ``'height mode'``, ...
+    eigenvalue : complex
+        lambda = n + i w [1/s] (the one with w >= 0 of a pair).
+    wn : float
+        Natural frequency |lambda| [rad/s].
+    zeta : float
+        Damping ratio -n / |lambda| (a real root: +1 stable, -1 unstable).
+    period : float or None
+        Damped period 2 pi / w [s] (oscillatory modes only).
+    time_constant : float
+        -1 / n [s], negative for a divergence (Grant's thesis, Table 3-3).
+    time_to_half, time_to_double : float or None
+        ln 2 / (-n) of a stable mode, ln 2 / n of an unstable one [s].
+    shape : dict of str to tuple of float
+        State -> (magnitude, phase_deg) of the unit eigenvector, SI.
+    longitudinal_fraction : float
+        The share of the dimensionless eigenvector's energy in the longitudinal states.
+    oscillatory : bool
+        Whether it is a complex pair.
+    stable : bool
+        Whether n < 0.
+    coupled : bool, optional
+        Whether more than 10 % of its energy lies in the other plane.
+    vector : ndarray, optional
+        The eigenvector.
+    """
+
     name: str
     eigenvalue: complex
     wn: float
@@ -84,9 +76,14 @@ class Mode:
 
     @property
     def kind(self) -> str:
+        """``'oscillatory'``, ``'real'`` or ``'neutral'`` (a zero root)."""
         return "oscillatory" if self.oscillatory else ("neutral" if self.wn == 0.0 else "real")
 
     def to_dict(self) -> dict:
+        """The mode as JSON writes it: ``name``, ``eigenvalue`` [re, im], ``wn``, ``zeta``,
+        ``period``, ``time_constant``, ``time_to_half``, ``time_to_double``, ``shape``
+        (state -> magnitude, phase_deg), ``kind``, ``stable``, ``longitudinal_fraction``,
+        ``coupled``."""
         return {"name": self.name, "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
                 "wn": self.wn, "zeta": self.zeta, "period": self.period, "time_constant": self.time_constant,
                 "time_to_half": self.time_to_half, "time_to_double": self.time_to_double,
@@ -97,6 +94,23 @@ class Mode:
 
 @dataclass(frozen=True)
 class ModalAnalysis:
+    """The modes of a linear model; ``analysis["short period"]`` is the mode of that name.
+
+    Parameters
+    ----------
+    modes : tuple of Mode
+        Fastest first.
+    eigenvalues : ndarray
+        Every eigenvalue of A.
+    states : tuple of str
+        The model's states.
+    unstable_poles : int
+        Eigenvalues with Re > 0.
+    oscillatory_poles : int
+        Eigenvalues with Im != 0 (each pair counts two, as in Grant's thesis, Figs. 3-15 to
+        3-25).
+    """
+
     modes: tuple[Mode, ...]
     eigenvalues: np.ndarray
     states: tuple[str, ...]
@@ -110,6 +124,7 @@ class ModalAnalysis:
         raise KeyError(f"no mode named {name!r}; modes: {', '.join(m.name for m in self.modes)}")
 
     def get(self, name: str, default=None):
+        """The mode of a name, or ``default`` where there is none."""
         try:
             return self[name]
         except KeyError:
@@ -117,9 +132,12 @@ class ModalAnalysis:
 
     @property
     def stable(self) -> bool:
+        """Whether no eigenvalue has a positive real part."""
         return self.unstable_poles == 0
 
     def to_dict(self) -> dict:
+        """The analysis as JSON writes it: ``modes`` (:meth:`Mode.to_dict`), ``unstable_poles``,
+        ``oscillatory_poles``, ``stable``, ``states``, ``eigenvalues`` [[re, im], ...]."""
         return {"modes": [m.to_dict() for m in self.modes], "unstable_poles": self.unstable_poles,
                 "oscillatory_poles": self.oscillatory_poles, "stable": self.stable,
                 "states": list(self.states),
@@ -127,7 +145,27 @@ class ModalAnalysis:
 
 
 def modal_parameters(lam: complex) -> dict:
-    """wn, zeta, period, time constant, times to half/double of one eigenvalue (see module doc)."""
+    """The modal parameters of one eigenvalue lambda = n + i w.
+
+    Parameters
+    ----------
+    lam : complex
+        The eigenvalue [1/s].
+
+    Returns
+    -------
+    dict
+        ``wn`` = |lambda|, ``zeta`` = -n / |lambda|, ``period`` = 2 pi / |w| (None for a real
+        root), ``time_constant`` = -1 / n, ``time_to_half`` = ln 2 / (-n) (stable, else
+        None), ``time_to_double`` = ln 2 / n (unstable, else None).
+
+    Examples
+    --------
+    >>> from flightdyn.analysis.modes import modal_parameters
+    >>> p = modal_parameters(-2.496 + 2.556j)            # the Navion's short period
+    >>> round(p["wn"], 3), round(p["zeta"], 3), round(p["period"], 3)
+    (3.573, 0.699, 2.458)
+    """
     lam = complex(lam)
     n, w = lam.real, abs(lam.imag)
     wn = abs(lam)
@@ -289,7 +327,32 @@ def _combine(name_a: str, name_b: str, oscillatory: bool) -> str:
 
 
 def modes(ss: StateSpace, *, neutral_tol: float = 1e-7) -> ModalAnalysis:
-    """Eigen-analysis of ``ss.A`` with the modes named (see module doc)."""
+    """The modes of a linear model, named (docs/analysis.md, "Modes").
+
+    Parameters
+    ----------
+    ss : flightdyn.analysis.linearize.StateSpace
+        The linear model.
+    neutral_tol : float, optional
+        Roots below this times the largest |lambda| are neutral (zero).
+
+    Returns
+    -------
+    ModalAnalysis
+
+    Examples
+    --------
+    >>> from flightdyn.io.files import load_aircraft
+    >>> from flightdyn.analysis.trim import trim
+    >>> from flightdyn.analysis.linearize import linearize
+    >>> from flightdyn.analysis.modes import modes
+    >>> ac = load_aircraft("navion-textbook")
+    >>> m = modes(linearize(ac, trim(ac, 53.6448, 0.0)))
+    >>> [md.name for md in m.modes]
+    ['roll', 'short period', 'Dutch roll', 'phugoid', 'spiral', 'heading']
+    >>> round(m["Dutch roll"].zeta, 3), m.stable
+    (0.203, True)
+    """
     A = np.asarray(ss.A, float)
     states = tuple(ss.states)
     lam0 = np.linalg.eigvals(A) if A.size else np.zeros(0, complex)
@@ -343,20 +406,55 @@ def _speed_from(ss: StateSpace) -> float:
 
 
 def plot_poles(analysis: ModalAnalysis, path, title: str = "") -> None:
-    """Draw the poles in the s-plane (PNG or any matplotlib format) with mode names,
-    lines of constant damping ratio, the imaginary axis and a zoomed inset on the modes near
-    the origin (:func:`flightdyn.plots.poles_figure`)."""
+    """Draw the poles in the s-plane with mode names (:func:`flightdyn.plots.poles_figure`).
+
+    Lines of constant damping ratio, the imaginary axis and a zoomed inset on the modes near
+    the origin.
+
+    Parameters
+    ----------
+    analysis : ModalAnalysis
+    path : str or pathlib.Path
+        The file (PNG or any matplotlib format).
+    title : str, optional
+    """
     from ..plots import plot_poles as _plot
     _plot(analysis, path, title)
 
 
 def analyze(aircraft, speed: float, altitude: float, *, velocity: str = "body", position: bool = False,
             heading: bool = True, subsystem: str = "full", **trim_kwargs):
-    """Trim, linearise and find the modes in one call: returns (trim, state space, modes).
+    """Trim, linearise and find the modes in one call.
 
-    ``subsystem``: 'full', 'longitudinal' or 'lateral' (the latter two only make sense when
-    the model is decoupled; the full model is always correct).  ``trim_kwargs`` go to
-    :func:`~flightdyn.analysis.trim.trim` (gamma, bank, sideslip, turn_rate, load_factor, env).
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    speed : float
+        Trim airspeed [m/s].
+    altitude : float
+        Trim altitude [m].
+    velocity, position, heading
+        As for :func:`~flightdyn.analysis.linearize.linearize`.
+    subsystem : {'full', 'longitudinal', 'lateral'}, optional
+        The latter two only make sense when the model is decoupled; the full model is
+        always correct.
+    **trim_kwargs
+        Go to :func:`~flightdyn.analysis.trim.trim` (gamma, bank, sideslip, turn_rate,
+        load_factor, env).
+
+    Returns
+    -------
+    trim : flightdyn.analysis.trim.TrimResult
+    ss : flightdyn.analysis.linearize.StateSpace
+    modes : ModalAnalysis
+
+    Examples
+    --------
+    >>> from flightdyn.io.files import load_aircraft
+    >>> from flightdyn.analysis.modes import analyze
+    >>> tr, ss, m = analyze(load_aircraft("navion-textbook"), 53.6448, 0.0, subsystem="longitudinal")
+    >>> [md.name for md in m.modes]
+    ['short period', 'phugoid']
     """
     from .linearize import linearize
     from .trim import trim
