@@ -1,59 +1,11 @@
 """State-feedback design (LQR) on the linearised model, with optional integral action.
 
->>> from flightdyn.io.files import load_aircraft
->>> from flightdyn.analysis.trim import trim
->>> from flightdyn.analysis.linearize import linearize
->>> ac = load_aircraft("navion-textbook")
->>> ss = linearize(ac, trim(ac, 53.64, 1000.0), position=True)
->>> d = lqr(ss, None, None, states=["u", "w", "q", "theta", "altitude"],
-...         inputs=["elevator", "throttle"], integrators=[{"measure": "altitude"}])
->>> d.K.shape, d.augmented_states[-1]
-((2, 6), 'integral_altitude')
->>> bool(d.closed_loop_eigenvalues.real.max() < 0)
-True
->>> sorted(d.controller_spec())
-['K', 'controls', 'integrators', 'states', 'type']
-
-Problem
--------
-On the subsystem ``x`` (named states, perturbations about the trim ``x0``) driven by
-``u`` (named inputs, about ``u0``) of ``x_dot = A x + B u``, each integrator adds a state
-
-    xi_dot = setpoint - measure          (the error e = setpoint - measure, the sign
-                                          convention of the project)
-
-so in perturbations ``xi_dot = -C_m x + (setpoint - measure0)``, ``C_m`` selecting the
-measured state.  The constant does not enter the gain; the design is the regulator of the
-augmented system
-
-    z = [x; xi],   A_a = [[A, 0], [-C_m, 0]],   B_a = [[B], [0]]
-
-minimising ``J = int (z' Q z + du' R du) dt``.  With ``P`` the stabilising solution of the
-algebraic Riccati equation ``A_a' P + P A_a - P B_a R^-1 B_a' P + Q = 0`` the gain is
-``K = R^-1 B_a' P`` and the control law
-
-    u = u0 - K_x (x - x0) - K_i xi,      K = [K_x, K_i]
-
-(Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed., ch. 5: LQR and
-tracking with integral action; Anderson & Moore, *Optimal Control: Linear Quadratic
-Methods*, 1990, ch. 3).  The integrators make the steady-state error of each measure zero
-for constant setpoints and disturbances as long as the closed loop is stable.
-
-Weights
--------
-``Q`` and ``R`` are diagonal by default, from **Bryson's rule** (Bryson & Ho, *Applied
-Optimal Control*, 1975, sec. 5.4): weight = 1 / (largest acceptable value)^2, so each term
-of the cost is 1 when its variable reaches its acceptable limit.  :func:`bryson` turns
-limits into weights; a variable given no weight gets the default limit of its unit,
-:data:`DEFAULT_MAX` (the integral of a measure: its limit times
-:data:`DEFAULT_INTEGRAL_TIME`).  Full matrices may be given instead.
-
-Numerics: python-control's ``control.lqr`` (which solves the Riccati equation with
-SLICOT when installed, else ``scipy.linalg.solve_continuous_are``).  Before it, the
-augmented pair (A_a, B_a) is checked for stabilisability by its controllability staircase
-(Van Dooren, 1981): the uncontrollable part must have no eigenvalue with Re >= 0; after
-it, every closed-loop eigenvalue must have Re < 0 (otherwise a marginal mode is not seen by
-``Q``).  Both failures are :class:`~flightdyn.errors.InputError` naming the mode.
+:func:`lqr` designs the gain of u = u0 - K_x (x - x0) - K_i xi on named states and inputs
+of a :class:`~flightdyn.analysis.linearize.StateSpace`, each integrator adding the state
+xi_dot = setpoint - measure, with weights by Bryson's rule (:func:`bryson`) unless given;
+the :class:`LQRDesign` it returns flies as a controller block
+(:meth:`LQRDesign.controller_spec`).  The problem, the weights and the checks are in
+docs/analysis.md, "Designing a controller (LQR)".
 """
 from __future__ import annotations
 
@@ -80,8 +32,23 @@ _MARGINAL = 1e-9          # Re(lambda) >= -_MARGINAL * max(1, ||A||) counts as n
 
 
 def unit(name: str) -> str:
-    """SI unit of a state or input name (as in :meth:`StateSpace.to_dict`): throttle '1',
-    ``*_rate`` inputs 'rad/s', surfaces 'rad'."""
+    """The SI unit of a state or input name (as in :meth:`StateSpace.to_dict`).
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    str
+        The state's unit; throttle ``'1'``, ``*_rate`` inputs ``'rad/s'``, surfaces ``'rad'``.
+
+    Examples
+    --------
+    >>> from flightdyn.analysis.control_design import unit
+    >>> unit("altitude"), unit("throttle"), unit("elevator")
+    ('m', '1', 'rad')
+    """
     if name in UNITS:
         return UNITS[name]
     return "1" if name == "throttle" else "rad/s" if name.endswith("_rate") else "rad"
@@ -103,7 +70,7 @@ def bryson(max_acceptable: Mapping[str, float]) -> dict[str, float]:
 
     Raises
     ------
-    InputError
+    flightdyn.errors.InputError
         A limit that is not a finite positive number.
 
     References
@@ -112,6 +79,7 @@ def bryson(max_acceptable: Mapping[str, float]) -> dict[str, float]:
 
     Examples
     --------
+    >>> from flightdyn.analysis.control_design import bryson
     >>> bryson({"altitude": 2.0, "elevator": 0.05})
     {'altitude': 0.25, 'elevator': 400.0}
     """
@@ -192,8 +160,20 @@ class LQRDesign:
         return self.K[:, len(self.states):]
 
     def control(self, x, xi=()) -> np.ndarray:
-        """``u = u0 - K_x (x - x0) - K_i xi`` for full values ``x`` of ``states`` (SI) and
-        integrator states ``xi`` (unsaturated: the actuator limits are the simulator's)."""
+        """The control law ``u = u0 - K_x (x - x0) - K_i xi``.
+
+        Parameters
+        ----------
+        x : array_like
+            Full values of ``states`` (SI).
+        xi : array_like, optional
+            The integrator states.
+
+        Returns
+        -------
+        ndarray
+            The inputs (SI), unsaturated: the actuator limits are the simulator's.
+        """
         z = np.concatenate([np.asarray(x, float) - self.x0, np.asarray(xi, float).reshape(-1)])
         return self.u0 - self.K @ z
 
@@ -214,7 +194,15 @@ class LQRDesign:
                 "integrators": [{"measure": m, "setpoint": float(s)} for m, s in zip(self.integrators, self.setpoints)]}
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-friendly summary (lists and floats; eigenvalues as ``[re, im]``)."""
+        """The design as JSON writes it (lists and floats; eigenvalues as ``[re, im]``).
+
+        Returns
+        -------
+        dict
+            ``states``, ``inputs``, ``integrators``, ``augmented_states``, ``K``, ``P``,
+            ``Q``, ``R``, ``closed_loop_eigenvalues``, ``x0``, ``u0``, ``units``, ``law``,
+            ``controller``.
+        """
         return {"states": list(self.states), "inputs": list(self.inputs),
                 "integrators": [{"measure": m, "setpoint": float(s)} for m, s in zip(self.integrators, self.setpoints)],
                 "augmented_states": list(self.augmented_states),
@@ -395,7 +383,7 @@ def lqr(ss: StateSpace, Q=None, R=None, *, states: Sequence[str] | None = None,
 
     Raises
     ------
-    InputError
+    flightdyn.errors.InputError
         Unknown or repeated state or input names; an integrator whose measure is not a
         state of the design; non-finite weights, a ``Q`` that is not positive semidefinite
         or an ``R`` that is not positive definite; a design model that is not stabilisable
@@ -406,7 +394,14 @@ def lqr(ss: StateSpace, Q=None, R=None, *, states: Sequence[str] | None = None,
     -----
     The design solves ``A_a' P + P A_a - P B_a R^-1 B_a' P + Q = 0`` with python-control's
     ``control.lqr`` on the augmented system ``A_a = [[A, 0], [-C_m, 0]]``,
-    ``B_a = [[B], [0]]`` (module docstring); ``K = R^-1 B_a' P``.
+    ``B_a = [[B], [0]]``; ``K = R^-1 B_a' P``, minimising ``J = int (z' Q z + du' R du) dt``
+    over ``z = [x; xi]``.  python-control solves the Riccati equation with SLICOT when it is
+    installed, else with ``scipy.linalg.solve_continuous_are``.  Before it, the augmented pair
+    (A_a, B_a) is checked for stabilisability by its controllability staircase (Van Dooren,
+    1981): the uncontrollable part must have no eigenvalue with Re >= 0; after it, every
+    closed-loop eigenvalue must have Re < 0 (otherwise a marginal mode is not seen by ``Q``).
+    The integrators make the steady-state error of each measure zero for constant setpoints
+    and disturbances as long as the closed loop is stable.
 
     References
     ----------
@@ -414,6 +409,24 @@ def lqr(ss: StateSpace, Q=None, R=None, *, states: Sequence[str] | None = None,
     ed., Wiley, 2016, ch. 5 (LQR, tracking with integral action).
     A. E. Bryson and Y.-C. Ho, *Applied Optimal Control*, Hemisphere, 1975, sec. 5.4
     (weights from the largest acceptable values).
+    B. D. O. Anderson and J. B. Moore, *Optimal Control: Linear Quadratic Methods*, 1990, ch. 3.
+
+    Examples
+    --------
+    >>> from flightdyn.io.files import load_aircraft
+    >>> from flightdyn.analysis.trim import trim
+    >>> from flightdyn.analysis.linearize import linearize
+    >>> from flightdyn.analysis.control_design import lqr
+    >>> ac = load_aircraft("navion-textbook")
+    >>> ss = linearize(ac, trim(ac, 53.64, 1000.0), position=True)
+    >>> d = lqr(ss, None, None, states=["u", "w", "q", "theta", "altitude"],
+    ...         inputs=["elevator", "throttle"], integrators=[{"measure": "altitude"}])
+    >>> d.K.shape, d.augmented_states[-1]
+    ((2, 6), 'integral_altitude')
+    >>> bool(d.closed_loop_eigenvalues.real.max() < 0)
+    True
+    >>> sorted(d.controller_spec())
+    ['K', 'controls', 'integrators', 'states', 'type']
     """
     if not isinstance(ss, StateSpace):
         raise InputError(field="ss", value=type(ss).__name__, expected="a flightdyn StateSpace (linearize(...))")
