@@ -1,32 +1,12 @@
 """Identifying modes from time responses (the Navion report, eqs. 34-38) and by least squares.
 
-The Navion report estimates the damping ratio, natural frequency and time constant of each mode from
-the plotted response ("in a graphical way").  Its equations, written with the quantities
-they use:
-
-* eq. 34   zeta = ln|Mp| / sqrt(ln^2|Mp| + pi^2)
-* eq. 35   wn   = pi / (Tp sqrt(1 - zeta^2))
-* eq. 36   wd   = pi / Tp
-* eq. 37   Mp   = maximum peak / steady state
-
-In the report's worked tables (its Tables 10-11: Mp = 9.2/7.2, Tp = 15 s for the phugoid) Mp
-is the ratio of two successive extrema of the deviation from the steady state, which are
-half a damped period apart, and Tp the time between them.  For a free response
-y = y_ss + A e^(-zeta wn t) cos(wd t + phi) that ratio is exactly exp(pi zeta / sqrt(1 -
-zeta^2)), so eq. 34 is the logarithmic decrement over half a cycle (Ogata, *Modern Control
-Engineering*, 5th ed., sec. 5-3; the logarithmic decrement of vibration theory, e.g.
-Thomson & Dahleh, *Theory of Vibration with Applications*, 5th ed., ch. 2): :func:`log_decrement`.  For a *step* response the same symbols
-mean the overshoot Mp = (y_peak - y_ss)/(y_ss - y0) and the peak time; then zeta =
--ln Mp / sqrt(ln^2 Mp + pi^2) (the sign is lost in the extraction): :func:`step_overshoot`.
-Eq. 38 gives the report's time constant of the real modes; here :func:`first_order` fits
-y = c + B e^(lambda t) (and reports the 63.2 % time too).
-
-The least-squares alternative, :func:`fit_damped_sinusoid`, fits
-y = c + d t + A e^(sigma t) cos(wd t + phi) by variable projection (the model is linear in
-c, d, A cos phi, A sin phi for fixed sigma, wd; Golub & Pereyra, SIAM J. Numer. Anal. 10,
-1973): it uses every sample and so is far less sensitive to the other modes and to the
-sampling than reading two peaks.  :func:`identify_modes` applies both to simulated doublet
-and pulse responses of the nonlinear model and reports them beside the eigenvalues.
+The report's graphical readings: the half-cycle logarithmic decrement of a free response
+(:func:`log_decrement`), the overshoot of a step response (:func:`step_overshoot`), the time
+constant of a real mode (:func:`first_order`); and least-squares fits that use every sample
+(:func:`fit_damped_sinusoid`, :func:`fit_modes`, by variable projection).
+:func:`identify_modes` applies them to simulated doublets and pulses of the nonlinear model
+and reports them beside the eigenvalues (docs/analysis.md, "Identification from time
+responses").
 """
 from __future__ import annotations
 
@@ -40,7 +20,25 @@ from ..errors import InputError
 
 @dataclass(frozen=True)
 class Identified:
-    """A mode identified from a time response."""
+    """A mode identified from a time response.
+
+    Parameters
+    ----------
+    method : str
+        How, in words.
+    sigma : float
+        The real part of the eigenvalue [1/s].
+    wd : float
+        The damped frequency [rad/s] (0 for a real mode).
+    channel : str, optional
+        The channel analysed.
+    window : tuple of float, optional
+        The time window [s].
+    rms_residual : float, optional
+        Of a least-squares fit.
+    details : dict, optional
+        The method's readings (peak times and values, Mp, Tp, amplitude, ...).
+    """
 
     method: str
     sigma: float                 # real part of the eigenvalue [1/s]
@@ -52,25 +50,32 @@ class Identified:
 
     @property
     def eigenvalue(self) -> complex:
+        """sigma + i wd [1/s]."""
         return complex(self.sigma, self.wd)
 
     @property
     def wn(self) -> float:
+        """Natural frequency |sigma + i wd| [rad/s]."""
         return float(abs(self.eigenvalue))
 
     @property
     def zeta(self) -> float:
+        """Damping ratio -sigma / wn."""
         return float(-self.sigma / self.wn) if self.wn > 0 else 0.0
 
     @property
     def period(self) -> float | None:
+        """Damped period 2 pi / wd [s]; None for a real mode."""
         return 2 * np.pi / self.wd if self.wd > 0 else None
 
     @property
     def time_constant(self) -> float:
+        """-1 / sigma [s]."""
         return -1.0 / self.sigma if self.sigma != 0 else float("inf")
 
     def to_dict(self) -> dict:
+        """The identification as JSON writes it (``method``, ``channel``, ``eigenvalue``, ``wn``,
+        ``zeta``, ``period``, ``time_constant``, ``window``, ``rms_residual``, ``details``)."""
         return {"method": self.method, "channel": self.channel, "eigenvalue": [self.sigma, self.wd],
                 "wn": self.wn, "zeta": self.zeta, "period": self.period, "time_constant": self.time_constant,
                 "window": list(self.window), "rms_residual": self.rms_residual,
@@ -89,8 +94,34 @@ def _window(t, y, t0, t1):
 
 
 def extrema(t, y, y_ref: float = 0.0, min_fraction: float = 1e-3):
-    """Local extrema of y - y_ref, refined by a parabola through the three samples around
-    each (times and values); extrema smaller than ``min_fraction`` of the largest are dropped."""
+    """The local extrema of an oscillation about a reference, refined by a parabola.
+
+    Each extremum of y - y_ref is refined by a parabola through the three samples around it;
+    extrema smaller than ``min_fraction`` of the largest are dropped, and of successive ones
+    of the same sign the larger is kept (the extrema alternate).
+
+    Parameters
+    ----------
+    t, y : array_like
+        The response.
+    y_ref : float, optional
+        The value it oscillates about.
+    min_fraction : float, optional
+
+    Returns
+    -------
+    times, values : ndarray
+        The extrema's times and values of y - y_ref.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.analysis.identify import extrema
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> tp, yp = extrema(t, np.cos(np.pi * t))
+    >>> [round(float(v), 3) for v in tp[:3]]
+    [1.0, 2.0, 3.0]
+    """
     t, y = np.asarray(t, float), np.asarray(y, float) - y_ref
     d = np.diff(y)
     idx = np.where((d[:-1] > 0) & (d[1:] <= 0) | (d[:-1] < 0) & (d[1:] >= 0))[0] + 1
@@ -121,10 +152,51 @@ def extrema(t, y, y_ref: float = 0.0, min_fraction: float = 1e-3):
 
 def log_decrement(t, y, *, t0: float | None = None, t1: float | None = None, y_ss: float | None = None,
                   n_extrema: int = 4, channel: str = "") -> Identified:
-    """The Navion report, eqs. 34-36 on a free response: successive extrema of y - y_ss, half a damped
-    period apart; Mp = |y_k / y_k+1| and Tp = t_k+1 - t_k, averaged (geometric mean of Mp,
-    mean of Tp) over the first ``n_extrema`` extrema of the window.  ``y_ss`` defaults to
-    the mean of the last fifth of the window."""
+    """The Navion report, eqs. 34-36, on a free response: the half-cycle logarithmic decrement.
+
+    zeta = ln Mp / sqrt(ln^2 Mp + pi^2) (eq. 34), wn = pi / (Tp sqrt(1 - zeta^2)) (eq. 35),
+    wd = pi / Tp (eq. 36).  In the report's worked tables (its Tables 10-11: Mp = 9.2/7.2,
+    Tp = 15 s for the phugoid) Mp is the ratio of two successive extrema of the deviation
+    from the steady state, half a damped period apart, and Tp the time between them; for
+    y = y_ss + A e^(-zeta wn t) cos(wd t + phi) that ratio is exactly
+    exp(pi zeta / sqrt(1 - zeta^2)), so eq. 34 is the logarithmic decrement over half a cycle
+    (Ogata, *Modern Control Engineering*, 5th ed., sec. 5-3; Thomson & Dahleh, *Theory of
+    Vibration with Applications*, 5th ed., ch. 2).  Mp = |y_k / y_k+1| and
+    Tp = t_k+1 - t_k are averaged (geometric mean of Mp, mean of Tp) over the first
+    ``n_extrema`` extrema of the window (:func:`extrema`).
+
+    Parameters
+    ----------
+    t, y : array_like
+        The response.
+    t0, t1 : float, optional
+        The window [s]; the whole response by default.
+    y_ss : float, optional
+        The steady state; the mean of the last fifth of the window by default.
+    n_extrema : int, optional
+        Extrema used.
+    channel : str, optional
+        The channel's name, for the record.
+
+    Returns
+    -------
+    Identified
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For fewer than two extrema, or a window of fewer than 8 samples.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(0.0, 20.0, 0.01)
+    >>> y = 1.0 + np.exp(-0.3 * t) * np.cos(2.0 * t)          # sigma = -0.3, wd = 2
+    >>> from flightdyn.analysis.identify import log_decrement
+    >>> m = log_decrement(t, y, y_ss=1.0)
+    >>> round(m.sigma, 3), round(m.wd, 3)
+    (-0.3, 2.0)
+    """
     t, y = _window(t, y, t0, t1)
     if y_ss is None:
         y_ss = float(np.mean(y[-max(len(y) // 5, 2):]))
@@ -147,9 +219,48 @@ def log_decrement(t, y, *, t0: float | None = None, t1: float | None = None, y_s
 
 def step_overshoot(t, y, *, t_step: float, y0: float | None = None, y_ss: float | None = None,
                    t1: float | None = None, channel: str = "") -> Identified:
-    """Second-order step-response relations (Ogata sec. 5-3; the Navion report, eq. 37 Mp = peak over
-    steady state): overshoot Mp = (y_peak - y_ss)/(y_ss - y0), zeta = -ln Mp /
-    sqrt(pi^2 + ln^2 Mp), peak time Tp, wd = pi/Tp, wn = wd / sqrt(1 - zeta^2)."""
+    """The second-order step-response relations (Ogata sec. 5-3; the Navion report, eq. 37).
+
+    For a step response the report's symbols mean the overshoot
+    Mp = (y_peak - y_ss)/(y_ss - y0) and the peak time Tp; then
+    zeta = -ln Mp / sqrt(pi^2 + ln^2 Mp), wd = pi/Tp, wn = wd / sqrt(1 - zeta^2).
+
+    Parameters
+    ----------
+    t, y : array_like
+        The response.
+    t_step : float
+        When the step is applied [s] (the window starts there).
+    y0 : float, optional
+        The value before the step; the first sample by default.
+    y_ss : float, optional
+        The steady state; the mean of the last fifth of the window by default.
+    t1 : float, optional
+        The end of the window [s].
+    channel : str, optional
+        The channel's name.
+
+    Returns
+    -------
+    Identified
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For no steady change or no overshoot.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.analysis.identify import step_overshoot
+    >>> t = np.arange(0.0, 30.0, 0.001)
+    >>> zeta, wn = 0.3, 2.0
+    >>> wd = wn * np.sqrt(1 - zeta ** 2)
+    >>> y = 1 - np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta / np.sqrt(1 - zeta ** 2) * np.sin(wd * t))
+    >>> m = step_overshoot(t, y, t_step=0.0, y_ss=1.0)
+    >>> round(m.zeta, 3), round(m.wn, 3)
+    (0.3, 2.0)
+    """
     t, y = _window(t, y, t_step, t1)
     y0 = float(y[0]) if y0 is None else y0
     y_ss = float(np.mean(y[-max(len(y) // 5, 2):])) if y_ss is None else y_ss
@@ -184,10 +295,42 @@ def _vp_fit(t, y, basis, p0, bounds):
 
 def fit_damped_sinusoid(t, y, *, t0: float | None = None, t1: float | None = None, guess: complex | None = None,
                         trend: bool = True, channel: str = "") -> Identified:
-    """Least-squares fit of y = c [+ d (t - t0)] + A e^(sigma (t-t0)) cos(wd (t-t0) + phi) over
-    the window.  The linear trend absorbs a much slower mode (phugoid under the short period,
-    spiral under the Dutch roll).  ``guess``: initial sigma + i wd (default: the log
-    decrement, else the dominant FFT frequency)."""
+    """Least-squares fit of y = c [+ d (t - t0)] + A e^(sigma (t-t0)) cos(wd (t-t0) + phi) over a window.
+
+    By variable projection: the model is linear in c, d, A cos phi, A sin phi for fixed
+    sigma, wd (Golub & Pereyra, SIAM J. Numer. Anal. 10, 1973); it uses every sample and so
+    is far less sensitive to the other modes and to the sampling than reading two peaks.
+    The linear trend absorbs a much slower mode (phugoid under the short period, spiral under
+    the Dutch roll).
+
+    Parameters
+    ----------
+    t, y : array_like
+        The response.
+    t0, t1 : float, optional
+        The window [s].
+    guess : complex, optional
+        Initial sigma + i wd; the log decrement, else the dominant FFT frequency, by default.
+    trend : bool, optional
+        Fit the linear trend d.
+    channel : str, optional
+        The channel's name.
+
+    Returns
+    -------
+    Identified
+        With the amplitude, offset and trend in ``details``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(0.0, 20.0, 0.01)
+    >>> y = 1.0 + np.exp(-0.3 * t) * np.cos(2.0 * t)          # sigma = -0.3, wd = 2
+    >>> from flightdyn.analysis.identify import fit_damped_sinusoid
+    >>> m = fit_damped_sinusoid(t, y)
+    >>> round(m.sigma, 6), round(m.wd, 6), round(m.details["offset"], 6)
+    (-0.3, 2.0, 1.0)
+    """
     t, y = _window(t, y, t0, t1)
     tt = t - t[0]
     if guess is None:
@@ -215,10 +358,40 @@ def fit_damped_sinusoid(t, y, *, t0: float | None = None, t1: float | None = Non
 
 def fit_modes(t, y, guesses, *, t0: float | None = None, t1: float | None = None, trend: bool = False,
               channel: str = "") -> list[Identified]:
-    """Least-squares fit of y = c [+ d t] + sum of modes, one per initial guess: a real guess
-    adds B e^(lambda t), a complex one A e^(sigma t) cos(wd t + phi).  Used where two modes
-    overlap in one channel (roll subsidence under the Dutch roll in p after an aileron
-    pulse).  Returns one :class:`Identified` per mode, in the order of the guesses."""
+    """Least-squares fit of y = c [+ d t] + a sum of modes, one per initial guess.
+
+    A real guess adds B e^(lambda t), a complex one A e^(sigma t) cos(wd t + phi).  Used where
+    two modes overlap in one channel (roll subsidence under the Dutch roll in p after an
+    aileron pulse).
+
+    Parameters
+    ----------
+    t, y : array_like
+        The response.
+    guesses : sequence of complex
+        Initial eigenvalues, one per mode.
+    t0, t1 : float, optional
+        The window [s].
+    trend : bool, optional
+        Fit a linear trend.
+    channel : str, optional
+        The channel's name.
+
+    Returns
+    -------
+    list of Identified
+        One per mode, in the order of the guesses.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.analysis.identify import fit_modes
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> y = np.exp(-4.0 * t) + 0.5 * np.exp(-0.5 * t) * np.cos(2.4 * t)
+    >>> roll, dutch = fit_modes(t, y, [-3.0, -0.4 + 2.0j])
+    >>> round(roll.sigma, 4), round(dutch.sigma, 4), round(dutch.wd, 4)
+    (-4.0, -0.5, 2.4)
+    """
     t, y = _window(t, y, t0, t1)
     tt = t - t[0]
     guesses = [complex(g) for g in guesses]
@@ -258,8 +431,36 @@ def fit_modes(t, y, guesses, *, t0: float | None = None, t1: float | None = None
 
 def first_order(t, y, *, t0: float | None = None, t1: float | None = None, guess: float = -1.0,
                 trend: bool = False, channel: str = "") -> Identified:
-    """Real mode: least-squares fit of y = c + B e^(lambda (t - t0)) [+ d (t - t0)]; the
-    details also give the report-style time to 63.2 % of the change (the Navion report, eq. 38's tau)."""
+    """A real mode: least-squares fit of y = c + B e^(lambda (t - t0)) [+ d (t - t0)].
+
+    Parameters
+    ----------
+    t, y : array_like
+        The response.
+    t0, t1 : float, optional
+        The window [s].
+    guess : float, optional
+        Initial lambda [1/s].
+    trend : bool, optional
+        Fit a linear trend.
+    channel : str, optional
+        The channel's name.
+
+    Returns
+    -------
+    Identified
+        ``details["t63"]``: the report-style time to 63.2 % of the change (the Navion report,
+        eq. 38's tau).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.analysis.identify import first_order
+    >>> t = np.arange(0.0, 3.0, 0.01)
+    >>> m = first_order(t, 2.0 - 2.0 * np.exp(-8.43 * t))          # a roll subsidence, tau = 0.119 s
+    >>> round(m.sigma, 4), round(m.details["t63"], 2)
+    (-8.43, 0.12)
+    """
     t, y = _window(t, y, t0, t1)
     tt = t - t[0]
 
@@ -279,9 +480,25 @@ def first_order(t, y, *, t0: float | None = None, t1: float | None = None, guess
 # -- experiments on the nonlinear model --------------------------------------------------------
 @dataclass(frozen=True)
 class Experiment:
-    """One simulated test: ``control`` gets a ``kind`` ('doublet' or 'pulse') of ``amplitude``
-    [rad] from ``start`` for ``duration`` [s]; ``channel`` is analysed from ``window[0]`` to
-    ``window[1]`` seconds after the input ends."""
+    """One simulated test of :func:`identify_modes`.
+
+    Parameters
+    ----------
+    mode : str
+        The mode it excites (a name of :class:`~flightdyn.analysis.modes.Mode`).
+    control : str
+        The control moved.
+    kind : {'doublet', 'pulse'}
+        The input.
+    channel : str
+        The channel analysed.
+    start, duration : float
+        Of the input [s].
+    window : tuple of float
+        The analysis window, seconds after the input ends.
+    amplitude : float
+        Of the input [rad].
+    """
 
     mode: str
     control: str
@@ -307,13 +524,45 @@ SHORT_EXPERIMENTS = EXPERIMENTS[:5]
 
 def identify_modes(aircraft, trim_result, analysis=None, *, experiments=EXPERIMENTS, dt: float = 0.01,
                    env=None) -> list[dict]:
-    """Simulate each experiment on the nonlinear model from ``trim_result`` and identify its
-    mode -- oscillatory: log decrement (the Navion report) and least-squares damped sinusoid; roll:
-    exponential fit, and a joint fit with the Dutch roll that also shows in p -- and return
-    one record per (experiment, method) beside the eigenvalue of the same mode of
-    ``analysis`` (a :class:`~flightdyn.analysis.modes.ModalAnalysis`), with differences in
-    percent.  Eigenvalues of ``analysis`` serve only as *initial guesses* of the joint fit;
-    every fit converges on the simulated data."""
+    """Identify the modes from simulated responses of the nonlinear model.
+
+    Each experiment is flown from ``trim_result`` and its mode identified -- oscillatory: log
+    decrement (the Navion report) and least-squares damped sinusoid; roll: exponential fit,
+    and a joint fit with the Dutch roll that also shows in p.  Eigenvalues of ``analysis``
+    serve only as *initial guesses* of the joint fit; every fit converges on the simulated
+    data.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    trim_result : flightdyn.analysis.trim.TrimResult
+        The start of every experiment.
+    analysis : flightdyn.analysis.modes.ModalAnalysis, optional
+        The eigenvalues to compare with.
+    experiments : sequence of Experiment, optional
+        :data:`EXPERIMENTS` by default (:data:`SHORT_EXPERIMENTS`: without the 150 s phugoid).
+    dt : float, optional
+        Integration step [s].
+    env : flightdyn.dynamics.Environment, optional
+        The trim's by default.
+
+    Returns
+    -------
+    list of dict
+        One record per (experiment, method): ``mode``, ``input``, ``channel``,
+        ``stop_reason``, the identification (:meth:`Identified.to_dict`), and with
+        ``analysis`` the ``reference`` eigenvalue and the ``diff_percent``.
+
+    Examples
+    --------
+    >>> from flightdyn.io.files import load_aircraft
+    >>> from flightdyn.analysis.trim import trim
+    >>> from flightdyn.analysis.identify import SHORT_EXPERIMENTS, identify_modes
+    >>> ac = load_aircraft("navion-textbook")
+    >>> recs = identify_modes(ac, trim(ac, 53.6448, 0.0), experiments=SHORT_EXPERIMENTS[:1])
+    >>> [(r["method"].split(" (")[0], round(r["zeta"], 2)) for r in recs]      # the eigenvalue: 0.699
+    [('log decrement', 0.69), ('least-squares damped sinusoid', 0.7)]
+    """
     from ..dynamics import Environment
     from ..inputs import Doublet, Pulse
     from ..simulation import StopCriteria, simulate
