@@ -40,6 +40,7 @@ nav:
       - Conventions: conventions.md
       - Aircraft and scenario files: aircraft-files.md
       - Trim, linearisation, modes: analysis.md
+      - The derivative model: derivative-model.md
       - Vortex lattice: vlm.md
       - Spin: spin.md
       - Morphing MAV: morphing.md

@@ -1,56 +1,11 @@
 """Stability-and-control-derivative aerodynamic model (the Navion report, eqs. 20-25, extended).
 
-Coefficients are linear in the flow angles, the nondimensional rates and the control
-deflections, with two documented nonlinearities: the induced-drag polar and stall.
-
-    CL = CL0 + CLa a + CLad a_dot c/2V + CLq q c/2V + sum_j CL_dj d_j
-    CD = CD0 + CDa a + k CL_att^2 + sum_j CD_dj d_j,   CL_att = CL0 + CLa a + sum_j CL_dj d_j
-    CY = CY0 + CYb b + CYp p b/2V + CYr r b/2V + sum_j CY_dj d_j
-    Cl = Cl0 + Clb b + Clp p b/2V + Clr r b/2V + sum_j Cl_dj d_j       (likewise Cn)
-    Cm = Cm0 + Cma a + Cmad a_dot c/2V + Cmq q c/2V + sum_j Cm_dj d_j
-
-An asymmetric airplane (a morphing wing swept on one side) couples the two planes: the
-cross derivatives of AVL's full stability matrix add CLb b + CLp p b/2V + CLr r b/2V to
-the lift (attached part), Cmb b + Cmp p b/2V + Cmr r b/2V to the pitching moment, and
-Xa a + Xq q c/2V to X = CY, Cl, Cn (Drela & Youngren, *AVL 3.36 User Primer*; Grant's
-thesis, sec. 3.4.2).  All are zero by default and for a symmetric airplane.
-
-The polar squares the static lift CL_att, not the rate and alpha-dot lift: the model then
-stays affine in alpha-dot, so the engine solves the implicit alpha-dot exactly with two
-evaluations; the induced drag of the rate terms (k (2 CL_att CLq q c/2V + ...)) is of the
-order of the rate terms squared and is left out (a choice, stated here; the textbook
-polar with the whole CL would make the alpha-dot equation quadratic).
-
-Flaps are a control like the others (``flap``, positive trailing edge down, declared under
-``controls:`` with its limits): ``CLdf``, ``CDdf`` and ``Cmdf`` add CLdf df, CDdf df and
-Cmdf df (per radian of flap), and the flap's lift is part of CL_att, so it also pays its
-induced drag k CL_att^2.  The stall is an angle of attack (below): with the flap down the
-lift curve is shifted by CLdf df up to the same stall angle, so the maximum lift rises by
-CLdf df (an upper bound: real flaps raise CLmax by less than their lift at a given angle and
-stall a little earlier; a stall with flaps that matters needs a CLmax for that setting).
-
-``axes: stability`` (the default, as in most textbooks and in AVL) means p, r, Cl and Cn
-are stability-axis quantities: the body rates are rotated into stability axes before use
-and the moments are rotated back.  ``axes: body`` takes p, r, Cl, Cn as body-axis
-quantities.  CL and CD are always lift and drag (perpendicular and parallel to the
-relative wind in the symmetry plane).
-
-Stall
------
-Lift follows the linear model until it reaches ``CLmax`` (or ``-CLmax`` at negative
-angles), then blends within a few degrees into a flat-plate normal-force model
-
-    CN = CN90 sin(a),  CL_fp = CN cos(a),  CD_fp = CD0 + CN sin(a)
-
-using the sigmoid blend of Beard & McLain, *Small Unmanned Aircraft* (2012), eq. 4.10,
-sigma = (1 + e^-M(a-a+) + e^M(a-a-)) / ((1 + e^-M(a-a+)) (1 + e^M(a-a-))), with
-sharpness M = ``stall_sharpness`` [1/rad].  Beard & McLain centre the blend on the stall
-angle; flightdyn moves each centre a little past the linear stall angle
-(CLmax - CL0)/CLa, solved once at construction, so that the blended curve peaks at
-CLmax (centred on the stall angle, the peak would be only about (CLmax + CL_fp)/2).  CN90 = 1.2 by default: the normal-force
-coefficient of a flat plate of aspect ratio about 6 at 90 deg (Hoerner, *Fluid-Dynamic
-Drag*, 1965, fig. 3-16).  So lift at 60 deg is about 0.5, never the 4.6 a linear slope
-would give.  Rate and control terms are kept after stall (scaled by 1 - sigma for lift).
+Coefficients linear in the flow angles, the nondimensional rates and the control
+deflections (with the cross derivatives of an asymmetric airplane), an induced-drag polar,
+and a stall that blends into a flat-plate normal force (Beard & McLain, *Small Unmanned
+Aircraft*, 2012, eq. 4.10).  :class:`StabilityDerivatives` holds the derivatives,
+:class:`DerivativeModel` answers the aero-model protocol; the equations are in
+docs/derivative-model.md.
 """
 from __future__ import annotations
 
@@ -84,10 +39,34 @@ DERIVATIVE_NAMES = (
 
 @dataclass(frozen=True)
 class StabilityDerivatives:
-    """Derivatives per radian; rates nondimensional (p b/2V, q c/2V, r b/2V, a_dot c/2V).
+    """The derivatives of the model (docs/derivative-model.md), per radian.
 
-    ``controls`` maps a control name to its derivatives, e.g.
-    ``{"elevator": {"CL": 0.355, "Cm": -0.923}}``.
+    Every field named in :data:`DERIVATIVE_NAMES` is a derivative, zero by default: the
+    static ones (CL0, CLa, CD0, CDa, Cm0, Cma, CYb, Clb, Cnb, ...), the nondimensional rate
+    ones (CLq, Cmq, CLad, Cmad with q c/2V and a_dot c/2V; CYp, CYr, Clp, Clr, Cnp, Cnr with
+    p b/2V and r b/2V), the induced-drag factor ``k`` and the cross derivatives of an
+    asymmetric airplane (CLb, CLp, CLr, CYa, CYq, Cla, Clq, Cmb, Cmp, Cmr, Cna, Cnq).
+
+    Parameters
+    ----------
+    controls : mapping of str to mapping of str to float, optional
+        Control name -> its derivatives per radian by coefficient, e.g.
+        ``{"elevator": {"CL": 0.355, "Cm": -0.923}}``.
+    CLmax : float, optional
+        The maximum lift coefficient; no stall by default.
+    CN90 : float, optional
+        The normal-force coefficient of the stalled wing at 90 deg.
+    stall_sharpness : float, optional
+        M of the stall blend [1/rad].
+    axes : {'stability', 'body'}, optional
+        The axes of p, r, Cl and Cn.
+
+    Examples
+    --------
+    >>> from flightdyn.aero.derivatives import StabilityDerivatives
+    >>> d = StabilityDerivatives(CL0=0.41, CLa=4.44, Cma=-0.683, controls={"elevator": {"Cm": -0.923}})
+    >>> d.CLa, d.controls["elevator"]["Cm"]
+    (4.44, -0.923)
     """
 
     CL0: float = 0.0
@@ -133,7 +112,33 @@ class StabilityDerivatives:
 
     @classmethod
     def from_flat(cls, values: Mapping[str, float], **options) -> "StabilityDerivatives":
-        """Build from flat AVL-like names (``CLde``, ``Cnda``...); raises KeyError on unknown."""
+        """The derivatives from flat AVL-like names (``CLde``, ``Cnda``, ...).
+
+        Parameters
+        ----------
+        values : mapping of str to float
+            Name -> value; a control derivative is a coefficient and a suffix of
+            :data:`CONTROL_SUFFIXES` (``de`` elevator, ``da`` aileron, ``dr`` rudder, ``ih``
+            stabilizer, ``df`` flap).
+        **options
+            ``CLmax``, ``CN90``, ``stall_sharpness``, ``axes``.
+
+        Returns
+        -------
+        StabilityDerivatives
+
+        Raises
+        ------
+        KeyError
+            For an unknown name.
+
+        Examples
+        --------
+        >>> from flightdyn.aero.derivatives import StabilityDerivatives
+        >>> d = StabilityDerivatives.from_flat({"CLa": 4.44, "Cmde": -0.923, "Cnda": -0.0053})
+        >>> d.controls
+        {'elevator': {'Cm': -0.923}, 'aileron': {'Cn': -0.0053}}
+        """
         plain: dict[str, float] = {}
         controls: dict[str, dict[str, float]] = {}
         for name, val in values.items():
@@ -151,11 +156,11 @@ class StabilityDerivatives:
 
 
 class DerivativeModel(AeroModelBase):
-    """Aerodynamic model built from :class:`StabilityDerivatives` (answers :class:`AeroModel`).
+    """The aerodynamic model of :class:`StabilityDerivatives` (answers :class:`~flightdyn.aero.base.AeroModel`).
 
     Its equations are the compiled kernel :func:`flightdyn.engine.models.derivative_coeffs`
-    (the module docstring describes them); :meth:`coefficients` runs that kernel over any
-    batch, and the simulator runs the same kernel inside its compiled loop.
+    (docs/derivative-model.md); :meth:`coefficients` runs that kernel over any batch, and the
+    simulator runs the same kernel inside its compiled loop.
 
     Parameters
     ----------
@@ -166,6 +171,29 @@ class DerivativeModel(AeroModelBase):
     uses_alpha_dot : bool, optional
         The protocol's flag (:class:`~flightdyn.aero.base.AeroModel`) for a model evaluated
         in Python; the compiled kernel reads CLad and Cmad themselves.  Default True.
+
+    Raises
+    ------
+    ValueError
+        For ``axes`` other than ``'stability'`` or ``'body'``.
+    flightdyn.errors.InputError
+        For a CLmax the lift curve cannot peak at.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.aero.base import FlowState, Reference
+    >>> from flightdyn.aero.derivatives import DerivativeModel, StabilityDerivatives
+    >>> ref = Reference(17.09, 10.18, 1.74)
+    >>> def lift(model, alpha):                                  # CL from the body-axis CX, CZ
+    ...     co = model.coefficients(FlowState(V=50.0, alpha=alpha, beta=0.0), {})
+    ...     return co.CX * np.sin(alpha) - co.CZ * np.cos(alpha)
+    >>> linear = DerivativeModel(StabilityDerivatives(CL0=0.41, CLa=4.44, CD0=0.05, k=0.0663), ref)
+    >>> [round(float(v), 4) for v in lift(linear, np.radians([0.0, 5.0]))]      # CL0 + CLa alpha
+    [0.41, 0.7975]
+    >>> stalling = DerivativeModel(StabilityDerivatives(CL0=0.41, CLa=4.44, CD0=0.05, k=0.0663, CLmax=1.2), ref)
+    >>> round(float(lift(stalling, np.radians(np.linspace(0.0, 30.0, 3001))).max()), 4)       # peaks at CLmax
+    1.2
     """
 
     def __init__(self, derivatives: StabilityDerivatives, reference: Reference, uses_alpha_dot: bool = True):
@@ -183,21 +211,52 @@ class DerivativeModel(AeroModelBase):
 
     # ---- kernel parameters
     def parameter_vector(self) -> np.ndarray:
-        """The derivative vector of the kernel (engine/layout.py: DERIVATIVE_NAMES, then the
-        blend centres, sharpness, CN90 and the axes flag)."""
+        """The derivative vector of the kernel.
+
+        Returns
+        -------
+        ndarray
+            ``engine/layout.py``'s order: :data:`DERIVATIVE_NAMES`, then the blend centres,
+            the sharpness, CN90 and the axes flag.
+        """
         d = self.d
         return np.array([getattr(d, n) for n in DERIVATIVE_NAMES]
                         + [self.a_stall_pos, self.a_stall_neg, d.stall_sharpness, d.CN90,
                            0.0 if d.axes == "stability" else 1.0], dtype=float)
 
     def control_matrix(self, control_names) -> np.ndarray:
-        """(n_controls x 6) control derivatives (CL CD CY Cl Cm Cn) in the order of
-        ``control_names``; zero rows for controls this model does not know."""
+        """The control derivatives as a matrix.
+
+        Parameters
+        ----------
+        control_names : sequence of str
+            The aircraft's controls, in order.
+
+        Returns
+        -------
+        ndarray
+            (n_controls, 6) CL CD CY Cl Cm Cn per radian; zero rows for controls this model
+            does not know.
+        """
         d = self.d
         return np.array([[d.controls.get(n, {}).get(c, 0.0) for c in CONTROL_COEFFS] for n in control_names],
                         dtype=float).reshape(len(tuple(control_names)), 6)
 
     def pack(self, ctx):
+        """The engine's flat arrays of this model (``engine/pack.py``).
+
+        Parameters
+        ----------
+        ctx : flightdyn.engine.pack.PackContext
+            The packing context (the aircraft's controls).
+
+        Returns
+        -------
+        AF : ndarray
+            :meth:`parameter_vector` then the :meth:`control_matrix`, flat.
+        AI : ndarray
+            The integer slots (type code, number of controls, alpha-dot flag).
+        """
         from ..engine import layout as L
         AI = np.zeros(L.NAI, dtype=np.int64)
         AI[L.AI_TYPE] = L.AERO_DERIVATIVE
@@ -279,7 +338,18 @@ class DerivativeModel(AeroModelBase):
         return pos, neg
 
     def stall_blend(self, alpha):
-        """sigma(alpha) in [0, 1]: 0 attached, 1 fully stalled (Beard & McLain eq. 4.10)."""
+        """The stall blend sigma(alpha) (Beard & McLain eq. 4.10).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad].
+
+        Returns
+        -------
+        ndarray
+            In [0, 1]: 0 attached, 1 fully stalled.
+        """
         from ..engine.models import stall_blend
         D = self.parameter_vector()
         a = np.asarray(alpha, dtype=float)
@@ -287,6 +357,19 @@ class DerivativeModel(AeroModelBase):
             np.asarray(stall_blend(D, float(a)))
 
     def coefficients(self, flow: FlowState, controls: Mapping[str, np.ndarray]) -> AeroCoefficients:
+        """The body-axis coefficients of a flow state (the aero-model protocol).
+
+        Parameters
+        ----------
+        flow : flightdyn.aero.base.FlowState
+            Any batch shape.
+        controls : mapping of str to array_like
+            Deflections by control name [rad].
+
+        Returns
+        -------
+        flightdyn.aero.base.AeroCoefficients
+        """
         from ..engine.api import aero_coefficients
         return aero_coefficients(self, flow, controls, tuple(self.d.controls))[0]
 
