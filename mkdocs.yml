@@ -41,6 +41,7 @@ nav:
       - Aircraft and scenario files: aircraft-files.md
       - Trim, linearisation, modes: analysis.md
       - The derivative model: derivative-model.md
+      - The rotary-balance model: rotary-model.md
       - Vortex lattice: vlm.md
       - Spin: spin.md
       - Morphing MAV: morphing.md

@@ -1,53 +1,11 @@
 """Rotary-balance aerodynamic model: ``aerodynamics: {model: rotary, ...}`` for the 6-DOF engine.
 
-Usage (file)::
-
-    aerodynamics:
-      model: rotary
-      tail: 4                                   # which spin_geometry tail generates the tables
-      alpha_grid: [0, 10, 20, ..., 90]          # deg
-      omega_grid: [-1.0, ..., 1.0]              # Omega b / 2V
-      spin_geometry: {...}                      # TM-4009 strip theory (flightdyn.aero.spin)
-      # or, instead of spin_geometry, measured rotary-balance data:
-      # table: rotary.csv                       # alpha_deg, omega, CX, CY, CZ, Cl, Cm, Cn
-      static: {model: derivatives, CL0: ..., ...}   # the conventional model (any registered one)
-      blend: {alpha_start: 12 deg, alpha_full: 20 deg}
-      rudder_shielding: true                    # rudder power x unshielded fin fraction
-
-Usage (Python)::
-
-    from flightdyn.io.files import load_aircraft
-    ac = load_aircraft("model-a")
-    co = ac.aero.coefficients(flow, {"elevator": 0.0, "rudder": -0.4})
-    ac3 = load_aircraft("model-a", tail=3)      # the tables of another spin_geometry tail
-
-Model.  The rotary balance turns the airplane about its velocity vector, so its data
-C_rot(alpha, omega) belong to the part of the body rate along V:
-
-    Omega_V = p cos(a) cos(b) + q sin(b) + r sin(a) cos(b),    omega = Omega_V b / (2V)
-
-(for a steady spin about the vertical this is the spin rate itself).  The rest of the body
-rate, (p, q, r) - Omega_V * V_hat, the sideslip and the controls act through the static model
-as increments about its own (alpha, beta = 0, no rate, no control) point:
-
-    C = (1 - w) C_s(alpha, beta, p, q, r, delta)
-        + w [ C_rot(alpha, omega) + C_s(alpha, beta, rates_perp, delta) - C_s(alpha, 0, 0, 0) ]
-
-with the blend weight w(alpha) rising smoothly (cosine) from 0 at ``alpha_start`` to 1 at
-``alpha_full`` (0 at negative alpha: the table holds 0-90 deg), so the attached-flow airplane is the
-conventional model and the stalled, spinning one is the rotary data, as in the rotary-balance
-spin simulations of Bihrle & Barnhart (AIAA-80-1564) and Tischler & Barlow (J. Aircraft 1981).
-At omega = 0 and w = 1 the model returns the rotary table's static column plus the static
-model's control and sideslip increments.  C_rot is interpolated bilinearly in (alpha, omega);
-outside the grid it is held at the edge (alpha above 90 deg: the 90 deg column).
-
-Controls in the separated-flow branch.  The static model's control derivatives are attached-flow
-values.  On a stalled surface a flap changes the normal force of a near flat plate, whose slope
-d(cn90 sin a_eff)/da is proportional to cos(a): elevator and aileron increments are multiplied
-by |cos(alpha)| (an engineering estimate, stated as such).  The rudder works on the fin, which
-the horizontal tail's wake shields (TM-4009): with ``rudder_shielding`` its increments are
-multiplied by the unshielded fraction 1 - S_s(alpha)/S_V of the chosen tail (spin_geometry
-only).  alpha-dot terms are not used (``uses_alpha_dot = False``).
+The data of a rotary balance (or TM-4009 strip theory), C_rot(alpha, omega) with omega the
+body rate along the velocity vector, blended above the stall with the conventional static
+model, whose rates perpendicular to V, sideslip and controls act as increments
+(Bihrle & Barnhart, AIAA-80-1564).  :class:`RotaryTable` holds the data, :class:`RotaryModel`
+answers the aero-model protocol; ``load_aircraft("model-a", tail=3)`` builds the tables of
+another spin_geometry tail.  The file form and the equations are in docs/rotary-model.md.
 """
 from __future__ import annotations
 
@@ -67,7 +25,29 @@ _ORDER = ("CX", "CY", "CZ", "Cl", "Cm", "Cn")
 
 @dataclass(frozen=True)
 class RotaryTable:
-    """Body-axis coefficients about the cg on a grid: values[coef] of shape (alpha, omega)."""
+    """Rotary-balance data: body-axis coefficients about the cg on an (alpha, omega) grid.
+
+    Parameters
+    ----------
+    alpha : ndarray
+        Increasing angles of attack [rad].
+    omega : ndarray
+        Increasing nondimensional spin rates Omega_V b / 2V.
+    values : dict
+        CX, CY, CZ, Cl, Cm, Cn, each of shape (alpha, omega).
+    source : str, optional
+        Where the data come from.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.aero.rotary import RotaryTable
+    >>> a, w = np.radians([0.0, 90.0]), np.array([0.0, 1.0])
+    >>> vals = {c: np.zeros((2, 2)) for c in ("CX", "CY", "CZ", "Cl", "Cm", "Cn")}
+    >>> vals["Cn"] = np.array([[0.0, 0.1], [0.0, 0.3]])
+    >>> round(float(RotaryTable(a, w, vals)(np.radians(45.0), 0.5)["Cn"]), 6)      # bilinear
+    0.1
+    """
 
     alpha: np.ndarray      # rad, increasing
     omega: np.ndarray      # increasing
@@ -75,7 +55,13 @@ class RotaryTable:
     source: str = ""
 
     def grid_values(self) -> np.ndarray:
-        """The values as one array (alpha, omega, 6) in the order CX CY CZ Cl Cm Cn."""
+        """The values as one array.
+
+        Returns
+        -------
+        ndarray
+            (alpha, omega, 6) in the order CX CY CZ Cl Cm Cn.
+        """
         return np.stack([np.asarray(self.values[c], dtype=float) for c in _ORDER], axis=-1)
 
     def __call__(self, alpha, omega) -> dict:
@@ -87,6 +73,23 @@ class RotaryTable:
 
     @classmethod
     def from_strip_theory(cls, ap, tail: int, alpha_deg, omega) -> "RotaryTable":
+        """The table of TM-4009 strip theory (the BWHV build-up, :func:`flightdyn.aero.spin.buildup.spin_tables`).
+
+        Parameters
+        ----------
+        ap : flightdyn.aero.spin.geometry.SpinAirplane
+            The spin geometry.
+        tail : int
+            Which of its tails.
+        alpha_deg : array_like
+            The alpha grid [deg].
+        omega : array_like
+            The omega grid.
+
+        Returns
+        -------
+        RotaryTable
+        """
         from .spin.buildup import spin_tables
         t = spin_tables(ap, tail, alpha_deg=alpha_deg, omega=omega, configs=("BWHV",))
         co = t.configurations["BWHV"]
@@ -96,7 +99,25 @@ class RotaryTable:
 
     @classmethod
     def from_csv(cls, path: Path, file: str = "") -> "RotaryTable":
-        """Long format: alpha_deg, omega, CX, CY, CZ, Cl, Cm, Cn (a full grid)."""
+        """The table of a rotary-balance CSV file.
+
+        Parameters
+        ----------
+        path : pathlib.Path
+            Columns alpha_deg, omega, CX, CY, CZ, Cl, Cm, Cn, one row per grid point (a full
+            grid); lines starting with ``#`` are comments.
+        file : str, optional
+            The aircraft file that names it.
+
+        Returns
+        -------
+        RotaryTable
+
+        Raises
+        ------
+        flightdyn.errors.InputError
+            For missing columns, non-numeric cells or an incomplete grid.
+        """
         from ..errors import InputError
         with path.open(encoding="utf-8") as fh:
             rows = list(csv.DictReader(ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")))
@@ -127,12 +148,43 @@ def _smoothstep(x):
 
 
 class RotaryModel(AeroModelBase):
-    """Static model blended with rotary-balance data (answers :class:`~flightdyn.aero.base.AeroModel`).
+    """A static model blended with rotary-balance data (answers :class:`~flightdyn.aero.base.AeroModel`).
 
-    ``static`` is a :class:`~flightdyn.aero.derivatives.DerivativeModel`;
-    ``rudder_fraction``, if given, is the unshielded fin fraction tabulated as
-    (|alpha| grid [rad], fraction).  The equations (module docstring) are the compiled
-    kernel :func:`flightdyn.engine.models.rotary_coeffs`, which :meth:`coefficients` runs.
+    The equations (docs/rotary-model.md) are the compiled kernel
+    :func:`flightdyn.engine.models.rotary_coeffs`, which :meth:`coefficients` runs.
+
+    Parameters
+    ----------
+    table : RotaryTable
+        The rotary data.
+    static : flightdyn.aero.derivatives.DerivativeModel
+        The conventional model.
+    reference : flightdyn.aero.base.Reference
+    alpha_start, alpha_full : float
+        The blend from the static model (0) to the rotary data (1) [rad].
+    rudder_fraction : tuple of ndarray, optional
+        The unshielded fin fraction tabulated as (|alpha| grid [rad], fraction).
+    spin_airplane : flightdyn.aero.spin.geometry.SpinAirplane, optional
+        The strip-theory geometry the table comes from.
+    tail : int, optional
+        Its tail.
+
+    Raises
+    ------
+    TypeError
+        For a static model that is not a stability-derivative model.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.io.files import load_aircraft
+    >>> from flightdyn.aero.base import FlowState
+    >>> ac = load_aircraft("model-a")
+    >>> round(float(ac.aero.weight(np.radians(30.0))), 3), type(ac.aero).__name__
+    (1.0, 'RotaryModel')
+    >>> co = ac.aero.coefficients(FlowState(V=40.0, alpha=np.radians(45.0), beta=0.0, r=1.5), {"rudder": 0.0})
+    >>> bool(np.isfinite(co.as_array()).all())
+    True
     """
 
     uses_alpha_dot = False
@@ -153,13 +205,38 @@ class RotaryModel(AeroModelBase):
         self.tail = tail
 
     def weight(self, alpha):
-        """Blend weight of the rotary data: 0 below alpha_start (and at negative alpha, where the
-        table has no data and the static model's flat-plate branch holds), 1 above alpha_full."""
+        """The blend weight of the rotary data.
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad].
+
+        Returns
+        -------
+        ndarray
+            0 below alpha_start (and at negative alpha, where the table has no data and the
+            static model's flat-plate branch holds), 1 above alpha_full, a cosine between.
+        """
         a = np.asarray(alpha, float)
         return _smoothstep((a - self.alpha_start) / (self.alpha_full - self.alpha_start))
 
     def spin_rate(self, flow: FlowState):
-        """(Omega_V [rad/s], omega = Omega_V b/2V, rates perpendicular to V)."""
+        """The body rate along the velocity vector and the rest.
+
+        Parameters
+        ----------
+        flow : flightdyn.aero.base.FlowState
+
+        Returns
+        -------
+        Omega_V : ndarray
+            [rad/s].
+        omega : ndarray
+            Omega_V b / 2V.
+        perpendicular : tuple of ndarray
+            (p, q, r) - Omega_V V_hat [rad/s].
+        """
         a, b = np.asarray(flow.alpha, float), np.asarray(flow.beta, float)
         vx, vy, vz = np.cos(a) * np.cos(b), np.sin(b), np.sin(a) * np.cos(b)
         p, q, r = (np.asarray(x, float) for x in (flow.p, flow.q, flow.r))
@@ -168,6 +245,7 @@ class RotaryModel(AeroModelBase):
         return Om, Om * self.reference.span / (2 * V), (p - Om * vx, q - Om * vy, r - Om * vz)
 
     def control_power_code(self, name: str) -> int:
+        """The kernel's code of a control's separated-flow factor (:meth:`control_power`)."""
         from ..engine import layout as L
         if name == "rudder" and self.rudder_fraction is not None:
             return L.CP_RUDDER
@@ -176,7 +254,21 @@ class RotaryModel(AeroModelBase):
         return L.CP_ONE
 
     def control_power(self, name: str, alpha):
-        """Factor on a control's static increment in the separated-flow branch (see module doc)."""
+        """The factor on a control's static increment in the separated-flow branch (docs/rotary-model.md).
+
+        Parameters
+        ----------
+        name : str
+            The control.
+        alpha : array_like
+            Angle of attack [rad].
+
+        Returns
+        -------
+        ndarray
+            |cos(alpha)| for elevator, aileron and stabilizer, the unshielded fin fraction for
+            the rudder (with ``rudder_fraction``), 1 otherwise.
+        """
         from ..engine import layout as L
         a = np.asarray(alpha, float)
         code = self.control_power_code(name)
@@ -187,6 +279,19 @@ class RotaryModel(AeroModelBase):
         return np.ones_like(a)
 
     def pack(self, ctx):
+        """The engine's flat arrays of this model (``engine/pack.py``).
+
+        Parameters
+        ----------
+        ctx : flightdyn.engine.pack.PackContext
+
+        Returns
+        -------
+        AF : ndarray
+            The static model's parameters, then the blend angles.
+        AI : ndarray
+            The integer slots, the tables and each control's power code.
+        """
         from ..engine import layout as L
         AF_s, _ = self.static.pack(ctx)
         AI = np.zeros(L.NAI + len(ctx.control_names), dtype=np.int64)
@@ -202,6 +307,18 @@ class RotaryModel(AeroModelBase):
         return np.r_[AF_s, self.alpha_start, self.alpha_full], AI
 
     def coefficients(self, flow: FlowState, controls: Mapping[str, np.ndarray]) -> AeroCoefficients:
+        """The body-axis coefficients of a flow state (the aero-model protocol; alpha-dot not used).
+
+        Parameters
+        ----------
+        flow : flightdyn.aero.base.FlowState
+        controls : mapping of str to array_like
+            Deflections by control name [rad].
+
+        Returns
+        -------
+        flightdyn.aero.base.AeroCoefficients
+        """
         from ..engine.api import aero_coefficients
         controls = {k: v for k, v in (controls or {}).items() if not k.startswith("__")}
         names = tuple(dict.fromkeys(list(self.static.d.controls) + list(controls)))
