@@ -45,7 +45,26 @@ FRICTION_SPEED = 0.2
 
 
 def limit_sink_rate(aircraft) -> float:
-    """The limit descent velocity [m/s] of 14 CFR 23.473(d) (module docstring)."""
+    """The limit descent velocity of a touchdown, 14 CFR 23.473(d).
+
+    V = 4.4 (W/S)^(1/4) ft/s with W/S in lb/ft^2, not less than 7 and not more than 10 ft/s.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+
+    Returns
+    -------
+    float
+        [m/s].
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.realtime.fly import limit_sink_rate
+    >>> round(limit_sink_rate(fd.load_aircraft("navion")) / 0.3048, 2)        # ft/s: 2948 lb on 184 ft^2
+    8.8
+    """
     W = float(aircraft.mass.state(0.0).mass) * 9.80665 / 4.4482216152605       # lbf
     S = aircraft.reference.area / 0.3048 ** 2                                    # ft^2
     v = min(max(4.4 * (W / S) ** 0.25, 7.0), 10.0)
@@ -54,8 +73,40 @@ def limit_sink_rate(aircraft) -> float:
 
 @dataclass
 class FlyResult:
-    """A flight: its history (SI channels plus latitude and longitude in degrees), outcome,
-    message, touchdowns and what the loop counted."""
+    """A real-time flight and its outcome.
+
+    Parameters
+    ----------
+    history : flightdyn.results.TimeHistory
+        SI channels plus latitude and longitude in degrees.
+    outcome : str
+        ``'duration'``, ``'landed'``, ``'crashed'``, ``'load_factor'``, ``'diverged'``,
+        ``'non_finite'``, ``'altitude_max'`` or ``'interrupted'`` (module docstring).
+    message : str
+        Why, in words.
+    aircraft : str
+        Its name.
+    touchdowns : list, optional
+        Each touchdown: time, sink rate, attitude, judged within the limits or not.
+    pacing : dict, optional
+        What the pacer counted (frames, late frames, the real-time ratio).
+    flightgear : dict or None, optional
+        What was sent to FlightGear.
+    controls_input : dict or None, optional
+        The source of the pilot's controls.
+    pilot : str, optional
+        The pilot device.
+    notices : list, optional
+        Messages of the run.
+    start : dict, optional
+        The start.
+    origin : dict, optional
+        The geodetic origin of the flat earth.
+    gear : str, optional
+        Where the landing gear comes from.
+    wall_time, sim_time : float, optional
+        The loop's wall-clock and simulated time [s].
+    """
 
     history: object
     outcome: str
@@ -74,6 +125,8 @@ class FlyResult:
     sim_time: float = 0.0
 
     def summary(self) -> dict:
+        """The flight as JSON writes it (``flightdyn fly --json``): the outcome, the counts,
+        ``final`` and ``extremes`` by the unit rule (``theta_deg``, ...)."""
         from ..results import output_value
         h = self.history
         final = {}
@@ -93,13 +146,39 @@ class FlyResult:
                 "final": final, "extremes": extremes}
 
     def to_dict(self) -> dict:
+        """The same as :meth:`summary`."""
         return self.summary()
 
 
 def runway_state(aircraft, gear: Gear, ground_altitude: float) -> np.ndarray:
-    """At rest on the runway, level, heading along it (north of the flight's frame), the
-    wheels pressed in by the static load (the weight shared as the springs' stiffness and
-    the moment balance share it: solved for the cg height and the pitch)."""
+    """The state at rest on the runway, heading along it (north of the flight's frame).
+
+    The wheels are pressed in by the static load (the weight shared as the springs'
+    stiffness and the moment balance share it: solved for the cg height and the pitch).
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    gear : flightdyn.realtime.gear.Gear
+        Its landing gear.
+    ground_altitude : float
+        The runway's altitude [m].
+
+    Returns
+    -------
+    ndarray
+        (13,) the state.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.realtime.fly import runway_state
+    >>> from flightdyn.realtime.gear import estimate_gear
+    >>> ac = fd.load_aircraft("navion")
+    >>> x = runway_state(ac, estimate_gear(ac), 100.0)
+    >>> bool(-x[2] > 100.0), float(x[3])                  # cg above the runway, at rest
+    (True, 0.0)
+    """
     from ..dynamics import initial_state
     ms = aircraft.mass.state(0.0)
     m, cg = float(ms.mass), np.asarray(ms.cg, float)
@@ -133,12 +212,13 @@ def runway_state(aircraft, gear: Gear, ground_altitude: float) -> np.ndarray:
 
 
 class Recorder:
-    """Frames of states, controls, outputs and contacts, joined at the end."""
+    """The frames of a flight: states, controls, outputs and contacts, joined at the end."""
 
     def __init__(self):
         self.t, self.x, self.u, self.o, self.g = [], [], [], [], []
 
     def add(self, t, x, u, o, g):
+        """Add a frame's times, states, controls, outputs and contacts."""
         self.t.append(t)
         self.x.append(x)
         self.u.append(u)
@@ -146,6 +226,7 @@ class Recorder:
         self.g.append(g)
 
     def arrays(self):
+        """The frames joined: ``(t, x, u, outputs, contacts)``."""
         return (np.concatenate(self.t), np.concatenate(self.x), np.concatenate(self.u), np.concatenate(self.o),
                 np.concatenate(self.g))
 
@@ -158,17 +239,74 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
         clock: Callable[[], float] = time.perf_counter, sleep: Callable[[float], None] = time.sleep,
         step_hook: Callable[[], None] | None = None, stop_when_stopped: bool = True,
         notices: list | None = None) -> FlyResult:
-    """Fly ``aircraft`` for ``duration`` s of simulated time (module docstring).
+    """Fly an aircraft in real time, with its landing gear, for ``duration`` s of simulated time.
 
-    Start: ``x0`` with ``controls``, a ``trim`` (as :func:`flightdyn.simulate`), or
-    ``runway=True`` (at rest at the origin, ``throttle`` set, neutral surfaces).  The ground
-    is at ``origin.elevation``.  ``inputs``: the scenario's programmed inputs (signals added to
-    the start's controls, as :func:`flightdyn.simulate`); ``pilot``: a device of
-    :mod:`.pilot` (its commands add to them); ``sender``: a :class:`.flightgear.FlightGearSender`
-    (packets at ``fdm_rate`` Hz); ``panel(state)``: called at about 5 Hz with what the panel
-    shows.  ``realtime=False`` runs as fast as it can (tests, batch runs); ``time_scale`` > 1
-    runs faster than real time.  ``clock``, ``sleep``: the wall clock of the pacer (a
-    simulated clock in tests); ``step_hook``: called after every frame's computation.
+    The outcomes are those of the module docstring; the ground is at ``origin.elevation``.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+    x0 : array_like, optional
+        (13,) initial state, with ``controls``.
+    controls : mapping of str to float, optional
+        The start's controls (with ``x0``), or controls held in the trim.
+    trim : mapping, optional
+        A trim start (as :func:`flightdyn.simulation.simulate`); the default start by default.
+    runway : bool, optional
+        Start at rest on the runway at the origin, ``throttle`` set, neutral surfaces.
+    throttle : float, optional
+        The runway start's throttle.
+    inputs : mapping, optional
+        The scenario's programmed inputs (signals of time added to the start's controls).
+    env : flightdyn.dynamics.Environment, optional
+    duration : float, optional
+        Simulated time [s].
+    dt : float, optional
+        RK4 step [s].
+    frame : float, optional
+        The frame [s]: a few steps, paced against the wall clock; the pilot is read once a frame.
+    time_scale : float, optional
+        > 1 runs faster than real time.
+    realtime : bool, optional
+        False runs as fast as it can (tests, batch runs).
+    origin : flightdyn.realtime.geo.Origin, optional
+        The geodetic origin and ground elevation.
+    gear : flightdyn.realtime.gear.Gear, optional
+        The landing gear; the tricycle estimate by default.
+    pilot : object, optional
+        A device of :mod:`flightdyn.realtime.pilot` (its commands add to the inputs).
+    sender : flightdyn.realtime.flightgear.FlightGearSender, optional
+        Streams the state to FlightGear.
+    fdm_rate : float, optional
+        Packets per second to FlightGear [Hz].
+    panel : callable, optional
+        ``panel(state)``, called at about 5 Hz with what the panel shows.
+    clock, sleep : callable, optional
+        The wall clock of the pacer (a simulated clock in tests).
+    step_hook : callable, optional
+        Called after every frame's computation.
+    stop_when_stopped : bool, optional
+        End the run once a landed airplane has stopped.
+    notices : list, optional
+        Messages of the run are appended here.
+
+    Returns
+    -------
+    FlyResult
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a bad duration, step, frame or time scale, a start below the ground, a model
+        that does not compile, inputs that depend on the state.
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.realtime.fly import fly
+    >>> res = fly(fd.load_aircraft("navion"), duration=2.0, realtime=False)
+    >>> res.outcome, round(res.sim_time, 2)
+    ('duration', 2.0)
     """
     from ..dynamics import Environment, normalize_state
     from ..engine.pack import NotCompilable, pack_aircraft
