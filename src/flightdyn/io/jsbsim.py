@@ -1,35 +1,11 @@
 """Export a derivatives-model aircraft as a JSBSim aircraft folder.
 
-``export_jsbsim(aircraft, folder)`` writes ``folder/NAME/NAME.xml`` (JSBSim's aircraft
-format, version 2.0: Berndt & the JSBSim team, *JSBSim Reference Manual*) and an
-initial-conditions file ``folder/NAME/reset00.xml`` at a trim:
-
-* **metrics**: wing area, span, chord, the aerodynamic reference point;
-* **mass_balance**: the mass, the cg and the full inertia tensor about it (products of
-  inertia with ``negated_crossproduct_inertia="false"``: JSBSim's structural frame has x aft,
-  y right, z up, so the body-axis products map as ixy = I[0,1], ixz = -I[0,2], iyz = I[1,2]
-  of flightdyn's tensor, docs/conventions.md);
-* **aerodynamics**: the equations of :func:`flightdyn.engine.models.derivative_coeffs`
-  written as JSBSim functions with the same coefficients (the kernel's parameter vector,
-  blend centres of the stall included), the same axes (stability axes rotated into body
-  axes) and rate normalisation (p b/2V, q c/2V, r b/2V, alpha-dot c/2V);
-* **propulsion**: each engine as an external force along its thrust line at its position,
-  the constant thrust T_max x throttle or the momentum-theory propeller of the Navion report
-  (eqs. 32-33) in closed form, exactly as flightdyn computes it;
-* **flight_control**: each surface ``fcs/fd/NAME-rad`` = ``fcs/fd/NAME-cmd-rad`` (the trim's
-  deflection by default, set it directly from a script) plus JSBSim's normalised pilot
-  command (``fcs/elevator-cmd-norm`` + pitch trim, ``fcs/aileron-cmd-norm``,
-  ``fcs/rudder-cmd-norm``, ``fcs/flap-cmd-norm``) mapped onto the control's range, with
-  FlightGear's signs (stick forward, roll right, yaw right positive; flightdyn's positive
-  aileron rolls left and positive rudder yaws left, so those two flip); the throttle is
-  ``fcs/fd/throttle-cmd`` (0..1, the trim's by default);
-* **ground_reactions**: the landing gear of :mod:`flightdyn.realtime.gear` (a gear file or
-  the tricycle estimate) as BOGEY and STRUCTURE contacts.
-
-``planet="flat"`` adds JSBSim's planet element for a flat, non-rotating earth like
-flightdyn's (radius 1e9 m, no rotation, GM = g0 R^2; select
-``simulation/gravity-model = 0``), which the cross-check tests fly; the default is JSBSim's
-own rotating WGS84 earth, what FlightGear users fly.
+:func:`export_jsbsim` writes JSBSim's aircraft file (format 2.0: Berndt & the JSBSim team,
+*JSBSim Reference Manual*) and an initial-conditions file at a trim: the metrics, the mass
+balance, the derivative model's equations as JSBSim functions, the engines, the flight
+controls and the landing gear, each as flightdyn computes it; :class:`X` and its helpers
+build JSBSim's function expressions.  What is written and how it is checked against JSBSim
+is in docs/realtime.md, "The JSBSim export".
 """
 from __future__ import annotations
 
@@ -54,12 +30,33 @@ SLUG_FT3 = 515.3788184  # kg/m^3 per slug/ft^3
 
 
 class X:
-    """A JSBSim function expression (an element tree built from Python)."""
+    """A JSBSim function expression (an element tree built from Python).
+
+    Python's arithmetic builds JSBSim's ``sum``, ``difference``, ``product`` and ``quotient``
+    elements; numbers become ``value`` elements.
+
+    Parameters
+    ----------
+    tag : str
+        The element's tag (``'property'``, ``'sin'``, ``'table'``, ...).
+    *args : X
+        Its children.
+    text : str, optional
+        Its text (a property name, a value).
+
+    Examples
+    --------
+    >>> import xml.etree.ElementTree as ET
+    >>> from flightdyn.io.jsbsim import P
+    >>> ET.tostring((0.5 * P("aero/qbar-psf") + 1.0).xml(), encoding="unicode")
+    '<sum><product><value> 0.5 </value><property> aero/qbar-psf </property></product><value> 1.0 </value></sum>'
+    """
 
     def __init__(self, tag: str, *args, text: str | None = None):
         self.tag, self.args, self.text = tag, args, text
 
     def xml(self) -> ET.Element:
+        """The expression as an :class:`xml.etree.ElementTree.Element`."""
         el = ET.Element(self.tag)
         if self.text is not None:
             el.text = f" {self.text} "
@@ -102,10 +99,12 @@ def _x(v) -> X:
 
 
 def P(name: str) -> X:
+    """A JSBSim property (``<property>``) by name."""
     return X("property", text=name)
 
 
 def add(*terms) -> X:
+    """The sum of terms (numbers or expressions), zeros left out."""
     t = [_x(a) for a in terms if not (isinstance(a, (int, float)) and a == 0.0)]
     if not t:
         return _x(0.0)
@@ -113,16 +112,30 @@ def add(*terms) -> X:
 
 
 def mul(*factors) -> X:
+    """The product of factors (numbers or expressions)."""
     f = [_x(a) for a in factors]
     return f[0] if len(f) == 1 else X("product", *f)
 
 
 def fn(tag: str, *args) -> X:
+    """A JSBSim function element ``tag`` (``'sin'``, ``'atan2'``, ...) of its arguments."""
     return X(tag, *[_x(a) for a in args])
 
 
 def lin(c0: float, terms) -> X:
-    """c0 + sum c_i * x_i over the non-zero coefficients."""
+    """A linear expression c0 + sum c_i x_i over the non-zero coefficients.
+
+    Parameters
+    ----------
+    c0 : float
+        The constant.
+    terms : iterable of (float, X)
+        The coefficients and their expressions.
+
+    Returns
+    -------
+    X
+    """
     parts = [c0] if c0 != 0.0 else []
     parts += [mul(c, x) if c != 1.0 else x for c, x in terms if c != 0.0]
     return add(*parts) if parts else _x(0.0)
@@ -157,7 +170,23 @@ def _function(parent, name: str, expr: X, description: str | None = None):
 
 
 def jsbsim_name(aircraft) -> str:
-    """A file-system and JSBSim friendly name: 'Ryan Navion' -> 'ryan_navion'."""
+    """A file-system and JSBSim friendly name of an aircraft.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import flightdyn as fd
+    >>> from flightdyn.io.jsbsim import jsbsim_name
+    >>> jsbsim_name(fd.load_aircraft("navion"))
+    'ryan_navion'
+    """
     name = re.sub(r"[^A-Za-z0-9_-]+", "_", aircraft.name.strip()).strip("_").lower()
     return name or "aircraft"
 
@@ -168,10 +197,62 @@ def _control_prop(name: str, spec) -> str:
 
 def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, speed: float | None = None,
                   altitude: float | None = None, gear=None, planet: str = "earth", trim_result=None) -> dict:
-    """Write ``aircraft`` (a derivatives model, constant mass) as a JSBSim aircraft under
-    ``folder/NAME/``: ``NAME.xml`` and ``reset00.xml`` at the level trim at ``speed`` and
-    ``altitude`` (default: the aircraft's default start, :func:`flightdyn.simulation.default_start`).
-    Returns ``{'name', 'path', 'reset', 'trim'}``."""
+    """Write an aircraft (a derivatives model, constant mass) as a JSBSim aircraft under ``folder/NAME/``.
+
+    ``NAME.xml`` and ``reset00.xml`` at the level trim (docs/realtime.md, "The JSBSim
+    export"): metrics; mass balance (the products of inertia with
+    ``negated_crossproduct_inertia="false"``: JSBSim's structural frame has x aft, y right,
+    z up, so ixy = I[0,1], ixz = -I[0,2], iyz = I[1,2] of flightdyn's tensor); the equations
+    of :func:`flightdyn.engine.models.derivative_coeffs` as JSBSim functions with the same
+    coefficients, axes and rate normalisation; each engine as an external force along its
+    thrust line; each surface ``fcs/fd/NAME-rad`` = ``fcs/fd/NAME-cmd-rad`` plus JSBSim's
+    normalised pilot command with FlightGear's signs, the throttle ``fcs/fd/throttle-cmd``;
+    the landing gear as BOGEY and STRUCTURE contacts.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+        A stability-derivative model with a constant mass.
+    folder : str or pathlib.Path
+        Where the aircraft folder is made.
+    name : str, optional
+        Its name; :func:`jsbsim_name` by default.
+    speed, altitude : float, optional
+        The trim of the initial conditions [m/s, m]; the aircraft's default start
+        (:func:`flightdyn.simulation.default_start`) by default.
+    gear : flightdyn.realtime.gear.Gear, optional
+        The landing gear; the tricycle estimate by default.
+    planet : {'earth', 'flat'}, optional
+        ``'flat'`` adds JSBSim's planet element for a flat, non-rotating earth like
+        flightdyn's (radius 1e9 m, no rotation, GM = g0 R^2; select
+        ``simulation/gravity-model = 0``), which the cross-check tests fly; ``'earth'`` is
+        JSBSim's own rotating WGS84 earth, what FlightGear users fly.
+    trim_result : flightdyn.analysis.trim.TrimResult, optional
+        A trim made already.
+
+    Returns
+    -------
+    dict
+        ``name``, ``path`` (the aircraft file), ``reset`` (the initial conditions), ``trim``
+        (its speed and controls).
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For another aero model, a time-varying or morphing mass, another engine.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import flightdyn as fd
+    >>> from flightdyn.io.jsbsim import export_jsbsim
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     out = export_jsbsim(fd.load_aircraft("navion"), folder)
+    ...     files = sorted(p.name for p in Path(out["path"]).parent.iterdir())
+    >>> out["name"], files
+    ('ryan_navion', ['reset00.xml', 'ryan_navion.xml'])
+    """
     from ..aero.derivatives import DerivativeModel
     from ..engine import layout as L
     from ..engine.pack import PackContext
