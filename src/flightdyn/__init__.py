@@ -5,18 +5,20 @@ accepted at the edges (files, the command line, texts such as ``'176 ft/s'`` in 
 through :mod:`flightdyn.units`.  Files and JSON write angles in degrees under names that
 say so (``alpha_deg``); docs/conventions.md, "Units".
 
-Typical use::
-
-    >>> import flightdyn as fd
-    >>> ac = fd.load_aircraft("navion")
-    >>> result = fd.simulate(ac, duration=30.0, trim={"speed": "176 ft/s", "altitude": "1000 ft"})
-    >>> result.stop_reason
-    'duration'
-    >>> fd.run_scenario("navion-hold", duration=5.0).stop_reason     # a scenario file, or a bundled one
-    'duration'
-
 The top-level names (``load_aircraft``, ``load_scenario``, ``simulate``, ``run_scenario``,
 ``trim``) are imported on first use, so ``import flightdyn`` stays cheap.
+
+Examples
+--------
+>>> import flightdyn as fd
+>>> ac = fd.load_aircraft("navion")
+>>> result = fd.simulate(ac, duration=30.0, trim={"speed": "176 ft/s", "altitude": "1000 ft"})
+>>> result.stop_reason
+'duration'
+>>> fd.run_scenario("navion-hold", duration=5.0).stop_reason     # a scenario file, or a bundled one
+'duration'
+>>> round(fd.trim(ac, 53.64, 1000.0).controls["elevator"], 4)
+-0.0122
 """
 from __future__ import annotations
 
