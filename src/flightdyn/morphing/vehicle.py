@@ -6,12 +6,6 @@ A vehicle is read from a YAML file with a ``morphing:`` section (the bundled
 University of Florida, 2009).  Lengths accept units ('3 cm', '13.5 in'); everything is SI
 inside.  Coordinates are in AVL geometry axes (x aft, y right, z up) with the origin at the
 wing root leading edge on the centreline, which is the origin of the thesis's Table 3-8.
-
->>> v = vehicle()
->>> round(v.wing.semi_span, 4), v.joint_range > 0.5
-(0.402, True)
->>> parse_config("0, 0, 15, 15")[2] == parse_config([0, 0, 15, 15], unit="deg")[2]
-True
 """
 from __future__ import annotations
 
@@ -31,6 +25,34 @@ CONFIG_MEANING = {"mu1": "right inboard sweep", "mu2": "right outboard sweep",
 
 @dataclass(frozen=True)
 class WingDesign:
+    """The wing of a morphing vehicle (each side), AVL geometry axes, SI.
+
+    Parameters
+    ----------
+    shoulder_y : float
+        The shoulder joint (leading-edge spar pivot) from the centreline [m].
+    inboard_length, outboard_length : float
+        Shoulder to elbow and elbow to tip along the spar [m].
+    chord : float
+        The constant chord, perpendicular to the spar [m].
+    z : float
+        The wing plane [m].
+    incidence : float
+        [rad].
+    naca : str
+        The NACA 4-digit mean line.
+    spar_fraction : float
+        The share of a section's mass in its leading-edge spar.
+    feathers : bool
+        Whether the gaps at the joints are filled (fans of radius = chord).
+    aileron_hinge : float
+        The hinge chord fraction of the (modelling) aileron.
+    n_chord : int
+        Chordwise vortices.
+    strip_width : float
+        The spanwise vortex spacing target [m].
+    """
+
     shoulder_y: float          # m, shoulder joint (leading-edge spar pivot) from the centreline
     inboard_length: float      # m, shoulder to elbow along the spar
     outboard_length: float     # m, elbow to tip along the spar
@@ -46,10 +68,12 @@ class WingDesign:
 
     @property
     def elbow_y(self) -> float:
+        """The elbow joint from the centreline, unswept [m]."""
         return self.shoulder_y + self.inboard_length
 
     @property
     def semi_span(self) -> float:
+        """The unswept semi-span [m]."""
         return self.shoulder_y + self.inboard_length + self.outboard_length
 
     @property
@@ -61,6 +85,26 @@ class WingDesign:
 
 @dataclass(frozen=True)
 class TailDesign:
+    """A tail surface of a morphing vehicle, AVL geometry axes, SI.
+
+    Parameters
+    ----------
+    span : float
+        Tip to tip (horizontal) or height (vertical) [m].
+    chord : float
+        [m].
+    x_centroid : float
+        The area centroid (= Table 3-8 mass centroid) [m].
+    z : float
+        The plane (horizontal) or root (vertical) [m].
+    incidence : float
+        [rad].
+    hinge : float
+        The elevator / rudder hinge chord fraction.
+    n_chord, n_span : int
+        Vortices.
+    """
+
     span: float                # m, tip to tip (horizontal) or height (vertical)
     chord: float               # m
     x_centroid: float          # m, area centroid (= Table 3-8 mass centroid)
@@ -72,11 +116,14 @@ class TailDesign:
 
     @property
     def x_le(self) -> float:
+        """The leading edge [m]."""
         return self.x_centroid - 0.5 * self.chord
 
 
 @dataclass(frozen=True)
 class FuselageDesign:
+    """The fuselage of a morphing vehicle: ``length``, ``width`` and ``x_nose`` [m]."""
+
     length: float
     width: float
     x_nose: float
@@ -84,13 +131,37 @@ class FuselageDesign:
 
 @dataclass(frozen=True)
 class MassDesign:
+    """The wing masses of a morphing vehicle: ``wing_mass`` [kg] each, ``inboard_fraction`` on its inboard section."""
+
     wing_mass: float           # kg, each wing
     inboard_fraction: float    # share of a wing's mass on its inboard section
 
 
 @dataclass(frozen=True)
 class Vehicle:
-    """A multi-joint morphing vehicle (see :func:`load_vehicle`)."""
+    """A multi-joint morphing vehicle (:func:`load_vehicle`).
+
+    Parameters
+    ----------
+    name, description : str
+    joint_range : float
+        |mu_i| <= joint_range [rad].
+    wing : WingDesign
+    htail, vtail : TailDesign
+    fuselage : FuselageDesign
+    mass : MassDesign
+    source : str, optional
+        Its file.
+    sources : mapping, optional
+        Where its values come from, by field.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.vehicle import vehicle
+    >>> v = vehicle()
+    >>> round(v.wing.semi_span, 4), v.joint_range > 0.5
+    (0.402, True)
+    """
 
     name: str
     description: str
@@ -151,7 +222,24 @@ def _count(d, key, file, sect, default) -> int:
 
 
 def vehicle_from_mapping(raw: Mapping, source: str = "vehicle") -> Vehicle:
-    """Build a :class:`Vehicle` from the parsed YAML (see ``examples/morphing_mav.yaml``)."""
+    """A vehicle from the parsed YAML of a vehicle file (``examples/morphing_mav.yaml``).
+
+    Parameters
+    ----------
+    raw : mapping
+        The file's mapping, with its ``morphing:`` section.
+    source : str, optional
+        The file, for the error messages.
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the field: a missing or malformed value.
+    """
     from ..units import to_si
     file = source
     if not isinstance(raw, Mapping) or not isinstance(raw.get("morphing"), Mapping):
@@ -217,7 +305,24 @@ _CACHE: dict[str, Vehicle] = {}
 
 
 def load_vehicle(name_or_path: str | Path = "morphing-mav") -> Vehicle:
-    """Read a vehicle file (YAML with a ``morphing:`` section) or a bundled example by name."""
+    """Read a vehicle file (YAML with a ``morphing:`` section) or a bundled example by name.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path, optional
+        A file or a bundled name; the thesis's vehicle by default.
+
+    Returns
+    -------
+    Vehicle
+        Read once per file and kept.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.vehicle import load_vehicle
+    >>> load_vehicle("morphing-mav").name
+    'morphing-mav'
+    """
     from ..examples import resolve
     from ..io.files import read_yaml
     path = resolve(name_or_path, kind="vehicle file")
@@ -234,18 +339,50 @@ def load_vehicle(name_or_path: str | Path = "morphing-mav") -> Vehicle:
 
 
 def vehicle() -> Vehicle:
-    """The bundled ``morphing-mav`` (Grant 2009)."""
+    """The bundled ``morphing-mav`` (Grant 2009).
+
+    Returns
+    -------
+    Vehicle
+    """
     return load_vehicle("morphing-mav")
 
 
 # ----------------------------------------------------------------------------- configuration
 def parse_config(values, *, unit: str = "deg", joint_range: float | None = None,
                  file: str = "argument", field: str = "--config") -> tuple[float, float, float, float]:
-    """The four sweep angles (mu1, mu2, mu3, mu4) in radians from a string 'MU1,MU2,MU3,MU4',
-    a sequence of four numbers (or quantities such as '5 deg'), or a mapping name -> value.
-    Plain numbers are in ``unit`` (degrees for the command line).  Refuses a wrong count,
-    a non-finite value and an angle outside +/- ``joint_range`` (the vehicle's, default
-    30 deg) with an :class:`InputError` naming the angle."""
+    """The four sweep angles (mu1, mu2, mu3, mu4) in radians.
+
+    Parameters
+    ----------
+    values : str, sequence or mapping
+        ``'MU1,MU2,MU3,MU4'``, a sequence of four numbers (or quantities such as
+        ``'5 deg'``), or a mapping name -> value.
+    unit : str, optional
+        The unit of plain numbers (degrees, as on the command line).
+    joint_range : float, optional
+        The largest |mu| [rad]; 30 deg by default.
+    file, field : str, optional
+        Where the values come from, for the error message.
+
+    Returns
+    -------
+    tuple of 4 float
+        [rad], positive swept back.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the angle: a wrong count, a non-finite value, an angle outside the joint range.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.vehicle import parse_config
+    >>> [round(a, 6) for a in parse_config("0, 0, 15, 15")]
+    [0.0, 0.0, 0.261799, 0.261799]
+    >>> parse_config("0, 0, 15, 15") == parse_config({"mu1": 0, "mu2": 0, "mu3": "15 deg", "mu4": "15 deg"})
+    True
+    """
     from ..units import to_si
     if isinstance(values, str):
         items: Sequence = [v.strip() for v in values.replace(";", ",").split(",")]
@@ -284,9 +421,33 @@ def parse_config(values, *, unit: str = "deg", joint_range: float | None = None,
 
 def parse_rates(values, *, unit: str = "deg/s", file: str = "argument",
                 field: str = "--rates") -> tuple[float, float, float, float]:
-    """The four sweep rates in rad/s from 'R1,R2,R3,R4', a sequence or a mapping (plain
-    numbers in ``unit``, deg/s for the command line); refuses a wrong count and non-finite
-    values with an :class:`InputError` naming the rate."""
+    """The four sweep rates in rad/s.
+
+    Parameters
+    ----------
+    values : str, sequence or mapping
+        ``'R1,R2,R3,R4'``, a sequence, or a mapping name -> rate (a missing one is zero).
+    unit : str, optional
+        The unit of plain numbers (deg/s, as on the command line).
+    file, field : str, optional
+        Where the values come from, for the error message.
+
+    Returns
+    -------
+    tuple of 4 float
+        [rad/s].
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the rate: a wrong count, a non-finite value.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.vehicle import parse_rates
+    >>> [round(r, 6) for r in parse_rates({"mu3": 20.0})]
+    [0.0, 0.0, 0.349066, 0.0]
+    """
     from ..units import to_si
     if isinstance(values, Mapping):
         unknown = [k for k in values if k not in CONFIG_NAMES]
@@ -308,7 +469,18 @@ def parse_rates(values, *, unit: str = "deg/s", file: str = "argument",
 
 
 def config_specs(v: Vehicle | None = None):
-    """The four configuration variables as :class:`flightdyn.configuration.ConfigSpec`."""
+    """The four configuration variables of a vehicle.
+
+    Parameters
+    ----------
+    v : Vehicle, optional
+        The bundled one by default.
+
+    Returns
+    -------
+    dict of str to flightdyn.configuration.ConfigSpec
+        mu1..mu4, within the joint range, default 0 [rad].
+    """
     from ..configuration import ConfigSpec
     v = v or vehicle()
     return {n: ConfigSpec(n, -v.joint_range, v.joint_range, 0.0, "rad", CONFIG_MEANING[n]) for n in CONFIG_NAMES}
