@@ -1,36 +1,13 @@
 """Wing planform of the multi-joint morphing MAV at any sweep set, and its reference span,
 area and chord.
 
-The model (Grant, *Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft*, M.S.
-thesis, University of Florida, 2009, sec. 3.1.2; the values are designed where the thesis is
-silent, docs/morphing.md):
-
-* Each side has a fixed centre section (the part of the wing on the fuselage pod, from the
-  centreline to the shoulder), an inboard and an outboard section.  The sections are rigid
-  constant-chord plates whose leading edge is the carbon spar (thesis p. 49: "spars ... are
-  placed along the leading edge of each wing").  The shoulder joint is on the spar at the
-  fuselage side, the elbow on the spar between the sections.
-* The inboard section turns about the shoulder by its angle (mu1 right, mu3 left); the
-  outboard section turns about the elbow, which the inboard section carries, by its own
-  angle *relative to the inboard section* (mu2, mu4): its sweep from the perpendicular to
-  the fuselage is mu1 + mu2.  Positive is swept back.  (Why relative: the spans of the
-  thesis's Table 3-1 need it; measured from the perpendicular, no planform of 80 cm span
-  can lose 14 cm of span at 15/30 deg.  docs/morphing.md gives the numbers.)
-* Where a joint opens a gap behind the spar (the outer section swept forward of the inner
-  one), the feather-like elements (thesis p. 48) fill it with a fan of radius equal to the
-  chord about the joint; where the sections overlap, the surface is counted once.
-* The lattice planform is the outline of the union of these pieces, cut by streamwise
-  sections at every vertex of the outline (exact for its straight edges; the fans become
-  polygons), so that the vortex lattice, AVL and the reference area all see the same wing.
-
-Reference quantities, as an AVL model of this wing would carry them: span = tip to tip of
-the leading-edge spar (the table's span does not grow with the forward-swept tip's trailing
-corner); area = the projected area of that planform (AVL's surface area); chord = its mean
-aerodynamic chord, (2/S) * integral of c^2 dy with c the streamwise chord (AVL primer: Cref
-is "typically the mean aerodynamic chord").
-
-Coordinates: AVL geometry axes (x aft, y right, z up), origin at the wing root leading edge
-on the centreline (the origin of the thesis's Table 3-8), metres.
+Rigid constant-chord sections turned about the shoulder and the elbow on the leading-edge
+spar (the outboard angle relative to the inboard section), feather fans filling the gaps
+behind the joints, the outline of their union cut into streamwise sections (Grant's thesis,
+sec. 3.1.2); the reference quantities as an AVL model of the wing carries them.  The model
+and the values chosen where the thesis is silent are in docs/morphing.md, "The geometry
+model" and "Reference quantities and Table 3-1".  Coordinates: AVL geometry axes (x aft, y
+right, z up), origin at the wing root leading edge on the centreline, metres.
 """
 from __future__ import annotations
 
@@ -55,7 +32,22 @@ def _rot(d: np.ndarray, lam: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class SidePlanform:
-    """One wing side (coordinates of the right wing; the left one is mirrored, y -> -y)."""
+    """One wing side (coordinates of the right wing; the left one is mirrored, y -> -y).
+
+    Parameters
+    ----------
+    side : {'right', 'left'}
+    inboard_sweep : float
+        The inboard spar from the perpendicular to the fuselage [rad].
+    outboard_sweep : float
+        The outboard spar from the perpendicular, mu_in + mu_out [rad].
+    shoulder, elbow, tip : ndarray
+        (x, y) of the leading-edge joints and the tip, signed y of this side [m].
+    pieces : dict
+        Name -> (n, 2) polygon (x, y): centre, inboard, outboard, fans.
+    stations : ndarray
+        (k, 3): y (signed, from the centreline outward), x_le, chord [m].
+    """
 
     side: str                       # "right" or "left"
     inboard_sweep: float            # rad, inboard spar from the perpendicular to the fuselage
@@ -174,6 +166,21 @@ def _simplify(y, lo, hi, required, chord):
 
 
 def side_planform(v: Vehicle, mu_in: float, mu_out: float, side: str = "right") -> SidePlanform:
+    """One wing side at its two sweep angles.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle
+    mu_in : float
+        The inboard angle [rad], positive swept back.
+    mu_out : float
+        The outboard angle relative to the inboard section [rad].
+    side : {'right', 'left'}, optional
+
+    Returns
+    -------
+    SidePlanform
+    """
     pieces, (S, E, T), ys, lo, hi = _side(v, mu_in, mu_out)
     y, le, ch = _simplify(ys, lo, hi, (0.0, S[1], E[1], T[1]), v.wing.chord)
     sg = 1.0 if side == "right" else -1.0
@@ -186,7 +193,24 @@ def side_planform(v: Vehicle, mu_in: float, mu_out: float, side: str = "right") 
 
 @dataclass(frozen=True)
 class Planform:
-    """The wing at one configuration, with its reference quantities (SI)."""
+    """The wing at one configuration, with its reference quantities (SI); made by :func:`planform`.
+
+    Parameters
+    ----------
+    config : tuple of 4 float
+        mu1..mu4 [rad].
+    right, left : SidePlanform
+    span : float
+        Tip to tip of the leading-edge spar [m].
+    area : float
+        The projected area [m^2].
+    chord : float
+        The mean aerodynamic chord [m].
+    mac_le_x : float
+        x of the MAC's leading edge [m].
+    mac_y : float
+        |y| of the MAC station (mean of both sides) [m].
+    """
 
     config: tuple[float, float, float, float]   # rad
     right: SidePlanform
@@ -198,15 +222,27 @@ class Planform:
     mac_y: float                 # |y| of the MAC station (mean of both sides)
 
     def outline(self) -> np.ndarray:
-        """Closed outline (x, y) of the whole wing: leading edge left tip -> right tip, then
-        the trailing edge back."""
+        """The closed outline of the whole wing.
+
+        Returns
+        -------
+        ndarray
+            (n, 2) x, y: the leading edge from the left tip to the right tip, then the
+            trailing edge back [m].
+        """
         st = self.stations()
         le = st[:, [1, 0]]
         te = np.stack([st[:, 1] + st[:, 2], st[:, 0]], axis=1)[::-1]
         return np.vstack([le, te, le[:1]])
 
     def stations(self) -> np.ndarray:
-        """(k, 3) y ascending (left tip to right tip), x_le, chord: the lattice's sections."""
+        """The lattice's sections.
+
+        Returns
+        -------
+        ndarray
+            (k, 3): y ascending (left tip to right tip), x_le, chord [m].
+        """
         L = self.left.stations[::-1]
         R = self.right.stations
         mid_c = max(L[-1, 2], R[0, 2])
@@ -221,6 +257,9 @@ class Planform:
         return st
 
     def to_dict(self) -> dict:
+        """The planform as JSON writes it (``flightdyn geometry --json``): span, chord, area,
+        MAC, both sides with their joints and pieces, the sections and the outline (SI; the
+        sweeps in degrees)."""
         def side(s: SidePlanform):
             return {"inboard_sweep_deg": math.degrees(s.inboard_sweep),
                     "outboard_sweep_deg": math.degrees(s.outboard_sweep),
@@ -249,7 +288,26 @@ def _integrals(st: np.ndarray):
 
 
 def planform(v: Vehicle, config) -> Planform:
-    """The wing at ``config`` (four angles in rad, or a mapping mu1..mu4; validated)."""
+    """The wing at a configuration.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad], or a mapping of them; checked against the joint range.
+
+    Returns
+    -------
+    Planform
+
+    Examples
+    --------
+    >>> import math
+    >>> from flightdyn.morphing import planform, vehicle
+    >>> p = planform(vehicle(), [0.0, 0.0, math.radians(15), math.radians(15)])
+    >>> round(p.span, 4), round(p.area, 4), round(p.chord, 4)
+    (0.7683, 0.0912, 0.1219)
+    """
     mu = parse_config(config, unit="rad", joint_range=v.joint_range, field="config")
     R = side_planform(v, mu[0], mu[1], "right")
     L = side_planform(v, mu[2], mu[3], "left")
@@ -260,6 +318,24 @@ def planform(v: Vehicle, config) -> Planform:
 
 
 def reference(v: Vehicle, config) -> dict:
-    """``{"span", "chord", "area"}`` (m, m, m^2) at ``config``."""
+    """The reference quantities of the wing at a configuration.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad].
+
+    Returns
+    -------
+    dict
+        ``span`` [m], ``chord`` [m] (the mean aerodynamic chord), ``area`` [m^2].
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import reference, vehicle
+    >>> round(reference(vehicle(), [0, 0, 0, 0])["span"], 3)
+    0.804
+    """
     p = planform(v, config)
     return {"span": p.span, "chord": p.chord, "area": p.area}
