@@ -23,7 +23,19 @@ def _read_csv(name: str) -> list[dict]:
 
 @lru_cache(maxsize=None)
 def table_3_7() -> dict[str, float]:
-    """Element masses [kg] (thesis Table 3-7, restored)."""
+    """The element masses of the thesis's Table 3-7 (restored).
+
+    Returns
+    -------
+    dict of str to float
+        Element -> mass [kg].
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.data import table_3_7
+    >>> round(table_3_7()["battery"], 3)
+    0.13
+    """
     out = {}
     for row in _read_csv("table3_7_point_masses.csv"):
         if row["quantity"] == "mass" and row["unit"] == "g":
@@ -33,11 +45,31 @@ def table_3_7() -> dict[str, float]:
 
 @lru_cache(maxsize=None)
 def table_3_8(which: str = "corrected") -> dict[str, dict[str, float]]:
-    """Table 3-8 rows in the table's own units and frame (in, g in^2; X aft, Z up): element ->
-    {X, Y, Z, Ixx, Iyy, Izz, Ixy, Ixz, Iyz}.  ``which``: "printed" (the restored printed
-    cells), "recomputed" (each cell from the row's mass and centroid by the point-mass
-    formulas) or "corrected" (printed, except the one cell flagged low, the battery's Ixz:
-    -568.75 for the printed -596)."""
+    """The rows of the thesis's Table 3-8 in the table's own units and frame (in, g in^2; X aft, Z up).
+
+    Parameters
+    ----------
+    which : {'corrected', 'printed', 'recomputed'}, optional
+        ``'printed'``: the restored printed cells; ``'recomputed'``: each cell from the row's
+        mass and centroid by the point-mass formulas; ``'corrected'``: printed, except the
+        one cell flagged low, the battery's Ixz (-568.75 for the printed -596).
+
+    Returns
+    -------
+    dict
+        Element -> {X, Y, Z, Ixx, Iyy, Izz, Ixy, Ixz, Iyz}.
+
+    Raises
+    ------
+    ValueError
+        For another ``which``.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.data import table_3_8
+    >>> table_3_8()["battery"]["Ixz"], table_3_8("printed")["battery"]["Ixz"]
+    (-568.75, -596.0)
+    """
     if which not in ("printed", "recomputed", "corrected"):
         raise ValueError(f"which={which!r}: expected 'printed', 'recomputed' or 'corrected'")
     out: dict[str, dict[str, float]] = {}
@@ -49,8 +81,20 @@ def table_3_8(which: str = "corrected") -> dict[str, dict[str, float]]:
 
 @lru_cache(maxsize=None)
 def table_3_1() -> dict[tuple[float, float], dict[str, float]]:
-    """Table 3-1 (restored): (inboard, outboard) sweep [deg] -> span [m], chord [m], area [m^2]
-    of the seven symmetric configurations with the outboard at twice the inboard."""
+    """The reference geometry of the thesis's Table 3-1 (restored).
+
+    Returns
+    -------
+    dict
+        (inboard, outboard) sweep [deg] -> ``span`` [m], ``chord`` [m], ``area`` [m^2] of the
+        seven symmetric configurations with the outboard at twice the inboard.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.data import table_3_1
+    >>> sorted(table_3_1())[:2]
+    [(-15.0, -30.0), (-10.0, -20.0)]
+    """
     scale = {"reference span": ("span", 0.01), "reference chord": ("chord", 0.01), "reference area": ("area", 1e-4)}
     out: dict[tuple[float, float], dict[str, float]] = {}
     for row in _read_csv("table3_1_reference_geometry.csv"):
@@ -62,7 +106,13 @@ def table_3_1() -> dict[tuple[float, float], dict[str, float]]:
 
 @lru_cache(maxsize=None)
 def inertia_derived() -> dict[str, float]:
-    """The numeric rows of inertia_derived.csv (quantity -> value in its unit)."""
+    """The numeric rows of ``inertia_derived.csv``.
+
+    Returns
+    -------
+    dict of str to float
+        Quantity -> value in its unit.
+    """
     out = {}
     for row in _read_csv("inertia_derived.csv"):
         try:

@@ -2,22 +2,15 @@
 as an AVL file.
 
 Surfaces (AVL geometry axes, x aft, y right, z up, metres; origin at the wing root leading
-edge on the centreline):
-
-* ``wing``: one surface from the left tip to the right tip (the two sides sweep
-  independently, so no YDUPLICATE), sections at every vertex of the planform outline
-  (:mod:`flightdyn.morphing.planform`), NACA mean line, ``aileron`` on the outboard sections
-  (right gain +1, left -1: positive rolls left, flightdyn's convention).  The airframe has
-  no ailerons (Grant 2009, p. 47); the thesis's AVL trims still use one (pp. 64, 79), so
-  the lattice carries it for those trims.
-* ``horizontal tail`` (YDUPLICATE) with the ``elevator`` (positive trailing edge down);
-  ``vertical tail`` with the ``rudder`` (hinge vector 0 0 -1: positive trailing edge left).
-* The fuselage is left out of the lattice, as the thesis advises for AVL (p. 51) and as the
-  package's VLM does with AVL BODY blocks.
-
-The moment reference point (Xref) is the vehicle's fixed centre of gravity
-(:func:`flightdyn.morphing.mass.reference_cg`, the cg of the unswept configuration), the
-same for every configuration, as the thesis holds it (pp. 66-67).
+edge on the centreline): the ``wing`` from the left tip to the right tip (the sides sweep
+independently, so no YDUPLICATE), sections at every vertex of the planform outline
+(:mod:`flightdyn.morphing.planform`), NACA mean line and an ``aileron`` on the outboard
+sections (right gain +1, left -1: positive rolls left; the airframe has none, Grant 2009,
+p. 47, but the thesis's AVL trims use one, pp. 64, 79); the ``horizontal tail``
+(YDUPLICATE) with the ``elevator``; the ``vertical tail`` with the ``rudder`` (hinge vector
+0 0 -1: positive trailing edge left).  The fuselage is left out, as the thesis advises for
+AVL (p. 51).  The moment reference point is the fixed cg
+(:func:`flightdyn.morphing.mass.reference_cg`) for every configuration (pp. 66-67).
 """
 from __future__ import annotations
 
@@ -44,6 +37,18 @@ def _counts(y: np.ndarray, target: float) -> list[int]:
 
 
 def wing_surface(v: Vehicle, p: Planform) -> Surface:
+    """The wing as one lattice surface from tip to tip, with the ailerons on the outboard sections.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle
+    p : flightdyn.morphing.planform.Planform
+        The planform at the configuration.
+
+    Returns
+    -------
+    flightdyn.aero.geometry.Surface
+    """
     W = v.wing
     st = p.stations()
     n = _counts(st[:, 0], W.strip_width) + [None]
@@ -62,6 +67,16 @@ def wing_surface(v: Vehicle, p: Planform) -> Surface:
 
 
 def tail_surfaces(v: Vehicle) -> tuple[Surface, Surface]:
+    """The horizontal tail (with the elevator, YDUPLICATE) and the vertical tail (with the rudder).
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle
+
+    Returns
+    -------
+    tuple of flightdyn.aero.geometry.Surface
+    """
     H, V = v.htail, v.vtail
     flat = naca4("0000")
     el = (Control("elevator", gain=1.0, x_hinge=H.hinge, sgn_dup=1.0),)
@@ -76,8 +91,29 @@ def tail_surfaces(v: Vehicle) -> tuple[Surface, Surface]:
 
 
 def lattice_geometry(config, v: Vehicle | None = None, xyz_ref=None) -> Geometry:
-    """The vortex-lattice :class:`Geometry` at ``config`` (four angles in rad or a mapping
-    mu1..mu4), with Sref, Cref, Bref of that configuration and Xref at the fixed cg."""
+    """The vortex-lattice geometry of a configuration.
+
+    Parameters
+    ----------
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad].
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    xyz_ref : sequence of 3 float, optional
+        The moment reference point (AVL axes) [m]; the fixed cg by default.
+
+    Returns
+    -------
+    flightdyn.aero.geometry.Geometry
+        With Sref, Cref, Bref of that configuration.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import lattice_geometry
+    >>> g = lattice_geometry([0.0, 0.0, 0.0, 0.0])
+    >>> [s.name for s in g.surfaces], round(g.bref, 3)
+    (['wing', 'horizontal tail', 'vertical tail'], 0.804)
+    """
     v = v or _bundled()
     p = planform(v, config)
     if xyz_ref is None:
@@ -96,9 +132,28 @@ def _f(x: float) -> str:
 
 
 def avl_text(geom: Geometry, comments: tuple[str, ...] = ()) -> str:
-    """The AVL 3.x geometry file of ``geom`` (the features this package's morphing geometry
-    uses: sections with NACA mean lines, controls, YDUPLICATE, COMPONENT, per-section
-    spacing).  Lengths in the geometry's unit (metres here)."""
+    """The AVL 3.x geometry file of a geometry.
+
+    The features this package's morphing geometry uses: sections with NACA mean lines,
+    controls, YDUPLICATE, COMPONENT, per-section spacing.
+
+    Parameters
+    ----------
+    geom : flightdyn.aero.geometry.Geometry
+    comments : tuple of str, optional
+        Comment lines after the title.
+
+    Returns
+    -------
+    str
+        The file's text; lengths in the geometry's unit (metres here).
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import avl_text, lattice_geometry
+    >>> avl_text(lattice_geometry([0.0, 0.0, 0.0, 0.0])).splitlines()[0]
+    'morphing-mav mu = 0/0/0/0 deg'
+    """
     out = [geom.title or "flightdyn geometry"]
     out += [f"# {c}" for c in comments]
     out += ["#Mach", _f(geom.mach), "#IYsym IZsym Zsym", f"{geom.iysym} {geom.izsym} {_f(geom.zsym)}",
@@ -129,7 +184,22 @@ def avl_text(geom: Geometry, comments: tuple[str, ...] = ()) -> str:
 
 
 def write_avl(config, path: str | Path, v: Vehicle | None = None) -> Path:
-    """Write the configuration as an AVL file that AVL (and :func:`flightdyn.aero.vlm.read_avl`) reads."""
+    """Write a configuration as an AVL file that AVL (and :func:`flightdyn.aero.vlm.read_avl`) reads.
+
+    Parameters
+    ----------
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad].
+    path : str or pathlib.Path
+        The file (its folder is made).
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     v = v or _bundled()
     geom = lattice_geometry(config, v)
     deg = [math.degrees(m) for m in parse_config(config, unit="rad", joint_range=v.joint_range, field="config")]

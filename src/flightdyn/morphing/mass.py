@@ -2,30 +2,13 @@
 Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida, 2009, as a
 :class:`flightdyn.mass.ConfigurationMass`.
 
-* The six fixed elements (battery, fuselage, motor, tail boom, vertical and horizontal
-  tail) are point masses at their Table 3-8 centroids.  Every inertia cell of Table 3-8 is
-  the point-mass value m (y^2 + z^2), m x z, ... of its row about the table's origin (35 of 36
-  cells to the printed rounding; the battery's product is the exception and -568.75 g in^2
-  is used, see ``data/morphing/README.md``), so the elements carry no inertia of their own.
-* Table 3-8's frame is AVL's (X aft, Y right, Z up; origin at the wing root leading edge):
-  body axes are x = -X, y = Y, z = -Z.  Its products are the off-diagonal entries of the
-  inertia matrix, -m x z (the thesis defines I_xz = m x z, eq. 2-39): the body tensor's
-  [0, 2] entry is their sum.
-* Each 45 g wing (Table 3-7) is split between its inboard and outboard section
-  (``inboard_fraction``, 0.5: the thesis places a wing's point mass at the plain average of
-  the two section centroids, p. 67, which two equal halves reproduce as the first moment).
-  Each half sits at its section's mass centroid (``mass_centroid`` of the chord aft of the
-  spar, 0.4: a uniform skin with a fifth of the mass in the leading-edge spar) at mid-span
-  of the section, with the inertia of that section about its centroid (a thin plate with
-  the spar line), and is moved by the joint chain: the inboard half by its shoulder angle,
-  the outboard half by its elbow angle and then the shoulder angle (the elbow rides on the
-  inboard section).
-* The cg is held where it is in the unswept configuration (``cg_moves=False``, the thesis's
-  assumption, pp. 66-67: the cg moves by a few millimetres only); the inertia tensor is
-  about that point.  ``cg_moves=True`` lets it follow the wing masses.
-
-SI throughout: kg, m, kg m^2, body axes (x forward, y right, z down); positions relative to
-the reference point of Table 3-8 (the wing root leading edge on the centreline).
+Six fixed point masses at their Table 3-8 centroids, and each wing in two halves on its
+inboard and outboard sections, with their own inertias, moved by the joint chains; the cg
+held where it is in the unswept configuration (the thesis's assumption, pp. 66-67) unless
+``cg_moves=True``.  The model, its values and the inertias it gives are in
+docs/morphing.md, "Mass model".  SI throughout: kg, m, kg m^2, body axes (x forward, y
+right, z down); positions relative to the reference point of Table 3-8 (the wing root
+leading edge on the centreline).
 """
 from __future__ import annotations
 
@@ -38,7 +21,28 @@ from .vehicle import CONFIG_NAMES, Vehicle, parse_config, vehicle as _bundled
 
 
 def fixed_elements(v: Vehicle | None = None) -> list[tuple[str, PointMass]]:
-    """The six fixed elements as point masses (body axes, m, kg)."""
+    """The six fixed elements (battery, fuselage, motor, tail boom, vertical and horizontal tail) as point masses.
+
+    Table 3-8's frame is AVL's (X aft, Y right, Z up): body axes are x = -X, y = Y, z = -Z.
+    Every inertia cell of Table 3-8 is the point-mass value of its row about the table's
+    origin, so the elements carry no inertia of their own.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        Unused (the elements are the thesis's); for a uniform call.
+
+    Returns
+    -------
+    list of (str, flightdyn.mass.PointMass)
+        Body axes [m], [kg].
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import fixed_elements
+    >>> [(name, round(pm.mass, 3)) for name, pm in fixed_elements()][:2]
+    [('battery', 0.13), ('fuselage', 0.295)]
+    """
     m, pos = table_3_7(), table_3_8()
     out = []
     for name in FIXED:
@@ -59,9 +63,24 @@ def _plate_inertia(m: float, span: float, chord: float, spar_fraction: float) ->
 
 
 def wing_sections(v: Vehicle | None = None) -> list[tuple[str, PointMass]]:
-    """The four moving wing halves (right inboard, right outboard, left inboard, left
-    outboard) with their joint chains (body axes: a rotation about +z by +mu sweeps the
-    right wing back, about +z by -mu the left wing)."""
+    """The four moving wing halves with their joint chains.
+
+    Each half sits at its section's mass centroid at mid-span of the section, with the
+    inertia of that section about its centroid (a thin plate with the spar line); the inboard
+    half turns with its shoulder angle, the outboard half with its elbow angle and then the
+    shoulder angle (body axes: a rotation about +z by +mu sweeps the right wing back, about
+    +z by -mu the left wing).
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+
+    Returns
+    -------
+    list of (str, flightdyn.mass.PointMass)
+        Right inboard, right outboard, left inboard, left outboard.
+    """
     v = v or _bundled()
     W, M = v.wing, v.mass
     z = -W.z
@@ -86,8 +105,30 @@ def wing_sections(v: Vehicle | None = None) -> list[tuple[str, PointMass]]:
 
 
 def mass_model(v: Vehicle | None = None, cg_moves: bool = False) -> ConfigurationMass:
-    """I(mu), I_dot(mu, mu_dot) of the vehicle (see the module docstring).  Configuration
-    names mu1..mu4 [rad]; ``state(t, {"mu1": ..}, {"mu1": rate, ..})``."""
+    """The vehicle's mass model: I(mu) and I_dot(mu, mu_dot) (docs/morphing.md, "Mass model").
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    cg_moves : bool, optional
+        Let the cg follow the wing masses.
+
+    Returns
+    -------
+    flightdyn.mass.ConfigurationMass
+        Configuration names mu1..mu4 [rad]; ``state(t, {"mu1": ...}, {"mu1": rate, ...})``.
+
+    Examples
+    --------
+    >>> import math
+    >>> from flightdyn.morphing import CONFIG_NAMES, mass_model
+    >>> m = mass_model()
+    >>> mu = [0.0, 0.0, math.radians(15), math.radians(15)]
+    >>> s = m.state(0.0, dict(zip(CONFIG_NAMES, mu)), {"mu3": 0.2})
+    >>> round(float(s.mass), 3), s.inertia_rate.shape
+    (0.596, (3, 3))
+    """
     v = v or _bundled()
     masses = tuple(pm for _, pm in fixed_elements(v)) + tuple(pm for _, pm in wing_sections(v))
     return ConfigurationMass(0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)), masses, CONFIG_NAMES,
@@ -95,15 +136,38 @@ def mass_model(v: Vehicle | None = None, cg_moves: bool = False) -> Configuratio
 
 
 def fixed_elements_model() -> ConfigurationMass:
-    """The six fixed elements alone (no configuration dependence): for checks against the
-    thesis's Table 3-8."""
+    """The six fixed elements alone (no configuration dependence): for checks against the thesis's Table 3-8.
+
+    Returns
+    -------
+    flightdyn.mass.ConfigurationMass
+    """
     return ConfigurationMass(0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)),
                              tuple(pm for _, pm in fixed_elements()), CONFIG_NAMES)
 
 
 def reference_cg(v: Vehicle | None = None, axes: str = "body") -> np.ndarray:
-    """The fixed cg (the cg of the unswept configuration), m from the Table 3-8 origin; in
-    body axes (x forward, z down) or ``axes="avl"`` (x aft, z up)."""
+    """The fixed cg: the cg of the unswept configuration.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    axes : {'body', 'avl'}, optional
+        Body axes (x forward, z down) or AVL's (x aft, z up).
+
+    Returns
+    -------
+    ndarray
+        (3,) [m] from the Table 3-8 origin.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import reference_cg
+    >>> cg = reference_cg(axes="avl")
+    >>> round(float(cg[0]), 4), round(float(cg[2]), 4)          # 1.75 cm aft, 3.14 cm below the wing root
+    (0.0175, -0.0314)
+    """
     v = v or _bundled()
     cg = _cg0(id(v), v)
     return cg * np.array([-1.0, 1.0, -1.0]) if axes == "avl" else cg.copy()
@@ -119,8 +183,33 @@ def _cg0(key, v):
 
 
 def mass_properties(config, rates=None, v: Vehicle | None = None, cg_moves: bool = False) -> dict:
-    """Mass [kg], cg [m, body axes from the Table 3-8 origin], inertia tensor [kg m^2] about
-    the cg and (with ``rates``, four sweep rates in rad/s) its rate, at ``config`` (rad)."""
+    """The mass properties of a configuration (what ``flightdyn mass`` prints).
+
+    Parameters
+    ----------
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad].
+    rates : sequence of 4 float or mapping, optional
+        The sweep rates [rad/s]; with them the inertia rate.
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    cg_moves : bool, optional
+        Let the cg follow the wing masses.
+
+    Returns
+    -------
+    dict
+        ``mass`` [kg], ``cg`` [m, body axes from the Table 3-8 origin], ``inertia``
+        [kg m^2] about the cg, ``moments`` (Ixx ... Iyz, products positive as
+        sum m x y), ``principal``, and with ``rates`` the ``inertia_rate`` [kg m^2/s].
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import mass_properties
+    >>> p = mass_properties([0.0, 0.0, 0.0, 0.0], rates=[0.0, 0.0, 0.35, 0.35])
+    >>> round(p["mass"], 3), sorted(p)[:3]
+    (0.596, ['cg', 'inertia', 'inertia_rate'])
+    """
     v = v or _bundled()
     mu = parse_config(config, unit="rad", joint_range=v.joint_range, field="config")
     cfg = dict(zip(CONFIG_NAMES, mu))
