@@ -1,56 +1,17 @@
 """Aerodynamics of the morphing MAV over its configuration space: the package's vortex
 lattice at each sweep set, normalised to one common reference and tabulated for
-:class:`flightdyn.aero.config_table.ConfigTableModel` (docs/morphing.md, "Aerodynamics").
+:class:`flightdyn.aero.config_table.ConfigTableModel`.
 
-The thesis this vehicle comes from (D. T. Grant, *Modeling and Dynamic Analysis of a
-Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida, 2009) runs AVL at every
-configuration and uses its perturbation (stability-derivative) model there (sec. 3.3).  Here:
-
-* **Lattice.** :func:`flightdyn.morphing.lattice_geometry` at the configuration, solved by
-  :class:`flightdyn.aero.vlm.VortexLattice` at ``alpha0`` (default 0, within a degree of the
-  cruise trim) with its own reference area S_i, span b_i and chord c_i (Table 3-1's
-  quantities) and the moment reference at the fixed cg.  The derivatives are AVL's full
-  stability matrix, the cross-coupling ones of an asymmetric configuration included (CLb,
-  Cmp, Clq, Cnq, ...; :func:`flightdyn.aero.vlm.derivatives_from_vlm`), with the static
-  Cl0, Cn0, CY0 of the asymmetric wing.
-* **One reference.** The engine dimensionalises every coefficient with the aircraft's one
-  reference, and a table interpolates coefficients, so every node is rescaled to the unswept
-  configuration's S, b, c (:func:`common_reference`).  A force F = qbar S_i C_i = qbar S C
-  gives C = C_i S_i/S; a pitching moment C = C_i S_i c_i/(S c); rolling and yawing moments
-  C = C_i S_i b_i/(S b).  A rate derivative also changes with the nondimensional rate it is
-  taken by: q c_i/2V = (c_i/c) q c/2V, p b_i/2V = (b_i/b) p b/2V, so d C/d(q c/2V) gains
-  c_i/c and d C/d(p b/2V), d C/d(r b/2V) gain b_i/b.  The polar's k (CD = ... + k CL^2)
-  becomes k S/S_i.  :func:`rescale` writes this out; the tests compare it with a lattice
-  solved with the common reference forced into the geometry.
-* **Induced drag** from the Trefftz plane at alpha0 - 2 deg, alpha0, alpha0 + 2 deg, fitted as
-  CDi = CDi0 + CDa alpha + k CL^2 (exact for the lattice's quadratic Trefftz drag): wing and
-  tail together, so the tail's download is in it.
-* **Profile drag** (:class:`ProfileDrag`): one coefficient on the configuration's own area,
-  as an AVL file's CDp (so it falls as the wings sweep back and lose area, the thesis's
-  reading of its drag curves, Fig. 3-29), 0.068: a thin cambered plate's few hundredths plus
-  the pod, motor, boom and mechanism; the unswept airplane then trims on its 2 N at 22 m/s,
-  the low end of the speeds of the thesis's Fig. 3-29.
-* **Fuselage** (:func:`fuselage_terms`): not in the lattice (the thesis's advice for AVL,
-  p. 51), but its slender-body side force and yawing moment in sideslip (Munk, NACA Report
-  184, 1924, with the separation station of the USAF Stability and Control DATCOM, Finck,
-  1978) are added to every configuration's CYb and Cnb; without them sideslip and rudder act
-  at the same arm and the wings-level trims of asymmetric configurations are nearly
-  singular.  Its pitching moment is reported, not added (the thesis's Cma is wing and tails).
-* **Roll control**: the lattice's ``aileron`` on the outboard sections, a documented
-  substitute (the airframe has none, thesis p. 47; its AVL trims use one, pp. 64, 79).
-  Elevator and rudder as in :mod:`flightdyn.morphing.lattice`; all per radian, flightdyn's
-  sign conventions (positive aileron rolls left, positive rudder yaws left).
-
-Tables: :func:`table_model` over the four angles (a coarse grid: 13^4 nodes at 5 deg would
-be 28,561 lattice solves), :func:`family_model` over one variable d driving the joints with
-gains (:data:`FAMILIES`: the thesis's dive and turn families).  A configuration and its
-mirror image (left and right exchanged) have the same symmetric derivatives and opposite
-lateral ones, so only one of each pair is solved.  A built table is kept on disk in the
-user cache folder (``$FLIGHTDYN_CACHE_DIR``, else ``$XDG_CACHE_HOME/flightdyn`` or
-``~/.cache/flightdyn``, sub-folder ``morphing``) under a hash of the vehicle, the grid, the
-drag model, the sources of the lattice code and a table version.
-
-SI and radians throughout.
+At each configuration, as the thesis does with AVL (D. T. Grant, *Modeling and Dynamic
+Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida, 2009,
+sec. 3.3): the lattice's full stability matrix (:func:`lattice_derivatives`), rescaled to
+the unswept configuration's S, b, c (:func:`rescale`), with the Trefftz-plane induced drag,
+a profile drag on the configuration's own area (:class:`ProfileDrag`) and the fuselage's
+slender-body terms in sideslip (:func:`fuselage_terms`).  Tables over the four angles
+(:func:`table_model`) or one family variable (:func:`family_model`, :data:`FAMILIES`), a
+configuration and its mirror image solved once, kept on disk in :func:`cache_folder`.  The
+model, its values and its limits are in docs/morphing.md, "Aerodynamics over the
+configuration space and the aircraft".  SI and radians throughout.
 """
 from __future__ import annotations
 
@@ -93,12 +54,12 @@ _POLAR_STEP = math.radians(2.0)
 # ----------------------------------------------------------------------------- drag model
 @dataclass(frozen=True)
 class ProfileDrag:
-    """Profile (viscous) drag, added to the lattice's induced drag: CD0 = (CDp S_i + drag_area)
-    / S on the common reference S, for a configuration of wing area S_i.
+    """Profile (viscous) drag, added to the lattice's induced drag.
 
-    ``CDp``: a coefficient on the configuration's own area, the way an AVL file carries it
-    (AVL's CDp is referred to the file's Sref, which the thesis sets to each configuration's
-    Table 3-1 area).  Drag then falls with the wing area as the wings sweep back, which is the
+    CD0 = (CDp S_i + drag_area) / S on the common reference S, for a configuration of wing
+    area S_i.  ``CDp`` is a coefficient on the configuration's own area, the way an AVL file
+    carries it (AVL's CDp is referred to the file's Sref, which the thesis sets to each
+    configuration's Table 3-1 area).  Drag then falls with the wing area as the wings sweep back, which is the
     thesis's explanation of its constant-thrust speeds (sec. 3.4.4.1, Fig. 3-29: "less surface
     area is exposed to the oncoming air flow while the wings are morphed backward"), and the
     trim speed at 2 N rises with back sweep as it reports.  The thesis prints no drag data;
@@ -110,8 +71,27 @@ class ProfileDrag:
     "Aerodynamics of small vehicles", *Annual Review of Fluid Mechanics* 35, 2003); the rest,
     about 0.0042 m^2 of drag area, is the pod, the pusher motor, the boom, the tails and the
     exposed joints and feathers (the 6 x 6 cm pod alone at a drag coefficient near 1 is 0.0036
-    m^2).  ``drag_area`` [m^2]: a part that does not scale with the wing (0 by default; move
-    the airframe's share here for a drag that does not follow the area)."""
+    m^2).
+
+    Parameters
+    ----------
+    CDp : float, optional
+        The profile drag coefficient on the configuration's own area.
+    drag_area : float, optional
+        [m^2], a part that does not scale with the wing (0 by default; move the airframe's
+        share here for a drag that does not follow the area).
+    CLmax : float, optional
+        The maximum lift coefficient of the wing on its own area (the stall of the derivative
+        model; the lattice itself is linear): about 1 for thin cambered plates at these
+        Reynolds numbers (Pelletier and Mueller 2000), an assumption.  Referred to the common
+        reference it scales with the wing area, CLmax S_i/S.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import ProfileDrag
+    >>> round(ProfileDrag().cd0(wing_area=0.0912, sref=0.09487), 4)      # a swept wing, less area
+    0.0654
+    """
 
     CDp: float = 0.068
     drag_area: float = 0.0
@@ -122,15 +102,32 @@ class ProfileDrag:
     CLmax: float = 1.0
 
     def cd0(self, wing_area: float, sref: float) -> float:
-        """CD0 referred to ``sref`` at a configuration whose wing area is ``wing_area``."""
+        """CD0 referred to ``sref`` [m^2] at a configuration whose wing area is ``wing_area`` [m^2]."""
         return (self.CDp * wing_area + self.drag_area) / sref
 
 
 # ----------------------------------------------------------------------------- reference
 def common_reference(v: Vehicle | None = None) -> Reference:
-    """The one reference of the tabulated model: area, span and chord of the unswept
-    configuration (Table 3-1's 0/0 row), moment point at the fixed cg (body axes, from the
-    Table 3-8 origin, the mass model's origin)."""
+    """The one reference of the tabulated model.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+
+    Returns
+    -------
+    flightdyn.aero.base.Reference
+        Area, span and chord of the unswept configuration (Table 3-1's 0/0 row), moment
+        point at the fixed cg (body axes, from the Table 3-8 origin, the mass model's origin).
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import common_reference
+    >>> ref = common_reference()
+    >>> round(ref.area * 1e4, 1), round(ref.span * 100, 2), round(ref.chord * 100, 2)     # cm^2, cm, cm
+    (948.7, 80.4, 11.8)
+    """
     from .lattice import lattice_geometry
     from .mass import reference_cg
     v = v or _bundled()
@@ -148,10 +145,29 @@ def _split(name: str) -> tuple[str, str]:
 
 
 def scale_factors(own: tuple[float, float, float], common: tuple[float, float, float]) -> dict:
-    """Factors that refer a coefficient from the reference ``own`` = (S_i, b_i, c_i) to
-    ``common`` = (S, b, c): per coefficient (force S_i/S, pitching moment S_i c_i/(S c),
-    rolling and yawing moment S_i b_i/(S b)) and per rate (q and alpha-dot: c_i/c; p, r:
-    b_i/b)."""
+    """The factors that refer a coefficient from one reference to another.
+
+    Parameters
+    ----------
+    own : tuple of 3 float
+        (S_i, b_i, c_i) of the configuration [m^2, m, m].
+    common : tuple of 3 float
+        (S, b, c) of the common reference.
+
+    Returns
+    -------
+    dict
+        ``coef``: per coefficient (force S_i/S, pitching moment S_i c_i/(S c), rolling and
+        yawing moment S_i b_i/(S b)); ``rate``: per rate (q and alpha-dot c_i/c; p, r b_i/b);
+        ``area``: S_i/S.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.aero import scale_factors
+    >>> f = scale_factors((0.5, 2.0, 0.25), (1.0, 4.0, 0.5))
+    >>> f["coef"]["CL"], f["coef"]["Cm"], f["rate"]["q"]
+    (0.5, 0.25, 0.5)
+    """
     Si, bi, ci = own
     S, b, c = common
     f = Si / S
@@ -169,6 +185,28 @@ def rescale(values: dict, controls: dict, own, common) -> tuple[dict, dict]:
         C_Xq' = C_Xq * F_X * c_i/c,   C_Xp' = C_Xp * F_X * b_i/b,   C_Xr' = C_Xr * F_X * b_i/b
         F_CL = F_CD = F_CY = S_i/S,   F_Cm = S_i c_i/(S c),   F_Cl = F_Cn = S_i b_i/(S b)
         CD0' = CD0 S_i/S,   k' = k S/S_i  (CD = CD0 + CDa a + k CL^2 with CL' = CL S_i/S)
+
+    Parameters
+    ----------
+    values : dict
+        Derivatives by :class:`~flightdyn.aero.derivatives.StabilityDerivatives` name.
+    controls : dict
+        Control -> {CL, CD, CY, Cl, Cm, Cn}.
+    own, common : tuple of 3 float
+        (S, b, c) of the configuration and of the common reference.
+
+    Returns
+    -------
+    values, controls : dict
+        On the common reference.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import rescale
+    >>> vals, ctrl = rescale({"CLa": 4.0, "Cmq": -10.0, "k": 0.05}, {"elevator": {"Cm": -1.0}},
+    ...                      (0.5, 2.0, 0.25), (1.0, 4.0, 0.5))
+    >>> vals, ctrl
+    ({'CLa': 2.0, 'Cmq': -1.25, 'k': 0.1}, {'elevator': {'Cm': -0.25}})
     """
     f = scale_factors(own, common)
     out = {}
@@ -199,7 +237,29 @@ def apparent_mass_factors(fineness: float) -> tuple[float, float]:
         alpha0 = 2 (1 - e^2)/e^3 (L/2 - e),   beta0 = 1/e^2 - (1 - e^2)/(2 e^3) L,
         k1 = alpha0/(2 - alpha0),              k2 = beta0/(2 - beta0).
 
-    k2 - k1 tends to 1 for a slender body (0.915 at fineness 8)."""
+    k2 - k1 tends to 1 for a slender body (0.915 at fineness 8).
+
+    Parameters
+    ----------
+    fineness : float
+        Length over diameter, above 1.
+
+    Returns
+    -------
+    k1, k2 : float
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a fineness ratio that is not a finite number above 1.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.aero import apparent_mass_factors
+    >>> k1, k2 = apparent_mass_factors(8.0)
+    >>> round(k2 - k1, 3)
+    0.915
+    """
     f = float(fineness)
     if not (math.isfinite(f) and f > 1.0):
         raise InputError(field="fuselage fineness ratio (length/width)", value=f, expected="a finite number above 1")
@@ -216,7 +276,31 @@ class FuselageTerms:
     (:func:`fuselage_terms`).  ``CYb`` and ``Cnb`` are added to every configuration;
     ``Cma`` (Munk's destabilising pitching moment of the same body) is reported and NOT added
     (docs/morphing.md: the thesis leaves the fuselage out of its AVL models, and the horizontal
-    tail of this reconstruction is sized against the thesis's Cma maps on that basis)."""
+    tail of this reconstruction is sized against the thesis's Cma maps on that basis).
+
+    Parameters
+    ----------
+    length, diameter : float
+        Of the spheroid [m] (the vehicle's fuselage length and width).
+    fineness : float
+        Length / diameter.
+    k1, k2 : float
+        Lamb's apparent-mass coefficients.
+    K : float
+        k2 - k1.
+    volume : float
+        The whole spheroid [m^3].
+    x0 : float
+        Where the flow stops being potential, from the nose [m].
+    S0 : float
+        The cross-section there [m^2].
+    volume_x0 : float
+        The volume ahead of x0 [m^3].
+    x_ref : float
+        The moment reference (the fixed cg), from the nose [m].
+    CYb, Cnb, Cma : float
+        Per radian, on the common reference.
+    """
 
     length: float          # m
     diameter: float        # m (the vehicle's fuselage width)
@@ -264,7 +348,26 @@ def fuselage_terms(v: Vehicle | None = None, reference: Reference | None = None)
 
     which is the volume form -2 K Vol/(S b) when x0 = l (a closed body without separation).
     ``Cma`` is the same moment in pitch, +2 K [Vol(0..x0) - S(x0) (x0 - x_m)]/(S c), reported
-    only (:class:`FuselageTerms`)."""
+    only (:class:`FuselageTerms`).
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    reference : flightdyn.aero.base.Reference, optional
+        :func:`common_reference` by default.
+
+    Returns
+    -------
+    FuselageTerms
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.aero import fuselage_terms
+    >>> f = fuselage_terms()
+    >>> round(f.CYb, 3), round(f.Cnb, 3)                  # docs/morphing.md: -0.019, -0.017
+    (-0.019, -0.017)
+    """
     from .mass import reference_cg
     v = v or _bundled()
     ref = reference or common_reference(v)
@@ -294,9 +397,25 @@ _FIELDS = tuple(n for n in DERIVATIVE_NAMES)
 
 
 def lattice_derivatives(geom, alpha0: float = 0.0) -> tuple[dict, dict]:
-    """Derivative values and control derivatives of the lattice ``geom`` in ITS reference:
-    AVL's stability matrix at ``alpha0`` and the Trefftz-plane polar fitted through
-    alpha0 and alpha0 +/- 2 deg (``CD0`` is the induced part at zero angle of attack)."""
+    """The derivatives of a lattice in its own reference.
+
+    AVL's stability matrix at ``alpha0`` and the Trefftz-plane polar fitted through alpha0
+    and alpha0 +/- 2 deg.
+
+    Parameters
+    ----------
+    geom : flightdyn.aero.vlm.Geometry
+    alpha0 : float, optional
+        [rad].
+
+    Returns
+    -------
+    values : dict
+        Derivatives by :class:`~flightdyn.aero.derivatives.StabilityDerivatives` name
+        (``CD0`` is the induced part at zero angle of attack).
+    controls : dict
+        Control -> {CL, CD, CY, Cl, Cm, Cn} per radian.
+    """
     from ..aero.vlm import VortexLattice, derivatives_from_vlm
     vl = VortexLattice(geom)
     res = vl.solve(alpha=alpha0)
@@ -320,13 +439,24 @@ def lattice_derivatives(geom, alpha0: float = 0.0) -> tuple[dict, dict]:
 
 @dataclass(frozen=True)
 class NodeData:
-    """The derivative set of one configuration, referred to the common reference."""
+    """The derivative set of one configuration, referred to the common reference.
+
+    Parameters
+    ----------
+    values : dict
+        Derivatives by :class:`~flightdyn.aero.derivatives.StabilityDerivatives` name.
+    controls : dict
+        Control -> {CL, CD, CY, Cl, Cm, Cn}.
+    CLmax : float, optional
+        The maximum lift coefficient on the common reference.
+    """
 
     values: dict
     controls: dict
     CLmax: float = float("inf")
 
     def derivatives(self) -> StabilityDerivatives:
+        """The set as :class:`~flightdyn.aero.derivatives.StabilityDerivatives` (stability axes)."""
         return StabilityDerivatives(**self.values, controls=self.controls, axes="stability", CLmax=self.CLmax)
 
 
@@ -347,10 +477,30 @@ class _NodeModel(DerivativeModel):
 def configuration_data(config, v: Vehicle | None = None, *, profile: ProfileDrag | None = None,
                        alpha0: float = 0.0, reference: Reference | None = None,
                        fuselage: bool = True) -> NodeData:
-    """The derivatives at ``config`` (four angles [rad] or a mapping mu1..mu4), referred to the
-    common reference (``reference``, default :func:`common_reference`): the lattice's, plus
-    the fuselage's side force and yawing moment in sideslip (:func:`fuselage_terms`; leave
-    them out with ``fuselage=False``)."""
+    """The derivatives of one configuration, referred to the common reference.
+
+    The lattice's, with the profile drag, plus the fuselage's side force and yawing moment in
+    sideslip (:func:`fuselage_terms`).
+
+    Parameters
+    ----------
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad].
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    profile : ProfileDrag, optional
+        The profile drag; the default one by default.
+    alpha0 : float, optional
+        The lattice's angle of attack [rad].
+    reference : flightdyn.aero.base.Reference, optional
+        :func:`common_reference` by default.
+    fuselage : bool, optional
+        Add the fuselage's terms.
+
+    Returns
+    -------
+    NodeData
+    """
     from .lattice import lattice_geometry
     v = v or _bundled()
     profile = profile or ProfileDrag()
@@ -367,7 +517,29 @@ def configuration_data(config, v: Vehicle | None = None, *, profile: ProfileDrag
 
 
 def configuration_model(config, v: Vehicle | None = None, **kw) -> DerivativeModel:
-    """The :class:`DerivativeModel` of one configuration on the common reference."""
+    """The aerodynamic model of one configuration on the common reference.
+
+    Parameters
+    ----------
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad].
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    **kw
+        As for :func:`configuration_data`.
+
+    Returns
+    -------
+    flightdyn.aero.derivatives.DerivativeModel
+
+    Examples
+    --------
+    >>> import math
+    >>> from flightdyn.morphing import configuration_model
+    >>> d = configuration_model([0.0, 0.0, math.radians(15), math.radians(15)]).d
+    >>> round(d.CLa, 2), round(d.Cma, 2), d.Cl0 < 0       # docs/morphing.md: 4.42, -2.03; rolls left
+    (4.42, -2.03, True)
+    """
     v = v or _bundled()
     ref = kw.pop("reference", None) or common_reference(v)
     return _NodeModel(configuration_data(config, v, reference=ref, **kw).derivatives(), ref)
@@ -378,7 +550,23 @@ def mirror(node: NodeData) -> NodeData:
     derivative of a lateral coefficient (CY, Cl, Cn) with respect to a longitudinal variable
     (1, alpha, q), or of a longitudinal one (CL, CD, Cm) with respect to a lateral variable
     (beta, p, r), changes sign; an antisymmetric control (aileron, rudder: the mirror of +delta
-    is -delta) flips its longitudinal derivatives, a symmetric one (elevator) its lateral ones."""
+    is -delta) flips its longitudinal derivatives, a symmetric one (elevator) its lateral ones.
+
+    Parameters
+    ----------
+    node : NodeData
+
+    Returns
+    -------
+    NodeData
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.aero import NodeData, mirror
+    >>> m = mirror(NodeData({"CLa": 4.4, "Cl0": -0.0056, "CLb": -0.062}, {"aileron": {"Cl": -0.2, "CL": 0.28}}))
+    >>> m.values, m.controls
+    ({'CLa': 4.4, 'Cl0': 0.0056, 'CLb': 0.062}, {'aileron': {'Cl': -0.2, 'CL': -0.28}})
+    """
     vals = {}
     for n, x in node.values.items():
         if n == "k":
@@ -415,7 +603,16 @@ _TABLE_VERSION = 2
 
 
 def cache_folder() -> Path:
-    """The folder built tables are kept in (the package's user cache folder, ``morphing``)."""
+    """The folder built tables are kept in.
+
+    Returns
+    -------
+    pathlib.Path
+        ``morphing`` in the package's user cache folder (``$FLIGHTDYN_CACHE_DIR``, else
+        ``$XDG_CACHE_HOME/flightdyn`` or ``~/.cache/flightdyn``); a table is named by a hash
+        of the vehicle, the grid, the drag model, the sources of the lattice code and a
+        table version.
+    """
     from ..engine import user_cache_root
     return user_cache_root() / "morphing"
 
@@ -519,11 +716,33 @@ class MorphingTableModel(ConfigTableModel):
 
 def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None, v: Vehicle | None = None, *,
              profile: ProfileDrag | None = None, alpha0: float = 0.0, cache: bool = True):
-    """A :class:`MorphingTableModel` over ``names`` on ``grids`` [rad]: the four angles
-    (``gains`` None, ``names`` = mu1..mu4) or one family variable (``gains``: mu = gains * d).
-    ``cache``: read and write the built table in :func:`cache_folder`.  The model carries
-    ``config_names`` and ``family_gains`` for :func:`flightdyn.morphing.aircraft.config_for`,
-    and ``build_seconds`` (0 when read from the cache)."""
+    """A table of the configuration-space aerodynamics.
+
+    A configuration and its mirror image are solved once.
+
+    Parameters
+    ----------
+    names : sequence of str
+        mu1..mu4 (``gains`` None), or the family variable (``('d',)``).
+    grids : sequence of sequence of float
+        The nodes of each variable [rad].
+    gains : sequence of 4 float, optional
+        mu = gains d for a family.
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    profile : ProfileDrag, optional
+    alpha0 : float, optional
+        The lattice's angle of attack [rad].
+    cache : bool, optional
+        Read and write the built table in :func:`cache_folder`.
+
+    Returns
+    -------
+    MorphingTableModel
+        Carrying ``config_names`` and ``family_gains`` for
+        :func:`flightdyn.morphing.aircraft.config_for`, and ``build_seconds`` (0 when read
+        from the cache).
+    """
     v = v or _bundled()
     profile = profile or ProfileDrag()
     grids = tuple(np.asarray(g, dtype=float).ravel() for g in grids)
@@ -582,8 +801,31 @@ def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None,
 
 
 def grid(step: float, joint_range: float) -> np.ndarray:
-    """Angles from -joint_range to +joint_range [rad] at ``step`` [rad] (the range must be a
-    whole number of steps)."""
+    """The nodes of a table: angles from -joint_range to +joint_range at ``step``.
+
+    Parameters
+    ----------
+    step : float
+        [rad]; the range must be a whole number of steps.
+    joint_range : float
+        [rad].
+
+    Returns
+    -------
+    ndarray
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a step that does not divide the range.
+
+    Examples
+    --------
+    >>> import math
+    >>> from flightdyn.morphing.aero import grid
+    >>> [round(math.degrees(a)) for a in grid(math.radians(15), math.radians(30))]
+    [-30, -15, 0, 15, 30]
+    """
     n = joint_range / step
     if not (step > 0 and math.isfinite(n)) or abs(n - round(n)) > 1e-9 or round(n) < 1:
         raise InputError(field="table_step", value=f"{math.degrees(step):g} deg",
@@ -594,9 +836,24 @@ def grid(step: float, joint_range: float) -> np.ndarray:
 
 
 def table_model(step: float = math.radians(15.0), v: Vehicle | None = None, *, nodes=None, **kw):
-    """The four-angle table: every mu_i on the same grid, from -30 to +30 deg at ``step``
-    (default 15 deg: 5^4 = 625 nodes, 325 lattice solves with the mirror images), or on
-    ``nodes`` [rad] when given."""
+    """The four-angle table: every mu_i on the same grid.
+
+    Parameters
+    ----------
+    step : float, optional
+        [rad], over the joint range (default 15 deg: 5^4 = 625 nodes, 325 lattice solves
+        with the mirror images).
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    nodes : sequence of float, optional
+        The nodes [rad] instead.
+    **kw
+        As for :func:`tabulate`.
+
+    Returns
+    -------
+    flightdyn.aero.config_table.ConfigTableModel
+    """
     v = v or _bundled()
     g = np.asarray(nodes, float) if nodes is not None else grid(step, v.joint_range)
     return tabulate(CONFIG_NAMES, (g, g, g, g), None, v, **kw)
@@ -604,9 +861,25 @@ def table_model(step: float = math.radians(15.0), v: Vehicle | None = None, *, n
 
 def family_model(family: str | Sequence[float] = "dive", step: float = math.radians(5.0), v: Vehicle | None = None,
                  *, nodes=None, **kw):
-    """A one-variable table over ``d``: ``family`` is a name of :data:`FAMILIES` or four
-    gains (mu_i = gain_i d); d spans the range that keeps every joint within its limit, at
-    ``step`` (default 5 deg), or ``nodes`` [rad]."""
+    """A one-variable table over a family variable d, mu_i = gain_i d.
+
+    Parameters
+    ----------
+    family : str or sequence of 4 float, optional
+        A name of :data:`FAMILIES` or four gains.
+    step : float, optional
+        [rad]; d spans the range that keeps every joint within its limit.
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    nodes : sequence of float, optional
+        The nodes of d [rad] instead.
+    **kw
+        As for :func:`tabulate`.
+
+    Returns
+    -------
+    flightdyn.aero.config_table.ConfigTableModel
+    """
     v = v or _bundled()
     gains = family_gains(family)
     dmax = v.joint_range / max(abs(g) for g in gains)
@@ -615,7 +888,28 @@ def family_model(family: str | Sequence[float] = "dive", step: float = math.radi
 
 
 def family_gains(family) -> tuple[float, float, float, float]:
-    """The four gains of a family name or a sequence of four gains."""
+    """The four gains of a family.
+
+    Parameters
+    ----------
+    family : str or sequence of 4 float
+        A name of :data:`FAMILIES` or four gains.
+
+    Returns
+    -------
+    tuple of 4 float
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For an unknown name, not four finite gains, or all zero.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.aero import family_gains
+    >>> family_gains("dive"), family_gains("turn")
+    ((0.5, 1.0, 0.5, 1.0), (1.0, 1.0, -1.0, -1.0))
+    """
     if isinstance(family, str):
         if family not in FAMILIES:
             raise InputError(field="family", value=family, expected=f"one of {', '.join(FAMILIES)} or four gains")
