@@ -1,38 +1,15 @@
-"""The morphing MAV as a :class:`flightdyn.aircraft.Aircraft` (docs/morphing.md, "As an
-aircraft"): the configuration-space aerodynamics of :mod:`flightdyn.morphing.aero`, the mass
-model of :mod:`flightdyn.morphing.mass`, a constant 2 N thrust and the thesis's control
-limits (D. T. Grant, *Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft*, M.S.
-thesis, University of Florida, 2009).
-
-Usage::
-
-    from flightdyn.morphing.aircraft import build, config_for
-    from flightdyn.analysis.trim import trim
-    ac = build()                          # the four angles, table at 15 deg (cached on disk)
-    dive = build(family="dive")           # one variable d: mu = d (0.5, 1, 0.5, 1)
-    tr = trim(ac, 22.0, 50.0, config=config_for(ac, [0, 0, 0.2618, 0.2618]))
+"""The morphing MAV as a :class:`flightdyn.aircraft.Aircraft`: the configuration-space
+aerodynamics of :mod:`flightdyn.morphing.aero`, the mass model of
+:mod:`flightdyn.morphing.mass`, a constant thrust of 4 N at full throttle (the thesis's 2 N
+is throttle 0.5) and the thesis's control limits (D. T. Grant, *Modeling and Dynamic
+Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida, 2009);
+and the thesis's analyses at its constant thrust (:func:`thesis_trim`, :func:`thesis_modes`
+in Nelson's states).
 
 ``flightdyn.io.files.load_aircraft("morphing-mav")`` returns :func:`build`'s default, and
 every command that takes an aircraft takes the vehicle file (``flightdyn trim morphing-mav
---speed 22 --config 0,0,15,15``).  A copy of the vehicle file chooses another table with an
-``aircraft:`` section::
-
-    aircraft:
-      family: dive            # or turn, or four gains [g1, g2, g3, g4]: mu_i = g_i d
-      table_step: 10 deg      # grid step (default 15 deg for the four angles, 5 deg for a family)
-      max_thrust: 4 N         # the thrust at full throttle (default 4 N; the thesis flies on 2 N)
-
-* **Thrust**: ``throttle`` (0..1) times 4 N along the body x axis through the cg, so that the
-  thesis's constant 2 N is throttle 0.5.  The thesis holds the thrust at 2 N for every
-  configuration and trims each at the speed where the drag is 2 N (sec. 3.4.4.1, Fig. 3-29):
-  :func:`flightdyn.analysis.trim.trim_constant_thrust` with ``thrust=2``
-  (:func:`thesis_trim`).  Full throttle is a design value (the thesis names no motor); a
-  full throttle of exactly 2 N would put every constant-thrust trim on the throttle limit.
-* **Controls**: elevator, aileron (the lattice's substitute: the airframe has none, thesis
-  p. 47), rudder, each within +/-15 deg, the thesis's deflection limits (p. 64); throttle.
-* **Configuration**: mu1..mu4 within the joint range (+/-30 deg), or the family variable d.
-* **Mass**: :func:`flightdyn.morphing.mass_model` (cg fixed, as the thesis assumes), or for a
-  family the same point masses with their joint rotations driven by d through the gains.
+--speed 22 --config 0,0,15,15``); a copy of the vehicle file chooses another table with an
+``aircraft:`` section (:func:`from_mapping`).  docs/morphing.md, "The aircraft".
 """
 from __future__ import annotations
 
@@ -63,9 +40,25 @@ DEFAULT_FAMILY_STEP = math.radians(5.0)
 
 
 def family_mass(gains: Sequence[float], v: Vehicle | None = None, cg_moves: bool = False):
-    """The mass model with every joint driven by one variable ``d`` (mu_i = gains_i d): the
-    point masses of :func:`flightdyn.morphing.mass_model`, each joint rotation's gain
-    multiplied by its angle's family gain."""
+    """The mass model with every joint driven by one variable d (mu_i = gains_i d).
+
+    The point masses of :func:`flightdyn.morphing.mass_model`, each joint rotation's gain
+    multiplied by its angle's family gain.
+
+    Parameters
+    ----------
+    gains : sequence of 4 float
+        The family's gains.
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    cg_moves : bool, optional
+        Let the cg follow the wing masses.
+
+    Returns
+    -------
+    flightdyn.mass.ConfigurationMass
+        With the one configuration variable ``d``.
+    """
     from ..mass import ConfigurationMass, JointRotation, PointMass
     from .mass import fixed_elements, wing_sections
     v = v or _bundled()
@@ -83,11 +76,47 @@ def build(family=None, *, step: float | None = None, nodes=None, v: Vehicle | No
           max_thrust: float = MAX_THRUST, cg_moves: bool = False, cache: bool = True, name: str | None = None):
     """The morphing MAV as an :class:`~flightdyn.aircraft.Aircraft`.
 
-    ``family``: None (the four angles mu1..mu4), a name of
-    :data:`flightdyn.morphing.aero.FAMILIES` ("dive", "turn") or four gains (one variable d,
-    mu_i = gain_i d).  ``step`` [rad]: the table's grid step (default 15 deg for the four
-    angles, 5 deg for a family), or ``nodes`` [rad] the grid itself.  ``max_thrust`` [N] at
-    full throttle.  ``cache``: keep the built table on disk (see :mod:`flightdyn.morphing.aero`)."""
+    Thrust: ``throttle`` (0..1) times ``max_thrust`` along the body x axis through the cg.
+    Controls: elevator, aileron (the lattice's substitute: the airframe has none, thesis
+    p. 47), rudder, each within +/-15 deg, the thesis's deflection limits (p. 64); throttle.
+    Configuration: mu1..mu4 within the joint range (+/-30 deg), or the family variable d.
+
+    Parameters
+    ----------
+    family : str or sequence of 4 float, optional
+        None: the four angles mu1..mu4; a name of :data:`flightdyn.morphing.aero.FAMILIES`
+        (``'dive'``, ``'turn'``) or four gains: one variable d, mu_i = gain_i d.
+    step : float, optional
+        The table's grid step [rad] (default 15 deg for the four angles, 5 deg for a family).
+    nodes : sequence of float, optional
+        The grid itself [rad].
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    max_thrust : float, optional
+        At full throttle [N].
+    cg_moves : bool, optional
+        Let the cg follow the wing masses.
+    cache : bool, optional
+        Keep the built table on disk (:func:`flightdyn.morphing.aero.cache_folder`).
+    name : str, optional
+        The aircraft's name.
+
+    Returns
+    -------
+    flightdyn.aircraft.Aircraft
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a thrust that is not positive, an unknown family, a bad grid.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import build_aircraft
+    >>> ac = build_aircraft()                 # the table at 15 deg, cached on disk
+    >>> tuple(ac.configuration), ac.control_names
+    (('mu1', 'mu2', 'mu3', 'mu4'), ('elevator', 'aileron', 'rudder', 'throttle'))
+    """
     from ..aircraft import Aircraft, ControlSpec
     from ..configuration import ConfigSpec
     from ..propulsion import ConstantThrust
@@ -131,9 +160,35 @@ _AIRCRAFT_KEYS = ("family", "table_step", "nodes", "max_thrust", "cg_moves")
 
 
 def from_mapping(raw: Mapping, file: str, path) -> object:
-    """The aircraft of a vehicle file (a YAML mapping with a ``morphing:`` section): the
-    optional ``aircraft:`` section chooses the family, the table grid and the thrust (see the
-    module docstring); what :func:`flightdyn.io.files.load_aircraft` returns for such a file."""
+    """The aircraft of a vehicle file: what :func:`flightdyn.io.files.load_aircraft` returns for it.
+
+    The optional ``aircraft:`` section chooses the table and the thrust::
+
+        aircraft:
+          family: dive            # or turn, or four gains [g1, g2, g3, g4]: mu_i = g_i d
+          table_step: 10 deg      # grid step (default 15 deg for the four angles, 5 deg for a family)
+          nodes: [0, 15]          # or the grid itself [deg]
+          max_thrust: 4 N         # the thrust at full throttle (default 4 N; the thesis flies on 2 N)
+          cg_moves: true          # let the cg follow the wings
+
+    Parameters
+    ----------
+    raw : mapping
+        The file's mapping, with its ``morphing:`` section.
+    file : str
+        The file, for the error messages.
+    path : pathlib.Path
+        Its path.
+
+    Returns
+    -------
+    flightdyn.aircraft.Aircraft
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the field of the ``aircraft:`` section.
+    """
     from ..units import to_si
     from .vehicle import load_vehicle
     v = load_vehicle(path)
@@ -176,21 +231,68 @@ def from_mapping(raw: Mapping, file: str, path) -> object:
 
 
 def is_morphing(ac) -> bool:
-    """Whether ``ac`` was built here (its aerodynamics are a :class:`~flightdyn.morphing.aero.MorphingTableModel`,
-    which knows the vehicle's angles)."""
+    """Whether an aircraft is the morphing MAV of :func:`build`.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+
+    Returns
+    -------
+    bool
+        Whether its aerodynamics are a :class:`~flightdyn.morphing.aero.MorphingTableModel`,
+        which knows the vehicle's angles.
+    """
     from .aero import MorphingTableModel
     return isinstance(ac.aero, MorphingTableModel)
 
 
 def vehicle_of(ac) -> Vehicle | None:
-    """The vehicle an aircraft built here was built for; None for any other aircraft."""
+    """The vehicle an aircraft of :func:`build` was built for.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+
+    Returns
+    -------
+    flightdyn.morphing.vehicle.Vehicle or None
+        None for any other aircraft.
+    """
     return ac.aero.vehicle if is_morphing(ac) else None
 
 
 def config_for(ac, config, *, field: str = "config", file: str = "argument") -> dict[str, float]:
-    """The aircraft's configuration variables for the four sweep angles ``config`` [rad]
-    (a sequence or a mapping mu1..mu4): the angles themselves, or the family variable d, when
-    the angles lie on the family (mu = gains x d; otherwise an :class:`InputError`)."""
+    """The aircraft's configuration variables for four sweep angles.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        A morphing MAV of :func:`build`.
+    config : sequence of 4 float or mapping
+        mu1..mu4 [rad].
+    field, file : str, optional
+        Where the angles come from, for the error message.
+
+    Returns
+    -------
+    dict of str to float
+        The angles themselves, or the family variable d when the angles lie on the family
+        (mu = gains d).
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For angles off the aircraft's family.
+
+    Examples
+    --------
+    >>> import math
+    >>> from flightdyn.morphing import build_aircraft, config_for
+    >>> cfg = config_for(build_aircraft(), [0.0, 0.0, math.radians(15), math.radians(15)])
+    >>> [round(math.degrees(v)) for v in cfg.values()]
+    [0, 0, 15, 15]
+    """
     v = vehicle_of(ac) or _bundled()
     mu = np.asarray(parse_config(config, unit="rad", joint_range=v.joint_range, file=file, field=field))
     gains = ac.aero.family_gains
@@ -208,11 +310,30 @@ def config_for(ac, config, *, field: str = "config", file: str = "argument") -> 
 
 
 def config_option(ac, text: str | None, *, field: str = "--config") -> dict[str, float] | None:
-    """``--config`` of the analysis commands: for the morphing MAV the four sweep angles
-    MU1,MU2,MU3,MU4 [deg] (:func:`flightdyn.morphing.parse_config`); for another aircraft with
-    configuration variables one value per variable, in the order it declares them (angles in
-    deg by default).  None when not given; an :class:`InputError` (exit code 2) for an
-    aircraft without configuration variables or a value out of range."""
+    """The ``--config`` option of the analysis commands.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+    text : str or None
+        For the morphing MAV the four sweep angles MU1,MU2,MU3,MU4 [deg]
+        (:func:`flightdyn.morphing.parse_config`); for another aircraft with configuration
+        variables one value per variable, in the order it declares them (angles in deg by
+        default).
+    field : str, optional
+        The option's name, for the error message.
+
+    Returns
+    -------
+    dict of str to float or None
+        The configuration (SI); None when not given.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        (Exit code 2 on the command line.) For an aircraft without configuration variables
+        or a value out of range.
+    """
     if text is None:
         return None
     if is_morphing(ac):
@@ -250,9 +371,32 @@ NELSON_STATES = ("u", "w", "q", "theta", "beta", "p", "r", "phi")
 
 
 def thesis_trim(ac, config=REPRESENTATIVE, *, altitude: float = 50.0, thrust: float = THRUST):
-    """Level trim at the thesis's constant thrust (2 N): the fast (front-side) solution of
-    :func:`flightdyn.analysis.trim.trim_constant_thrust` at ``config`` (four angles [rad],
-    mapped onto the aircraft's configuration variables by :func:`config_for`)."""
+    """The level trim at the thesis's constant thrust (2 N), its fast (front-side) solution.
+
+    The speed where the drag is the thrust (:func:`flightdyn.analysis.trim.trim_constant_thrust`
+    between 12 and 40 m/s), as the thesis trims each configuration (sec. 3.4.4.1, Fig. 3-29).
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        A morphing MAV of :func:`build`.
+    config : sequence of 4 float or mapping, optional
+        mu1..mu4 [rad], mapped onto the aircraft's configuration variables by
+        :func:`config_for`; the representative 0/0/15/15 by default.
+    altitude : float, optional
+        [m].
+    thrust : float, optional
+        [N].
+
+    Returns
+    -------
+    flightdyn.analysis.trim.TrimResult
+
+    Raises
+    ------
+    flightdyn.errors.TrimError
+        If there is no front-side trim at that thrust between 12 and 40 m/s.
+    """
     from ..analysis.trim import trim_constant_thrust
     res = trim_constant_thrust(ac, altitude, thrust=thrust, config=config_for(ac, config),
                                speed_range=(12.0, 40.0), n_grid=15)
@@ -277,7 +421,27 @@ def nelson_state_space(ss, trim, axes: str = "stability"):
       w_s = w cos a0 - u sin a0, p_s = p cos a0 + r sin a0, r_s = r cos a0 - p sin a0, and the
       roll angle of the stability frame d phi_s = cos a0 d phi (a small rotation (d phi -
       sin theta0 d psi, d theta, cos theta0 d psi) in body axes, turned by a0, with theta0 = a0
-      in level flight); q, theta and beta are the same in both.  ``axes="body"``: no rotation."""
+      in level flight); q, theta and beta are the same in both.  ``axes="body"``: no rotation.
+
+    Parameters
+    ----------
+    ss : flightdyn.analysis.linearize.StateSpace
+        With the states u, w, q, theta, v, p, r, phi (``linearize(..., velocity='body',
+        heading=False)``).
+    trim : flightdyn.analysis.trim.TrimResult
+        Its operating point.
+    axes : {'stability', 'body'}, optional
+
+    Returns
+    -------
+    flightdyn.analysis.linearize.StateSpace
+        In u, w, q, theta, beta, p, r, phi.
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For other states or axes.
+    """
     from dataclasses import replace as _replace
     if axes not in ("stability", "body"):
         raise InputError(field="axes", value=axes, expected="'stability' or 'body'")
@@ -320,8 +484,36 @@ def nelson_state_space(ss, trim, axes: str = "stability"):
 
 
 def thesis_modes(ac=None, config=REPRESENTATIVE, *, altitude: float = 50.0, thrust: float = THRUST):
-    """Trim at 2 N (:func:`thesis_trim`), linearise in Nelson's states and find the modes, as
-    the thesis's Tables 3-2 to 3-6: returns (trim, state space, :class:`ModalAnalysis`)."""
+    """The thesis's Tables 3-2 to 3-6: trim at 2 N, linearise in Nelson's states, find the modes.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft, optional
+        :func:`build`'s default by default.
+    config : sequence of 4 float or mapping, optional
+        mu1..mu4 [rad]; the representative 0/0/15/15 by default.
+    altitude : float, optional
+        [m].
+    thrust : float, optional
+        [N].
+
+    Returns
+    -------
+    trim : flightdyn.analysis.trim.TrimResult
+        :func:`thesis_trim`.
+    ss : flightdyn.analysis.linearize.StateSpace
+        :func:`nelson_state_space` of the linear model.
+    modes : flightdyn.analysis.modes.ModalAnalysis
+
+    Examples
+    --------
+    >>> from flightdyn.morphing import thesis_modes
+    >>> tr, ss, ma = thesis_modes()
+    >>> ss.states
+    ('u', 'w', 'q', 'theta', 'beta', 'p', 'r', 'phi')
+    >>> round(tr.speed, 1), [m.name for m in ma.modes if not m.stable]
+    (22.3, ['spiral'])
+    """
     from ..analysis.linearize import linearize
     from ..analysis.modes import modes
     ac = ac or build()
