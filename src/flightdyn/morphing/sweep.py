@@ -2,52 +2,13 @@
 Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida, 2009, sec.
 3.3.2, Figs. 3-11 to 3-25): at every point of an inboard x outboard grid of sweep angles the
 vortex-lattice derivatives, a trim, the linear model and the counts of its unstable and
-oscillatory poles (docs/morphing.md, "Maps over the configuration space").
+oscillatory poles.
 
-* ``symmetric``: both wings at (inboard, outboard): mu1 = mu3 = inboard, mu2 = mu4 = outboard.
-* ``asymmetric``: the left wing at (inboard, outboard), the right wing straight: mu1 = mu2 = 0,
-  mu3 = inboard, mu4 = outboard (the thesis's Figs. 3-19 to 3-25).
-
-The outboard angle is measured from its own inboard section (docs/morphing.md, "Sweep
-angles").  At each point:
-
-1. **Derivatives** from :func:`flightdyn.morphing.aero.configuration_data` (the lattice solved
-   at that configuration, no table), referred to the unswept configuration's S, b, c as the
-   aero module refers them (SI, per radian).
-2. **Trim**, level at 50 m: at ``speed`` when given, otherwise at the thesis's constant 2 N of
-   thrust on the front side of the drag curve (the speed where the drag is 2 N, as
-   :func:`flightdyn.morphing.aircraft.thesis_trim`; solved here by a secant iteration on
-   level trims, warm-started from the neighbouring point, which finds the same trim as
-   :func:`flightdyn.analysis.trim.trim_constant_thrust` in a fifth of the time).
-3. **Linear model** in Nelson's states u, w, q, theta, beta, p, r, phi (stability axes,
-   :func:`flightdyn.morphing.aircraft.nelson_state_space`), and its poles counted three ways:
-
-   * ``long``: the 4 x 4 longitudinal block (u, w, q, theta) of the state matrix;
-   * ``lat``: the 4 x 4 lateral-directional block (beta, p, r, phi);
-   * ``coupled``: the full 8-state matrix (heading and position left out: they add only
-     neutral poles).
-
-   For a symmetric configuration the blocks are the exact decoupled subsystems (the
-   off-diagonal blocks vanish); for an asymmetric one they are the subsystems with the
-   coupling dropped and only ``coupled`` describes the aircraft (the thesis's Figs. 3-24 and
-   3-25 count the coupled model).  A pole is unstable when its real part exceeds 1e-7 x
-   max(1, |largest pole|), oscillatory when its imaginary part does (the tolerance of
-   :func:`flightdyn.analysis.modes.modes`); a complex pair counts as two poles.
-
-A point whose trim fails keeps its derivatives (they do not depend on the trim) and gets NaN
-pole counts (and trim speed).
-
-**In parallel.** The first column of the grid is solved in this process (each row's first
-trim warm-starts from the row above's), then the rows, independent of one another, in forked
-worker processes (:class:`concurrent.futures.ProcessPoolExecutor`, one per core by default,
-``FLIGHTDYN_WORKERS`` or ``workers=`` to choose; serial below 30 points or where processes
-cannot be forked).  Every point starts from the guess it would have in a point-by-point
-serial run, so the maps do not depend on the number of workers (tested bitwise).
-
-The stall-blend centres of each point's derivative model are set to its linear stall angles
-instead of being solved for an exact CLmax peak (25 ms a point): the trims lie far below
-the stall (CL about 0.3 against CLmax about 1), where the blend weight is tiny, so the trim
-speed agrees with the exact route to 1e-5 and the poles to 0.03 % (tested to 0.1 %).
+``symmetric``: both wings at (inboard, outboard), mu1 = mu3 = inboard, mu2 = mu4 =
+outboard; ``asymmetric``: the left wing at (inboard, outboard), the right wing straight
+(the thesis's Figs. 3-19 to 3-25).  :func:`sweep_map` makes the maps, in parallel over the
+rows; what each point computes, how the poles are counted and what the maps show are in
+docs/morphing.md, "Maps over the configuration space".
 """
 from __future__ import annotations
 
@@ -94,9 +55,35 @@ _DESCRIPTION = {
 
 # ----------------------------------------------------------------------------- input
 def parse_range(text: str, option: str, joint_range: float = math.radians(30.0)) -> np.ndarray:
-    """``A:B:STEP`` [deg] -> the angles A, A + STEP, ... up to B (inclusive) [rad].  An
-    :class:`InputError` naming ``option`` for anything but three finite numbers with
-    A <= B, STEP > 0, both ends within +/- the joint range and at most 1001 points."""
+    """The angles of a range option ``A:B:STEP`` [deg].
+
+    Parameters
+    ----------
+    text : str
+        ``A:B:STEP`` in degrees.
+    option : str
+        The option's name, for the error message.
+    joint_range : float, optional
+        [rad].
+
+    Returns
+    -------
+    ndarray
+        A, A + STEP, ... up to B (inclusive) [rad].
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the option, for anything but three finite numbers with A <= B, STEP > 0,
+        both ends within +/- the joint range and at most 1001 points.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.morphing.sweep import parse_range
+    >>> np.degrees(parse_range("-30:30:15", "--inboard")).round(6).tolist()
+    [-30.0, -15.0, 0.0, 15.0, 30.0]
+    """
     lim = math.degrees(joint_range)
     expected = f"A:B:STEP in degrees with -{lim:g} <= A <= B <= {lim:g} and STEP > 0 (e.g. -30:30:5)"
     parts = str(text).split(":")
@@ -122,7 +109,25 @@ def parse_range(text: str, option: str, joint_range: float = math.radians(30.0))
 
 
 def configuration(mode: str, inboard: float, outboard: float) -> tuple[float, float, float, float]:
-    """mu1..mu4 [rad] of a map point (see the module docstring)."""
+    """The four sweep angles of a map point.
+
+    Parameters
+    ----------
+    mode : {'symmetric', 'asymmetric'}
+    inboard, outboard : float
+        [rad].
+
+    Returns
+    -------
+    tuple of 4 float
+        mu1..mu4 [rad].
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.sweep import configuration
+    >>> configuration("symmetric", 0.1, 0.2), configuration("asymmetric", 0.1, 0.2)
+    ((0.1, 0.2, 0.1, 0.2), (0.0, 0.0, 0.1, 0.2))
+    """
     if mode == "symmetric":
         return (inboard, outboard, inboard, outboard)
     if mode == "asymmetric":
@@ -138,8 +143,22 @@ def _count(A: np.ndarray) -> tuple[int, int]:
 
 
 def pole_counts(ss) -> dict[str, int]:
-    """Unstable and oscillatory pole counts of the longitudinal block, the lateral block and
-    the full model of ``ss`` (Nelson's states; see the module docstring)."""
+    """The unstable and oscillatory pole counts of the longitudinal block, the lateral block and the full model.
+
+    A pole is unstable when its real part exceeds 1e-7 max(1, |largest pole|), oscillatory
+    when its imaginary part does; a complex pair counts as two.
+
+    Parameters
+    ----------
+    ss : flightdyn.analysis.linearize.StateSpace
+        In Nelson's states (u, w, q, theta, beta, p, r, phi).
+
+    Returns
+    -------
+    dict of str to int
+        ``unstable_poles_long``, ``unstable_poles_lat``, ``unstable_poles_coupled``,
+        ``oscillatory_poles_long``, ``oscillatory_poles_lat``, ``oscillatory_poles_coupled``.
+    """
     A = np.asarray(ss.A, float)
     ix = {n: k for k, n in enumerate(ss.states)}
     L = [ix[n] for n in _LONG]
@@ -153,11 +172,33 @@ def pole_counts(ss) -> dict[str, int]:
 
 
 def trim_at_thrust(ac, config: dict, altitude: float, thrust: float, guess: dict | None = None):
-    """The level trim where the required thrust is ``thrust`` [N], front side of the drag
-    curve: a secant iteration on the speed over level trims (each warm-started), from
-    ``guess`` ({"speed", "x0"}: a neighbouring point's) or 22 m/s (the unswept 2 N trim).
-    Falls back to :func:`flightdyn.analysis.trim.trim_constant_thrust` when the iteration
-    does not converge or lands on the back side."""
+    """The level trim where the required thrust is ``thrust``, on the front side of the drag curve.
+
+    A secant iteration on the speed over level trims (each warm-started); it falls back to
+    :func:`flightdyn.analysis.trim.trim_constant_thrust` when the iteration does not
+    converge or lands on the back side.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+    config : dict
+        The configuration [rad].
+    altitude : float
+        [m].
+    thrust : float
+        [N].
+    guess : dict, optional
+        ``{"speed", "x0"}``: a neighbouring point's; 22 m/s (the unswept 2 N trim) by default.
+
+    Returns
+    -------
+    flightdyn.analysis.trim.TrimResult
+
+    Raises
+    ------
+    flightdyn.errors.TrimError
+        If there is no front-side trim between 12 and 40 m/s.
+    """
     from ..analysis.trim import trim, trim_constant_thrust
     g = guess or {}
     v0 = float(g.get("speed", 22.0))
@@ -200,17 +241,57 @@ def _model(node, ref):
 
 
 def base_aircraft(v=None):
-    """The vehicle as an Aircraft (mass model, engine, controls) whose aerodynamics each map
-    point replaces with its own lattice solution."""
+    """The vehicle as an aircraft whose aerodynamics each map point replaces with its own lattice solution.
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+
+    Returns
+    -------
+    flightdyn.aircraft.Aircraft
+        The mass model, engine and controls of :func:`flightdyn.morphing.aircraft.build`.
+    """
     from .aircraft import build
     return build(nodes=[0.0], v=v, cache=False)
 
 
 def point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE, guess: dict | None = None,
           exact_centres: bool = False):
-    """Derivatives, trim and pole counts at one configuration ``mu`` (mu1..mu4 [rad]):
-    (derivatives {name: value}, counts {name: int} or None when the trim fails, the trim or
-    None, the state space or None)."""
+    """The derivatives, the trim and the pole counts of one configuration.
+
+    The lattice solved at the configuration (no table), the stall-blend centres at the linear
+    stall angles unless ``exact_centres`` (the trims lie far below the stall: the trim speed
+    agrees with the exact route to 1e-5 and the poles to 0.03 %).
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        :func:`base_aircraft`.
+    ref : flightdyn.aero.base.Reference
+        The common reference.
+    mu : sequence of 4 float
+        mu1..mu4 [rad].
+    speed : float, optional
+        Trim at this speed [m/s]; at the thesis's constant 2 N by default.
+    altitude : float, optional
+        [m].
+    guess : dict, optional
+        A neighbouring point's trim, ``{"speed", "x0"}``.
+    exact_centres : bool, optional
+        Solve the stall-blend centres for the exact CLmax peak.
+
+    Returns
+    -------
+    derivatives : dict of str to float
+        :data:`DERIVATIVES`.
+    counts : dict of str to int or None
+        :func:`pole_counts`; None when the trim fails.
+    trim : flightdyn.analysis.trim.TrimResult or None
+    ss : flightdyn.analysis.linearize.StateSpace or None
+        In Nelson's states.
+    """
     from ..analysis.linearize import linearize
     from .aero import configuration_data, configuration_model
     from .aircraft import THRUST, nelson_state_space, vehicle_of
@@ -236,8 +317,27 @@ def point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE
 # ----------------------------------------------------------------------------- the map
 @dataclass
 class SweepMap:
-    """The maps of one sweep: ``maps[name]`` is an array [inboard, outboard] (NaN where the
-    trim failed, for the pole counts), angles in rad."""
+    """The maps of one sweep (:func:`sweep_map`).
+
+    Parameters
+    ----------
+    mode : {'symmetric', 'asymmetric'}
+    inboard, outboard : ndarray
+        The angles [rad].
+    maps : dict
+        Name (:data:`MAPS`) -> array ``[inboard, outboard]`` (NaN where the trim failed, for
+        the pole counts).
+    trim_speed : ndarray
+        [m/s], NaN where the trim failed.
+    speed : float or None
+        The trim speed asked for; None: the thesis's constant 2 N.
+    altitude : float
+        [m].
+    seconds : float, optional
+        The time it took.
+    failed : list, optional
+        (inboard, outboard) [rad] of the failed trims.
+    """
 
     mode: str
     inboard: np.ndarray
@@ -251,10 +351,18 @@ class SweepMap:
 
     @property
     def n_points(self) -> int:
+        """The number of points of the grid."""
         return self.inboard.size * self.outboard.size
 
     def to_json(self) -> dict:
-        """``{"inboard_deg", "outboard_deg", "maps": {name: [[...]]}}``, null where NaN."""
+        """The maps as ``flightdyn sweep --json`` prints them.
+
+        Returns
+        -------
+        dict
+            ``{"inboard_deg", "outboard_deg", "maps": {name: [[...]]}}``, each map indexed
+            ``[inboard][outboard]``, null where NaN.
+        """
         out = {}
         for name in MAPS:
             out[name] = [[None if not np.isfinite(x) else (int(x) if name in POLE_COUNTS else float(x)) for x in r]
@@ -264,7 +372,14 @@ class SweepMap:
                 "maps": out}
 
     def to_dataset(self):
-        """An :class:`xarray.Dataset` over (inboard_deg, outboard_deg): the maps and the trim speed."""
+        """The maps as a dataset.
+
+        Returns
+        -------
+        xarray.Dataset
+            Over (inboard_deg, outboard_deg): the maps and the trim speed, with units and
+            descriptions.
+        """
         import xarray as xr
         coords = {"inboard_deg": np.round(np.degrees(self.inboard), 10),
                   "outboard_deg": np.round(np.degrees(self.outboard), 10)}
@@ -299,7 +414,17 @@ class SweepMap:
         return ds
 
     def write(self, folder) -> list[Path]:
-        """The netCDF file (xarray, scipy engine) and a CSV (one row per point) in ``folder``."""
+        """Write the netCDF file (xarray, scipy engine) and a CSV (one row per point).
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path
+
+        Returns
+        -------
+        list of pathlib.Path
+            ``morphing_sweep_MODE.nc`` and ``morphing_sweep_MODE.csv``.
+        """
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         stem = folder / f"morphing_sweep_{self.mode}"
@@ -318,8 +443,17 @@ class SweepMap:
         return [nc, csv]
 
     def plot(self, folder) -> list[Path]:
-        """One contour plot (PNG) per map, inboard sweep across, outboard sweep up, as the
-        thesis's Figs. 3-11 to 3-25 lay their axes out."""
+        """One contour plot (PNG) per map, inboard sweep across, outboard sweep up, as the thesis's Figs. 3-11 to 3-25.
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path
+
+        Returns
+        -------
+        list of pathlib.Path
+            ``morphing_sweep_MODE_NAME.png``.
+        """
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
@@ -393,9 +527,28 @@ def _worker_row(args):
 
 
 def default_workers(n_rows: int, n_points: int) -> int:
-    """Worker processes for a map: one per CPU core (``FLIGHTDYN_WORKERS`` overrides), at most
-    one per row, and 1 (serial, in this process) for a map of fewer than 30 points, where
-    starting the workers would cost more than it saves, or where processes cannot be forked."""
+    """The worker processes of a map.
+
+    Parameters
+    ----------
+    n_rows : int
+        Rows of the map.
+    n_points : int
+        Its points.
+
+    Returns
+    -------
+    int
+        One per CPU core (``FLIGHTDYN_WORKERS`` overrides), at most one per row, and 1
+        (serial, in this process) for a map of fewer than 30 points, where starting the
+        workers would cost more than it saves, or where processes cannot be forked.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.sweep import default_workers
+    >>> default_workers(5, 25)
+    1
+    """
     import multiprocessing as mp
     import os
     env = os.environ.get("FLIGHTDYN_WORKERS")
@@ -433,9 +586,7 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
               altitude: float = ALTITUDE, v=None, progress: Callable[[int, int], None] | None = None,
               ac=None, workers: int | None = None, scheduler: str | None = None,
               rows_file: str | Path | None = None) -> SweepMap:
-    """The maps over ``inboard`` x ``outboard`` [rad] (see the module docstring).  ``speed``
-    [m/s]: level trims at that speed; None: at the thesis's constant 2 N.  ``progress(k, n)``
-    after each point (after each row when run in parallel).
+    """The maps over an inboard x outboard grid (docs/morphing.md, "Maps over the configuration space").
 
     The trims are warm-started along each row from its first point, and the first point of a
     row from the first point of the row above.  So the first column is solved first, in this
@@ -448,7 +599,49 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
     the rows go to :func:`flightdyn.distributed.map_chunks` instead, one task per row, each
     finished row written at once to ``rows_file`` (a netCDF file, default
     ``morphing_sweep_rows.nc`` in the working folder), so that a lost worker loses no row
-    and the same sweep again resumes; the maps are the same as the forked workers'."""
+    and the same sweep again resumes; the maps are the same as the forked workers'.
+
+    Parameters
+    ----------
+    mode : {'symmetric', 'asymmetric'}
+    inboard, outboard : sequence of float
+        The angles [rad].
+    speed : float, optional
+        Level trims at that speed [m/s]; None: at the thesis's constant 2 N.
+    altitude : float, optional
+        [m].
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    progress : callable, optional
+        ``progress(k, n)`` after each point (after each row when run in parallel).
+    ac : flightdyn.aircraft.Aircraft, optional
+        :func:`base_aircraft` by default.
+    workers : int, optional
+        Forked worker processes.
+    scheduler : str, optional
+        ``'local'``, ``'serial'`` or a Dask scheduler's address.
+    rows_file : str or pathlib.Path, optional
+        The rows' file with a scheduler.
+
+    Returns
+    -------
+    SweepMap
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For an unknown mode, a speed that is not positive, a bad number of workers.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.morphing.sweep import sweep_map
+    >>> m = sweep_map("asymmetric", np.radians([15.0]), np.radians([15.0]))      # 0/0/15/15
+    >>> round(float(m.trim_speed[0, 0]), 2)                                       # on 2 N
+    22.26
+    >>> int(m.maps["unstable_poles_coupled"][0, 0]), int(m.maps["oscillatory_poles_coupled"][0, 0])
+    (1, 6)
+    """
     from .aero import common_reference
     from .aircraft import vehicle_of
     global _WORK
