@@ -1,28 +1,10 @@
 """Performance of the morphing MAV over its configuration space (D. T. Grant, *Modeling and
 Dynamic Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida,
-2009; docs/morphing-maps.md):
-
-* **Crosswind rejection** (the thesis's sec. 3.3.2.3, Fig. 3-27): over the grid of
-  configurations with inboard = outboard on each wing, mu1 = mu2 = R (right wing) and
-  mu3 = mu4 = L (left wing), the largest positive sideslip (wind from the right) the aircraft
-  can trim in steady level flight with the elevator, aileron and rudder within +/-15 deg
-  (:func:`crosswind_map`, :func:`crosswind_point`).  The search is
-  :func:`flightdyn.analysis.trim.max_sideslip` (a continuation in beta with a bisection at
-  the limit).  The airspeed is each configuration's own 2 N trim speed (front side, the
-  thesis flies every configuration on a constant 2 N, sec. 3.4.4.1) or one given speed; the
-  throttle is free in the sideslipping trims, which need a little more thrust than 2 N.
-* **Drag-velocity curves** (Figs. 3-29 and 3-38): per configuration of a one-variable family
-  (the dive family in level flight, the turn family in a steady banked turn at
-  :data:`flightdyn.morphing.aircraft.TURN_BANK`), the thrust the trim needs (the drag along
-  the flight path, thrust along the body x axis) at each speed, and the speed at which that
-  requirement equals a constant thrust (2 N, the front-side solution)
-  (:func:`drag_curves`).
-
-Like the configuration-space maps (:mod:`flightdyn.morphing.sweep`), each crosswind point
-solves the lattice at its own configuration (no table); the drag curves use the family's
-table (:func:`flightdyn.morphing.aircraft.build`, nodes every 5 deg of the family variable,
-so the thesis's d = 0, 5, ..., 30 deg are nodes).  SI and radians inside; the outputs name
-their units (``_deg`` for degrees, otherwise SI).
+2009): the crosswind rejection map (the largest trimmable sideslip with every surface within
+its limit, Fig. 3-27; :func:`crosswind_map`) and the drag-velocity curves of the dive and
+turn families (the thrust each trim needs and the speed on a constant 2 N, Figs. 3-29 and
+3-38; :func:`drag_curves`).  What they compute and show is in docs/morphing-maps.md.  SI and
+radians inside; the outputs name their units (``_deg`` for degrees, otherwise SI).
 """
 from __future__ import annotations
 
@@ -50,9 +32,31 @@ FAMILY_NAMES = ("dive", "turn")
 
 # ----------------------------------------------------------------------------- input
 def parse_speeds(text: str, option: str = "--speeds") -> np.ndarray:
-    """``A:B:STEP`` [m/s], optionally followed by a unit (``'30:70:2 kt'``) -> the speeds A,
-    A + STEP, ... up to B (inclusive) [m/s].  An :class:`InputError` naming ``option`` unless
-    0 < A <= B, STEP > 0, all finite and at most 1001 speeds."""
+    """The speeds of a range option ``A:B:STEP``.
+
+    Parameters
+    ----------
+    text : str
+        ``A:B:STEP`` [m/s], optionally followed by a unit (``'30:70:2 kt'``).
+    option : str, optional
+        The option's name, for the error message.
+
+    Returns
+    -------
+    ndarray
+        A, A + STEP, ... up to B (inclusive) [m/s].
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the option, unless 0 < A <= B, STEP > 0, all finite and at most 1001 speeds.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.performance import parse_speeds
+    >>> parse_speeds("18:24:2").tolist()
+    [18.0, 20.0, 22.0, 24.0]
+    """
     from ..units import to_si
     expected = "A:B:STEP airspeeds [m/s] with 0 < A <= B and STEP > 0 (e.g. 5:35:0.5), optionally with a unit"
     raw = str(text).strip()
@@ -119,18 +123,39 @@ def _map_jobs(fn: Callable, common: tuple, jobs: list, workers: int, done: Calla
 
 # ----------------------------------------------------------------------------- crosswind
 def crosswind_configuration(right: float, left: float) -> tuple[float, float, float, float]:
-    """mu1..mu4 [rad] of a crosswind-map point: inboard = outboard on each wing, mu1 = mu2 =
-    ``right``, mu3 = mu4 = ``left`` (the thesis's Fig. 3-27; the outboard angle is measured
-    from its inboard section, docs/morphing.md "Sweep angles")."""
+    """The four sweep angles of a crosswind-map point: inboard = outboard on each wing (the thesis's Fig. 3-27).
+
+    The outboard angle is measured from its inboard section (docs/morphing.md, "Sweep angles").
+
+    Parameters
+    ----------
+    right, left : float
+        [rad].
+
+    Returns
+    -------
+    tuple of 4 float
+        mu1 = mu2 = ``right``, mu3 = mu4 = ``left`` [rad].
+    """
     return (right, right, left, left)
 
 
 @dataclass(frozen=True)
 class CrosswindPoint:
-    """One configuration of the crosswind map: ``beta`` [rad] the largest trimmable positive
-    sideslip (NaN when the configuration has no level trim to start from), ``limited_by`` the
-    control on its limit there (or why there is no value), ``speed`` [m/s] the airspeed of the
-    trims (NaN when no 2 N trim exists), ``trim`` the trim at ``beta``."""
+    """One configuration of the crosswind map.
+
+    Parameters
+    ----------
+    beta : float
+        The largest trimmable positive sideslip [rad] (NaN when the configuration has no
+        level trim to start from).
+    limited_by : str
+        The control on its limit there (or why there is no value).
+    speed : float
+        The airspeed of the trims [m/s] (NaN when no 2 N trim exists).
+    trim : flightdyn.analysis.trim.TrimResult, optional
+        The trim at ``beta``.
+    """
 
     beta: float
     limited_by: str
@@ -141,13 +166,38 @@ class CrosswindPoint:
 def crosswind_point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE,
                     limit: float | None = None, beta_max: float = CROSSWIND_BETA_MAX,
                     guess: dict | None = None, direction: int = 1) -> CrosswindPoint:
-    """The largest trimmable positive sideslip (``direction=-1``: negative, wind from the
-    left; ``beta`` is then negative) at the configuration ``mu`` (mu1..mu4 [rad]),
-    every surface within ``limit`` [rad] (default the thesis's 15 deg), in level flight at
-    ``speed`` [m/s] or, when None, at the configuration's 2 N trim speed
-    (:func:`flightdyn.morphing.sweep.trim_at_thrust`, warm-started from ``guess``).  ``ac``
-    is :func:`flightdyn.morphing.sweep.base_aircraft`, ``ref`` the common reference; the
-    lattice is solved at ``mu`` and the search is :func:`flightdyn.analysis.trim.max_sideslip`."""
+    """The largest trimmable sideslip of one configuration, every surface within its limit.
+
+    The lattice is solved at ``mu`` and the search is
+    :func:`flightdyn.analysis.trim.max_sideslip` (a continuation in beta with a bisection at
+    the limit); the throttle is free in the sideslipping trims.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        :func:`flightdyn.morphing.sweep.base_aircraft`.
+    ref : flightdyn.aero.base.Reference
+        The common reference.
+    mu : sequence of 4 float
+        mu1..mu4 [rad].
+    speed : float, optional
+        Level flight at this speed [m/s]; None: at the configuration's 2 N trim speed
+        (:func:`flightdyn.morphing.sweep.trim_at_thrust`).
+    altitude : float, optional
+        [m].
+    limit : float, optional
+        The surface limit [rad]; the thesis's 15 deg by default.
+    beta_max : float, optional
+        The largest sideslip tried [rad].
+    guess : dict, optional
+        A neighbouring point's 2 N trim, ``{"speed", "x0"}``.
+    direction : {1, -1}, optional
+        1: positive sideslip (wind from the right); -1: negative (``beta`` then negative).
+
+    Returns
+    -------
+    CrosswindPoint
+    """
     from ..analysis.trim import max_sideslip
     from .aero import configuration_data
     from .aircraft import SURFACE_LIMIT, THRUST, vehicle_of
@@ -173,9 +223,28 @@ def crosswind_point(ac, ref, mu, *, speed: float | None = None, altitude: float 
 
 @dataclass
 class CrosswindMap:
-    """The crosswind map: ``max_sideslip[i, j]`` [rad] at right wing ``right[i]``, left wing
-    ``left[j]`` [rad] (NaN where the configuration has no level trim), ``trim_speed`` [m/s],
-    ``limited_by`` (the saturating control, per point)."""
+    """The crosswind map (:func:`crosswind_map`).
+
+    Parameters
+    ----------
+    right, left : ndarray
+        The wings' angles [rad].
+    max_sideslip : ndarray
+        ``[i, j]`` the largest trimmable sideslip [rad] at right wing ``right[i]``, left wing
+        ``left[j]`` (NaN where the configuration has no level trim).
+    trim_speed : ndarray
+        [m/s].
+    limited_by : list
+        The saturating control, per point.
+    speed : float or None
+        The speed asked for; None: each configuration's 2 N speed.
+    altitude : float
+        [m].
+    limit : float
+        The surface limit [rad].
+    seconds : float, optional
+        The time it took.
+    """
 
     right: np.ndarray
     left: np.ndarray
@@ -189,6 +258,7 @@ class CrosswindMap:
 
     @property
     def n_points(self) -> int:
+        """The number of points of the grid."""
         return self.right.size * self.left.size
 
     @property
@@ -198,8 +268,15 @@ class CrosswindMap:
                 for j in range(self.left.size) if not np.isfinite(self.max_sideslip[i, j])]
 
     def to_json(self) -> dict:
-        """``{"right_deg", "left_deg", "maps": {"max_sideslip_deg", "trim_speed"}, "limited_by",
-        "limit_deg", "speed"}``, maps indexed [right][left], null where there is no value."""
+        """The map as ``flightdyn sweep --crosswind --json`` prints it.
+
+        Returns
+        -------
+        dict
+            ``{"right_deg", "left_deg", "maps": {"max_sideslip_deg", "trim_speed"},
+            "limited_by", "limit_deg", "speed"}``, maps indexed ``[right][left]``, null where
+            there is no value.
+        """
         def grid(a, f):
             return [[None if not np.isfinite(x) else f(x) for x in row] for row in a]
         return {"right_deg": [float(x) for x in np.round(np.degrees(self.right), 10)],
@@ -216,7 +293,7 @@ class CrosswindMap:
             + f", {self.altitude:g} m"
 
     def to_dataset(self):
-        """An :class:`xarray.Dataset` over (right_deg, left_deg)."""
+        """The map as an :class:`xarray.Dataset` over (right_deg, left_deg)."""
         import xarray as xr
         coords = {"right_deg": np.round(np.degrees(self.right), 10), "left_deg": np.round(np.degrees(self.left), 10)}
         dims = ("right_deg", "left_deg")
@@ -242,8 +319,19 @@ class CrosswindMap:
         return ds
 
     def write(self, folder) -> list[Path]:
-        """``morphing_crosswind.nc`` (netCDF, scipy engine) and ``morphing_crosswind.csv`` (one
-        row per point; the header names each column's unit, docs/conventions.md) in ``folder``."""
+        """Write ``morphing_crosswind.nc`` (netCDF, scipy engine) and ``morphing_crosswind.csv``.
+
+        The CSV has one row per point; the header names each column's unit
+        (docs/conventions.md).
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path
+
+        Returns
+        -------
+        list of pathlib.Path
+        """
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         nc = folder / "morphing_crosswind.nc"
@@ -260,9 +348,19 @@ class CrosswindMap:
         return [nc, csv]
 
     def plot(self, folder) -> list[Path]:
-        """``morphing_crosswind.png``: contours of the largest sideslip [deg], right wing
-        across, left wing up (the axes of the thesis's Fig. 3-27), the value at each point and
-        a cross where there is none."""
+        """Plot ``morphing_crosswind.png``: contours of the largest sideslip [deg].
+
+        Right wing across, left wing up (the axes of the thesis's Fig. 3-27), the value at
+        each point and a cross where there is none.
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path
+
+        Returns
+        -------
+        list of pathlib.Path
+        """
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
@@ -320,12 +418,41 @@ def crosswind_map(right: Sequence[float], left: Sequence[float], *, speed: float
                   altitude: float = ALTITUDE, limit: float | None = None, beta_max: float = CROSSWIND_BETA_MAX,
                   v=None, ac=None, progress: Callable[[int, int], None] | None = None,
                   workers: int | None = None) -> CrosswindMap:
-    """The crosswind map over ``right`` x ``left`` [rad] (see the module docstring).  ``speed``
-    [m/s]: every trim at that airspeed; None: each configuration at its own 2 N trim speed.
-    ``limit`` [rad]: the surface limit (default the thesis's 15 deg).  The rows are
-    independent (each starts its 2 N speed search cold), so they run in forked worker
-    processes (``workers``, default one per core; serial below 3 points) with the same
-    result as a serial run.  ``progress(k, n)`` after each row."""
+    """The crosswind map over a right x left grid of wing angles (the thesis's Fig. 3-27).
+
+    The rows are independent (each starts its 2 N speed search cold), so they run in forked
+    worker processes with the same result as a serial run.
+
+    Parameters
+    ----------
+    right, left : sequence of float
+        The wings' angles [rad] (inboard = outboard on each wing).
+    speed : float, optional
+        Every trim at that airspeed [m/s]; None: each configuration at its own 2 N trim speed.
+    altitude : float, optional
+        [m].
+    limit : float, optional
+        The surface limit [rad]; the thesis's 15 deg by default.
+    beta_max : float, optional
+        The largest sideslip tried [rad].
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    ac : flightdyn.aircraft.Aircraft, optional
+        :func:`flightdyn.morphing.sweep.base_aircraft` by default.
+    progress : callable, optional
+        ``progress(k, n)`` after each row.
+    workers : int, optional
+        Forked worker processes; one per core by default, serial below 3 points.
+
+    Returns
+    -------
+    CrosswindMap
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a speed that is not positive, a limit beyond 15 deg, a bad number of workers.
+    """
     from .aero import common_reference
     from .aircraft import SURFACE_LIMIT, vehicle_of
     from .sweep import base_aircraft
@@ -367,15 +494,44 @@ def crosswind_map(right: Sequence[float], left: Sequence[float], *, speed: float
 
 # ----------------------------------------------------------------------------- drag curves
 def default_bank(family: str) -> float:
-    """The bank angle of a family's trims [rad]: the turn family's banked turn
-    (:data:`flightdyn.morphing.aircraft.TURN_BANK`), level flight (0) for the dive."""
+    """The bank angle of a family's trims.
+
+    Parameters
+    ----------
+    family : {'dive', 'turn'}
+
+    Returns
+    -------
+    float
+        [rad]: the turn family's banked turn (:data:`flightdyn.morphing.aircraft.TURN_BANK`),
+        level flight (0) for the dive.
+
+    Examples
+    --------
+    >>> import math
+    >>> from flightdyn.morphing.performance import default_bank
+    >>> round(math.degrees(default_bank("turn"))), default_bank("dive")
+    (55, 0.0)
+    """
     from .aircraft import TURN_BANK
     return TURN_BANK if family == "turn" else 0.0
 
 
 def drag_curve_aircraft(family: str, v=None):
-    """The family aircraft the drag curves are trimmed with: :func:`flightdyn.morphing.aircraft.build`
-    on the family's 5 deg table, with a full throttle of :data:`DRAG_CURVE_MAX_THRUST`."""
+    """The family aircraft the drag curves are trimmed with.
+
+    Parameters
+    ----------
+    family : {'dive', 'turn'}
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+
+    Returns
+    -------
+    flightdyn.aircraft.Aircraft
+        :func:`flightdyn.morphing.aircraft.build` on the family's 5 deg table, with a full
+        throttle of :data:`DRAG_CURVE_MAX_THRUST`.
+    """
     from .aircraft import build
     if family not in FAMILY_NAMES:
         raise InputError(file="argument", field="--family", value=family, expected=" or ".join(FAMILY_NAMES))
@@ -384,10 +540,36 @@ def drag_curve_aircraft(family: str, v=None):
 
 @dataclass
 class DragCurves:
-    """Required thrust against airspeed for each configuration of a family:
-    ``thrust[i, k]`` [N] at ``angles[i]`` [rad] and ``speeds[k]`` [m/s] (NaN where no trim),
-    and ``trim_speed[i]`` [m/s], the front-side speed at which it equals ``constant_thrust``
-    (NaN where the thrust line does not cross the curve within the speeds)."""
+    """The required thrust against airspeed for each configuration of a family (:func:`drag_curves`).
+
+    Parameters
+    ----------
+    family : str
+    angles : ndarray
+        The family angles [rad].
+    speeds : ndarray
+        [m/s].
+    thrust : ndarray
+        ``[i, k]`` the thrust the trim needs [N] at ``angles[i]`` and ``speeds[k]`` (NaN
+        where no trim).
+    drag : ndarray
+        ``[i, k]`` the drag [N].
+    trim_speed : ndarray
+        ``[i]`` the front-side speed [m/s] at which the thrust equals ``constant_thrust``
+        (NaN where the thrust line does not cross the curve within the speeds).
+    trim_elevator : ndarray
+        ``[i]`` the elevator there [rad].
+    constant_thrust : float
+        [N].
+    bank : float
+        The trims' bank angle [rad].
+    altitude : float
+        [m].
+    notes : list, optional
+        Why a configuration has no value.
+    seconds : float, optional
+        The time it took.
+    """
 
     family: str
     angles: np.ndarray
@@ -403,13 +585,20 @@ class DragCurves:
     seconds: float = 0.0
 
     def condition(self) -> str:
+        """The trims' flight condition in words."""
         return (f"steady banked turn at {math.degrees(self.bank):g} deg" if self.bank != 0.0 else "level flight") \
             + f", {self.altitude:g} m"
 
     def to_json(self) -> dict:
-        """``{"family", "angles_deg", "speeds", "thrust", "trim_speed", ...}``: ``thrust`` one
-        list per angle (N, null where no trim), ``trim_speed`` m/s per angle (null where the
-        thrust line does not cross the curve)."""
+        """The curves as ``flightdyn drag-curves --json`` prints them.
+
+        Returns
+        -------
+        dict
+            ``{"family", "angles_deg", "speeds", "thrust", "trim_speed", ...}``: ``thrust`` one
+            list per angle (N, null where no trim), ``trim_speed`` m/s per angle (null where
+            the thrust line does not cross the curve).
+        """
         def fin(x):
             return float(x) if np.isfinite(x) else None
         return {"family": self.family,
@@ -423,7 +612,7 @@ class DragCurves:
                 "altitude": self.altitude}
 
     def to_dataset(self):
-        """An :class:`xarray.Dataset` over (angle_deg, speed)."""
+        """The curves as an :class:`xarray.Dataset` over (angle_deg, speed)."""
         import xarray as xr
         coords = {"angle_deg": np.round(np.degrees(self.angles), 10), "speed": self.speeds}
         ds = xr.Dataset({
@@ -445,7 +634,16 @@ class DragCurves:
         return ds
 
     def write(self, folder) -> list[Path]:
-        """``morphing_drag_FAMILY.nc`` and ``.csv`` (one row per angle and speed) in ``folder``."""
+        """Write ``morphing_drag_FAMILY.nc`` and ``.csv`` (one row per angle and speed).
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path
+
+        Returns
+        -------
+        list of pathlib.Path
+        """
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         stem = folder / f"morphing_drag_{self.family}"
@@ -462,9 +660,19 @@ class DragCurves:
         return [nc, csv]
 
     def plot(self, folder) -> list[Path]:
-        """``morphing_drag_FAMILY.png``: one required-thrust curve per angle with the thrust
-        line (left) and a second panel zoomed on the crossings (right), as the thesis's Figs.
-        3-29 and 3-38 with their insets."""
+        """Plot ``morphing_drag_FAMILY.png``: one required-thrust curve per angle with the thrust line.
+
+        A second panel zooms on the crossings, as the thesis's Figs. 3-29 and 3-38 with their
+        insets.
+
+        Parameters
+        ----------
+        folder : str or pathlib.Path
+
+        Returns
+        -------
+        list of pathlib.Path
+        """
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
@@ -537,12 +745,50 @@ def _drag_curve(ac, speeds, thrust, bank, altitude, d):
 def drag_curves(family: str, angles: Sequence[float], speeds: Sequence[float], *, thrust: float | None = None,
                 bank: float | None = None, altitude: float = ALTITUDE, v=None, ac=None,
                 progress: Callable[[int, int], None] | None = None, workers: int | None = None) -> DragCurves:
-    """Drag-velocity curves of the ``family`` ("dive" or "turn") at the family angles
-    ``angles`` [rad] over ``speeds`` [m/s]: the thrust each trim needs, and the front-side
-    speed at ``thrust`` [N] (default the thesis's 2 N).  ``bank`` [rad]: the trims' bank
-    angle, default :func:`default_bank` (TURN_BANK for the turn family, level for the dive); 0
-    is level flight.  ``ac``: the family aircraft (default :func:`drag_curve_aircraft`).
-    One configuration per job, in forked workers for 4 angles or more (``workers``)."""
+    """The drag-velocity curves of a family: the thrust each trim needs, and the front-side speed on a constant thrust.
+
+    The thrust the trim needs is the drag along the flight path, the thrust along the body x
+    axis.  One configuration per job, in forked workers for 4 angles or more.
+
+    Parameters
+    ----------
+    family : {'dive', 'turn'}
+    angles : sequence of float
+        The family angles [rad].
+    speeds : sequence of float
+        Increasing airspeeds [m/s].
+    thrust : float, optional
+        The constant thrust [N]; the thesis's 2 N by default.
+    bank : float, optional
+        The trims' bank angle [rad]; :func:`default_bank` by default (0 is level flight).
+    altitude : float, optional
+        [m].
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+    ac : flightdyn.aircraft.Aircraft, optional
+        The family aircraft; :func:`drag_curve_aircraft` by default.
+    progress : callable, optional
+        ``progress(k, n)`` after each configuration.
+    workers : int, optional
+        Forked worker processes.
+
+    Returns
+    -------
+    DragCurves
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For an unknown family, a thrust that is not positive, a bad bank or speeds.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.morphing.performance import drag_curves
+    >>> c = drag_curves("dive", np.radians([0.0, 30.0]), np.arange(18.0, 30.0, 1.0))
+    >>> [round(float(v), 1) for v in c.trim_speed]          # sweeping back flies faster on 2 N
+    [22.0, 22.8]
+    """
     from ..analysis.trim import BANK_MAX
     from .aircraft import THRUST
     if family not in FAMILY_NAMES:
