@@ -8,14 +8,8 @@ D. T. Grant, *Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft*,
 University of Florida, 2009, sec. 3.4.4 (the dive: cruise unswept, sweep back for the dive with
 the outboard at twice the inboard, back to nominal for the window) and 3.4.5 (the turn:
 equal-but-opposite asymmetric sweep).  The thesis gives no coordinates, dwell times or gains;
-the bundled mission files say what was designed and why.
-
-Usage::
-
-    from flightdyn.morphing.mission import load_mission, fly
-    m = load_mission("dive")                      # or a path to a mission file
-    r = fly(m, "fast")                            # variants: fast, slow, continuous, swept, straight
-    r.outcome, r.miss_distance                    # 'hit-window' | 'hit-building' | 'miss', m
+the bundled mission files say what was designed and why.  :func:`load_mission` reads a
+mission, :func:`fly` flies one of its variants (fast, slow, continuous, swept, straight).
 """
 from __future__ import annotations
 
@@ -37,21 +31,41 @@ AXES = ("north", "east", "height")
 # ------------------------------------------------------------------------------ geometry
 @dataclass(frozen=True)
 class Building:
-    """An axis-aligned block: north, east and height ranges [m] (height above the ground)."""
+    """An axis-aligned block of a mission.
+
+    Parameters
+    ----------
+    name : str
+    lo, hi : ndarray
+        (north, east, height) of its low and high corners [m] (height above the ground).
+    """
 
     name: str
     lo: np.ndarray     # (north, east, height)
     hi: np.ndarray
 
     def to_dict(self) -> dict:
+        """The block as JSON writes it: its name and the north, east, height ranges [m]."""
         return {"name": self.name, **{a: [float(self.lo[i]), float(self.hi[i])] for i, a in enumerate(AXES)}}
 
 
 @dataclass(frozen=True)
 class Window:
-    """A square opening of side ``size`` [m] centred at ``centre`` (north, east, height) on the
-    face of ``building`` normal to axis ``axis`` (0 north, 1 east, 2 height), at its ``side``
-    (-1: the face at the low end, which a path enters moving in +axis)."""
+    """A square opening in a face of a building.
+
+    Parameters
+    ----------
+    building : str
+        The building's name.
+    centre : ndarray
+        (north, east, height) [m].
+    size : float
+        Its side [m].
+    axis : int
+        The axis the face is normal to (0 north, 1 east, 2 height).
+    side : int
+        -1: the face at the low end, which a path enters moving in +axis; +1 the other.
+    """
 
     building: str
     centre: np.ndarray
@@ -60,6 +74,7 @@ class Window:
     side: int
 
     def to_dict(self) -> dict:
+        """The window as JSON writes it: building, size, centre and face."""
         return {"building": self.building, "size": self.size,
                 **{a: float(self.centre[i]) for i, a in enumerate(AXES)},
                 "face": f"{'-' if self.side < 0 else '+'}{AXES[self.axis]}"}
@@ -67,9 +82,22 @@ class Window:
 
 @dataclass(frozen=True)
 class Schedule:
-    """How the wings move between the segments' targets: ``form`` stepped (steps of ``step``
-    at ``rate``, each followed by ``dwell``), continuous (at ``rate``), or fixed (``value`` for
-    the whole flight)."""
+    """How the wings move between the segments' targets.
+
+    Parameters
+    ----------
+    form : {'stepped', 'continuous', 'fixed'}
+        Steps of ``step`` at ``rate``, each followed by ``dwell``; continuous at ``rate``; or
+        ``value`` for the whole flight.
+    step : float, optional
+        [rad].
+    rate : float, optional
+        [rad/s].
+    dwell : float, optional
+        [s].
+    value : float, optional
+        [rad].
+    """
 
     form: str
     step: float = 0.0
@@ -80,6 +108,38 @@ class Schedule:
 
 @dataclass(frozen=True)
 class Mission:
+    """A window mission (:func:`load_mission`), SI.
+
+    Parameters
+    ----------
+    name, kind, file : str
+        Its name, ``'dive'`` or ``'turn'``, its file.
+    start : dict
+        north, east, altitude [m], heading [rad].
+    thrust : float
+        [N].
+    duration : float
+        [s].
+    step : float
+        The integration step [s].
+    nodes : tuple of float
+        d of the configuration nodes the controllers are designed at [rad].
+    segments : tuple of (float, float)
+        (time [s], target d [rad]).
+    schedules : dict
+        Variant -> :class:`Schedule`.
+    buildings : tuple of Building
+    window : Window
+    altitude_command : float or None, optional
+        The dive's altitude command [m].
+    nominal, swept : float, optional
+        The dive's nominal and swept d [rad].
+    bank : float, optional
+        The turn's bank at the largest node [rad].
+    raw : dict, optional
+        The file's mapping.
+    """
+
     name: str
     kind: str                      # dive | turn
     file: str
@@ -99,6 +159,7 @@ class Mission:
     raw: dict = field(default_factory=dict, repr=False)
 
     def bank_of(self, d: float) -> float:
+        """The turn's bank at the family variable ``d`` [rad] (in proportion to the largest node); 0 for a dive."""
         return self.bank * d / max(abs(n) for n in self.nodes) if self.kind == "turn" else 0.0
 
 
@@ -198,7 +259,29 @@ def _window(raw, buildings, file) -> Window:
 
 
 def load_mission(name_or_path: str) -> Mission:
-    """Read and check a mission file (bundled name ``dive`` or ``turn``, or a path)."""
+    """Read and check a mission file (docs/missions.md).
+
+    Parameters
+    ----------
+    name_or_path : str
+        A bundled name (``'dive'``, ``'turn'``) or a path.
+
+    Returns
+    -------
+    Mission
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        Naming the file and the field.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.mission import load_mission
+    >>> m = load_mission("dive")
+    >>> m.kind, m.duration, m.window.size
+    ('dive', 5.0, 1.0)
+    """
     from ..io.strict_yaml import load_yaml
     text, file = _open(str(name_or_path))
     raw = load_yaml(text, file)
@@ -287,8 +370,36 @@ def load_mission(name_or_path: str) -> Mission:
 
 # ------------------------------------------------------------------------------ schedules
 def profile(m: Mission, variant: str) -> tuple[np.ndarray, np.ndarray]:
-    """Knot times [s] and d values [rad] of the configuration over the flight (piecewise
-    linear: the stepped form's steps at their rate, dwells, segment changes)."""
+    """The configuration over the flight of a variant, piecewise linear.
+
+    The stepped form's steps at their rate, dwells, segment changes.
+
+    Parameters
+    ----------
+    m : Mission
+    variant : str
+        A schedule of the mission.
+
+    Returns
+    -------
+    times : ndarray
+        Knot times [s].
+    values : ndarray
+        d there [rad].
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For a variant the mission has no schedule for.
+
+    Examples
+    --------
+    >>> import math
+    >>> from flightdyn.morphing.mission import load_mission, profile
+    >>> t, d = profile(load_mission("dive"), "fast")
+    >>> [round(math.degrees(x)) for x in d[:4]]            # 5 deg steps with dwells
+    [0, 5, 5, 10]
+    """
     if variant not in m.schedules:
         raise InputError(file=m.file, field="schedules", value=variant,
                          expected="a variant of this mission: " + ", ".join(m.schedules))
@@ -328,6 +439,7 @@ def profile(m: Mission, variant: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def config_schedule(m: Mission, variant: str):
+    """The :func:`profile` of a variant as a :class:`flightdyn.configuration.ConfigSchedule` of ``d``."""
     from ..configuration import ConfigSchedule
     t, v = profile(m, variant)
     return ConfigSchedule.linear(["d"], t, v[:, None])
@@ -336,6 +448,25 @@ def config_schedule(m: Mission, variant: str):
 # ------------------------------------------------------------------------------ outcome
 @dataclass(frozen=True)
 class Outcome:
+    """The outcome of a mission flight (:func:`judge`).
+
+    Parameters
+    ----------
+    outcome : {'hit-window', 'hit-building', 'miss'}
+    time : float or None
+        Of the impact [s].
+    point : list or None
+        The impact point (north, east, height) [m].
+    building : str or None
+        The building hit.
+    miss_distance : float or None
+        From the window centre where the window plane is crossed [m].
+    crossing : list or None
+        That point.
+    closest_approach : float
+        The least distance of the path from the window centre [m].
+    """
+
     outcome: str                        # hit-window | hit-building | miss
     time: float | None                  # of the impact [s]
     point: list | None                  # impact point (north, east, height) [m]
@@ -390,7 +521,20 @@ def _first_segment(P: np.ndarray, b: Building) -> int | None:
 
 
 def judge(t: np.ndarray, P: np.ndarray, m: Mission) -> Outcome:
-    """The outcome of the path P (n, 3: north, east, height) at times t."""
+    """The outcome of a flight path against the mission's buildings and window.
+
+    Parameters
+    ----------
+    t : ndarray
+        (n,) times [s].
+    P : ndarray
+        (n, 3) north, east, height [m] (the cg).
+    m : Mission
+
+    Returns
+    -------
+    Outcome
+    """
     w = m.window
     i_ax = w.axis
     impact = None
@@ -433,6 +577,32 @@ def judge(t: np.ndarray, P: np.ndarray, m: Mission) -> Outcome:
 # ------------------------------------------------------------------------------ flight
 @dataclass
 class MissionResult:
+    """A mission flight (:func:`fly`).
+
+    Parameters
+    ----------
+    mission : Mission
+    variant : str
+    model : {'nonlinear', 'lpv'}
+    inertia_rates : bool
+        Whether the I_dot w term was kept.
+    t : ndarray
+        (n,) [s].
+    position : ndarray
+        (n, 3) north, east, height [m].
+    channels : dict
+        Name -> array (SI).
+    units : dict
+        Their units.
+    outcome : Outcome
+    schedule : tuple
+        (times, d values) flown.
+    controller : dict
+        The controller's description.
+    flight_seconds : float, optional
+        The wall time of the flight itself [s].
+    """
+
     mission: Mission
     variant: str
     model: str                         # nonlinear | lpv
@@ -447,6 +617,8 @@ class MissionResult:
     flight_seconds: float = float("nan")    # wall time of the flight itself [s]
 
     def to_dict(self) -> dict:
+        """The flight as ``flightdyn mission --json`` prints it: the outcome, the miss distance,
+        the impact, the window and the controller."""
         o = self.outcome
         return {"mission": self.mission.name, "kind": self.mission.kind, "variant": self.variant,
                 "model": self.model, "inertia_rates": self.inertia_rates, "outcome": o.outcome,
@@ -458,8 +630,18 @@ class MissionResult:
 
 @dataclass
 class Design:
-    """What a mission flies: the family aircraft, the start trim per variant and the
-    controller blocks (designed once per mission and aircraft)."""
+    """What a mission flies, designed once per mission and aircraft (:func:`design`).
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+        The family aircraft.
+    controller : object
+        :class:`flightdyn.morphing.control.AltitudeController` (dive) or
+        :class:`flightdyn.morphing.control.TurnController` (turn).
+    starts : dict, optional
+        The start trim by node d.
+    """
 
     aircraft: Any
     controller: Any
@@ -467,8 +649,21 @@ class Design:
 
 
 def design(m: Mission, aircraft=None, v=None) -> Design:
-    """Build the family aircraft (dive or turn family of the vehicle ``v``) and design the
-    mission's controller on its own linear models (:mod:`flightdyn.morphing.control`)."""
+    """Build the family aircraft and design the mission's controller on its own linear models.
+
+    Parameters
+    ----------
+    m : Mission
+    aircraft : flightdyn.aircraft.Aircraft, optional
+        The dive or turn family of the vehicle ``v`` by default.
+    v : flightdyn.morphing.vehicle.Vehicle, optional
+        The bundled one by default.
+
+    Returns
+    -------
+    Design
+        The controllers of :mod:`flightdyn.morphing.control`.
+    """
     from . import control as C
     from .aircraft import build
     ac = aircraft if aircraft is not None else build(family=m.kind, v=v)
@@ -494,7 +689,40 @@ def _start_state(m: Mission, tr):
 
 def fly(m: Mission, variant: str = "fast", *, inertia_rates: bool = True, model: str = "nonlinear",
         des: Design | None = None, output_rate: float = 100.0) -> MissionResult:
-    """Fly one variant of the mission; the outcome from the path (cg) against the buildings."""
+    """Fly one variant of a mission; the outcome from the path (cg) against the buildings.
+
+    Parameters
+    ----------
+    m : Mission
+    variant : str, optional
+        ``'fast'``, ``'slow'``, ``'continuous'``, ``'swept'`` or ``'straight'`` (the mission's
+        schedules).
+    inertia_rates : bool, optional
+        Keep the I_dot w term of the moment equation.
+    model : {'nonlinear', 'lpv'}, optional
+        The 6-DOF flight, or the thesis's linear-parameter-varying form
+        (:mod:`flightdyn.morphing.lpv`).
+    des : Design, optional
+        A :func:`design` made already.
+    output_rate : float, optional
+        [Hz] of the recorded channels.
+
+    Returns
+    -------
+    MissionResult
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        For another model, or a schedule that starts off the design's nodes.
+
+    Examples
+    --------
+    >>> from flightdyn.morphing.mission import fly, load_mission
+    >>> r = fly(load_mission("dive"), "fast")
+    >>> r.outcome.outcome, round(r.outcome.miss_distance, 2)
+    ('hit-window', 0.22)
+    """
     import time
     from dataclasses import replace as dc_replace
     if model not in ("nonlinear", "lpv"):
