@@ -1,29 +1,15 @@
-"""The morphing MAV's mission controllers (docs/missions.md), designed on the package's own
-linear models and flown as compiled :class:`flightdyn.controllers.LinearSystem` blocks.
+"""The morphing MAV's mission controllers, designed on the package's own linear models and
+flown as compiled :class:`flightdyn.controllers.LinearSystem` blocks.
 
 D. T. Grant, *Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis,
-University of Florida, 2009, sec. 3.4.4-3.4.5 (Figs. 3-30, 3-31, 3-39, 3-40) gives the structure
-and none of the numbers:
-
-* **Dive (altitude change), Fig. 3-30.**  Inner loop: a linear-quadratic pitch-rate tracker with
-  integral action, designed on the short-period model (states w, q; input elevator): feedback
-  ``K``, an integrator of the pitch-rate error and a feedforward ``k`` of the command.  Outer
-  loop: the altitude error through a first-order filter ``F`` is a pitch command, whose
-  derivative is the pitch-rate command, plus a pitch term ``Z`` (here: the pitch error fed
-  into the rate command, q_c = d(theta_c)/dt + Z (theta_c - theta)).  Two gain sets, one
-  designed at the nominal and one at the swept configuration, switched with the
-  configuration; the trim values (w, theta, elevator) follow the configuration (Fig. 3-31,
-  the thesis's trim logic).
-* **Turn, Fig. 3-39.**  The trimmed banked-turn controls of each configuration (Fig. 3-40's
-  aileron and rudder trims) and one proportional gain from the bank-angle error to the aileron
-  that stabilises the slow spiral-like pole.  The elevator trim follows the bank angle
-  actually flown rather than the configuration: the nonlinear airplane given the banked turn's
-  elevator trim before it has rolled into the bank zooms (13 m up, 5 m/s lost in the fast
-  case, then a phugoid dive); the thesis's linear perturbation model does not see this.
-
-Every configuration node is trimmed on the thesis's constant 2 N; the gains come from
+University of Florida, 2009, sec. 3.4.4-3.4.5 (Figs. 3-30, 3-31, 3-39, 3-40) gives the
+structure and none of the numbers: the dive's altitude loop around a linear-quadratic
+pitch-rate tracker with integral action (:func:`design_altitude`), and the turn's regulator
+about the scheduled banked-turn trims (:func:`design_turn`).  Every configuration node is
+trimmed on the thesis's constant 2 N; the gains come from
 :func:`flightdyn.analysis.control_design.lqr` (python-control) on
-:func:`flightdyn.analysis.linearize.linearize` of those trims.
+:func:`flightdyn.analysis.linearize.linearize` of those trims.  The designs and their
+numbers are in docs/missions.md, "The controllers".
 """
 from __future__ import annotations
 
@@ -52,7 +38,16 @@ SPIRAL_TARGET = -2.0
 
 @dataclass(frozen=True)
 class Node:
-    """One configuration of the family (d [rad]), its 2 N trim and linear model."""
+    """One configuration of the family, its 2 N trim and linear model.
+
+    Parameters
+    ----------
+    d : float
+        The family variable [rad].
+    trim : flightdyn.analysis.trim.TrimResult
+    ss : flightdyn.analysis.linearize.StateSpace
+        With the position states.
+    """
 
     d: float
     trim: object
@@ -60,8 +55,30 @@ class Node:
 
 
 def node_trim(ac, d: float, *, altitude: float, thrust: float, bank: float = 0.0):
-    """The constant-thrust trim (front side) of the family aircraft ``ac`` at d, level or in a
-    steady banked turn."""
+    """The constant-thrust trim (front side) of a family aircraft, level or in a steady banked turn.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        A family aircraft (configuration variable ``d``).
+    d : float
+        [rad].
+    altitude : float
+        [m].
+    thrust : float
+        [N].
+    bank : float, optional
+        [rad].
+
+    Returns
+    -------
+    flightdyn.analysis.trim.TrimResult
+
+    Raises
+    ------
+    flightdyn.errors.TrimError
+        If there is no trim between 12 and 40 m/s.
+    """
     from ..analysis.trim import trim_constant_thrust
     from ..errors import TrimError
     res = trim_constant_thrust(ac, altitude, thrust=thrust, config={"d": float(d)}, bank=float(bank),
@@ -73,7 +90,24 @@ def node_trim(ac, d: float, *, altitude: float, thrust: float, bank: float = 0.0
 
 
 def nodes(ac, values: Sequence[float], *, altitude: float, thrust: float, bank_of=None) -> list[Node]:
-    """Trim and linearise at each d of ``values`` (bank ``bank_of(d)`` [rad], default level)."""
+    """Trim and linearise a family aircraft at each of its configuration nodes.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+    values : sequence of float
+        The nodes d [rad].
+    altitude : float
+        [m].
+    thrust : float
+        [N].
+    bank_of : callable, optional
+        ``bank_of(d)`` [rad]; level by default.
+
+    Returns
+    -------
+    list of Node
+    """
     from ..analysis.linearize import linearize
     out = []
     for d in values:
@@ -85,7 +119,25 @@ def nodes(ac, values: Sequence[float], *, altitude: float, thrust: float, bank_o
 # ------------------------------------------------------------------------------ dive
 @dataclass(frozen=True)
 class TrackerGains:
-    """One gain set of the pitch-rate tracker: elevator = -Kw dw - Kq dq - Ki xi + k q_c."""
+    """One gain set of the pitch-rate tracker: elevator = -Kw dw - Kq dq - Ki xi + k q_c.
+
+    Parameters
+    ----------
+    d : float
+        The configuration it was designed at [rad].
+    speed : float
+        Its 2 N trim speed [m/s].
+    Kw : float
+        [rad per m/s].
+    Kq : float
+        [rad per rad/s].
+    Ki : float
+        [rad per rad] (the integral of q_c - q).
+    k : float
+        The feedforward [rad per rad/s of command].
+    eigenvalues : ndarray
+        Of the short-period tracker's closed loop (w, q, xi).
+    """
 
     d: float                 # the configuration it was designed at [rad]
     speed: float             # its 2 N trim speed [m/s]
@@ -96,6 +148,7 @@ class TrackerGains:
     eigenvalues: np.ndarray  # short-period tracker closed loop (w, q, xi)
 
     def to_dict(self) -> dict:
+        """The gains as JSON writes them (the configuration in degrees)."""
         return {"config_deg": math.degrees(self.d), "speed": self.speed, "Kw": self.Kw, "Kq": self.Kq,
                 "Ki": self.Ki, "k": self.k,
                 "eigenvalues": [[float(z.real), float(z.imag)] for z in self.eigenvalues]}
@@ -109,7 +162,18 @@ def tracker(node: Node, limits=None) -> TrackerGains:
     Bryson's rule from ``limits`` (:data:`TRACKER_LIMITS`).  The feedforward makes the
     short-period loop without the integrator follow a constant command exactly:
     k = -1 / (c (A - b K_x)^-1 b), c selecting q (Franklin, Powell and Emami-Naeini, *Feedback
-    Control of Dynamic Systems*, sec. 7.9, the reference input gain)."""
+    Control of Dynamic Systems*, sec. 7.9, the reference input gain).
+
+    Parameters
+    ----------
+    node : Node
+    limits : dict, optional
+        Limits that replace those of :data:`TRACKER_LIMITS`.
+
+    Returns
+    -------
+    TrackerGains
+    """
     from ..analysis.control_design import bryson, lqr
     lim = dict(TRACKER_LIMITS, **(limits or {}))
     w = bryson(lim)
@@ -125,13 +189,35 @@ def tracker(node: Node, limits=None) -> TrackerGains:
 
 @dataclass(frozen=True)
 class AltitudeController:
-    """The altitude controller over the configuration nodes (Fig. 3-30 of the thesis): the
-    dive's, and in the turn the pitch channel that holds the altitude.
+    """The altitude controller over the configuration nodes (Fig. 3-30 of the thesis).
 
-    ``gains``: the nominal and the swept :class:`TrackerGains`; a node with d below ``switch``
-    flies the nominal set, the others the swept one.  ``k_filter`` [rad/m] and ``tau`` [s]: the
-    filter F = k_filter / (tau s + 1) from the altitude error to the pitch command; ``Z`` [1/s]:
-    the pitch term."""
+    The dive's, and in the turn the pitch channel that holds the altitude.  Inner loop: the
+    pitch-rate tracker (:func:`tracker`).  Outer loop: the altitude error through the filter
+    F = k_filter / (tau s + 1) is a pitch command, whose derivative is the pitch-rate command,
+    plus the pitch term, q_c = d(theta_c)/dt + Z (theta_c - theta).  Two gain sets, switched
+    with the configuration; the trim values (w, theta, elevator) follow the configuration
+    (Fig. 3-31, the thesis's trim logic).
+
+    Parameters
+    ----------
+    nodes : tuple of Node
+    nominal, swept : TrackerGains
+        A node with d below ``switch`` flies the nominal set, the others the swept one.
+    switch : float
+        [rad].
+    k_filter : float
+        [rad/m].
+    tau : float
+        [s].
+    Z : float
+        The pitch term [1/s].
+    altitude_command : float
+        [m].
+    start : flightdyn.analysis.trim.TrimResult, optional
+        The trim the flight starts from (its controls are the base).
+    eigenvalues : dict, optional
+        Per node d [deg]: the closed-loop eigenvalues.
+    """
 
     nodes: tuple[Node, ...]
     nominal: TrackerGains
@@ -145,11 +231,22 @@ class AltitudeController:
     eigenvalues: dict = field(default_factory=dict)   # per node d [deg]: closed-loop eigenvalues
 
     def gains_at(self, d: float) -> TrackerGains:
+        """The gain set flown at the configuration ``d`` [rad]."""
         return self.swept if d >= self.switch - 1e-12 else self.nominal
 
     def system(self, node: Node) -> tuple:
-        """(A, B, C, D, y_ref, u_bias) of the controller at ``node``: states (theta_c, xi),
-        inputs (altitude, w, q, theta), output elevator."""
+        """The controller at a node as a linear system.
+
+        Parameters
+        ----------
+        node : Node
+
+        Returns
+        -------
+        tuple
+            ``(A, B, C, D, y_ref, u_bias)``: states (theta_c, xi), inputs (altitude, w, q,
+            theta), output elevator.
+        """
         g = self.gains_at(node.d)
         kF, tau, Z = self.k_filter, self.tau, self.Z
         A = np.array([[-1.0 / tau, 0.0], [-1.0 / tau + Z, 0.0]])
@@ -163,7 +260,12 @@ class AltitudeController:
         return A, B, C, D, y_ref, bias
 
     def block(self):
-        """The controller as one compiled block, switched over the configuration variable d."""
+        """The controller as one compiled block, switched over the configuration variable d.
+
+        Returns
+        -------
+        flightdyn.controllers.LinearSystem
+        """
         from ..controllers import LinearSystem
         return LinearSystem.scheduled("d", [n.d for n in self.nodes], [self.system(n) for n in self.nodes],
                                       inputs=("altitude", "w", "q", "theta"), controls=("elevator",),
@@ -171,6 +273,7 @@ class AltitudeController:
                                       name="altitude")
 
     def to_dict(self) -> dict:
+        """The controller as JSON writes it: the gain sets, the switch, the filter and the closed loops."""
         return {"nominal": self.nominal.to_dict(), "swept": self.swept.to_dict(),
                 "switch_deg": math.degrees(self.switch), "filter_gain": self.k_filter, "filter_tau": self.tau,
                 "Z": self.Z, "altitude_command": self.altitude_command,
@@ -178,8 +281,24 @@ class AltitudeController:
 
 
 def closed_loop(node: Node, system, inputs: Sequence[str], controls: Sequence[str], states: Sequence[str]):
-    """Eigenvalues of the node's linear model (``states``) with the controller ``system``
-    (A, B, C, D, y_ref, u_bias) closed around it (inputs taken from the states)."""
+    """The eigenvalues of a node's linear model with a controller closed around it.
+
+    Parameters
+    ----------
+    node : Node
+    system : tuple
+        ``(A, B, C, D, y_ref, u_bias)`` of the controller.
+    inputs : sequence of str
+        Its inputs, taken from the states.
+    controls : sequence of str
+        Its outputs.
+    states : sequence of str
+        The model's states kept.
+
+    Returns
+    -------
+    ndarray
+    """
     sub = node.ss.subsystem(list(states), list(controls))
     Ac, Bc, Cc, Dc = (np.atleast_2d(np.asarray(m, float)) for m in system[:4])
     n, nc = len(states), Ac.shape[0] if np.asarray(system[0]).size else 0
@@ -197,9 +316,42 @@ def closed_loop(node: Node, system, inputs: Sequence[str], controls: Sequence[st
 def design_altitude(ac, node_values: Sequence[float], *, altitude: float, altitude_command: float, thrust: float,
                     nominal: float, swept: float, switch: float | None = None, start=None,
                     bank_of=None) -> AltitudeController:
-    """Trim every node (level, or banked ``bank_of(d)``), design the nominal and swept
-    trackers, the outer loop, and check that every node's closed loop (longitudinal states) is
-    stable."""
+    """Design the altitude controller of a family aircraft.
+
+    Trim every node, design the nominal and swept trackers and the outer loop (natural
+    frequency :data:`OUTER_FREQUENCY`, damping :data:`OUTER_DAMPING` with an ideal inner
+    loop), and check that every node's closed loop (longitudinal states) is stable.
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        A family aircraft.
+    node_values : sequence of float
+        The nodes d [rad].
+    altitude : float
+        The trims' altitude [m].
+    altitude_command : float
+        [m].
+    thrust : float
+        [N].
+    nominal, swept : float
+        The nodes the two gain sets are designed at [rad].
+    switch : float, optional
+        Where the gain sets switch [rad]; half-way by default.
+    start : flightdyn.analysis.trim.TrimResult, optional
+        The flight's start.
+    bank_of : callable, optional
+        ``bank_of(d)`` [rad]: banked trims (the turn's pitch channel).
+
+    Returns
+    -------
+    AltitudeController
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        If a node's closed loop is not stable.
+    """
     values = sorted(set(float(v) for v in list(node_values) + [nominal, swept]))
     ns = nodes(ac, values, altitude=altitude, thrust=thrust, bank_of=bank_of)
     by_d = {n.d: n for n in ns}
@@ -246,7 +398,18 @@ class TurnController:
     turn's yaw-rate roll, which is not there yet) and reaches the ground within 5 s, with the
     proportional bank feedback alone as with the spiral gain.  A full-state regulator about the
     same trims flies the transition; :attr:`spiral` keeps the thesis's measure, the open-loop
-    spiral-like pole of each node and its value in closed loop."""
+    spiral-like pole of each node and its value in closed loop.
+
+    Parameters
+    ----------
+    nodes : tuple of Node
+    gains : tuple of ndarray
+        K at each node.
+    spiral : dict
+        Per node d [deg]: (open-loop, closed-loop) spiral-like pole [1/s].
+    start : flightdyn.analysis.trim.TrimResult, optional
+        The trim the flight starts from.
+    """
 
     nodes: tuple[Node, ...]
     gains: tuple[np.ndarray, ...]
@@ -254,6 +417,7 @@ class TurnController:
     start: object = None
 
     def system(self, j: int) -> tuple:
+        """The regulator at node ``j`` as ``(A, B, C, D, y_ref, u_bias)`` (no states, D = -K)."""
         node, K = self.nodes[j], self.gains[j]
         base = self.start.controls if self.start is not None else node.trim.controls
         x0 = node.trim.state
@@ -265,14 +429,17 @@ class TurnController:
                 [float(ref[s]) for s in TURN_STATES], bias)
 
     def block(self):
+        """The regulator as one compiled block, switched over d (:class:`flightdyn.controllers.LinearSystem`)."""
         from ..controllers import LinearSystem
         return LinearSystem.scheduled("d", [n.d for n in self.nodes], [self.system(j) for j in range(len(self.nodes))],
                                       inputs=TURN_STATES, controls=TURN_CONTROLS, interpolation="step", name="turn")
 
     def blocks(self) -> tuple:
+        """The controller blocks the turn flies."""
         return (self.block(),)
 
     def to_dict(self) -> dict:
+        """The regulator as JSON writes it: states, controls, nodes, banks, gains, spiral poles."""
         return {"states": list(TURN_STATES), "controls": list(TURN_CONTROLS),
                 "nodes_deg": [math.degrees(n.d) for n in self.nodes],
                 "bank_deg": [math.degrees(n.trim.phi) for n in self.nodes],
@@ -281,8 +448,28 @@ class TurnController:
 
 
 def spiral_pole(A: np.ndarray, states: Sequence[str]) -> float:
-    """The spiral-like pole of a linear model: the real eigenvalue whose unit mode shape has
-    the largest bank-angle share (a neutral integrator, |lambda| < 1e-4, excluded)."""
+    """The spiral-like pole of a linear model.
+
+    Parameters
+    ----------
+    A : ndarray
+        The state matrix.
+    states : sequence of str
+        Its states (with ``phi``).
+
+    Returns
+    -------
+    float
+        The real eigenvalue whose unit mode shape has the largest bank-angle share (a neutral
+        integrator, |lambda| < 1e-4, excluded) [1/s]; NaN if there is none.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from flightdyn.morphing.control import spiral_pole
+    >>> spiral_pole(np.array([[-5.0, 0.0], [1.0, -0.02]]), ["p", "phi"])
+    -0.02
+    """
     i_phi = list(states).index("phi")
     lam, vec = np.linalg.eig(A)
     best, share = float("nan"), -1.0
@@ -297,8 +484,38 @@ def spiral_pole(A: np.ndarray, states: Sequence[str]) -> float:
 
 def design_turn(ac, node_values: Sequence[float], *, altitude: float, thrust: float, bank_of, start=None,
                 limits=None) -> TurnController:
-    """Trim every node in its banked turn and design its regulator (LQR, Bryson's rule from
-    :data:`TURN_LIMITS`); every node's closed loop is checked stable."""
+    """Design the turn's regulator of a family aircraft.
+
+    Trim every node in its banked turn and design its regulator (LQR, Bryson's rule from
+    :data:`TURN_LIMITS`).
+
+    Parameters
+    ----------
+    ac : flightdyn.aircraft.Aircraft
+        A family aircraft.
+    node_values : sequence of float
+        The nodes d [rad].
+    altitude : float
+        [m].
+    thrust : float
+        [N].
+    bank_of : callable
+        ``bank_of(d)`` [rad].
+    start : flightdyn.analysis.trim.TrimResult, optional
+        The flight's start.
+    limits : dict, optional
+        Limits that replace those of :data:`TURN_LIMITS`.
+
+    Returns
+    -------
+    TurnController
+
+    Raises
+    ------
+    flightdyn.errors.InputError
+        If a node's closed loop is not stable (:func:`flightdyn.analysis.control_design.lqr`
+        refuses it).
+    """
     from ..analysis.control_design import bryson, lqr
     w = bryson(dict(TURN_LIMITS, **(limits or {})))
     values = sorted(set(float(v) for v in node_values))
