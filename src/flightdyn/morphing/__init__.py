@@ -3,31 +3,25 @@ Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida
 geometry, mass model and vortex-lattice aerodynamics at any sweep set, and the vehicle as an
 aircraft over its configuration space (docs/morphing.md).
 
-Usage::
-
-    from flightdyn.morphing import vehicle, planform, lattice_geometry, write_avl, mass_model
-    import math
-    mu = [0.0, 0.0, math.radians(15), math.radians(15)]   # mu1..mu4 [rad], + swept back
-    p = planform(vehicle(), mu)           # joints, pieces, outline; p.span, p.chord, p.area (SI)
-    geom = lattice_geometry(mu)           # flightdyn.aero.vlm.Geometry for VortexLattice
-    write_avl(mu, "mav.avl")              # the same configuration as an AVL file
-    m = mass_model()                      # flightdyn.mass.ConfigurationMass (mu1..mu4)
-    s = m.state(0.0, dict(zip(CONFIG_NAMES, mu)), {"mu3": 0.2})    # mass, cg, I, I_dot
-
 The vehicle itself is the bundled file ``morphing-mav`` (``examples/morphing_mav.yaml``);
 :func:`load_vehicle` reads a variant (heavier wings, another joint layout) from a copy.
-Command line: ``flightdyn geometry morphing-mav --config 0,0,15,15`` and
-``flightdyn mass morphing-mav --config 0,0,15,15 --rates 0,0,20,20``.
+Command line: ``flightdyn geometry morphing-mav --config 0,0,15,15``,
+``flightdyn mass morphing-mav --config 0,0,15,15 --rates 0,0,20,20`` and
+``flightdyn trim morphing-mav --speed 22 --altitude 50 --config 0,0,15,15``.
 
-As an aircraft (:mod:`flightdyn.morphing.aircraft`; tabulated lattice aerodynamics,
-:mod:`flightdyn.morphing.aero`)::
-
-    ac = build_aircraft()                 # mu1..mu4, table at 15 deg (cached on disk); or family="dive"
-    tr, ss, ma = thesis_modes(ac)         # 0/0/15/15 trimmed on 2 N, Nelson's states, the modes
-    # flightdyn trim morphing-mav --speed 22 --altitude 50 --config 0,0,15,15
-
+Examples
+--------
+>>> import math
+>>> from flightdyn.morphing import (CONFIG_NAMES, build_aircraft, lattice_geometry, mass_model, planform,
+...                                 reference, thesis_modes, vehicle)
+>>> mu = [0.0, 0.0, math.radians(15), math.radians(15)]   # mu1..mu4 [rad], + swept back
+>>> p = planform(vehicle(), mu)           # joints, pieces, outline; p.span, p.chord, p.area (SI)
+>>> geom = lattice_geometry(mu)           # flightdyn.aero.vlm.Geometry for VortexLattice
+>>> s = mass_model().state(0.0, dict(zip(CONFIG_NAMES, mu)), {"mu3": 0.2})    # mass, cg, I, I_dot
 >>> round(reference(vehicle(), [0, 0, 0, 0])["span"], 3)
 0.804
+>>> ac = build_aircraft()                 # mu1..mu4, table at 15 deg (cached on disk); or family="dive"
+>>> tr, ss, ma = thesis_modes(ac)         # 0/0/15/15 trimmed on 2 N, Nelson's states, the modes
 """
 from __future__ import annotations
 

@@ -3,25 +3,10 @@ switched as the wings step, with its trim-continuity update.
 
 D. T. Grant, *Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis,
 University of Florida, 2009, sec. 3.4.4 (Fig. 3-31): each configuration j has its trim
-(x0_j, u0_j) and its perturbation model dx_dot = A_j dx + B_j du; when the configuration
-switches from j to k between t and t + dt the perturbation is re-referenced,
-
-    dx(t + dt) = x0_j + dx(t) - x0_k,
-
-so that the total state x = x0 + dx is continuous.  Here the total state is integrated
-directly: x_dot = A_j (x - x0_j) + B_j (u - u0_j), which is the same law.
-
-* **States**: the linear model's u, w, q, theta, altitude, v, p, r, phi (body axes, the
-  package's :func:`flightdyn.analysis.linearize.linearize` at each node's 2 N trim); heading
-  and position follow from the total state by the exact navigation equations (the trims of a
-  turn move in heading and position, so their perturbations are not small).
-* **Inertia rates**: the I_dot w term of the moment equation (eqs. 2-35 to 2-41) on the
-  total body rates, -I^-1 (dI/dd d_dot) w, with I and dI/dd from the mass model at the
-  configuration flown; ``inertia_rates=False`` leaves it out.
-* **Controls**: the same controller (:class:`flightdyn.controllers.LinearSystem` matrices at
-  the node) as the nonlinear flight, clipped at the control limits.
-* **Integration**: RK4 at the mission's step, the node held over a step (the configuration
-  switches between steps, as the thesis's steps are instantaneous).
+(x0_j, u0_j) and its perturbation model, and a switch from j to k re-references the
+perturbation so that the total state is continuous; :func:`fly_lpv` integrates the total
+state, x_dot = A_j (x - x0_j) + B_j (u - u0_j), the same law (docs/missions.md, "The
+flight").
 """
 from __future__ import annotations
 
@@ -54,9 +39,47 @@ def _at(times, vals, t):
 
 
 def fly_lpv(des, ctl, m, x_start, start, profile, *, inertia_rates: bool = True, output_rate: float = 100.0):
-    """Fly the mission ``m`` on the node models of the controller ``ctl`` (its nodes carry the
-    trims and linear models) along the configuration ``profile`` (knot times [s], d [rad]);
-    returns (t, channels, units) like the nonlinear history."""
+    """Fly a mission on the node models of its controller (the LPV form).
+
+    * States: the linear model's u, w, q, theta, altitude, v, p, r, phi (body axes, the
+      package's :func:`flightdyn.analysis.linearize.linearize` at each node's 2 N trim);
+      heading and position follow from the total state by the exact navigation equations
+      (the trims of a turn move in heading and position, so their perturbations are not
+      small).
+    * Inertia rates: the I_dot w term of the moment equation (eqs. 2-35 to 2-41) on the total
+      body rates, -I^-1 (dI/dd d_dot) w, with I and dI/dd from the mass model at the
+      configuration flown.
+    * Controls: the same controller (:class:`flightdyn.controllers.LinearSystem` matrices at
+      the node) as the nonlinear flight, clipped at the control limits.
+    * Integration: RK4 at the mission's step, the node held over a step (the configuration
+      switches between steps, as the thesis's steps are instantaneous).
+
+    Parameters
+    ----------
+    des : flightdyn.morphing.mission.Design
+        The family aircraft.
+    ctl : flightdyn.morphing.control.AltitudeController or flightdyn.morphing.control.TurnController
+        The controller; its nodes carry the trims and linear models.
+    m : flightdyn.morphing.mission.Mission
+    x_start : ndarray
+        (13,) the start state.
+    start : flightdyn.analysis.trim.TrimResult
+        The start trim (its controls are the base).
+    profile : tuple of ndarray
+        The configuration: knot times [s], d [rad].
+    inertia_rates : bool, optional
+        Keep the inertia-rate term.
+    output_rate : float, optional
+        [Hz] of the recorded channels.
+
+    Returns
+    -------
+    t : ndarray
+        [s].
+    channels : dict
+        Name -> array (SI), like the nonlinear history.
+    units : dict
+    """
     blocks = ctl.blocks() if hasattr(ctl, "blocks") else (ctl.block(),)
     p_t, p_v = (np.asarray(a, float) for a in profile)
     ac = des.aircraft

@@ -1,4 +1,5 @@
-"""Top view of the morphing MAV at one configuration (PNG, matplotlib Agg)."""
+"""Plots of the morphing MAV: its top view at one configuration, and the paths and time
+histories of its window missions (PNG, matplotlib Agg)."""
 from __future__ import annotations
 
 import math
@@ -11,9 +12,37 @@ from .vehicle import Vehicle
 
 
 def plot_planform(v: Vehicle, p: Planform, path: str | Path, cg=None) -> Path:
-    """Write the planform: the rigid wing sections (grey), the feather fans (green), the
-    lattice outline (blue), spars and joints, fuselage, tail boom and tails, the mean
-    aerodynamic chord and the cg.  Axes: y across, x aft downward (cm)."""
+    """Draw the planform of a configuration (``flightdyn geometry --plot``).
+
+    The rigid wing sections (grey), the feather fans (green), the lattice outline (blue),
+    spars and joints, fuselage, tail boom and tails, the mean aerodynamic chord and the cg.
+    Axes: y across, x aft downward (cm).
+
+    Parameters
+    ----------
+    v : flightdyn.morphing.vehicle.Vehicle
+    p : flightdyn.morphing.planform.Planform
+    path : str or pathlib.Path
+        The PNG file.
+    cg : array_like, optional
+        The cg to mark (AVL axes) [m].
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from flightdyn.morphing import planform, vehicle
+    >>> from flightdyn.morphing.plot import plot_planform
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     out = plot_planform(vehicle(), planform(vehicle(), [0, 0, 0.26, 0.26]), Path(folder) / "mav.png")
+    ...     print(out.name, out.stat().st_size > 0)
+    mav.png True
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -76,9 +105,22 @@ def _box_edges(b):
 
 
 def plot_mission_path(results, path: str | Path) -> Path:
-    """The paths of one or more mission flights in X (north), Y (east) and H (height): a
-    3-D view with the buildings and the window, a top view and a side view (the thesis's
-    Figs. 3-36, 3-37, 3-42 and 3-46 in kind)."""
+    """Draw the paths of one or more mission flights in X (north), Y (east) and H (height).
+
+    A 3-D view with the buildings and the window, a top view and a side view (the thesis's
+    Figs. 3-36, 3-37, 3-42 and 3-46 in kind).
+
+    Parameters
+    ----------
+    results : sequence of flightdyn.morphing.mission.MissionResult
+    path : str or pathlib.Path
+        The PNG file.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -146,7 +188,19 @@ PANELS = {"dive": (("altitude", "H [m]", 1.0), ("theta", "pitch angle [deg]", 18
 
 
 def plot_mission_histories(results, path: str | Path) -> Path:
-    """The time histories of the mission flights, one panel per quantity."""
+    """Draw the time histories of the mission flights, one panel per quantity.
+
+    Parameters
+    ----------
+    results : sequence of flightdyn.morphing.mission.MissionResult
+    path : str or pathlib.Path
+        The PNG file.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
