@@ -32,7 +32,7 @@ plugins:
             merge_init_into_class: true
             show_signature_annotations: false
             separate_signature: true
-            show_if_no_docstring: true
+            show_if_no_docstring: false
 nav:
   - Home: index.md
   - Guide:

@@ -84,8 +84,10 @@ class Limits:
 
     Parameters
     ----------
-    nz_min, nz_max : float, optional
-        The negative and positive limit load factors; unlimited by default.
+    nz_min : float, optional
+        The negative limit load factor; unlimited by default.
+    nz_max : float, optional
+        The positive limit load factor; unlimited by default.
     """
 
     nz_min: float = -np.inf

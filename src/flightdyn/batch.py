@@ -393,9 +393,25 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
         A list of mappings, one per member, each with any of :data:`MEMBER_KEYS`
         (``aircraft``, ``x0``, ``trim``, ``controls``, ``env``, ``controllers``, ``stop``)
         that replace the shared value for that member; or a number of identical members.
-    duration, dt, x0, trim, controls, inputs, env, stop, record_every, output_rate, config, controllers, inertia_rates
-        As :func:`flightdyn.simulation.simulate` takes them; shared by the members (a member's own
-        setting replaces the shared one).
+    duration : float, optional
+        [s]; :data:`flightdyn.simulation.DEFAULT_DURATION` by default.
+    dt : float, optional
+        The RK4 step [s].
+    x0, trim, controls : optional
+        The start, as :func:`flightdyn.simulation.simulate` takes it.
+    inputs : mapping, optional
+        The input signals (shared by every member).
+    env : flightdyn.dynamics.Environment, optional
+    stop : flightdyn.simulation.StopCriteria, optional
+    record_every : int, optional
+    output_rate : float, optional
+        [Hz].
+    config : optional
+        The configuration schedule (shared).
+    controllers : sequence, optional
+    inertia_rates : bool, optional
+        As :func:`flightdyn.simulation.simulate` takes them.  All of these are shared by the
+        members; a member's own setting (:data:`MEMBER_KEYS`) replaces the shared one.
     summary_only : bool, optional
         Keep no histories: the stop reason and time, the final state and the summary
         channels only (the memory of a member is then its packed model and a few hundred

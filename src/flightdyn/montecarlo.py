@@ -1340,7 +1340,12 @@ def run_mission_montecarlo(study: MissionStudy, *, out: str | Path = "out", sche
     Parameters
     ----------
     study : MissionStudy
-    out, scheduler, workers, chunk, retries, progress
+    out : str or pathlib.Path, optional
+    scheduler : str or None, optional
+    workers : int or None, optional
+    chunk : int or None, optional
+    retries : int, optional
+    progress : callable, optional
         As for :func:`run_montecarlo`.
 
     Returns

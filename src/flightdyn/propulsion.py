@@ -188,8 +188,10 @@ class MomentumPropeller:
         Shaft power at full throttle at sea level [W].
     efficiency : float, optional
         eta, the ideal power over the shaft power.
-    position, direction : ndarray, optional
-        The thrust line, as for :class:`ConstantThrust`.
+    position : ndarray, optional
+        (3,) point of the thrust line [m], as for :class:`ConstantThrust`.
+    direction : ndarray, optional
+        (3,) unit vector of the thrust line; +x by default.
     throttle_control : str or None, optional
         This engine's own throttle control (a multi-engine airplane), multiplying ``throttle``.
 

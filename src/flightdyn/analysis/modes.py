@@ -433,7 +433,11 @@ def analyze(aircraft, speed: float, altitude: float, *, velocity: str = "body", 
         Trim airspeed [m/s].
     altitude : float
         Trim altitude [m].
-    velocity, position, heading
+    velocity : {'body', 'angles', 'wind'}, optional
+        As for :func:`~flightdyn.analysis.linearize.linearize`.
+    position : bool, optional
+        As for :func:`~flightdyn.analysis.linearize.linearize`.
+    heading : bool, optional
         As for :func:`~flightdyn.analysis.linearize.linearize`.
     subsystem : {'full', 'longitudinal', 'lateral'}, optional
         The latter two only make sense when the model is decoupled; the full model is

@@ -271,8 +271,10 @@ def config_for(ac, config, *, field: str = "config", file: str = "argument") -> 
         A morphing MAV of :func:`build`.
     config : sequence of 4 float or mapping
         mu1..mu4 [rad].
-    field, file : str, optional
-        Where the angles come from, for the error message.
+    field : str, optional
+        The field of the angles, for the error message.
+    file : str, optional
+        Their file, for the error message.
 
     Returns
     -------

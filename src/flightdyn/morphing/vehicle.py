@@ -362,8 +362,10 @@ def parse_config(values, *, unit: str = "deg", joint_range: float | None = None,
         The unit of plain numbers (degrees, as on the command line).
     joint_range : float, optional
         The largest |mu| [rad]; 30 deg by default.
-    file, field : str, optional
+    file : str, optional
         Where the values come from, for the error message.
+    field : str, optional
+        Their field, for the error message.
 
     Returns
     -------
@@ -429,8 +431,10 @@ def parse_rates(values, *, unit: str = "deg/s", file: str = "argument",
         ``'R1,R2,R3,R4'``, a sequence, or a mapping name -> rate (a missing one is zero).
     unit : str, optional
         The unit of plain numbers (deg/s, as on the command line).
-    file, field : str, optional
+    file : str, optional
         Where the values come from, for the error message.
+    field : str, optional
+        Their field, for the error message.
 
     Returns
     -------

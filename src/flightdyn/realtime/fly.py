@@ -281,8 +281,10 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
         Packets per second to FlightGear [Hz].
     panel : callable, optional
         ``panel(state)``, called at about 5 Hz with what the panel shows.
-    clock, sleep : callable, optional
+    clock : callable, optional
         The wall clock of the pacer (a simulated clock in tests).
+    sleep : callable, optional
+        The pacer's sleep.
     step_hook : callable, optional
         Called after every frame's computation.
     stop_when_stopped : bool, optional
