@@ -4,6 +4,11 @@ site_name: flightdyn
 site_description: Flight dynamics of light airplanes and small morphing UAVs
 docs_dir: docs
 strict: true
+validation:                 # with strict, each of these is an error
+  omitted_files: warn       # a page of docs/ left out of the nav
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
 theme:
   name: readthedocs
   navigation_depth: 3
