@@ -6,8 +6,8 @@ plain numbers out of an ``Aircraft``.
 Sources of the equations (no flightdyn function is called):
 
 * docs/conventions.md (frames, signs, air data, alpha-dot definition, load factors);
-* module docstrings of ``dynamics.py`` (equations of motion, exact alpha-dot),
-  ``aero/derivatives.py`` (the stability-derivative model, stall blend), ``aero/base.py``
+* docs/derivative-model.md (the stability-derivative model, stall blend); module docstrings
+  of ``dynamics.py`` (equations of motion, exact alpha-dot), ``aero/base.py``
   (stability -> body rotation), ``propulsion.py`` (constant thrust, momentum propeller),
   ``mass.py`` (inertia tensor, I_dot term), ``atmosphere.py`` (ISA);
 * Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed., 2016 (SLJ);
@@ -289,7 +289,7 @@ def stall_blend(ac: OracleAircraft, alpha: float) -> float:
 
 def aero_coefficients(ac: OracleAircraft, V, alpha, beta, p, q, r, alpha_dot, controls) -> dict:
     """Body-axis coefficients CX CY CZ Cl Cm Cn about the moment reference point, and the
-    stall blend sigma, of the stability-derivative model (aero/derivatives.py docstring;
+    stall blend sigma, of the stability-derivative model (docs/derivative-model.md;
     Etkin & Reid ch. 5; Stevens, Lewis & Johnson, 3rd ed., sec. 2.3):
 
         CL_lin = CL0 + CLa a + CLad a' c/2V + CLq q c/2V + sum CL_d d
