@@ -852,7 +852,7 @@ def table_model(step: float = math.radians(15.0), v: Vehicle | None = None, *, n
 
     Returns
     -------
-    flightdyn.aero.config_table.ConfigTableModel
+    MorphingTableModel
     """
     v = v or _bundled()
     g = np.asarray(nodes, float) if nodes is not None else grid(step, v.joint_range)
@@ -878,7 +878,7 @@ def family_model(family: str | Sequence[float] = "dive", step: float = math.radi
 
     Returns
     -------
-    flightdyn.aero.config_table.ConfigTableModel
+    MorphingTableModel
     """
     v = v or _bundled()
     gains = family_gains(family)

@@ -47,7 +47,7 @@ def wing_surface(v: Vehicle, p: Planform) -> Surface:
 
     Returns
     -------
-    flightdyn.aero.geometry.Surface
+    flightdyn.aero.vlm.Surface
     """
     W = v.wing
     st = p.stations()
@@ -75,7 +75,7 @@ def tail_surfaces(v: Vehicle) -> tuple[Surface, Surface]:
 
     Returns
     -------
-    tuple of flightdyn.aero.geometry.Surface
+    tuple of flightdyn.aero.vlm.Surface
     """
     H, V = v.htail, v.vtail
     flat = naca4("0000")
@@ -104,7 +104,7 @@ def lattice_geometry(config, v: Vehicle | None = None, xyz_ref=None) -> Geometry
 
     Returns
     -------
-    flightdyn.aero.geometry.Geometry
+    flightdyn.aero.vlm.Geometry
         With Sref, Cref, Bref of that configuration.
 
     Examples
@@ -139,7 +139,7 @@ def avl_text(geom: Geometry, comments: tuple[str, ...] = ()) -> str:
 
     Parameters
     ----------
-    geom : flightdyn.aero.geometry.Geometry
+    geom : flightdyn.aero.vlm.Geometry
     comments : tuple of str, optional
         Comment lines after the title.
 
