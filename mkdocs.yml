@@ -95,7 +95,7 @@ nav:
           - analysis.modes: api/modes.md
           - analysis.control_design: api/control_design.md
           - analysis.identify: api/identify.md
-          - analysis.spin_equilibrium: api/spin_equilibrium.md
+          - analysis.spin: api/spin.md
       - Morphing MAV:
           - morphing: api/morphing.md
           - morphing.vehicle: api/morphing_vehicle.md
