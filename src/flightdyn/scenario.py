@@ -6,7 +6,6 @@ criteria, ``controllers`` and a ``config`` schedule.  :func:`run_scenario` flies
 any keyword of :func:`~flightdyn.simulate` replacing what the file says.
 :func:`flight_setup` is what ``flightdyn simulate`` flies: a scenario, or an aircraft's
 default flight (:func:`default_flight`), with the warnings of loading it.
-
 """
 from __future__ import annotations
 
