@@ -13,6 +13,7 @@
 
 Run: ``python benchmarks/mission.py``.
 """
+
 from __future__ import annotations
 
 import statistics
@@ -35,6 +36,7 @@ def best(f, n):
 def main() -> None:
     from flightdyn.engine import run as R
     from flightdyn.morphing.mission import design, fly, load_mission
+
     orig = R.run_rk4
     kernel: list[float] = []
 
@@ -43,6 +45,7 @@ def main() -> None:
         r = orig(*a, **k)
         kernel.append(time.perf_counter() - t0)
         return r
+
     R.run_rk4 = timed
     rows = []
     for kind in ("dive", "turn"):
@@ -58,21 +61,39 @@ def main() -> None:
             T = float(r.t[-1])
             rows.append((kind, v, T, m.duration, t_fly, t_k, t_lpv, r.outcome.outcome, r2.outcome.outcome))
     print()
-    print("| mission | variant | to the impact [s] | computed [s] | fly() wall | x real time (computed) | "
-          "RK4 run alone | x real time | LPV wall | LPV x | outcome (nonlinear / LPV) |")
+    print(
+        "| mission | variant | to the impact [s] | computed [s] | fly() wall | x real time (computed) | "
+        "RK4 run alone | x real time | LPV wall | LPV x | outcome (nonlinear / LPV) |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for kind, v, T, D, tf, tk, tl, o1, o2 in rows:
-        print(f"| {kind} | {v} | {T:.2f} | {D:.0f} | {tf * 1e3:.1f} ms | {D / tf:,.0f}x | {tk * 1e3:.1f} ms | "
-              f"{D / tk:,.0f}x | {tl:.2f} s | {T / tl:,.0f}x | {o1} / {o2} |")
+        print(
+            f"| {kind} | {v} | {T:.2f} | {D:.0f} | {tf * 1e3:.1f} ms | {D / tf:,.0f}x | {tk * 1e3:.1f} ms | "
+            f"{D / tk:,.0f}x | {tl:.2f} s | {T / tl:,.0f}x | {o1} / {o2} |"
+        )
     with tempfile.TemporaryDirectory() as d:
         walls = []
         for _ in range(2):
             t0 = time.perf_counter()
-            subprocess.run([str(Path(sys.executable).with_name("flightdyn")), "mission", "dive", "--schedule", "fast",
-                            "--json", "--out", d], check=True, capture_output=True)
+            subprocess.run(
+                [
+                    str(Path(sys.executable).with_name("flightdyn")),
+                    "mission",
+                    "dive",
+                    "--schedule",
+                    "fast",
+                    "--json",
+                    "--out",
+                    d,
+                ],
+                check=True,
+                capture_output=True,
+            )
             walls.append(time.perf_counter() - t0)
-    print(f"\nfresh process, flightdyn mission dive --schedule fast --json: best {min(walls):.2f} s "
-          f"(median {statistics.median(walls):.2f} s)")
+    print(
+        f"\nfresh process, flightdyn mission dive --schedule fast --json: best {min(walls):.2f} s "
+        f"(median {statistics.median(walls):.2f} s)"
+    )
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ same geometries, and the whole `flightdyn sweep` map as a user runs it.
 Run: ``python benchmarks/morphing_map.py [--quick]`` (``--quick``: a 5 x 5 grid for the lattice
 comparison).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -26,7 +27,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from vlm_vs_avl import _quiet   # AVL's Fortran output to /dev/null (this folder)
+from vlm_vs_avl import _quiet  # AVL's Fortran output to /dev/null (this folder)
 
 
 def configurations(step_deg: float):
@@ -38,6 +39,7 @@ def configurations(step_deg: float):
 def time_flightdyn(mu) -> float:
     from flightdyn.aero.vlm import VortexLattice
     from flightdyn.morphing import lattice_geometry
+
     t0 = time.perf_counter()
     VortexLattice(lattice_geometry(mu)).solve(alpha=math.radians(2.0))
     return time.perf_counter() - t0
@@ -45,6 +47,7 @@ def time_flightdyn(mu) -> float:
 
 def time_avl(path: Path) -> float:
     import optvl
+
     t0 = time.perf_counter()
     s = optvl.OVLSolver(geo_file=str(path))
     s.set_variable("alpha", 2.0)
@@ -59,15 +62,17 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="a 5 x 5 grid (15 deg steps) for the lattice comparison")
     args = ap.parse_args()
     from flightdyn.morphing import write_avl
+
     configs = configurations(15.0 if args.quick else 5.0)
     tmp = Path(tempfile.mkdtemp(prefix="morph_bench_"))
     files = []
     for k, mu in enumerate(configs):
         files.append(write_avl(mu, tmp / f"c{k}.avl"))
-    time_flightdyn(configs[0])              # warm-up: kernels and BLAS loaded once
+    time_flightdyn(configs[0])  # warm-up: kernels and BLAS loaded once
     fd_t = [time_flightdyn(mu) for mu in configs]
     try:
         import optvl  # noqa: F401
+
         _quiet(time_avl, files[0])
         avl_t = [_quiet(time_avl, f) for f in files]
     except ImportError:
@@ -78,8 +83,19 @@ def main() -> None:
     if avl_t:
         print(f"  AVL optvl  | {sum(avl_t):7.2f} | {1e3 * statistics.median(avl_t):9.1f} | {1e3 * min(avl_t):6.1f}")
         print(f"  ratio flightdyn / AVL (medians): {statistics.median(fd_t) / statistics.median(avl_t):.2f}")
-    cmd = [sys.executable, "-c", "from flightdyn.cli import run; run()", "sweep", "morphing-mav", "--symmetric",
-           "--inboard=-30:30:5", "--outboard=-30:30:5", "--json", "--out", str(tmp / "map")]
+    cmd = [
+        sys.executable,
+        "-c",
+        "from flightdyn.cli import run; run()",
+        "sweep",
+        "morphing-mav",
+        "--symmetric",
+        "--inboard=-30:30:5",
+        "--outboard=-30:30:5",
+        "--json",
+        "--out",
+        str(tmp / "map"),
+    ]
     walls = []
     for _ in range(2):
         t0 = time.perf_counter()
@@ -88,8 +104,10 @@ def main() -> None:
         if r.returncode != 0:
             print("sweep failed:", r.stderr[-500:])
             return
-    print(f"flightdyn sweep 13 x 13 symmetric map, fresh process: best {min(walls):.2f} s, "
-          f"{1e3 * min(walls) / 169:.0f} ms a point (target: under 10 s)")
+    print(
+        f"flightdyn sweep 13 x 13 symmetric map, fresh process: best {min(walls):.2f} s, "
+        f"{1e3 * min(walls) / 169:.0f} ms a point (target: under 10 s)"
+    )
 
 
 if __name__ == "__main__":

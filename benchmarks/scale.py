@@ -19,6 +19,7 @@ how the cost grows from 10 to 100,000 runs.
    and Monte Carlo studies with a trim per run (serial, up to 10,000); a table and a log-log
    plot (``OUT/scale_cost.png``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -48,17 +49,20 @@ def load() -> str:
 def fresh(folder: Path) -> Path:
     """An empty folder (a study's folder holding results would be resumed, not computed)."""
     import shutil
+
     shutil.rmtree(folder, ignore_errors=True)
     return folder
 
 
 def rss() -> float:
     import psutil
+
     return psutil.Process().memory_info().rss
 
 
 def members(ac, n, seed=1):
     from flightdyn.analysis.trim import trim
+
     tr = trim(ac, 55.0, 1000.0)
     rng = np.random.default_rng(seed)
     dq = rng.normal(0.0, 0.02, (n, 3))
@@ -67,9 +71,11 @@ def members(ac, n, seed=1):
 
 def batch_speed(ac, n, duration, threads):
     from flightdyn.batch import simulate_batch
+
     mem, _ = members(ac, n)
-    res = simulate_batch(ac, mem, duration=duration, summary_only=True, threads=threads, check_steps=False,
-                         output_rate=10.0)
+    res = simulate_batch(
+        ac, mem, duration=duration, summary_only=True, threads=threads, check_steps=False, output_rate=10.0
+    )
     steps = float(res.steps.sum())
     return steps / res.seconds, steps / res.kernel_seconds, res
 
@@ -78,6 +84,7 @@ def _warm():
     """On a worker: import flightdyn and load the batch kernel (what its first task would do)."""
     import flightdyn as fd
     from flightdyn.batch import simulate_batch
+
     ac = fd.load_aircraft("navion")
     simulate_batch(ac, 1, duration=0.05, trim={"speed": 55.0}, threads=1)
     return True
@@ -97,8 +104,12 @@ def main():
     ap.add_argument("--no-dask", action="store_true")
     ap.add_argument("--out", default=None)
     ap.add_argument("--only", default="1234", help="the sections to run, e.g. 2 or 14")
-    ap.add_argument("--wait-load", type=float, default=None,
-                    help="wait (up to 10 min) until the 1-minute load average is below this before measuring")
+    ap.add_argument(
+        "--wait-load",
+        type=float,
+        default=None,
+        help="wait (up to 10 min) until the 1-minute load average is below this before measuring",
+    )
     args = ap.parse_args()
     if args.wait_load is not None:
         t0 = time.time()
@@ -111,11 +122,14 @@ def main():
 
     import flightdyn as fd
     from flightdyn.batch import simulate_batch
+
     ac = fd.load_aircraft("navion")
     cores = numba.config.NUMBA_NUM_THREADS
-    simulate_batch(ac, members(ac, 4)[0], duration=0.1)           # compile / load the kernel
-    print(f"flightdyn {fd.__version__}, {cores} cores, numba {numba.__version__} (threading layer "
-          f"{numba.threading_layer()}), load {load()}")
+    simulate_batch(ac, members(ac, 4)[0], duration=0.1)  # compile / load the kernel
+    print(
+        f"flightdyn {fd.__version__}, {cores} cores, numba {numba.__version__} (threading layer "
+        f"{numba.threading_layer()}), load {load()}"
+    )
 
     if "1" in args.only:
         section1(ac, args, cores)
@@ -131,6 +145,7 @@ def section1(ac, args, cores):
     """Batched aircraft-steps/s against JSBSim."""
     import flightdyn as fd
     from sim_speed import jsbsim_c172p
+
     N = 1024 if args.quick else 4096
     rows = []
     jsb_steps = 60000
@@ -143,28 +158,48 @@ def section1(ac, args, cores):
     assert single.compiled
     for th in (1, cores):
         whole, kern, res = batch_speed(ac, N, 10.0, th)
-        rows.append((f"batch of {N} Navions, 10 s, {th} thread{'s' if th > 1 else ''}", f"{whole:,.0f}",
-                     f"{whole / js:.2f}x", f"{kern:,.0f}", f"{kern / js:.2f}x"))
-    rows.append(("one flightdyn.simulate, 60 s (trim, packing, 10 Hz history)", f"{single_rate:,.0f}",
-                 f"{single_rate / js:.2f}x", "-", "-"))
+        rows.append(
+            (
+                f"batch of {N} Navions, 10 s, {th} thread{'s' if th > 1 else ''}",
+                f"{whole:,.0f}",
+                f"{whole / js:.2f}x",
+                f"{kern:,.0f}",
+                f"{kern / js:.2f}x",
+            )
+        )
+    rows.append(
+        (
+            "one flightdyn.simulate, 60 s (trim, packing, 10 Hz history)",
+            f"{single_rate:,.0f}",
+            f"{single_rate / js:.2f}x",
+            "-",
+            "-",
+        )
+    )
     rows.append(("JSBSim c172p from Python (set, run(), read 5), 60,000 steps", f"{js:,.0f}", "1", "-", "-"))
-    table(f"1. aircraft-steps per second (load {load()})",
-          ["case", "steps/s, whole call", "/ JSBSim", "steps/s, kernel", "/ JSBSim"], rows)
+    table(
+        f"1. aircraft-steps per second (load {load()})",
+        ["case", "steps/s, whole call", "/ JSBSim", "steps/s, kernel", "/ JSBSim"],
+        rows,
+    )
 
 
 def section2(args, out, cores):
     """Dask against serial on a 1,000-run Monte Carlo."""
     import numba
     from flightdyn.montecarlo import prepare_study, run_montecarlo
+
     d = out / "disp.yaml"
     d.write_text(DISP)
     runs = 200 if args.quick else 1000
     study = prepare_study("navion", d, scenario="navion-scenario", runs=runs, seed=1)
     rows = []
     times = {}
-    for name, sched, th in (("serial, kernel on 1 thread", "serial", 1),
-                            (f"serial, kernel on {cores} threads", "serial", cores),
-                            ("Dask LocalCluster, 2 workers x 1 thread (start included)", "local", None)):
+    for name, sched, th in (
+        ("serial, kernel on 1 thread", "serial", 1),
+        (f"serial, kernel on {cores} threads", "serial", cores),
+        ("Dask LocalCluster, 2 workers x 1 thread (start included)", "local", None),
+    ):
         folder = fresh(out / f"mc-{sched}-{th}")
         old = numba.get_num_threads()
         if th:
@@ -177,8 +212,8 @@ def section2(args, out, cores):
     # a cluster that is up already (a team's cluster, --scheduler tcp://...): started and its
     # workers warmed (flightdyn imported, the kernel loaded) before the clock starts
     from distributed import Client, LocalCluster
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=40)
+
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40)
     client = Client(cluster)
     client.run(_warm)
     name = "Dask, a running 2-worker cluster (--scheduler ADDRESS), warmed"
@@ -190,13 +225,17 @@ def section2(args, out, cores):
     cluster.close()
     ref = times["serial, kernel on 1 thread"]
     rows = [(*r, f"{ref / times[r[0]]:.2f}x") for r in rows]
-    table(f"2. {runs}-run Monte Carlo, navion-scenario 40 s (load {load()})",
-          ["how", "wall time", "runs/s", "chunks", "speed-up over serial, 1 thread"], rows)
+    table(
+        f"2. {runs}-run Monte Carlo, navion-scenario 40 s (load {load()})",
+        ["how", "wall time", "runs/s", "chunks", "speed-up over serial, 1 thread"],
+        rows,
+    )
 
 
 def section3(ac, args):
     """Memory per batched aircraft."""
     from flightdyn.batch import simulate_batch
+
     n_mem = 5000 if args.quick else 20000
     mem, _ = members(ac, n_mem, seed=3)
     base = rss()
@@ -204,19 +243,24 @@ def section3(ac, args):
     grown = rss() - base
     per_rss = grown / n_mem
     per_arr = res.bytes_per_member
-    members_bytes = sum(m["x0"].nbytes + 200 for m in mem) / n_mem       # the caller's member settings
+    members_bytes = sum(m["x0"].nbytes + 200 for m in mem) / n_mem  # the caller's member settings
     per = max(per_rss, per_arr) + members_bytes
-    table(f"3. memory per batched aircraft, summaries only ({n_mem} members)",
-          ["quantity", "bytes per aircraft"],
-          [("stacked model slots + results (BatchResult.bytes_per_member)", f"{per_arr:,.0f}"),
-           ("resident set grown by the batch call", f"{per_rss:,.0f}"),
-           ("the caller's member settings (x0 array + dict)", f"{members_bytes:,.0f}"),
-           ("largest N in 4 GB (4e9 / the larger + the settings)", f"{4e9 / per:,.0f}")])
+    table(
+        f"3. memory per batched aircraft, summaries only ({n_mem} members)",
+        ["quantity", "bytes per aircraft"],
+        [
+            ("stacked model slots + results (BatchResult.bytes_per_member)", f"{per_arr:,.0f}"),
+            ("resident set grown by the batch call", f"{per_rss:,.0f}"),
+            ("the caller's member settings (x0 array + dict)", f"{members_bytes:,.0f}"),
+            ("largest N in 4 GB (4e9 / the larger + the settings)", f"{4e9 / per:,.0f}"),
+        ],
+    )
 
 
 def section4(ac, args, out):
     """Cost from 10 to 100,000 runs."""
     from flightdyn.batch import simulate_batch
+
     sizes = [10, 100, 1000, 10000] + ([] if args.quick else [100000])
     rows = []
     eng = []
@@ -224,10 +268,18 @@ def section4(ac, args, out):
         mem, _ = members(ac, n, seed=5)
         res = simulate_batch(ac, mem, duration=2.0, summary_only=True, check_steps=False)
         eng.append(res.seconds)
-        rows.append((f"{n:,}", "batch, 2 s from a state", f"{res.seconds:.3f} s", f"{1e3 * res.seconds / n:.3f} ms",
-                     f"{res.kernel_seconds / res.seconds:.0%}"))
+        rows.append(
+            (
+                f"{n:,}",
+                "batch, 2 s from a state",
+                f"{res.seconds:.3f} s",
+                f"{1e3 * res.seconds / n:.3f} ms",
+                f"{res.kernel_seconds / res.seconds:.0%}",
+            )
+        )
     mc = []
     from flightdyn.montecarlo import prepare_study, run_montecarlo
+
     d = out / "disp.yaml"
     d.write_text(DISP)
     mc_sizes = [10, 100, 1000] + ([] if args.quick else [10000])
@@ -238,11 +290,16 @@ def section4(ac, args, out):
         w = time.perf_counter() - t0
         mc.append(w)
         rows.append((f"{n:,}", "Monte Carlo, 2 s, trim per run, serial", f"{w:.3f} s", f"{1e3 * w / n:.3f} ms", "-"))
-    table(f"4. cost against the number of runs (load {load()})",
-          ["runs", "what", "wall time", "per run", "in the kernel"], rows)
+    table(
+        f"4. cost against the number of runs (load {load()})",
+        ["runs", "what", "wall time", "per run", "in the kernel"],
+        rows,
+    )
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(6, 4.2))
     ax.loglog(sizes, eng, "o-", label="batch of 2 s flights from states (engine)")
     ax.loglog(mc_sizes, mc, "s-", label="Monte Carlo, trim per run, serial")

@@ -36,6 +36,7 @@ load average of the machine (``os.getloadavg()``) when it was measured:
 ``--wait-load L`` waits (up to 10 min) until the 1-minute load average is below L before
 measuring.  Skips JSBSim with a note when it is not installed.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -79,6 +80,7 @@ def wait_for_load(limit: float, max_wait: float = 600.0) -> None:
 
 # --------------------------------------------------------------------------- cases
 
+
 def doublet():
     return Doublet(5.0, 1.0, float(np.radians(2.0)))
 
@@ -90,20 +92,42 @@ def scenario_run(name: str) -> tuple:
     ac = load_aircraft(sc.aircraft)
     g = sc.wind.gust
     kw: dict = {
-        "env": Environment(wind_ned=(sc.wind.north, sc.wind.east, sc.wind.down),
-                           gust=OneMinusCosineGust(g.amplitude, g.start, g.duration, g.direction) if g else None),
-        "stop": StopCriteria(altitude_min=sc.stop.altitude_min, altitude_max=sc.stop.altitude_max,
-                             nz_min=sc.stop.nz_min, nz_max=sc.stop.nz_max, speed_max=sc.stop.speed_max,
-                             rate_max=sc.stop.rate_max),
-        "inputs": {n: signal_from_spec(s, control=n, file=file, throttle=ac.controls[n].unit == "1")
-                   for n, s in sc.inputs.items()},
+        "env": Environment(
+            wind_ned=(sc.wind.north, sc.wind.east, sc.wind.down),
+            gust=OneMinusCosineGust(g.amplitude, g.start, g.duration, g.direction) if g else None,
+        ),
+        "stop": StopCriteria(
+            altitude_min=sc.stop.altitude_min,
+            altitude_max=sc.stop.altitude_max,
+            nz_min=sc.stop.nz_min,
+            nz_max=sc.stop.nz_max,
+            speed_max=sc.stop.speed_max,
+            rate_max=sc.stop.rate_max,
+        ),
+        "inputs": {
+            n: signal_from_spec(s, control=n, file=file, throttle=ac.controls[n].unit == "1")
+            for n, s in sc.inputs.items()
+        },
     }
     if sc.initial.state is not None:
         s = sc.initial.state
-        kw["x0"] = initial_state(north=s.north, east=s.east, altitude=s.altitude, u=s.u, v=s.v, w=s.w,
-                                 p=s.p, q=s.q, r=s.r, phi=s.phi, theta=s.theta, psi=s.psi)
-        kw["controls"] = {k: to_si(v, "dimensionless" if ac.controls[k].unit == "1" else "angle")
-                          for k, v in s.controls.items()}
+        kw["x0"] = initial_state(
+            north=s.north,
+            east=s.east,
+            altitude=s.altitude,
+            u=s.u,
+            v=s.v,
+            w=s.w,
+            p=s.p,
+            q=s.q,
+            r=s.r,
+            phi=s.phi,
+            theta=s.theta,
+            psi=s.psi,
+        )
+        kw["controls"] = {
+            k: to_si(v, "dimensionless" if ac.controls[k].unit == "1" else "angle") for k, v in s.controls.items()
+        }
     else:
         tr = sc.initial.trim
         kw["trim"] = {"speed": tr.speed, "altitude": tr.altitude, "heading": tr.heading}
@@ -121,11 +145,17 @@ def prescribed_navion(table: bool = False):
     I0, w = m.inertia.copy(), 2 * np.pi / 20.0
     if table:
         ts = np.arange(0.0, 600.0 + 1e-9, 0.1)
-        mass = PrescribedInertia.from_table(m.mass, m.cg, ts, I0[None] * (1.0 + 0.1 * np.sin(w * ts))[:, None, None],
-                                            I0[None] * (0.1 * w * np.cos(w * ts))[:, None, None])
+        mass = PrescribedInertia.from_table(
+            m.mass,
+            m.cg,
+            ts,
+            I0[None] * (1.0 + 0.1 * np.sin(w * ts))[:, None, None],
+            I0[None] * (0.1 * w * np.cos(w * ts))[:, None, None],
+        )
     else:
-        mass = PrescribedInertia(m.mass, m.cg, lambda t: I0 * (1.0 + 0.1 * np.sin(w * t)),
-                                 lambda t: I0 * (0.1 * w * np.cos(w * t)))
+        mass = PrescribedInertia(
+            m.mass, m.cg, lambda t: I0 * (1.0 + 0.1 * np.sin(w * t)), lambda t: I0 * (0.1 * w * np.cos(w * t))
+        )
     return dataclasses.replace(ac, mass=mass)
 
 
@@ -137,19 +167,46 @@ def cases() -> list[tuple[str, object, dict]]:
     out = []
     nav = load_aircraft("navion")
     out.append(("navion (doublet)", nav, {"trim": TRIM_NAVION, "inputs": {"elevator": doublet()}}))
-    out.append(("navion-textbook (doublet)", load_aircraft("navion-textbook"),
-                {"trim": TRIM_NAVION, "inputs": {"elevator": doublet()}}))
+    out.append(
+        (
+            "navion-textbook (doublet)",
+            load_aircraft("navion-textbook"),
+            {"trim": TRIM_NAVION, "inputs": {"elevator": doublet()}},
+        )
+    )
     ac, kw = scenario_run("model-a-spin")
     out.append(("model-a rotary, model-a-spin scenario", ac, kw))
-    out.append(("vlm-uav (18 m/s, doublet)", load_aircraft("vlm-uav"),
-                {"trim": {"speed": 18.0, "altitude": 1000.0}, "inputs": {"elevator": doublet()}}))
-    out.append(("navion, prescribed I(t) table (+/-10 %, 20 s)", prescribed_navion(table=True),
-                {"trim": TRIM_NAVION, "inputs": {"elevator": doublet()}}))
-    out.append(("navion, prescribed I(t) Python functions", prescribed_navion(),
-                {"trim": TRIM_NAVION, "inputs": {"elevator": doublet()}}))
-    out.append(("navion, pitch-attitude PID (2.5 deg)", nav,
-                {"trim": TRIM_NAVION, "controllers": [PID("theta", "elevator", kp=-2.0, ki=-1.0, kd=-0.5,
-                                                          setpoint=float(np.radians(2.5)))]}))
+    out.append(
+        (
+            "vlm-uav (18 m/s, doublet)",
+            load_aircraft("vlm-uav"),
+            {"trim": {"speed": 18.0, "altitude": 1000.0}, "inputs": {"elevator": doublet()}},
+        )
+    )
+    out.append(
+        (
+            "navion, prescribed I(t) table (+/-10 %, 20 s)",
+            prescribed_navion(table=True),
+            {"trim": TRIM_NAVION, "inputs": {"elevator": doublet()}},
+        )
+    )
+    out.append(
+        (
+            "navion, prescribed I(t) Python functions",
+            prescribed_navion(),
+            {"trim": TRIM_NAVION, "inputs": {"elevator": doublet()}},
+        )
+    )
+    out.append(
+        (
+            "navion, pitch-attitude PID (2.5 deg)",
+            nav,
+            {
+                "trim": TRIM_NAVION,
+                "controllers": [PID("theta", "elevator", kp=-2.0, ki=-1.0, kd=-0.5, setpoint=float(np.radians(2.5)))],
+            },
+        )
+    )
     ac, kw = scenario_run("navion-altitude-hold")
     out.append(("navion, LQR altitude hold (navion-altitude-hold, gust)", ac, kw))
     return out
@@ -165,8 +222,13 @@ def jsbsim_steps(fdm, control: str, values, out, io: bool) -> float:
         for i in range(n):
             fdm[control] = values[i]
             fdm.run()
-            out[i] = (fdm["aero/alpha-rad"], fdm["velocities/q-rad_sec"], fdm["attitude/theta-rad"],
-                      fdm["velocities/vt-fps"], fdm["position/h-sl-ft"])
+            out[i] = (
+                fdm["aero/alpha-rad"],
+                fdm["velocities/q-rad_sec"],
+                fdm["attitude/theta-rad"],
+                fdm["velocities/vt-fps"],
+                fdm["position/h-sl-ft"],
+            )
     else:
         for _ in range(n):
             fdm.run()
@@ -176,7 +238,7 @@ def jsbsim_steps(fdm, control: str, values, out, io: bool) -> float:
 def time_case(ac, kw, duration, repeat=REPEAT, warm=True):
     """Best wall time of the whole simulate() call, with the result of the best run."""
     if warm:
-        simulate(ac, duration=1.0, dt=DT, output_rate=RATE, **kw)      # warm-up
+        simulate(ac, duration=1.0, dt=DT, output_rate=RATE, **kw)  # warm-up
     best, res = np.inf, None
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -189,11 +251,13 @@ def time_case(ac, kw, duration, repeat=REPEAT, warm=True):
 
 # --------------------------------------------------------------------------- JSBSim
 
+
 def jsbsim_c172p(n: int, io: bool = True, repeat: int = REPEAT) -> float:
     """Best wall time of n JSBSim steps of the c172p at dt = 0.01 s from its own trim at
     3000 ft, 100 kt; ``io``: a user's loop (set the elevator, run(), read 5 properties), else
     bare run() calls."""
     import jsbsim
+
     best = np.inf
     for _ in range(repeat):
         fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
@@ -220,6 +284,7 @@ def jsbsim_c172p(n: int, io: bool = True, repeat: int = REPEAT) -> float:
 def stall_centres(ac):
     """Centres of flightdyn's stall blend (sigma = 1/2), for the JSBSim mirror's properties."""
     from scipy.optimize import brentq
+
     f = lambda a: float(ac.aero.stall_blend(np.asarray(a))) - 0.5
     return brentq(f, 0.0, 1.5, xtol=1e-14), brentq(f, -1.5, 0.0, xtol=1e-14)
 
@@ -230,6 +295,7 @@ def jsbsim_textbook(n: int, io: bool = True, repeat: int = REPEAT):
     import jsbsim
 
     from flightdyn.analysis.trim import trim
+
     ac = load_aircraft("navion-textbook")
     tr = trim(ac, TRIM_NAVION["speed"], TRIM_NAVION["altitude"])
     centres = stall_centres(ac)
@@ -264,6 +330,7 @@ def jsbsim_textbook(n: int, io: bool = True, repeat: int = REPEAT):
 
 # --------------------------------------------------------------------------- fresh processes
 
+
 def _flightdyn() -> list[str]:
     script = Path(sys.executable).with_name("flightdyn" + (".exe" if os.name == "nt" else ""))
     return [str(script)] if script.exists() else [sys.executable, "-c", "from flightdyn.cli import run; run()"]
@@ -278,16 +345,18 @@ def wall(cmd, env=None) -> float:
     return w
 
 
-JSBSIM_FRESH = ("import jsbsim\n"
-                "fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir()); fdm.set_debug_level(0)\n"
-                "fdm.load_model('c172p'); fdm['ic/h-sl-ft'] = 3000; fdm['ic/vc-kts'] = 100\n"
-                "fdm.set_dt(0.01); fdm['propulsion/set-running'] = -1; fdm.run_ic()\n"
-                "for i in range(6000):\n    fdm.run()\n")
+JSBSIM_FRESH = (
+    "import jsbsim\n"
+    "fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir()); fdm.set_debug_level(0)\n"
+    "fdm.load_model('c172p'); fdm['ic/h-sl-ft'] = 3000; fdm['ic/vc-kts'] = 100\n"
+    "fdm.set_dt(0.01); fdm['propulsion/set-running'] = -1; fdm.run_ic()\n"
+    "for i in range(6000):\n    fdm.run()\n"
+)
 
 # the phases of `flightdyn simulate navion --duration 60 --out DIR`, timed inside one fresh
 # process (same calls as flightdyn.cli.simulate; scipy.optimize and numba imported apart
 # first, wherever the package imports them, so that each import's share shows)
-PHASES = r'''
+PHASES = r"""
 import time, sys, json
 T = [time.perf_counter()]; P = []
 def lap(name):
@@ -311,12 +380,13 @@ from flightdyn.cli.simulate import _clean
 (out / "summary.json").write_text(json.dumps(_clean(res.summary()), indent=2)); lap("summary.json")
 simulate(ac, **kw); lap("(a second simulate() 60 s, same process)")
 print(json.dumps(P))
-'''
+"""
 
 
 def phases(tmp: str, runs: int = 3) -> tuple[list, float]:
     """Median of each phase over ``runs`` fresh processes, and the median process wall time."""
     import json
+
     per, walls = [], []
     for _ in range(runs):
         t0 = time.perf_counter()
@@ -332,8 +402,10 @@ def phases(tmp: str, runs: int = 3) -> tuple[list, float]:
 def importtime(tmp: str) -> tuple[list, float]:
     """`python -X importtime` of the CLI's simulate: each module's own (self) import time,
     summed by top-level package (s), so a package's share excludes what it imports."""
-    code = ("import sys; sys.argv = ['flightdyn', 'simulate', 'navion', '--duration', '60', '--out', "
-            f"{tmp!r}]\nfrom flightdyn.cli import run\nrun()")
+    code = (
+        "import sys; sys.argv = ['flightdyn', 'simulate', 'navion', '--duration', '60', '--out', "
+        f"{tmp!r}]\nfrom flightdyn.cli import run\nrun()"
+    )
     p = subprocess.run([sys.executable, "-X", "importtime", "-c", code], check=False, capture_output=True, text=True)
     tot: dict[str, float] = {}
     mods = []
@@ -348,6 +420,7 @@ def importtime(tmp: str) -> tuple[list, float]:
 
 
 # --------------------------------------------------------------------------- main
+
 
 def table(title, header, rows):
     print(f"\n{title}")
@@ -374,15 +447,19 @@ def main():
         print("JSBSim: not installed (pip install jsbsim), peer comparison skipped")
     try:
         root = Path(__file__).resolve().parents[1]
-        rev = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], check=False, capture_output=True,
-                             text=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "src"], check=False, capture_output=True,
-                               text=True).stdout.strip()
+        rev = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "--short", "HEAD"], check=False, capture_output=True, text=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--", "src"], check=False, capture_output=True, text=True
+        ).stdout.strip()
         rev = f"git {rev}" + (" (src/ modified)" if dirty else "") if rev else "git -"
     except OSError:
         rev = "git -"
-    print(f"python {sys.version.split()[0]}, {os.cpu_count()} cores; jsbsim {getattr(jsbsim, '__version__', '-')}; "
-          f"{rev}; {' '.join(sys.argv)}")
+    print(
+        f"python {sys.version.split()[0]}, {os.cpu_count()} cores; jsbsim {getattr(jsbsim, '__version__', '-')}; "
+        f"{rev}; {' '.join(sys.argv)}"
+    )
     if a.wait_load is not None:
         wait_for_load(a.wait_load)
 
@@ -401,11 +478,18 @@ def main():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         sig = doublet()
-        w, res = time_case(ac, {"trim": TRIM_NAVION, "inputs": {"elevator": Callback(lambda t, x: sig(t))}},
-                           slow_T, repeat=1)
+        w, res = time_case(
+            ac, {"trim": TRIM_NAVION, "inputs": {"elevator": Callback(lambda t, x: sig(t))}}, slow_T, repeat=1
+        )
     assert not res.compiled
-    slow = ("navion, Callback input (slow Python path)", w, round(res.stop_time / DT), res.stop_time,
-            res.compiled, res.stop_reason)
+    slow = (
+        "navion, Callback input (slow Python path)",
+        w,
+        round(res.stop_time / DT),
+        res.stop_time,
+        res.compiled,
+        res.stop_reason,
+    )
     jsb = {}
     if jsbsim is not None:
         jsb["io"] = n / jsbsim_c172p(n, io=True)
@@ -416,21 +500,46 @@ def main():
         hdr += ["/ c172p user loop", "/ c172p run()"]
     rows = []
     for label, w, steps, T, comp, why in rows1 + [slow]:
-        r = [label + ("" if why == "duration" else f" [{why} at {T:.1f} s]"), str(comp), f"{steps:,}",
-             f"{w:.3f}", f"{steps / w:,.0f}", f"{T / w:,.0f}"]
+        r = [
+            label + ("" if why == "duration" else f" [{why} at {T:.1f} s]"),
+            str(comp),
+            f"{steps:,}",
+            f"{w:.3f}",
+            f"{steps / w:,.0f}",
+            f"{T / w:,.0f}",
+        ]
         if jsb:
             r += [f"{steps / w / jsb['io']:.2f}x", f"{steps / w / jsb['bare']:.2f}x"]
         rows.append(r)
     if jsb:
-        for k, name in (("io", "JSBSim c172p from Python: set elevator, run(), read 5"), ("bare", "JSBSim c172p, bare run()")):
-            rows.append([name, "-", f"{n:,}", f"{n / jsb[k]:.3f}", f"{jsb[k]:,.0f}", f"{jsb[k] * DT:,.0f}",
-                         f"{jsb[k] / jsb['io']:.2f}x", f"{jsb[k] / jsb['bare']:.2f}x"])
-    table(f"Warm process, {duration:.0f} s flights (best of {REPEAT}; slow path: {slow_T:.0f} s, one run); "
-          f"load average {l0} -> {l1}", hdr, rows)
+        for k, name in (
+            ("io", "JSBSim c172p from Python: set elevator, run(), read 5"),
+            ("bare", "JSBSim c172p, bare run()"),
+        ):
+            rows.append(
+                [
+                    name,
+                    "-",
+                    f"{n:,}",
+                    f"{n / jsb[k]:.3f}",
+                    f"{jsb[k]:,.0f}",
+                    f"{jsb[k] * DT:,.0f}",
+                    f"{jsb[k] / jsb['io']:.2f}x",
+                    f"{jsb[k] / jsb['bare']:.2f}x",
+                ]
+            )
+    table(
+        f"Warm process, {duration:.0f} s flights (best of {REPEAT}; slow path: {slow_T:.0f} s, one run); "
+        f"load average {l0} -> {l1}",
+        hdr,
+        rows,
+    )
     fast = [r for r in rows1]
     miss = [r[0] for r in fast if r[3] / r[1] < 1000 or (jsb and r[2] / r[1] < jsb["io"])]
-    print("  targets (>= 1,000x real time and >= the c172p user loop's steps/s): "
-          + ("all met" if not miss else "MISSED by " + "; ".join(miss)))
+    print(
+        "  targets (>= 1,000x real time and >= the c172p user loop's steps/s): "
+        + ("all met" if not miss else "MISSED by " + "; ".join(miss))
+    )
 
     # ---- group 3: same airplane in both
     if jsbsim is not None:
@@ -439,21 +548,43 @@ def main():
         jw, rec = jsbsim_textbook(n)
         rw, _ = jsbsim_textbook(n, io=False)
         h = tres.history
-        k = np.arange(1, len(h.t))                              # 10 Hz samples after t = 0
-        j = np.round(h.t[k] / DT).astype(int) - 1               # JSBSim step ending there
+        k = np.arange(1, len(h.t))  # 10 Hz samples after t = 0
+        j = np.round(h.t[k] / DT).astype(int) - 1  # JSBSim step ending there
         da = np.max(np.abs(h.channels["alpha"][k] - rec[j, 0]))
         dV = np.max(np.abs(h.channels["V"][k] - rec[j, 3]))
         dh = np.max(np.abs(h.channels["altitude"][k] - rec[j, 4]))
-        rows = [["flightdyn compiled RK4 (trim, history included)", f"{tw:.3f}", f"{ts / tw:,.0f}",
-                 f"{duration / tw:,.0f}", f"{(ts / tw) / (n / jw):.2f}x"],
-                ["JSBSim from Python: set elevator, run(), read 5", f"{jw:.3f}", f"{n / jw:,.0f}",
-                 f"{duration / jw:,.0f}", "1.00x"],
-                ["JSBSim bare run()", f"{rw:.3f}", f"{n / rw:,.0f}", f"{duration / rw:,.0f}",
-                 f"{(n / rw) / (n / jw):.2f}x"]]
-        table(f"navion-textbook in both, {duration:.0f} s, dt 0.01 (best of {REPEAT}); load average {l0} -> {load()}",
-              ["run", "wall s", "steps/s", "x real time", "/ JSBSim user loop"], rows)
-        print(f"  same trajectory at the 10 Hz samples: max |d alpha| = {da:.1e} rad, |d V| = {dV:.1e} m/s, "
-              f"|d h| = {dh:.1e} m")
+        rows = [
+            [
+                "flightdyn compiled RK4 (trim, history included)",
+                f"{tw:.3f}",
+                f"{ts / tw:,.0f}",
+                f"{duration / tw:,.0f}",
+                f"{(ts / tw) / (n / jw):.2f}x",
+            ],
+            [
+                "JSBSim from Python: set elevator, run(), read 5",
+                f"{jw:.3f}",
+                f"{n / jw:,.0f}",
+                f"{duration / jw:,.0f}",
+                "1.00x",
+            ],
+            [
+                "JSBSim bare run()",
+                f"{rw:.3f}",
+                f"{n / rw:,.0f}",
+                f"{duration / rw:,.0f}",
+                f"{(n / rw) / (n / jw):.2f}x",
+            ],
+        ]
+        table(
+            f"navion-textbook in both, {duration:.0f} s, dt 0.01 (best of {REPEAT}); load average {l0} -> {load()}",
+            ["run", "wall s", "steps/s", "x real time", "/ JSBSim user loop"],
+            rows,
+        )
+        print(
+            f"  same trajectory at the 10 Hz samples: max |d alpha| = {da:.1e} rad, |d V| = {dV:.1e} m/s, "
+            f"|d h| = {dh:.1e} m"
+        )
 
     # ---- group 4: fresh processes
     if a.no_fresh:
@@ -468,16 +599,22 @@ def main():
                 cold = wall(sim, env=dict(os.environ, FLIGHTDYN_CACHE_DIR=cache))
         # what-if: the same command ending in os._exit(0) after flushing (no interpreter
         # teardown of numpy, scipy, numba and the loaded kernels)
-        no_teardown = ("import os, sys\nsys.argv = ['flightdyn', 'simulate', 'navion', '--duration', '60', "
-                       f"'--out', {tmp!r}]\nfrom flightdyn.cli import run\ntry:\n    run()\nfinally:\n"
-                       "    sys.stdout.flush(); sys.stderr.flush(); os._exit(0)")
-        runs = {"flightdyn simulate navion --duration 60": [wall(sim) for _ in range(5)],
-                "  same, ending in os._exit(0): no teardown (what-if)": [wall([sys.executable, "-c", no_teardown])
-                                                                         for _ in range(5)],
-                "flightdyn --help": [wall(fd + ["--help"]) for _ in range(5)]}
+        no_teardown = (
+            "import os, sys\nsys.argv = ['flightdyn', 'simulate', 'navion', '--duration', '60', "
+            f"'--out', {tmp!r}]\nfrom flightdyn.cli import run\ntry:\n    run()\nfinally:\n"
+            "    sys.stdout.flush(); sys.stderr.flush(); os._exit(0)"
+        )
+        runs = {
+            "flightdyn simulate navion --duration 60": [wall(sim) for _ in range(5)],
+            "  same, ending in os._exit(0): no teardown (what-if)": [
+                wall([sys.executable, "-c", no_teardown]) for _ in range(5)
+            ],
+            "flightdyn --help": [wall(fd + ["--help"]) for _ in range(5)],
+        }
         if jsbsim is not None:
-            runs["python -c: JSBSim c172p, load + 6000 steps"] = [wall([sys.executable, "-c", JSBSIM_FRESH])
-                                                                  for _ in range(5)]
+            runs["python -c: JSBSim c172p, load + 6000 steps"] = [
+                wall([sys.executable, "-c", JSBSIM_FRESH]) for _ in range(5)
+            ]
         runs["python -c pass"] = [wall([sys.executable, "-c", "pass"]) for _ in range(5)]
         targets = {"flightdyn simulate navion --duration 60": 1.0, "flightdyn --help": 0.3}
         rows = []
@@ -485,25 +622,47 @@ def main():
         for name, ts in runs.items():
             rest = ts[1:]
             tgt = targets.get(name)
-            rows.append([name, f"{ts[0]:.3f}", f"{min(rest):.3f}", f"{statistics.median(rest):.3f}",
-                         f"{min(rest) / min(ref[1:]):.2f}x" if ref else "-",
-                         "-" if tgt is None else (f"< {tgt:g} s: " + ("met" if min(rest) < tgt else "MISSED"))])
+            rows.append(
+                [
+                    name,
+                    f"{ts[0]:.3f}",
+                    f"{min(rest):.3f}",
+                    f"{statistics.median(rest):.3f}",
+                    f"{min(rest) / min(ref[1:]):.2f}x" if ref else "-",
+                    "-" if tgt is None else (f"< {tgt:g} s: " + ("met" if min(rest) < tgt else "MISSED")),
+                ]
+            )
         if cold is not None:
             rows.insert(1, ["  same, empty kernel cache (compiles the kernels)", f"{cold:.3f}", "-", "-", "-", "-"])
-        table(f"Fresh processes (5 runs each; load average {l0} -> {load()})",
-              ["command", "first s", "best of rest s", "median of rest s", "/ JSBSim fresh", "target"], rows)
+        table(
+            f"Fresh processes (5 runs each; load average {l0} -> {load()})",
+            ["command", "first s", "best of rest s", "median of rest s", "/ JSBSim fresh", "target"],
+            rows,
+        )
 
         ph, pw = phases(tmp)
         inside = sum(t for name, t in ph if not name.startswith("("))
         rows = [[name, f"{t:.3f}"] for name, t in ph]
-        rows.append(["interpreter start-up, shutdown (module teardown), process spawn: wall - the phases above",
-                     f"{pw - inside:.3f}"])
+        rows.append(
+            [
+                "interpreter start-up, shutdown (module teardown), process spawn: wall - the phases above",
+                f"{pw - inside:.3f}",
+            ]
+        )
         rows.append(["process wall time (median of 3)", f"{pw:.3f}"])
-        table("Where a fresh `flightdyn simulate navion --duration 60` spends its time "
-              "(phases inside one fresh process, median of 3)", ["phase", "s"], rows)
+        table(
+            "Where a fresh `flightdyn simulate navion --duration 60` spends its time "
+            "(phases inside one fresh process, median of 3)",
+            ["phase", "s"],
+            rows,
+        )
         imp, tot, mods = importtime(tmp)
-        table(f"python -X importtime of the same command: own import time by top-level package "
-              f"(total {tot:.3f} s, inflated by the measurement)", ["package", "s"], [[k, f"{v:.3f}"] for k, v in imp[:12]])
+        table(
+            f"python -X importtime of the same command: own import time by top-level package "
+            f"(total {tot:.3f} s, inflated by the measurement)",
+            ["package", "s"],
+            [[k, f"{v:.3f}"] for k, v in imp[:12]],
+        )
         print("  largest single modules (own time): " + ", ".join(f"{k} {v * 1e3:.0f} ms" for k, v in mods[:10]))
 
 

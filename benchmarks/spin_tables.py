@@ -6,6 +6,7 @@
 Target (issue 5): under 1 s per tail.  Also times a rotary-balance grid (18 alphas x 21
 omegas) as the rotary AeroModel builds it.
 """
+
 from __future__ import annotations
 
 import sys
@@ -46,6 +47,7 @@ def main(argv=None):
     from flightdyn.io.files import load_aircraft
     from flightdyn.simulation import simulate
     from flightdyn.dynamics import initial_state
+
     ac = load_aircraft("model-a")
     flow = FlowState(V=40.0, alpha=0.6, beta=-0.2, p=1.2, q=0.0, r=0.9)
     ctl = {"elevator": -0.4, "rudder": -0.4, "aileron": 0.0}

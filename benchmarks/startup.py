@@ -12,6 +12,7 @@ used when there is one, else `python -c "from flightdyn.cli import run; run()"`.
 The subprocesses inherit the environment: `PYTHONPATH=/path/to/other/src` times another
 checkout with the same interpreter.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,7 +46,7 @@ def cases() -> list[tuple[str, list[str]]]:
 
 
 def timeit(cmd: list[str], runs: int) -> tuple[float, float]:
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)   # warm-up
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # warm-up
     ts = []
     for _ in range(runs):
         t0 = time.perf_counter()

@@ -8,6 +8,7 @@ linearisation in one batched call of the 6-DOF right-hand side, the eigen-analys
 naming), and of each stage alone; and, for comparison, a turn trim and the largest-sideslip
 search.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -37,7 +38,7 @@ def main():
     args = ap.parse_args()
     ac = load_aircraft("navion-textbook")
     V = 176 * 0.3048
-    analyze(ac, V, 0.0)                       # warm-up (imports, caches)
+    analyze(ac, V, 0.0)  # warm-up (imports, caches)
     tr = trim(ac, V, 0.0)
     ss = linearize(ac, tr)
     rows = [

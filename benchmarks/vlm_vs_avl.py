@@ -17,6 +17,7 @@ Ratios are flightdyn / AVL (below 1: flightdyn faster).  The compiled influence 
 (numba) is warmed up on a tiny geometry first (its code is cached on disk; the first use
 in a fresh installation compiles for a few seconds); the pure-numpy path is timed too.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -33,11 +34,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from flightdyn.aero import vlm as V                      # noqa: E402
-from flightdyn.peers import ensure_optvl_libs              # noqa: E402
+from flightdyn.aero import vlm as V  # noqa: E402
+from flightdyn.peers import ensure_optvl_libs  # noqa: E402
 
-ensure_optvl_libs()     # optvl's fixed library link may point into a deleted environment
-from flightdyn.aero.vlm import read_avl                  # noqa: E402
+ensure_optvl_libs()  # optvl's fixed library link may point into a deleted environment
+from flightdyn.aero.vlm import read_avl  # noqa: E402
 
 
 def plane_avl(ns: int, nc: int) -> str:
@@ -101,15 +102,18 @@ def time_flightdyn(path: Path):
 
 def time_avl(path: Path):
     import optvl
+
     t0 = time.perf_counter()
     s = optvl.OVLSolver(geo_file=str(path))
     s.set_variable("alpha", 4.0)
     s.execute_run()
-    s.get_stab_derivs(); s.get_control_stab_derivs()
+    s.get_stab_derivs()
+    s.get_control_stab_derivs()
     t1 = time.perf_counter()
     s.set_variable("alpha", 2.0)
     s.execute_run()
-    s.get_stab_derivs(); s.get_control_stab_derivs()
+    s.get_stab_derivs()
+    s.get_control_stab_derivs()
     t2 = time.perf_counter()
     return t1 - t0, t2 - t1, int(s.get_avl_fort_arr("CASE_I", "NVOR"))
 
@@ -125,7 +129,8 @@ def _quiet(fn, *a):
     finally:
         sys.stdout.flush()
         os.dup2(fd, 1)
-        os.close(fd); os.close(null)
+        os.close(fd)
+        os.close(null)
 
 
 def _vm(key: str) -> float:
@@ -140,6 +145,7 @@ def memory_child(path: str) -> None:
     """Subprocess: peak memory of building and solving one lattice (printed as JSON):
     the process high-water mark and the numpy allocations' peak (tracemalloc)."""
     import tracemalloc
+
     V.VortexLattice(read_avl(ROOT / "tests" / "data" / "avl" / "rect_ar10.avl")).solve()
     base = _vm("VmRSS")
     tracemalloc.start()
@@ -149,8 +155,17 @@ def memory_child(path: str) -> None:
     dt = time.perf_counter() - t0
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    print(json.dumps({"n": vl.lattice.n, "time_s": dt, "hwm_MB": _vm("VmHWM"), "rss_before_MB": base,
-                      "arrays_peak_MB": peak / 2**20}))
+    print(
+        json.dumps(
+            {
+                "n": vl.lattice.n,
+                "time_s": dt,
+                "hwm_MB": _vm("VmHWM"),
+                "rss_before_MB": base,
+                "arrays_peak_MB": peak / 2**20,
+            }
+        )
+    )
 
 
 def main() -> None:
@@ -187,32 +202,53 @@ def main() -> None:
                 V.USE_COMPILED = True
         n_f, n_a = fd[0][2], av[0][2]
         assert n_f == n_a, (n_f, n_a)
+
         def stat(xs, i):
             v = [x[i] for x in xs]
             return min(v), statistics.median(v)
+
         r = {"size": label, "vortices": n_f}
         for key, data in (("flightdyn", fd), ("avl", av), ("numpy", fdn)):
             r[f"{key}_first"] = stat(data, 0)
             r[f"{key}_resolve"] = stat(data, 1)
         rows.append(r)
-    print(f"\nflightdyn VLM vs AVL (optvl), {reps} repeats, min / median wall time; ratio = flightdyn / AVL (min/min)\n")
-    print("| vortices | first solve flightdyn | first solve AVL | ratio | re-solve flightdyn | re-solve AVL | ratio | numpy-only first (ratio) |")
+    print(
+        f"\nflightdyn VLM vs AVL (optvl), {reps} repeats, min / median wall time; ratio = flightdyn / AVL (min/min)\n"
+    )
+    print(
+        "| vortices | first solve flightdyn | first solve AVL | ratio | re-solve flightdyn | re-solve AVL | ratio | numpy-only first (ratio) |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        f1, a1, f2, a2, n1 = r["flightdyn_first"], r["avl_first"], r["flightdyn_resolve"], r["avl_resolve"], r["numpy_first"]
+        f1, a1, f2, a2, n1 = (
+            r["flightdyn_first"],
+            r["avl_first"],
+            r["flightdyn_resolve"],
+            r["avl_resolve"],
+            r["numpy_first"],
+        )
         ms = lambda t: f"{t[0] * 1e3:.1f} / {t[1] * 1e3:.1f} ms"
-        print(f"| {r['vortices']} | {ms(f1)} | {ms(a1)} | {f1[0] / a1[0]:.3f} | {ms(f2)} | {ms(a2)} | "
-              f"{f2[0] / a2[0]:.4f} | {n1[0] * 1e3:.1f} ms ({n1[0] / a1[0]:.3f}) |")
+        print(
+            f"| {r['vortices']} | {ms(f1)} | {ms(a1)} | {f1[0] / a1[0]:.3f} | {ms(f2)} | {ms(a2)} | "
+            f"{f2[0] / a2[0]:.4f} | {n1[0] * 1e3:.1f} ms ({n1[0] / a1[0]:.3f}) |"
+        )
     if args.memory:
         ns, nc = SIZES["~5000"]
         path = tmp / f"bench_{ns}x{nc}.avl"
         path.write_text(plane_avl(ns, nc))
-        out = subprocess.run([sys.executable, __file__, "--memory-child", str(path)], capture_output=True, text=True,
-                             check=True).stdout.strip().splitlines()[-1]
+        out = (
+            subprocess.run(
+                [sys.executable, __file__, "--memory-child", str(path)], capture_output=True, text=True, check=True
+            )
+            .stdout.strip()
+            .splitlines()[-1]
+        )
         m = json.loads(out)
-        print(f"\npeak memory at {m['n']} vortices: numpy arrays {m['arrays_peak_MB']:.0f} MB at peak; "
-              f"process high-water mark {m['hwm_MB']:.0f} MB ({m['rss_before_MB']:.0f} MB resident before "
-              f"the lattice: interpreter, numpy, scipy, numba); first solve {m['time_s']:.2f} s")
+        print(
+            f"\npeak memory at {m['n']} vortices: numpy arrays {m['arrays_peak_MB']:.0f} MB at peak; "
+            f"process high-water mark {m['hwm_MB']:.0f} MB ({m['rss_before_MB']:.0f} MB resident before "
+            f"the lattice: interpreter, numpy, scipy, numba); first solve {m['time_s']:.2f} s"
+        )
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
 """Shared fixtures: bundled aircraft and a zero-aerodynamics airframe for conservation tests."""
+
 from __future__ import annotations
 
 import os
@@ -11,7 +12,7 @@ from flightdyn.aero.base import AeroCoefficients, Reference
 from flightdyn.aircraft import Aircraft
 from flightdyn.peers import ensure_optvl_libs
 
-ensure_optvl_libs()     # optvl's fixed library link may point into a deleted environment
+ensure_optvl_libs()  # optvl's fixed library link may point into a deleted environment
 
 #: with FLIGHTDYN_REQUIRE_PEERS=1 (set by .ci/run) a test skipped because a peer code is missing
 #: fails instead: the cross-checks against AVL, JSBSim and python-control must run in CI
@@ -55,6 +56,7 @@ def bare_body(mass_model, compiled: bool = True) -> Aircraft:
     """A body with no aerodynamic force at all.  ``compiled=True`` uses an all-zero
     derivative model (runs on the compiled RK4 path), else the generic :class:`NoAero`."""
     from flightdyn.aero.derivatives import DerivativeModel, StabilityDerivatives
+
     ref = Reference(1.0, 1.0, 1.0)
     aero = DerivativeModel(StabilityDerivatives(), ref) if compiled else NoAero()
     return Aircraft(name="bare body", reference=ref, mass=mass_model, aero=aero)
@@ -63,10 +65,12 @@ def bare_body(mass_model, compiled: bool = True) -> Aircraft:
 @pytest.fixture(scope="session")
 def navion_textbook():
     from flightdyn.io.files import load_aircraft
+
     return load_aircraft("navion-textbook")
 
 
 @pytest.fixture(scope="session")
 def navion():
     from flightdyn.io.files import load_aircraft
+
     return load_aircraft("navion")

@@ -71,6 +71,7 @@ The stall blend centres a+ and a- are *solved* parameters (flightdyn moves them 
 linear stall angle so that the blended lift peaks at CLmax): the oracle takes them as input
 numbers (``alpha_stall_pos``, ``alpha_stall_neg``), it does not re-solve them.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -79,19 +80,53 @@ from typing import Mapping, Sequence
 import numpy as np
 
 # ---------------------------------------------------------------- constants (textbook)
-G0 = 9.80665            # m/s^2 standard gravity (ISA / USSA 1976)
-R_AIR = 287.05287       # J/(kg K), USSA 1976 value quoted in atmosphere.py's documentation
+G0 = 9.80665  # m/s^2 standard gravity (ISA / USSA 1976)
+R_AIR = 287.05287  # J/(kg K), USSA 1976 value quoted in atmosphere.py's documentation
 GAMMA_AIR = 1.4
-T_SL, P_SL, RHO_SL = 288.15, 101325.0, 1.225   # ISA sea level; RHO_SL is rho0 of the propeller lapse
-LAPSE_TROPO = 0.0065    # K/m, temperature decreases with height up to the tropopause
+T_SL, P_SL, RHO_SL = 288.15, 101325.0, 1.225  # ISA sea level; RHO_SL is rho0 of the propeller lapse
+LAPSE_TROPO = 0.0065  # K/m, temperature decreases with height up to the tropopause
 H_TROPOPAUSE = 11000.0  # m
 H_ISOTHERMAL_TOP = 20000.0
 
 #: names of the (static and rate) derivatives the model knows; any missing one is zero
-DERIVATIVES = ("CL0", "CLa", "CLad", "CLq", "CD0", "CDa", "k", "Cm0", "Cma", "Cmad", "Cmq",
-               "CY0", "CYb", "CYp", "CYr", "Cl0", "Clb", "Clp", "Clr", "Cn0", "Cnb", "Cnp", "Cnr",
-               # cross-coupling derivatives of an asymmetric airplane (AVL's full stability matrix)
-               "CLb", "CLp", "CLr", "CYa", "CYq", "Cla", "Clq", "Cmb", "Cmp", "Cmr", "Cna", "Cnq")
+DERIVATIVES = (
+    "CL0",
+    "CLa",
+    "CLad",
+    "CLq",
+    "CD0",
+    "CDa",
+    "k",
+    "Cm0",
+    "Cma",
+    "Cmad",
+    "Cmq",
+    "CY0",
+    "CYb",
+    "CYp",
+    "CYr",
+    "Cl0",
+    "Clb",
+    "Clp",
+    "Clr",
+    "Cn0",
+    "Cnb",
+    "Cnp",
+    "Cnr",
+    # cross-coupling derivatives of an asymmetric airplane (AVL's full stability matrix)
+    "CLb",
+    "CLp",
+    "CLr",
+    "CYa",
+    "CYq",
+    "Cla",
+    "Clq",
+    "Cmb",
+    "Cmp",
+    "Cmr",
+    "Cna",
+    "Cnq",
+)
 
 READINGS_DOCUMENTED = {"stall_blend": "beard", "induced_drag_lift": "static"}
 #: the readings that reproduced flightdyn at commit a11b176 (reported as disagreements, then
@@ -177,23 +212,40 @@ class OracleAircraft:
             if hasattr(e, "max_thrust"):
                 engines.append(OracleEngine("constant", pos, dirn, max_thrust=float(e.max_thrust)))
             elif hasattr(e, "diameter"):
-                engines.append(OracleEngine("momentum", pos, dirn, diameter=float(e.diameter),
-                                            rated_power=float(e.rated_power),
-                                            efficiency=float(e.efficiency)))
+                engines.append(
+                    OracleEngine(
+                        "momentum",
+                        pos,
+                        dirn,
+                        diameter=float(e.diameter),
+                        rated_power=float(e.rated_power),
+                        efficiency=float(e.efficiency),
+                    )
+                )
             else:
                 raise TypeError(f"the oracle knows no engine of type {type(e).__name__}")
         as_tuple3x3 = lambda A: tuple(tuple(float(v) for v in row) for row in np.asarray(A, dtype=float))
         return cls(
             derivatives={n: float(getattr(d, n)) for n in DERIVATIVES},
             control_derivatives={k: {c: float(v) for c, v in dd.items()} for k, dd in d.controls.items()},
-            axes=str(d.axes), S=float(ref.area), b=float(ref.span), c=float(ref.chord),
-            ref_point=tuple(float(v) for v in ref.point), m=float(ms.mass),
+            axes=str(d.axes),
+            S=float(ref.area),
+            b=float(ref.span),
+            c=float(ref.chord),
+            ref_point=tuple(float(v) for v in ref.point),
+            m=float(ms.mass),
             cg=tuple(float(v) for v in np.asarray(ms.cg, dtype=float)),
-            inertia=as_tuple3x3(ms.inertia), inertia_rate=as_tuple3x3(ms.inertia_rate),
-            engines=tuple(engines), control_names=tuple(ac.controls),
-            CLmax=float(d.CLmax), CN90=float(d.CN90), stall_sharpness=float(d.stall_sharpness),
-            alpha_stall_pos=float(ac.aero.a_stall_pos), alpha_stall_neg=float(ac.aero.a_stall_neg),
-            **readings)
+            inertia=as_tuple3x3(ms.inertia),
+            inertia_rate=as_tuple3x3(ms.inertia_rate),
+            engines=tuple(engines),
+            control_names=tuple(ac.controls),
+            CLmax=float(d.CLmax),
+            CN90=float(d.CN90),
+            stall_sharpness=float(d.stall_sharpness),
+            alpha_stall_pos=float(ac.aero.a_stall_pos),
+            alpha_stall_neg=float(ac.aero.a_stall_neg),
+            **readings,
+        )
 
 
 # ---------------------------------------------------------------- atmosphere
@@ -328,28 +380,65 @@ def aero_coefficients(ac: OracleAircraft, V, alpha, beta, p, q, r, alpha_dot, co
 
     CL_static = D("CL0") + D("CLa") * alpha + ctrl["CL"]
     # rate, alpha-dot and (asymmetric airplane) sideslip and roll/yaw-rate lift
-    CL_lin = (CL_static + D("CLad") * ad_hat + D("CLq") * q_hat
-              + D("CLb") * beta + D("CLp") * p_hat + D("CLr") * r_hat)
+    CL_lin = CL_static + D("CLad") * ad_hat + D("CLq") * q_hat + D("CLb") * beta + D("CLp") * p_hat + D("CLr") * r_hat
     CL_polar = {"linear": CL_lin, "static": CL_static}[ac.induced_drag_lift]
-    CD_lin = D("CD0") + D("CDa") * alpha + D("k") * CL_polar ** 2 + ctrl["CD"]
+    CD_lin = D("CD0") + D("CDa") * alpha + D("k") * CL_polar**2 + ctrl["CD"]
     # lateral-directional, with the coupling terms in alpha and q c/2V (AVL's matrix)
-    CY = (D("CY0") + D("CYb") * beta + D("CYp") * p_hat + D("CYr") * r_hat + ctrl["CY"]
-          + D("CYa") * alpha + D("CYq") * q_hat)
-    Cl = (D("Cl0") + D("Clb") * beta + D("Clp") * p_hat + D("Clr") * r_hat + ctrl["Cl"]
-          + D("Cla") * alpha + D("Clq") * q_hat)
-    Cn = (D("Cn0") + D("Cnb") * beta + D("Cnp") * p_hat + D("Cnr") * r_hat + ctrl["Cn"]
-          + D("Cna") * alpha + D("Cnq") * q_hat)
+    CY = (
+        D("CY0")
+        + D("CYb") * beta
+        + D("CYp") * p_hat
+        + D("CYr") * r_hat
+        + ctrl["CY"]
+        + D("CYa") * alpha
+        + D("CYq") * q_hat
+    )
+    Cl = (
+        D("Cl0")
+        + D("Clb") * beta
+        + D("Clp") * p_hat
+        + D("Clr") * r_hat
+        + ctrl["Cl"]
+        + D("Cla") * alpha
+        + D("Clq") * q_hat
+    )
+    Cn = (
+        D("Cn0")
+        + D("Cnb") * beta
+        + D("Cnp") * p_hat
+        + D("Cnr") * r_hat
+        + ctrl["Cn"]
+        + D("Cna") * alpha
+        + D("Cnq") * q_hat
+    )
 
     s = stall_blend(ac, alpha)
     CN_plate = ac.CN90 * sa
     CL = (1.0 - s) * CL_lin + s * CN_plate * ca
     CD = max((1.0 - s) * CD_lin + s * (D("CD0") + CN_plate * sa), 0.0)
-    Cm = (D("Cm0") + D("Cma") * ((1.0 - s) * alpha + s * sa) + D("Cmad") * ad_hat
-          + D("Cmq") * q_hat + ctrl["Cm"] + D("Cmb") * beta + D("Cmp") * p_hat + D("Cmr") * r_hat)
+    Cm = (
+        D("Cm0")
+        + D("Cma") * ((1.0 - s) * alpha + s * sa)
+        + D("Cmad") * ad_hat
+        + D("Cmq") * q_hat
+        + ctrl["Cm"]
+        + D("Cmb") * beta
+        + D("Cmp") * p_hat
+        + D("Cmr") * r_hat
+    )
     if ac.axes == "stability":
         Cl, Cn = Cl * ca - Cn * sa, Cl * sa + Cn * ca
-    return {"CX": -CD * ca + CL * sa, "CY": CY, "CZ": -CD * sa - CL * ca,
-            "Cl": Cl, "Cm": Cm, "Cn": Cn, "CL": CL, "CD": CD, "sigma": s}
+    return {
+        "CX": -CD * ca + CL * sa,
+        "CY": CY,
+        "CZ": -CD * sa - CL * ca,
+        "Cl": Cl,
+        "Cm": Cm,
+        "Cn": Cn,
+        "CL": CL,
+        "CD": CD,
+        "sigma": s,
+    }
 
 
 # ---------------------------------------------------------------- propulsion
@@ -372,7 +461,7 @@ def propeller_induced_velocity(V: float, K: float) -> float:
         f = v * (V + v) ** 2 - K
         step = f / ((V + v) * (V + 3.0 * v))
         v_new = v - step
-        if v_new >= v or v_new <= 0.0:       # monotone from above: no further progress
+        if v_new >= v or v_new <= 0.0:  # monotone from above: no further progress
             break
         v = v_new
     return v
@@ -390,7 +479,7 @@ def engine_thrust(engine: OracleEngine, v_air_body, rho: float, throttle: float)
         return engine.max_thrust * throttle
     if engine.kind == "momentum":
         V_axial = max(float(np.dot(v_air_body, engine.direction)), 0.0)
-        area = np.pi * engine.diameter ** 2 / 4.0
+        area = np.pi * engine.diameter**2 / 4.0
         P_ideal = engine.efficiency * engine.rated_power * max(throttle, 0.0) * rho / RHO_SL
         v = propeller_induced_velocity(V_axial, P_ideal / (2.0 * rho * area))
         return 2.0 * rho * area * v * (V_axial + v)
@@ -442,9 +531,23 @@ def loads(ac: OracleAircraft, x, controls, wind_ned, alpha_dot) -> dict:
         f = T * np.asarray(e.direction, dtype=float)
         F_T, M_T = F_T + f, M_T + cross(np.asarray(e.position, dtype=float) - cg, f)
         T_each.append(T)
-    return dict(C=C, wind_b=wind_b, v_air=v_air, V=V, alpha=alpha, beta=beta, rho=rho,
-                mach=V / a_sound, qbar=qbar, co=co, F_aero=F_aero, M_aero=M_aero,
-                F_T=F_T, M_T=M_T, T_each=T_each)
+    return dict(
+        C=C,
+        wind_b=wind_b,
+        v_air=v_air,
+        V=V,
+        alpha=alpha,
+        beta=beta,
+        rho=rho,
+        mach=V / a_sound,
+        qbar=qbar,
+        co=co,
+        F_aero=F_aero,
+        M_aero=M_aero,
+        F_T=F_T,
+        M_T=M_T,
+        T_each=T_each,
+    )
 
 
 def implied_alpha_dot(ac: OracleAircraft, x, L: dict) -> float:
@@ -483,8 +586,12 @@ def solve_alpha_dot(ac: OracleAircraft, x, controls, wind_ned) -> tuple[float, f
     return a1, slope
 
 
-def xdot(aircraft: OracleAircraft, x, controls: Mapping[str, float] | None = None,
-         wind_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> tuple[np.ndarray, dict]:
+def xdot(
+    aircraft: OracleAircraft,
+    x,
+    controls: Mapping[str, float] | None = None,
+    wind_ned: Sequence[float] = (0.0, 0.0, 0.0),
+) -> tuple[np.ndarray, dict]:
     """State derivative (13,) and outputs of one state ``x`` (module docstring for the API).
 
     Equations: rigid body of Stevens, Lewis & Johnson, 3rd ed., sec. 1.7 and Etkin & Reid
@@ -503,11 +610,29 @@ def xdot(aircraft: OracleAircraft, x, controls: Mapping[str, float] | None = Non
     xd = rigid_body_derivatives(ac, x, L["C"], F, M)
     W = ac.m * G0
     co = L["co"]
-    out = dict(V=L["V"], alpha=L["alpha"], beta=L["beta"], qbar=L["qbar"], mach=L["mach"],
-               rho=L["rho"], nz=-F[2] / W, ny=F[1] / W, nx=F[0] / W, thrust=float(sum(L["T_each"])),
-               alpha_dot=ad, slope=slope, sigma=co["sigma"], force=F, moment=M,
-               aero_force=L["F_aero"], aero_moment=L["M_aero"], thrust_force=L["F_T"],
-               thrust_moment=L["M_T"], engine_thrust=np.array(L["T_each"]),
-               coefficients=np.array([co[k] for k in ("CX", "CY", "CZ", "Cl", "Cm", "Cn")]),
-               CL=co["CL"], CD=co["CD"])
+    out = dict(
+        V=L["V"],
+        alpha=L["alpha"],
+        beta=L["beta"],
+        qbar=L["qbar"],
+        mach=L["mach"],
+        rho=L["rho"],
+        nz=-F[2] / W,
+        ny=F[1] / W,
+        nx=F[0] / W,
+        thrust=float(sum(L["T_each"])),
+        alpha_dot=ad,
+        slope=slope,
+        sigma=co["sigma"],
+        force=F,
+        moment=M,
+        aero_force=L["F_aero"],
+        aero_moment=L["M_aero"],
+        thrust_force=L["F_T"],
+        thrust_moment=L["M_T"],
+        engine_thrust=np.array(L["T_each"]),
+        coefficients=np.array([co[k] for k in ("CX", "CY", "CZ", "Cl", "Cm", "Cn")]),
+        CL=co["CL"],
+        CD=co["CD"],
+    )
     return xd, out

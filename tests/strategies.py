@@ -17,6 +17,7 @@ Cnb 0.02..0.2...; spans 0.5..15 m and masses 0.3..2000 kg with a wing loading th
 with size; inertia tensors from a random second-moment matrix J (I = tr(J) 1 - J), which
 makes them positive definite and the principal moments obey the triangle inequality.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -34,8 +35,12 @@ RHO_SL = 1.225
 DEG = np.pi / 180.0
 
 #: control limits [rad] (throttle 0..1)
-CONTROL_LIMITS = {"elevator": (-25 * DEG, 20 * DEG), "aileron": (-20 * DEG, 20 * DEG),
-                  "rudder": (-25 * DEG, 25 * DEG), "throttle": (0.0, 1.0)}
+CONTROL_LIMITS = {
+    "elevator": (-25 * DEG, 20 * DEG),
+    "aileron": (-20 * DEG, 20 * DEG),
+    "rudder": (-25 * DEG, 25 * DEG),
+    "throttle": (0.0, 1.0),
+}
 
 PROPULSION_KINDS = ("none", "constant", "momentum", "twin", "mixed")
 MASS_KINDS = ("constant", "prescribed")
@@ -93,9 +98,16 @@ def sensible_speed(ac: Aircraft) -> float:
 
 
 @st.composite
-def aircraft(draw, axes: str | None = None, stall: bool | None = None, alpha_dot: bool | None = None,
-             offset: bool | None = None, propulsion: str | None = None, mass: str | None = None,
-             asymmetric: bool | None = None) -> Aircraft:
+def aircraft(
+    draw,
+    axes: str | None = None,
+    stall: bool | None = None,
+    alpha_dot: bool | None = None,
+    offset: bool | None = None,
+    propulsion: str | None = None,
+    mass: str | None = None,
+    asymmetric: bool | None = None,
+) -> Aircraft:
     """A random light airplane or UAV (module docstring).
 
     ``axes`` "stability"/"body"; ``stall`` finite CLmax 1.0..1.8 (True) or none (False);
@@ -113,46 +125,76 @@ def aircraft(draw, axes: str | None = None, stall: bool | None = None, alpha_dot
     asymmetric = _pick(draw, asymmetric, (True, False))
 
     # ---- size and mass
-    size = draw(st.sampled_from(((0.5, 2.0), (2.0, 6.0), (6.0, 15.0))))   # small UAV .. light airplane
+    size = draw(st.sampled_from(((0.5, 2.0), (2.0, 6.0), (6.0, 15.0))))  # small UAV .. light airplane
     span = draw(_log_f(*size))
     AR = draw(_f(5.0, 12.0))
     S = span * span / AR
     chord = S / span
-    wing_loading = 10.0 * (span / 0.5) ** 0.58 * draw(_log_f(0.6, 1.6))   # kg/m^2
+    wing_loading = 10.0 * (span / 0.5) ** 0.58 * draw(_log_f(0.6, 1.6))  # kg/m^2
     m = float(np.clip(wing_loading * S, 0.3, 2000.0))
 
     # ---- geometry: an arbitrary common origin, the CG, the moment reference point
     origin = np.array([draw(_f(-1, 1)), 0.0, draw(_f(-0.3, 0.3))]) * span
     cg = origin + np.array([draw(_f(-0.3, 0.3)) * chord, draw(_f(-0.01, 0.01)) * span, draw(_f(-0.1, 0.1)) * chord])
     if offset:
-        ref_point = cg + np.array([draw(_f(-0.4, 0.4)) * chord, draw(_f(-0.02, 0.02)) * span,
-                                   draw(_f(-0.2, 0.2)) * chord])
+        ref_point = cg + np.array(
+            [draw(_f(-0.4, 0.4)) * chord, draw(_f(-0.02, 0.02)) * span, draw(_f(-0.2, 0.2)) * chord]
+        )
     else:
         ref_point = cg.copy()
     ref = Reference(area=S, span=span, chord=chord, point=tuple(float(v) for v in ref_point))
 
     # ---- derivatives (per rad)
     d = dict(
-        CL0=draw(_f(0.0, 0.5)), CLa=draw(_f(3.0, 6.5)), CLq=draw(_f(0.0, 10.0)),
-        CD0=draw(_f(0.015, 0.06)), CDa=draw(_f(0.0, 0.4)), k=draw(_f(0.03, 0.09)),
-        Cm0=draw(_f(-0.1, 0.15)), Cma=draw(_f(-2.0, -0.2)), Cmq=draw(_f(-30.0, -2.0)),
-        CY0=draw(_f(-0.01, 0.01)), CYb=draw(_f(-1.0, -0.2)), CYp=draw(_f(-0.2, 0.2)), CYr=draw(_f(0.0, 0.6)),
-        Cl0=draw(_f(-0.005, 0.005)), Clb=draw(_f(-0.15, -0.01)), Clp=draw(_f(-0.7, -0.3)),
+        CL0=draw(_f(0.0, 0.5)),
+        CLa=draw(_f(3.0, 6.5)),
+        CLq=draw(_f(0.0, 10.0)),
+        CD0=draw(_f(0.015, 0.06)),
+        CDa=draw(_f(0.0, 0.4)),
+        k=draw(_f(0.03, 0.09)),
+        Cm0=draw(_f(-0.1, 0.15)),
+        Cma=draw(_f(-2.0, -0.2)),
+        Cmq=draw(_f(-30.0, -2.0)),
+        CY0=draw(_f(-0.01, 0.01)),
+        CYb=draw(_f(-1.0, -0.2)),
+        CYp=draw(_f(-0.2, 0.2)),
+        CYr=draw(_f(0.0, 0.6)),
+        Cl0=draw(_f(-0.005, 0.005)),
+        Clb=draw(_f(-0.15, -0.01)),
+        Clp=draw(_f(-0.7, -0.3)),
         Clr=draw(_f(0.02, 0.25)),
-        Cn0=draw(_f(-0.005, 0.005)), Cnb=draw(_f(0.02, 0.2)), Cnp=draw(_f(-0.1, 0.02)),
+        Cn0=draw(_f(-0.005, 0.005)),
+        Cnb=draw(_f(0.02, 0.2)),
+        Cnp=draw(_f(-0.1, 0.02)),
         Cnr=draw(_f(-0.3, -0.05)),
     )
     if asymmetric:
-        for name, size in (("CLb", 0.3), ("CLp", 0.5), ("CLr", 0.3), ("CYa", 0.2), ("CYq", 0.5), ("Cla", 0.1),
-                           ("Clq", 0.3), ("Cmb", 0.1), ("Cmp", 0.5), ("Cmr", 0.3), ("Cna", 0.05), ("Cnq", 0.2)):
+        for name, size in (
+            ("CLb", 0.3),
+            ("CLp", 0.5),
+            ("CLr", 0.3),
+            ("CYa", 0.2),
+            ("CYq", 0.5),
+            ("Cla", 0.1),
+            ("Clq", 0.3),
+            ("Cmb", 0.1),
+            ("Cmp", 0.5),
+            ("Cmr", 0.3),
+            ("Cna", 0.05),
+            ("Cnq", 0.2),
+        ):
             d[name] = draw(_f(-size, size))
     d["CLad"] = draw(_f(0.5, 3.0)) if alpha_dot else 0.0
     d["Cmad"] = draw(_f(-12.0, -1.0)) if alpha_dot else 0.0
     controls_d = {
         "elevator": {"CL": draw(_f(0.2, 0.5)), "CD": draw(_f(0.0, 0.1)), "Cm": draw(_f(-1.5, -0.4))},
         "aileron": {"Cl": draw(_f(-0.25, -0.05)), "Cn": draw(_f(-0.02, 0.02)), "CY": draw(_f(-0.02, 0.02))},
-        "rudder": {"CY": draw(_f(0.05, 0.25)), "Cl": draw(_f(-0.02, 0.03)), "Cn": draw(_f(-0.12, -0.02)),
-                   "CD": draw(_f(0.0, 0.05))},
+        "rudder": {
+            "CY": draw(_f(0.05, 0.25)),
+            "Cl": draw(_f(-0.02, 0.03)),
+            "Cn": draw(_f(-0.12, -0.02)),
+            "CD": draw(_f(0.0, 0.05)),
+        },
     }
     options = dict(axes=axes)
     if stall:
@@ -174,20 +216,27 @@ def aircraft(draw, axes: str | None = None, stall: bool | None = None, alpha_dot
         Q = _rotation(*(draw(_f(-np.pi, np.pi)) for _ in range(3)))
         J_dot = L @ Q @ np.diag([draw(_f(-0.05, 0.05)) for _ in range(3)]) @ Q.T @ L.T
         I_dot = inertia_from_second_moments(J_dot)
-        mass_model = PrescribedInertia(m, cg, lambda t, I0=I0, I_dot=I_dot: I0 + t * I_dot,
-                                       inertia_rate=lambda t, I_dot=I_dot: I_dot)
+        mass_model = PrescribedInertia(
+            m, cg, lambda t, I0=I0, I_dot=I_dot: I0 + t * I_dot, inertia_rate=lambda t, I_dot=I_dot: I_dot
+        )
 
     # ---- propulsion
     def engine(kind, y_side=0.0):
         pusher = draw(st.booleans())
-        pos = cg + np.array([(-1.0 if pusher else 1.0) * draw(_f(0.2, 0.6)) * chord * 3,
-                             y_side, draw(_f(-0.15, 0.15)) * chord])
+        pos = cg + np.array(
+            [(-1.0 if pusher else 1.0) * draw(_f(0.2, 0.6)) * chord * 3, y_side, draw(_f(-0.15, 0.15)) * chord]
+        )
         direction = thrust_direction(draw(_f(-5, 5)) * DEG, draw(_f(-3, 3)) * DEG)
         W = m * G0
         if kind == "constant":
             return ConstantThrust(max_thrust=W * draw(_f(0.2, 0.8)), position=pos, direction=direction)
-        return MomentumPropeller(diameter=span * draw(_f(0.12, 0.3)), rated_power=W * draw(_f(8.0, 35.0)),
-                                 efficiency=draw(_f(0.6, 0.9)), position=pos, direction=direction)
+        return MomentumPropeller(
+            diameter=span * draw(_f(0.12, 0.3)),
+            rated_power=W * draw(_f(8.0, 35.0)),
+            efficiency=draw(_f(0.6, 0.9)),
+            position=pos,
+            direction=direction,
+        )
 
     if propulsion == "none":
         engines = ()
@@ -230,8 +279,9 @@ def winds(draw, ac: Aircraft | None = None) -> np.ndarray:
 
 
 @st.composite
-def flight_states(draw, ac: Aircraft, wind_ned=(0.0, 0.0, 0.0), max_altitude: float = 10000.0,
-                  tail_slide: bool = False) -> np.ndarray:
+def flight_states(
+    draw, ac: Aircraft, wind_ned=(0.0, 0.0, 0.0), max_altitude: float = 10000.0, tail_slide: bool = False
+) -> np.ndarray:
     """A random 13-state: altitude 10..max_altitude m, airspeed 0.7..3 x
     :func:`sensible_speed`, alpha in -10..20 deg, or (one time in four each) 15..80 deg or
     -80..-10 deg, sideslip up to 15 deg (45 at the high angles), nondimensional rates up to
@@ -241,8 +291,9 @@ def flight_states(draw, ac: Aircraft, wind_ned=(0.0, 0.0, 0.0), max_altitude: fl
     h = draw(_f(10.0, max_altitude))
     V = sensible_speed(ac) * draw(_f(0.7, 3.0))
     regime = "tail" if tail_slide else draw(st.sampled_from(("normal", "normal", "high", "negative")))
-    alpha_range = {"normal": (-10.0, 20.0), "high": (15.0, 80.0), "negative": (-80.0, -10.0),
-                   "tail": (90.0, 180.0)}[regime]
+    alpha_range = {"normal": (-10.0, 20.0), "high": (15.0, 80.0), "negative": (-80.0, -10.0), "tail": (90.0, 180.0)}[
+        regime
+    ]
     alpha = draw(_f(*alpha_range)) * DEG
     if regime == "tail" and draw(st.booleans()):
         alpha = -alpha
@@ -255,9 +306,13 @@ def flight_states(draw, ac: Aircraft, wind_ned=(0.0, 0.0, 0.0), max_altitude: fl
     quat = draw(unit_quaternions())
     q0, q1, q2, q3 = quat
     # earth -> body DCM of the quaternion (SLJ sec. 1.8), to add the wind in body axes
-    C = np.array([[q0*q0 + q1*q1 - q2*q2 - q3*q3, 2*(q1*q2 + q0*q3), 2*(q1*q3 - q0*q2)],
-                  [2*(q1*q2 - q0*q3), q0*q0 - q1*q1 + q2*q2 - q3*q3, 2*(q2*q3 + q0*q1)],
-                  [2*(q1*q3 + q0*q2), 2*(q2*q3 - q0*q1), q0*q0 - q1*q1 - q2*q2 + q3*q3]])
+    C = np.array(
+        [
+            [q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)],
+            [2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)],
+            [2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
+        ]
+    )
     v_body = v_air + C @ np.asarray(wind_ned, dtype=float)
     pos = [draw(_f(-1e4, 1e4)), draw(_f(-1e4, 1e4)), -h]
     return np.concatenate([pos, v_body, [p, q, r], quat])

@@ -1,5 +1,6 @@
 """The API reference (docs/api/, mkdocs.yml) names modules that exist, so a module moved or
 renamed without its page fails here and not only in CI's `mkdocs build --strict`."""
+
 import importlib
 import re
 from pathlib import Path

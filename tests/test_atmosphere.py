@@ -1,5 +1,6 @@
 """ISA against the standard tables (U.S. Standard Atmosphere 1976 / ICAO Doc 7488,
 geopotential altitude)."""
+
 import pytest
 
 from flightdyn.atmosphere import isa
@@ -26,6 +27,7 @@ def test_isa_table(h, T, p, rho, a):
 
 def test_isa_is_vectorised_and_continuous_at_layer_boundaries():
     import numpy as np
+
     h = np.array([10999.999, 11000.0, 19999.999, 20000.0])
     s = isa(h)
     assert abs(s.pressure[0] - s.pressure[1]) < 1e-2

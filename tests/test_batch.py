@@ -1,6 +1,7 @@
 """Batched flight (flightdyn.batch.simulate_batch): every member flies as the single run
 flightdyn.simulate would fly it, to 1e-12, for every bundled aircraft; stop criteria per
 member; summaries equal to the extremes of the single runs' histories; bad input named."""
+
 import math
 
 import numpy as np
@@ -43,11 +44,13 @@ def assert_summary(res, i, single_hist):
 @pytest.fixture(scope="module")
 def aircraft():
     from flightdyn.io.files import load_aircraft
+
     return {n: load_aircraft(n) for n in ("navion", "navion-textbook", "model-a", "vlm-uav")}
 
 
-@pytest.mark.parametrize("name,speeds", [("navion", (50.0, 56.0, 62.0)), ("navion-textbook", (50.0, 53.64, 60.0)),
-                                         ("vlm-uav", (17.0, 20.0))])
+@pytest.mark.parametrize(
+    "name,speeds", [("navion", (50.0, 56.0, 62.0)), ("navion-textbook", (50.0, 53.64, 60.0)), ("vlm-uav", (17.0, 20.0))]
+)
 def test_trimmed_members_fly_the_single_runs(aircraft, name, speeds):
     """Members at different trim speeds through a shared elevator doublet: each member's
     history is the single run's."""
@@ -69,15 +72,25 @@ def test_model_a_spin_members_from_states(aircraft):
     """Model A (rotary aerodynamics) from the model-a-spin scenario's state with pro-spin
     controls from 2 s, three members with other initial yaw rates."""
     from flightdyn.scenario import prepare_scenario
+
     ac, kw, _ = prepare_scenario("model-a-spin")
     x0 = np.asarray(kw["x0"], float)
     rates = (0.0, 0.2, -0.3)
     members = [{"x0": x0 + np.r_[np.zeros(8), r, np.zeros(4)]} for r in rates]
-    res = simulate_batch(ac, members, duration=3.0, dt=0.01, controls=kw["controls"], inputs=kw["inputs"],
-                         stop=kw["stop"], env=kw["env"])
+    res = simulate_batch(
+        ac, members, duration=3.0, dt=0.01, controls=kw["controls"], inputs=kw["inputs"], stop=kw["stop"], env=kw["env"]
+    )
     for i, m in enumerate(members):
-        single = simulate(ac, duration=3.0, dt=0.01, x0=m["x0"], controls=kw["controls"], inputs=kw["inputs"],
-                          stop=kw["stop"], env=kw["env"])
+        single = simulate(
+            ac,
+            duration=3.0,
+            dt=0.01,
+            x0=m["x0"],
+            controls=kw["controls"],
+            inputs=kw["inputs"],
+            stop=kw["stop"],
+            env=kw["env"],
+        )
         assert res.stop_reason[i] == single.stop_reason
         assert_same(res.history(i), single.history, f"model-a r0 = {rates[i]}")
 
@@ -87,6 +100,7 @@ def test_morphing_mav_with_a_configuration_schedule():
     I(t) and I_dot(t)) sweeping its wings back along a schedule, members at two speeds."""
     from flightdyn.configuration import ConfigSchedule
     from flightdyn.morphing.aircraft import build
+
     ac = build(family="dive")
     sched = ConfigSchedule.linear(["d"], [0.0, 0.5, 1.5], np.radians([[0.0], [0.0], [20.0]]))
     members = [{"trim": {"speed": v, "altitude": 50.0}} for v in (19.0, 22.0)]
@@ -104,16 +118,22 @@ def test_controllers_gusts_and_turbulence_per_member():
 
     from flightdyn.scenario import prepare_scenario
     from flightdyn.turbulence import Turbulence
+
     ac, kw, _ = prepare_scenario("navion-altitude-hold")
     base_env = kw["env"]
-    envs = [base_env, replace(base_env, gust=OneMinusCosineGust(3.0, 1.0, 1.0, (0.0, 0.0, -1.0))),
-            replace(base_env, turbulence=Turbulence("dryden", intensity="moderate", seed=7))]
+    envs = [
+        base_env,
+        replace(base_env, gust=OneMinusCosineGust(3.0, 1.0, 1.0, (0.0, 0.0, -1.0))),
+        replace(base_env, turbulence=Turbulence("dryden", intensity="moderate", seed=7)),
+    ]
     members = [{"env": e} for e in envs]
-    res = simulate_batch(ac, members, duration=4.0, dt=kw["dt"], trim=kw["trim"], controllers=kw["controllers"],
-                         output_rate=20.0)
+    res = simulate_batch(
+        ac, members, duration=4.0, dt=kw["dt"], trim=kw["trim"], controllers=kw["controllers"], output_rate=20.0
+    )
     for i, e in enumerate(envs):
-        single = simulate(ac, duration=4.0, dt=kw["dt"], trim=kw["trim"], controllers=kw["controllers"], env=e,
-                          output_rate=20.0)
+        single = simulate(
+            ac, duration=4.0, dt=kw["dt"], trim=kw["trim"], controllers=kw["controllers"], env=e, output_rate=20.0
+        )
         assert_same(res.history(i), single.history, f"member {i}")
         for name, v in single.controller_states.items():
             np.testing.assert_allclose(res.result(i).controller_states[name], v, rtol=0, atol=TOL)
@@ -126,9 +146,11 @@ def test_stop_criteria_per_member(navion):
     the single run locates it), one its load-factor limit; each stops at the single run's
     time with its reason, and the others fly on."""
     trim = {"speed": 55.0, "altitude": 1000.0}
-    members = [{"trim": trim},
-               {"trim": {"speed": 55.0, "altitude": 6.0, "gamma": math.radians(-8.0)}},
-               {"trim": trim, "stop": StopCriteria(nz_max=1.3)}]
+    members = [
+        {"trim": trim},
+        {"trim": {"speed": 55.0, "altitude": 6.0, "gamma": math.radians(-8.0)}},
+        {"trim": trim, "stop": StopCriteria(nz_max=1.3)},
+    ]
     inputs = {"elevator": Step(start=1.5, amplitude=math.radians(-3.0))}
     res = simulate_batch(navion, members, duration=5.0, inputs=inputs, output_rate=10.0)
     assert res.stop_reason == ["duration", "ground_impact", "load_factor"]
@@ -138,7 +160,7 @@ def test_stop_criteria_per_member(navion):
         assert res.stop_time[i] == pytest.approx(single.stop_time, abs=TOL)
         assert_same(res.history(i), single.history, single.stop_reason)
         assert_summary(res, i, single.history)
-    assert res.channel("altitude", "final")[1] == pytest.approx(0.0, abs=1e-9)     # on the ground, located
+    assert res.channel("altitude", "final")[1] == pytest.approx(0.0, abs=1e-9)  # on the ground, located
     assert res.channel("nz", "max")[2] <= 1.3 + 0.05
 
 
@@ -160,8 +182,11 @@ def test_members_of_different_aircraft_fly_in_groups(aircraft):
     """Two aircraft of one structure (the Navion's two derivative sets) stack into one kernel
     call; an aircraft of another structure (model A's rotary tables) flies in its own."""
     a, b, c = aircraft["navion"], aircraft["navion-textbook"], aircraft["model-a"]
-    members = [{"aircraft": a, "trim": {"speed": 55.0}}, {"aircraft": b, "trim": {"speed": 53.64}},
-               {"aircraft": a, "trim": {"speed": 60.0}}]
+    members = [
+        {"aircraft": a, "trim": {"speed": 55.0}},
+        {"aircraft": b, "trim": {"speed": 53.64}},
+        {"aircraft": a, "trim": {"speed": 60.0}},
+    ]
     res = simulate_batch(a, members, duration=1.0)
     assert res.groups == 1
     res2 = simulate_batch(a, members + [{"aircraft": c}], duration=1.0)
@@ -179,6 +204,7 @@ def test_bad_member_settings_are_named(navion):
     with pytest.raises(InputError, match="did you mean 'trim'"):
         simulate_batch(navion, [{"trm": {"speed": 50.0}}], duration=1.0)
     from flightdyn.errors import TrimError
+
     with pytest.raises(TrimError, match="member 1: no level trim at 2.00 m/s"):
         simulate_batch(navion, [{"trim": {"speed": 55.0}}, {"trim": {"speed": 2.0}}], duration=1.0)
     res = simulate_batch(navion, [{"trim": {"speed": 55.0}}, {"trim": {"speed": 2.0}}], duration=1.0, on_error="skip")

@@ -4,6 +4,7 @@ table (`flightdyn.cli.COMMANDS`) lists every command module and every command.
 
 Structure only: speed is measured by benchmarks/startup.py, never asserted here.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -39,8 +40,14 @@ def _run(args: list[str], prelude: str = "") -> tuple[int, str, set[str]]:
     modules loaded when it exits."""
     env = dict(os.environ, COLUMNS="200", TERM="dumb", PYTHONIOENCODING="utf-8")
     env.pop("FORCE_COLOR", None)
-    proc = subprocess.run([sys.executable, "-c", prelude + _PROBE, json.dumps(args)],
-                          capture_output=True, text=True, encoding="utf-8", env=env, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-c", prelude + _PROBE, json.dumps(args)],
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        env=env,
+        timeout=120,
+    )
     report = json.loads(proc.stderr.rsplit("\n@@", 1)[1])
     return report["code"], proc.stdout, set(report["modules"])
 
@@ -64,8 +71,11 @@ def test_root_help_imports_no_command_and_no_heavy_library():
 def test_root_help_lists_every_command():
     code, out, _ = _run(["--help"])
     assert code == 0
-    listed = [line.strip("│ ").split()[0] for line in out.split("Commands", 1)[1].splitlines()
-              if line.startswith("│ ") and not line.startswith("│  ")]
+    listed = [
+        line.strip("│ ").split()[0]
+        for line in out.split("Commands", 1)[1].splitlines()
+        if line.startswith("│ ") and not line.startswith("│  ")
+    ]
     assert listed == list(cli.COMMANDS)
 
 
@@ -97,6 +107,7 @@ def test_every_command_module_is_in_the_table():
 def test_table_matches_the_registered_commands():
     """Name, module and one-line help of the table are those of the commands themselves."""
     from typer.main import get_command_name
+
     cli._load_commands()
     registered = {}
     for info in cli.app.registered_commands:
@@ -134,8 +145,12 @@ def test_unknown_command_is_a_usage_error():
 
 
 def test_import_flightdyn_is_cheap():
-    proc = subprocess.run([sys.executable, "-c", "import sys, json, flightdyn; print(json.dumps(sorted(sys.modules)))"],
-                          capture_output=True, text=True, check=True)
+    proc = subprocess.run(
+        [sys.executable, "-c", "import sys, json, flightdyn; print(json.dumps(sorted(sys.modules)))"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     modules = set(json.loads(proc.stdout))
     assert _heavy(modules) == [] and "typer" not in modules
     assert sorted(m for m in modules if m.startswith("flightdyn")) == ["flightdyn", "flightdyn.errors"]
@@ -144,16 +159,35 @@ def test_import_flightdyn_is_cheap():
 def test_console_script_exits_with_the_command_code_and_flushed_output(tmp_path):
     """run() skips the interpreter's teardown (os._exit) after flushing: the exit code and
     every line of output still arrive."""
-    ok = subprocess.run([sys.executable, "-c", "from flightdyn.cli import run; run()", "examples", "--json"],
-                        capture_output=True, text=True, timeout=120)
+    ok = subprocess.run(
+        [sys.executable, "-c", "from flightdyn.cli import run; run()", "examples", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert ok.returncode == 0 and json.loads(ok.stdout)
-    bad = subprocess.run([sys.executable, "-c", "from flightdyn.cli import run; run()", "simulate", "navion",
-                          "--dt", "5", "--out", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    bad = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "from flightdyn.cli import run; run()",
+            "simulate",
+            "navion",
+            "--dt",
+            "5",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert bad.returncode == 2 and "stability limit" in bad.stderr
 
 
 def test_version_flag_prints_the_package_version():
     import flightdyn
+
     code, out, modules = _run(["--version"])
     assert code == 0 and out.strip() == f"flightdyn {flightdyn.__version__}"
     assert not any(m.startswith(("numpy", "scipy", "numba", "pint")) for m in modules)
@@ -163,6 +197,7 @@ def test_help_shows_ranges_as_typed(capsys):
     """A range 'A:B:STEP' in an option's help stays text (typer's markdown help would turn the
     ':B:' of it into an emoji)."""
     from flightdyn.cli import main
+
     assert main(["modes", "--help"]) == 0
     out = capsys.readouterr().out
     assert "A:B:STEP" in out and "\U0001f171" not in out

@@ -6,6 +6,7 @@ the design), and the Riccati solution is checked three ways: its residual, scipy
 (Anderson & Moore, *Optimal Control: Linear Quadratic Methods*, 1990, ch. 3; Stevens,
 Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed., ch. 5).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -17,7 +18,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from flightdyn.analysis.control_design import (DEFAULT_INTEGRAL_TIME, DEFAULT_MAX, LQRDesign, bryson, lqr)
+from flightdyn.analysis.control_design import DEFAULT_INTEGRAL_TIME, DEFAULT_MAX, LQRDesign, bryson, lqr
 from flightdyn.analysis.linearize import StateSpace, linearize
 from flightdyn.analysis.trim import trim
 from flightdyn.errors import InputError
@@ -68,9 +69,10 @@ def test_altitude_hold_closed_loop_is_stable(ss, design):
 
 def test_reported_eigenvalues_are_those_of_A_minus_BK(design):
     ev = np.linalg.eigvals(design.A - design.B @ design.K)
-    np.testing.assert_allclose(np.sort_complex(design.closed_loop_eigenvalues), np.sort_complex(ev),
-                               rtol=1e-12, atol=1e-12)
-    assert np.all(np.diff(design.closed_loop_eigenvalues.real) >= 0)       # slowest last
+    np.testing.assert_allclose(
+        np.sort_complex(design.closed_loop_eigenvalues), np.sort_complex(ev), rtol=1e-12, atol=1e-12
+    )
+    assert np.all(np.diff(design.closed_loop_eigenvalues.real) >= 0)  # slowest last
 
 
 def test_gain_is_R_inverse_Bt_P_and_P_solves_the_riccati_equation(design):
@@ -80,7 +82,7 @@ def test_gain_is_R_inverse_Bt_P_and_P_solves_the_riccati_equation(design):
     residual = terms[0] + terms[1] - terms[2] + terms[3]
     assert np.linalg.norm(residual) <= 1e-9 * sum(np.linalg.norm(t) for t in terms)
     np.testing.assert_allclose(P, P.T, atol=1e-12 * np.abs(P).max())
-    assert np.linalg.eigvalsh(P).min() > 0          # Q > 0: the cost z' P z is positive definite
+    assert np.linalg.eigvalsh(P).min() > 0  # Q > 0: the cost z' P z is positive definite
 
 
 def test_python_control_and_scipy_agree(ss, design):
@@ -120,11 +122,11 @@ def test_integral_action_removes_the_steady_state_error(design):
     Acl = design.A - design.B @ design.K
     h = design.states.index("altitude")
     step = np.zeros(6)
-    step[5] = 10.0                                # setpoint 10 m above the trim
+    step[5] = 10.0  # setpoint 10 m above the trim
     z = np.linalg.solve(Acl, -step)
     assert z[h] == pytest.approx(10.0, rel=1e-9)
     dist = np.zeros(6)
-    dist[0] = 0.3                                 # 0.3 m/s^2 along x (a thrust or drag change)
+    dist[0] = 0.3  # 0.3 m/s^2 along x (a thrust or drag change)
     z = np.linalg.solve(Acl, -dist)
     assert abs(z[h]) < 1e-9
     # without integral action the same disturbance leaves an altitude offset
@@ -174,13 +176,18 @@ def test_bryson_rule_default(ss, design):
     """With no weights, Q and R are diagonal with 1/limit^2 at the documented limits:
     1 m/s, 5 deg, 5 deg/s, 5 m (an integral: the limit times 5 s), throttle 0.1,
     surfaces 5 deg."""
-    assert DEFAULT_MAX == {"m/s": 1.0, "rad": pytest.approx(5 * DEG), "rad/s": pytest.approx(5 * DEG), "m": 5.0,
-                           "1": 0.1}
+    assert DEFAULT_MAX == {
+        "m/s": 1.0,
+        "rad": pytest.approx(5 * DEG),
+        "rad/s": pytest.approx(5 * DEG),
+        "m": 5.0,
+        "1": 0.1,
+    }
     assert DEFAULT_INTEGRAL_TIME == 5.0
     qmax = np.array([1.0, 1.0, 5 * DEG, 5 * DEG, 5.0, 25.0])
     rmax = np.array([5 * DEG, 0.1])
-    np.testing.assert_allclose(design.Q, np.diag(1 / qmax ** 2), rtol=1e-15)
-    np.testing.assert_allclose(design.R, np.diag(1 / rmax ** 2), rtol=1e-15)
+    np.testing.assert_allclose(design.Q, np.diag(1 / qmax**2), rtol=1e-15)
+    np.testing.assert_allclose(design.R, np.diag(1 / rmax**2), rtol=1e-15)
     # each term of the cost is 1 when its variable sits at its limit
     for i, mx in enumerate(qmax):
         e = np.zeros(6)
@@ -188,12 +195,24 @@ def test_bryson_rule_default(ss, design):
         assert e @ design.Q @ e == pytest.approx(1.0)
     # the same design from explicit weights, from bryson(), and with a partial override
     names = design.augmented_states
-    explicit = lqr(ss, bryson(dict(zip(names, qmax))), bryson(dict(zip(INPUTS, rmax))), states=LON,
-                   inputs=INPUTS, integrators=["altitude"])
+    explicit = lqr(
+        ss,
+        bryson(dict(zip(names, qmax))),
+        bryson(dict(zip(INPUTS, rmax))),
+        states=LON,
+        inputs=INPUTS,
+        integrators=["altitude"],
+    )
     np.testing.assert_allclose(explicit.K, design.K, rtol=1e-12)
     assert bryson({"altitude": 2.0, "elevator": 0.05}) == {"altitude": 0.25, "elevator": 400.0}
-    tight = lqr(ss, {"altitude": bryson({"altitude": 1.0})["altitude"]}, None, states=LON, inputs=INPUTS,
-                integrators=["altitude"])
+    tight = lqr(
+        ss,
+        {"altitude": bryson({"altitude": 1.0})["altitude"]},
+        None,
+        states=LON,
+        inputs=INPUTS,
+        integrators=["altitude"],
+    )
     assert tight.Q[4, 4] == 1.0
     np.testing.assert_array_equal(np.delete(np.diag(tight.Q), 4), np.delete(np.diag(design.Q), 4))
     # a tighter altitude limit gives a larger altitude gain
@@ -216,7 +235,7 @@ def test_setpoint_and_controller_spec(ss, design):
     assert spec["integrators"] == [{"measure": "altitude", "setpoint": pytest.approx(1000.0, abs=1e-6)}]
     d = lqr(ss, None, None, states=LON, inputs=INPUTS, integrators=[{"measure": "altitude", "setpoint": 1050.0}])
     assert d.controller_spec()["integrators"][0]["setpoint"] == 1050.0
-    np.testing.assert_array_equal(d.K, design.K)       # the setpoint does not change the gain
+    np.testing.assert_array_equal(d.K, design.K)  # the setpoint does not change the gain
     out = json.loads(json.dumps(design.to_dict()))
     assert out["controller"] == json.loads(json.dumps(spec))
     assert len(out["closed_loop_eigenvalues"]) == 6 and out["augmented_states"][-1] == "integral_altitude"
@@ -252,8 +271,9 @@ def test_to_control_round_trips(ss):
         assert (back.states, back.inputs, back.outputs) == (model.states, model.inputs, model.outputs)
         assert back.condition == model.condition
     # the python-control poles are the model's eigenvalues
-    np.testing.assert_allclose(np.sort_complex(ss.to_control().poles()), np.sort_complex(np.linalg.eigvals(ss.A)),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        np.sort_complex(ss.to_control().poles()), np.sort_complex(np.linalg.eigvals(ss.A)), atol=1e-12
+    )
     zero = StateSpace.from_control(ss.to_control())
     assert np.all(zero.x0 == 0) and np.all(zero.u0 == 0)
 
@@ -270,34 +290,38 @@ def test_from_control_refuses(ss):
 
 
 def test_control_is_imported_lazily():
-    code = ("import sys, flightdyn.analysis.linearize, flightdyn.analysis.control_design; "
-            "print('control' in sys.modules)")
+    code = (
+        "import sys, flightdyn.analysis.linearize, flightdyn.analysis.control_design; print('control' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 
 
-@pytest.mark.parametrize("kwargs, field", [
-    (dict(states=["u", "w", "gforce"]), "states"),
-    (dict(states=["u", "u", "w"]), "states"),
-    (dict(states=[]), "states"),
-    (dict(inputs=["elevator", "flaperon"]), "inputs"),
-    (dict(integrators=[{"measure": "gforce"}]), r"integrators\[0\]\.measure"),
-    (dict(integrators=[{"measure": "north"}]), r"integrators\[0\]\.measure"),       # not a design state
-    (dict(integrators=["altitude", "altitude"]), r"integrators\[1\]\.measure"),
-    (dict(integrators=[{"measure": "altitude", "setpoint": float("nan")}]), "setpoint"),
-    (dict(integrators=[{"measure": "altitude", "gain": 2}]), "gain"),
-    (dict(Q={"altitude": float("nan")}), "Q.altitude"),
-    (dict(Q={"altitude": float("inf")}), "Q.altitude"),
-    (dict(Q={"altitude": -1.0}), "Q.altitude"),
-    (dict(Q={"gforce": 1.0}), "Q.gforce"),
-    (dict(R={"throttle": 0.0}), "R.throttle"),
-    (dict(R={"elevator": -5.0}), "R.elevator"),
-    (dict(Q=np.eye(3)), "Q"),
-    (dict(Q=np.diag([1, 1, 1, 1, -1.0])), "Q"),
-    (dict(Q=np.eye(5) + np.eye(5, k=1)), "Q"),
-    (dict(R=np.diag([1.0, 0.0])), "R"),
-    (dict(R=[[1.0, np.inf], [np.inf, 1.0]]), "R"),
-])
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [
+        (dict(states=["u", "w", "gforce"]), "states"),
+        (dict(states=["u", "u", "w"]), "states"),
+        (dict(states=[]), "states"),
+        (dict(inputs=["elevator", "flaperon"]), "inputs"),
+        (dict(integrators=[{"measure": "gforce"}]), r"integrators\[0\]\.measure"),
+        (dict(integrators=[{"measure": "north"}]), r"integrators\[0\]\.measure"),  # not a design state
+        (dict(integrators=["altitude", "altitude"]), r"integrators\[1\]\.measure"),
+        (dict(integrators=[{"measure": "altitude", "setpoint": float("nan")}]), "setpoint"),
+        (dict(integrators=[{"measure": "altitude", "gain": 2}]), "gain"),
+        (dict(Q={"altitude": float("nan")}), "Q.altitude"),
+        (dict(Q={"altitude": float("inf")}), "Q.altitude"),
+        (dict(Q={"altitude": -1.0}), "Q.altitude"),
+        (dict(Q={"gforce": 1.0}), "Q.gforce"),
+        (dict(R={"throttle": 0.0}), "R.throttle"),
+        (dict(R={"elevator": -5.0}), "R.elevator"),
+        (dict(Q=np.eye(3)), "Q"),
+        (dict(Q=np.diag([1, 1, 1, 1, -1.0])), "Q"),
+        (dict(Q=np.eye(5) + np.eye(5, k=1)), "Q"),
+        (dict(R=np.diag([1.0, 0.0])), "R"),
+        (dict(R=[[1.0, np.inf], [np.inf, 1.0]]), "R"),
+    ],
+)
 def test_bad_inputs(ss, kwargs, field):
     kw = dict(states=LON, inputs=INPUTS, Q=None, R=None)
     kw.update(kwargs)
@@ -315,24 +339,29 @@ def test_not_stabilisable_names_the_mode(ss):
     with pytest.raises(InputError, match="stabilisable"):
         lqr(ss, None, None, states=["v", "p", "r", "phi", "psi"], inputs=["elevator", "throttle"])
     # with the lateral controls the same states (and a heading integrator) are fine
-    d = lqr(ss, None, None, states=["v", "p", "r", "phi", "psi"], inputs=["aileron", "rudder"],
-            integrators=["psi"])
+    d = lqr(ss, None, None, states=["v", "p", "r", "phi", "psi"], inputs=["aileron", "rudder"], integrators=["psi"])
     assert d.closed_loop_eigenvalues.real.max() < 0
 
 
 def test_marginal_mode_unseen_by_Q_is_refused(ss):
     with pytest.raises(InputError, match="integral_altitude") as info:
-        lqr(ss, {"altitude": 0.0, "integral_altitude": 0.0}, None, states=LON, inputs=INPUTS,
-            integrators=["altitude"])
+        lqr(ss, {"altitude": 0.0, "integral_altitude": 0.0}, None, states=LON, inputs=INPUTS, integrators=["altitude"])
     assert info.value.field == "Q"
 
 
 def test_stable_uncontrollable_mode_is_accepted():
     """Stabilisable, not controllable: a decoupled stable state the input cannot reach."""
-    ss = StateSpace(A=np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -2.0]]),
-                    B=np.array([[0.0], [1.0], [0.0]]), C=np.eye(3), D=np.zeros((3, 1)),
-                    states=("h", "hdot", "x"), inputs=("a",), outputs=("h", "hdot", "x"),
-                    x0=np.zeros(3), u0=np.zeros(1))
+    ss = StateSpace(
+        A=np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -2.0]]),
+        B=np.array([[0.0], [1.0], [0.0]]),
+        C=np.eye(3),
+        D=np.zeros((3, 1)),
+        states=("h", "hdot", "x"),
+        inputs=("a",),
+        outputs=("h", "hdot", "x"),
+        x0=np.zeros(3),
+        u0=np.zeros(1),
+    )
     d = lqr(ss, {"h": 1.0, "hdot": 1.0, "x": 1.0}, {"a": 1.0})
     # double integrator with Q = I, R = 1: K = [1, sqrt(3)] (closed form)
     np.testing.assert_allclose(d.K, [[1.0, np.sqrt(3.0), 0.0]], rtol=1e-10, atol=1e-12)
@@ -376,6 +405,6 @@ def test_the_design_flies_the_nonlinear_model(ss):
         y[9:13] /= np.linalg.norm(y[9:13])
         alt.append(-y[2])
     alt = np.array(alt)
-    assert alt.max() < 1030.0 + 3.0                # little overshoot
+    assert alt.max() < 1030.0 + 3.0  # little overshoot
     assert abs(alt[-1] - 1030.0) < 0.1
-    assert np.ptp(alt[-100:]) < 0.1                # settled
+    assert np.ptp(alt[-100:]) < 0.1  # settled

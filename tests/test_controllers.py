@@ -1,10 +1,10 @@
 """Controllers with states on the compiled engine: closed-loop physics, closed forms, the
 anti-windup and the refusals of bad designs."""
+
 import numpy as np
 import pytest
 
-from flightdyn.controllers import (PID, FirstOrderFilter, GainSchedule, Integrator, StateFeedback,
-                                   from_spec, validate)
+from flightdyn.controllers import PID, FirstOrderFilter, GainSchedule, Integrator, StateFeedback, from_spec, validate
 from flightdyn.errors import InputError
 from flightdyn.simulation import simulate
 
@@ -15,6 +15,7 @@ def test_pid_holds_pitch_attitude_with_zero_steady_error(navion):
     """theta held 3 deg above trim by the elevator: the integral action removes the
     steady-state error (e = setpoint - theta -> 0); without ki a proportional loop leaves one."""
     from flightdyn.analysis.trim import trim
+
     th0 = float(trim(navion, TRIM["speed"], TRIM["altitude"]).theta)
     sp = th0 + np.radians(3.0)
     # elevator trailing edge down pitches nose down: negative gains
@@ -39,7 +40,7 @@ def test_pid_anti_windup_freezes_the_integrator_at_the_limit(navion):
     res = simulate(navion, duration=20.0, trim=TRIM, controllers=[pid])
     el = res.history["elevator"]
     assert np.min(el) >= lo - 1e-12
-    assert np.mean(np.isclose(el, lo)) > 0.5            # it sits on the limit
+    assert np.mean(np.isclose(el, lo)) > 0.5  # it sits on the limit
     xi = res.controller_states["hold.integral"]
     assert np.all(np.isfinite(xi))
     # frozen while saturated: the integral stays far below e * t
@@ -52,8 +53,7 @@ def test_first_order_filter_matches_its_closed_form(navion):
     f = FirstOrderFilter("t", "t_lag", tau, name="lag")
     res = simulate(navion, duration=5.0, dt=0.01, trim=TRIM, controllers=[f])
     t = res.history.t
-    np.testing.assert_allclose(res.controller_states["lag.t_lag"], t - tau * (1 - np.exp(-t / tau)),
-                               rtol=0, atol=1e-9)
+    np.testing.assert_allclose(res.controller_states["lag.t_lag"], t - tau * (1 - np.exp(-t / tau)), rtol=0, atol=1e-9)
 
 
 def test_switched_gains_act_only_after_the_switch(navion):
@@ -79,16 +79,21 @@ def test_lqr_altitude_hold_flies_the_design(navion_textbook):
     from flightdyn.analysis.control_design import lqr
     from flightdyn.analysis.linearize import linearize
     from flightdyn.analysis.trim import trim
+
     ac = navion_textbook
     tr = trim(ac, TRIM["speed"], TRIM["altitude"])
-    d = lqr(linearize(ac, tr, position=True), states=["u", "w", "q", "theta", "altitude"],
-            inputs=["elevator", "throttle"], integrators=[{"measure": "altitude", "setpoint": 1020.0}])
+    d = lqr(
+        linearize(ac, tr, position=True),
+        states=["u", "w", "q", "theta", "altitude"],
+        inputs=["elevator", "throttle"],
+        integrators=[{"measure": "altitude", "setpoint": 1020.0}],
+    )
     spec = d.controller_spec()
     blocks = from_spec([spec], ac)
     res = simulate(ac, duration=60.0, trim=TRIM, controllers=blocks, output_rate=10.0)
     h = res.history["altitude"]
     assert abs(h[-1] - 1020.0) < 0.1
-    assert np.max(h) < 1020.0 + 5.0                    # a modest overshoot
+    assert np.max(h) < 1020.0 + 5.0  # a modest overshoot
     assert np.diff(res.history.t)[1] == pytest.approx(0.1)
 
 
@@ -102,19 +107,28 @@ def test_output_rate_records_the_same_trajectory(navion):
 
 
 # ------------------------------------------------------------------ bad designs
-@pytest.mark.parametrize("block, field, words", [
-    (PID("thetta", "elevator", kp=-1.0), "controllers[0].measure", "measurable signal"),
-    (PID("theta", "elevon", kp=-1.0), "controllers[0].control", "control of"),
-    (PID("nz", "elevator", kp=-1.0), "controllers[0].measure", "algebraic loop"),
-    (PID("theta", "elevator", kp=float("nan")), "controllers[0].kp", "finite"),
-    (StateFeedback(("u", "q"), ("elevator",), np.zeros((1, 3))), "controllers[0].K", "1 rows"),
-    (StateFeedback(("u", "q"), ("elevator",), np.zeros((1, 3)), integrators=(Integrator("altitud"),)),
-     "controllers[0].integrators.measure", "measurable"),
-    (StateFeedback(("u", "q"), ("elevator",), np.array([[0.0, np.inf]])), "controllers[0].K", "finite"),
-    (FirstOrderFilter("q", "q_f", 0.0), "controllers[0].tau", "positive"),
-    (PID("theta", "elevator", schedule=GainSchedule("V", (30.0, 20.0), np.zeros((2, 3)))),
-     "controllers[0].schedule.points", "increasing"),
-])
+@pytest.mark.parametrize(
+    "block, field, words",
+    [
+        (PID("thetta", "elevator", kp=-1.0), "controllers[0].measure", "measurable signal"),
+        (PID("theta", "elevon", kp=-1.0), "controllers[0].control", "control of"),
+        (PID("nz", "elevator", kp=-1.0), "controllers[0].measure", "algebraic loop"),
+        (PID("theta", "elevator", kp=float("nan")), "controllers[0].kp", "finite"),
+        (StateFeedback(("u", "q"), ("elevator",), np.zeros((1, 3))), "controllers[0].K", "1 rows"),
+        (
+            StateFeedback(("u", "q"), ("elevator",), np.zeros((1, 3)), integrators=(Integrator("altitud"),)),
+            "controllers[0].integrators.measure",
+            "measurable",
+        ),
+        (StateFeedback(("u", "q"), ("elevator",), np.array([[0.0, np.inf]])), "controllers[0].K", "finite"),
+        (FirstOrderFilter("q", "q_f", 0.0), "controllers[0].tau", "positive"),
+        (
+            PID("theta", "elevator", schedule=GainSchedule("V", (30.0, 20.0), np.zeros((2, 3)))),
+            "controllers[0].schedule.points",
+            "increasing",
+        ),
+    ],
+)
 def test_bad_controllers_are_refused(navion, block, field, words):
     with pytest.raises(InputError) as e:
         validate([block], navion)
@@ -127,11 +141,15 @@ def test_bad_controller_specs_name_the_file_and_field(navion, tmp_path):
         from_spec([{"type": "pid", "measure": "theta", "control": "elevator", "kq": 1.0}], navion, file="s.yaml")
     assert "s.yaml" in str(e.value) and "kq" in str(e.value)
     with pytest.raises(InputError) as e:
-        from_spec([{"type": "state_feedback", "states": ["u"], "controls": ["elevator"], "K": [[1, 2]]}],
-                  navion, file="s.yaml")
+        from_spec(
+            [{"type": "state_feedback", "states": ["u"], "controls": ["elevator"], "K": [[1, 2]]}],
+            navion,
+            file="s.yaml",
+        )
     assert "controllers[0].K" in str(e.value)
-    blocks = from_spec([{"type": "pid", "measure": "theta", "control": "elevator", "kp": -1.0,
-                         "setpoint": "5 deg"}], navion)
+    blocks = from_spec(
+        [{"type": "pid", "measure": "theta", "control": "elevator", "kp": -1.0, "setpoint": "5 deg"}], navion
+    )
     assert blocks[0].setpoint == pytest.approx(np.radians(5.0))
 
 
@@ -141,15 +159,18 @@ def test_scenario_controllers_from_the_command_line(tmp_path, capsys):
     import json
 
     from flightdyn.cli import main
+
     assert main(["simulate", "-", "--scenario", "navion-altitude-hold", "--out", str(tmp_path / "a"), "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
-    assert s["samples"] == 1201                                   # 120 s at 10 Hz
-    assert abs(s["final"]["altitude"] - 1000.0) < 0.05            # the integrator removes the error
-    assert s["extremes"]["altitude"]["max"] > 1002.0              # the gust did lift it
+    assert s["samples"] == 1201  # 120 s at 10 Hz
+    assert abs(s["final"]["altitude"] - 1000.0) < 0.05  # the integrator removes the error
+    assert s["extremes"]["altitude"]["max"] > 1002.0  # the gust did lift it
     bad = tmp_path / "bad.yaml"
-    bad.write_text("aircraft: navion\ninitial: {trim: {speed: 53.64 m/s, altitude: 1000 m}}\n"
-                   "controllers:\n  - {type: state_feedback, states: [u, w, q], controls: [elevator],"
-                   " K: [[1, 2]]}\n")
+    bad.write_text(
+        "aircraft: navion\ninitial: {trim: {speed: 53.64 m/s, altitude: 1000 m}}\n"
+        "controllers:\n  - {type: state_feedback, states: [u, w, q], controls: [elevator],"
+        " K: [[1, 2]]}\n"
+    )
     assert main(["simulate", "-", "--scenario", str(bad), "--out", str(tmp_path / "b")]) == 2
     err = capsys.readouterr().err
     assert str(bad) in err and "controllers[0].K" in err and "3 columns" in err
@@ -158,6 +179,7 @@ def test_scenario_controllers_from_the_command_line(tmp_path, capsys):
 
 def test_configuration_schedule_outside_the_joint_range_is_refused():
     from flightdyn.configuration import ConfigSchedule, ConfigSpec
+
     specs = {"mu1": ConfigSpec("mu1", -0.52, 0.52)}
     s = ConfigSchedule.linear(["mu1"], [0.0, 1.0], [[0.0], [0.7]])
     with pytest.raises(InputError) as e:
@@ -166,7 +188,7 @@ def test_configuration_schedule_outside_the_joint_range_is_refused():
     with pytest.raises(InputError):
         ConfigSchedule.linear(["mu2"], [0.0], [[0.0]]).check(specs)
     with pytest.raises(InputError):
-        ConfigSchedule.linear(["mu1"], [0.0, 0.0], [[0.0], [0.1]])     # times must increase
+        ConfigSchedule.linear(["mu1"], [0.0, 0.0], [[0.0], [0.1]])  # times must increase
 
 
 def test_python_callables_still_work_on_the_slow_path_with_a_warning(navion):
@@ -174,10 +196,12 @@ def test_python_callables_still_work_on_the_slow_path_with_a_warning(navion):
     run says so before it starts, and the result says why it was not compiled."""
     from flightdyn.inputs import Callback
     from flightdyn.simulation import StopCriteria
+
     stop = StopCriteria(events=(lambda t, x, ev: "done" if t >= 0.05 else None,))
     with pytest.warns(UserWarning, match="slow Python path"):
-        res = simulate(navion, duration=60.0, trim=TRIM, stop=stop,
-                       inputs={"elevator": Callback(lambda t, x: -0.1 * x[7])})
+        res = simulate(
+            navion, duration=60.0, trim=TRIM, stop=stop, inputs={"elevator": Callback(lambda t, x: -0.1 * x[7])}
+        )
     assert not res.compiled and "Python" in res.python_path_reason
     assert res.stop_reason == "event" and res.stop_time == pytest.approx(0.05)
     with pytest.raises(InputError, match="compiled engine"):
@@ -195,6 +219,11 @@ def test_a_loop_too_stiff_for_the_step_is_refused(navion):
     lim = float(str(e.value).split("dt < ")[1].split(" s")[0])
     res = simulate(navion, duration=2.0, dt=0.5 * lim, trim=TRIM, controllers=[stiff])
     assert res.stop_reason == "duration"
-    ok = simulate(navion, duration=2.0, dt=0.01, trim=TRIM,
-                  controllers=[PID("theta", "elevator", kp=-2.0, ki=-1.0, kd=-0.5, setpoint=0.05)])
+    ok = simulate(
+        navion,
+        duration=2.0,
+        dt=0.01,
+        trim=TRIM,
+        controllers=[PID("theta", "elevator", kp=-2.0, ki=-1.0, kd=-0.5, setpoint=0.05)],
+    )
     assert ok.stop_reason == "duration"

@@ -2,6 +2,7 @@
 two LocalCluster workers give the serial result exactly; a worker killed mid-run loses no
 finished chunk and the study completes with the same result; an interrupted study resumes
 with only its missing runs; a finished one is read, not recomputed."""
+
 import os
 import signal
 import time
@@ -12,9 +13,11 @@ import pytest
 from flightdyn.errors import InputError
 from flightdyn.montecarlo import prepare_study, run_montecarlo
 
-DISP = ("mass.mass: {normal: {std: 4 %}}\nmass.Iyy: {normal: {std: 8 %}}\n"
-        "initial.trim.speed: {uniform: {low: -5 %, high: +5 %}}\nwind.east: {normal: {std: 3 m/s}}\n"
-        "correlation:\n  - [mass.mass, mass.Iyy, 0.6]\n")
+DISP = (
+    "mass.mass: {normal: {std: 4 %}}\nmass.Iyy: {normal: {std: 8 %}}\n"
+    "initial.trim.speed: {uniform: {low: -5 %, high: +5 %}}\nwind.east: {normal: {std: 3 m/s}}\n"
+    "correlation:\n  - [mass.mass, mass.Iyy, 0.6]\n"
+)
 RUNS, CHUNK = 24, 3
 
 
@@ -33,6 +36,7 @@ def serial(study, tmp_path_factory):
 @pytest.fixture(scope="module")
 def cluster():
     from distributed import Client, LocalCluster
+
     c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40)
     client = Client(c)
     yield c, client
@@ -70,15 +74,16 @@ def test_a_killed_worker_loses_no_finished_chunk(study, serial, cluster, tmp_pat
         if done and not before:
             for f in folder.glob("chunk-*.nc"):
                 before[f.name] = f.stat().st_mtime_ns
-            assert done < n            # mid-run
+            assert done < n  # mid-run
             os.kill(sorted(pids.values())[-1], signal.SIGKILL)
 
-    res = run_montecarlo(study, out=tmp_path, scheduler=c.scheduler_address, chunk=CHUNK, progress=progress,
-                         keep_chunks=True)
+    res = run_montecarlo(
+        study, out=tmp_path, scheduler=c.scheduler_address, chunk=CHUNK, progress=progress, keep_chunks=True
+    )
     assert before
     for name, mtime in before.items():
         assert (folder / name).stat().st_mtime_ns == mtime
-    assert res.info["computed"] == RUNS           # every run stored once
+    assert res.info["computed"] == RUNS  # every run stored once
     same(res.dataset, serial)
     # the nanny brings the worker back for the next test
     deadline = time.time() + 60
@@ -94,6 +99,7 @@ def test_an_interrupted_study_resumes_with_its_missing_runs(study, serial, tmp_p
     def interrupt(done, n):
         if done >= 2 * CHUNK:
             raise Stop
+
     with pytest.raises(Stop):
         run_montecarlo(study, out=tmp_path, scheduler="serial", chunk=CHUNK, progress=interrupt)
     assert len(list((tmp_path / "montecarlo.chunks").glob("chunk-*.nc"))) == 2
@@ -108,6 +114,7 @@ def test_an_interrupted_study_resumes_with_its_missing_runs(study, serial, tmp_p
 
 def test_another_study_in_the_same_file_is_not_taken_for_this_one(study, tmp_path):
     from dataclasses import replace
+
     run_montecarlo(study, out=tmp_path, scheduler="serial")
     other = replace(study, key=study.key + "x", values=study.values * 1.0)
     with pytest.warns(UserWarning, match="holds another study"):
@@ -117,19 +124,30 @@ def test_another_study_in_the_same_file_is_not_taken_for_this_one(study, tmp_pat
 
 def test_a_bad_scheduler_is_named(tmp_path):
     from flightdyn.distributed import check_scheduler
+
     with pytest.raises(InputError, match="address of a running Dask scheduler"):
         check_scheduler("10.0.0.5:8786")
     assert check_scheduler("tcp://10.0.0.5:8786") == "tcp://10.0.0.5:8786"
     from flightdyn.distributed import map_chunks
+
     with pytest.raises(InputError, match="cannot connect"):
-        map_chunks(lambda p, i, t: None, None, 4, out=tmp_path / "x.nc", key="k", scheduler="tcp://127.0.0.1:1",
-                   chunk=2, connect_timeout=2.0)
+        map_chunks(
+            lambda p, i, t: None,
+            None,
+            4,
+            out=tmp_path / "x.nc",
+            key="k",
+            scheduler="tcp://127.0.0.1:1",
+            chunk=2,
+            connect_timeout=2.0,
+        )
 
 
 def test_a_sweep_on_two_workers_equals_the_serial_sweep_and_resumes(cluster, tmp_path):
     """flightdyn sweep's rows as Dask tasks (each finished row stored at once) give the
     forked / serial map bitwise, a failed trim included; the same sweep again reads its rows."""
     from flightdyn.morphing import sweep as S
+
     c, _ = cluster
     ac = S.base_aircraft()
     ib = np.radians([-30.0, 0.0, 15.0, 30.0])
@@ -142,7 +160,8 @@ def test_a_sweep_on_two_workers_equals_the_serial_sweep_and_resumes(cluster, tmp
     np.testing.assert_array_equal(m.trim_speed, ref.trim_speed)
     assert m.failed == ref.failed and len(m.failed) >= 1 and store.is_file()
     calls = []
-    again = S.sweep_map("symmetric", ib, ob, ac=ac, scheduler="serial", rows_file=store,
-                        progress=lambda k, n: calls.append(k))
+    again = S.sweep_map(
+        "symmetric", ib, ob, ac=ac, scheduler="serial", rows_file=store, progress=lambda k, n: calls.append(k)
+    )
     np.testing.assert_array_equal(again.trim_speed, ref.trim_speed)
     assert calls[-1] == ib.size * ob.size

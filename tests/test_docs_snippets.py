@@ -19,6 +19,7 @@ What a fenced block is, by its info string:
   a block preceded by ``<!-- snippet: alternatives -->`` holds one alternative per line.
 * ``text``: output or a synopsis, not run.
 """
+
 from __future__ import annotations
 
 import json
@@ -53,8 +54,20 @@ LONG_COMMANDS = {"spin-modes model-a --tail 3", "spin model-a --tail 5 --plot --
 RUN_ALL = os.environ.get("FLIGHTDYN_DOCS_ALL") == "1"
 #: the bundled aircraft an aircraft-file fragment of a page is merged into
 AIRCRAFT_BASE = {"vlm.md": "vlm_uav.yaml"}
-SCENARIO_KEYS = {"initial", "inputs", "duration", "dt", "wind", "stop", "controllers", "config", "output_rate",
-                 "integrator", "aircraft", "turbulence"}
+SCENARIO_KEYS = {
+    "initial",
+    "inputs",
+    "duration",
+    "dt",
+    "wind",
+    "stop",
+    "controllers",
+    "config",
+    "output_rate",
+    "integrator",
+    "aircraft",
+    "turbulence",
+}
 
 
 def _blocks(page: Path):
@@ -70,7 +83,7 @@ def _blocks(page: Path):
         while not lines[j].startswith("```"):
             j += 1
         marker = lines[i - 1].strip() if i else ""
-        yield i + 1, m.group(1), "\n".join(lines[i + 1:j]), marker
+        yield i + 1, m.group(1), "\n".join(lines[i + 1 : j]), marker
         i = j + 1
 
 
@@ -91,7 +104,7 @@ def _commands(text: str):
         if not row:
             continue
         for part in row.split("&&"):
-            words = shlex.split(re.sub(r"\[[^\]]*\]", " ", part), comments=True)   # optional parts left out
+            words = shlex.split(re.sub(r"\[[^\]]*\]", " ", part), comments=True)  # optional parts left out
             if not words:
                 continue
             if words[0] != "flightdyn":
@@ -113,8 +126,17 @@ def _cases():
             elif kind == "sh":
                 for args in _commands(text):
                     long = any(w in args for w in LONG) or " ".join(args) in LONG_COMMANDS
-                    marks = [pytest.mark.skipif(not RUN_ALL, reason=f"{where}: flightdyn {' '.join(args)} is a "
-                                                                    f"long run; FLIGHTDYN_DOCS_ALL=1 runs it")] if long else []
+                    marks = (
+                        [
+                            pytest.mark.skipif(
+                                not RUN_ALL,
+                                reason=f"{where}: flightdyn {' '.join(args)} is a "
+                                f"long run; FLIGHTDYN_DOCS_ALL=1 runs it",
+                            )
+                        ]
+                        if long
+                        else []
+                    )
                     sh.append(pytest.param(args, id=f"{where} {' '.join(args)}", marks=marks))
             elif kind == "console":
                 console.append(pytest.param(text, id=where))
@@ -150,8 +172,9 @@ def test_code_is_fenced(page):
             continue
         if not inside and row.startswith("    ") and (i == 0 or not lines[i - 1].strip()):
             text = row.strip()
-            assert not text.startswith(("$ ", "flightdyn ", "import ", "from ", ">>>")), \
+            assert not text.startswith(("$ ", "flightdyn ", "import ", "from ", ">>>")), (
                 f"{page.name}:{i + 1}: indented code; fence it (```python, ```sh, ```console)"
+            )
 
 
 @pytest.mark.parametrize("blocks", PYTHON)
@@ -161,7 +184,7 @@ def test_python_snippets_run(blocks, tmp_path, monkeypatch):
     for line, text in blocks:
         try:
             exec(compile(text, f"block at line {line}", "exec"), ns)
-        except Exception as exc:          # name the block, then fail with the original error
+        except Exception as exc:  # name the block, then fail with the original error
             raise AssertionError(f"the python block at line {line} fails: {type(exc).__name__}: {exc}") from exc
 
 
@@ -208,11 +231,15 @@ def test_yaml_snippets_load_or_run(page, text, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     from flightdyn.examples import HERE
     from flightdyn.io.files import load_aircraft
+
     data = yaml.safe_load(_without_outline(text))
     assert isinstance(data, dict)
     if set(data) <= SCENARIO_KEYS:
-        full = {"aircraft": "navion", "initial": {"trim": {"speed": "176 ft/s", "altitude": "1000 ft"}},
-                "duration": "5 s"} if "initial" not in data else {}
+        full = (
+            {"aircraft": "navion", "initial": {"trim": {"speed": "176 ft/s", "altitude": "1000 ft"}}, "duration": "5 s"}
+            if "initial" not in data
+            else {}
+        )
         aircraft = data.get("aircraft", "navion")
         if "config" in data:
             aircraft = "morphing-mav"
@@ -225,17 +252,18 @@ def test_yaml_snippets_load_or_run(page, text, tmp_path, monkeypatch, capsys):
         assert (tmp_path / "out" / "summary.json").exists()
         return
     base = AIRCRAFT_BASE.get(Path(page).name)
-    if base is not None:                      # a fragment: the bundled aircraft with it in place
+    if base is not None:  # a fragment: the bundled aircraft with it in place
         full = yaml.safe_load((HERE / base).read_text(encoding="utf-8"))
         full.update(data)
-        for name in os.listdir(HERE):         # the files the aircraft names, beside it
+        for name in os.listdir(HERE):  # the files the aircraft names, beside it
             if name.endswith((".avl", ".csv", ".dat")):
                 (tmp_path / name).write_bytes((HERE / name).read_bytes())
         data = full
     p = tmp_path / "aircraft.yaml"
     p.write_text(yaml.safe_dump(data), encoding="utf-8")
     import warnings
+
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)    # an outline has implausible (zero) derivatives
+        warnings.simplefilter("ignore", UserWarning)  # an outline has implausible (zero) derivatives
         ac = load_aircraft(p)
     assert ac.name

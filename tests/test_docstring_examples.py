@@ -1,5 +1,6 @@
 """The usage examples in the docstrings run and print what they say (doctest on the
 installed package, so a stale example fails here)."""
+
 import doctest
 import importlib
 import pkgutil

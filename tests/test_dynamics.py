@@ -1,4 +1,5 @@
 """Equations of motion: conservation laws and closed-form solutions."""
+
 import numpy as np
 import pytest
 
@@ -30,6 +31,7 @@ def test_torque_free_asymmetric_body_conserves_momentum_and_energy():
     assert res.stop_reason == "duration"
     # recover the state vectors from the recorded channels
     from flightdyn.frames import euler_to_quat
+
     q = euler_to_quat(res.history["phi"], res.history["theta"], res.history["psi"])
     w = np.column_stack([res.history["p"], res.history["q"], res.history["r"]])
     X = np.column_stack([xs, np.zeros((len(w), 3)), w, q])
@@ -44,10 +46,10 @@ def test_torque_free_asymmetric_body_conserves_momentum_and_energy():
 def _states(res):
     """The 13-state vectors of a run's history (quaternion from the Euler angles)."""
     from flightdyn.frames import euler_to_quat
+
     h = res.history
     q = np.array([euler_to_quat(a, b, c) for a, b, c in zip(h["phi"], h["theta"], h["psi"])])
-    return np.column_stack([h["north"], h["east"], -h["altitude"], h["u"], h["v"], h["w"],
-                            h["p"], h["q"], h["r"], q])
+    return np.column_stack([h["north"], h["east"], -h["altitude"], h["u"], h["v"], h["w"], h["p"], h["q"], h["r"], q])
 
 
 def test_time_varying_inertia_conserves_inertial_angular_momentum():
@@ -68,6 +70,7 @@ def test_time_varying_inertia_conserves_inertial_angular_momentum():
     res = simulate(ac, x0=x0, duration=10.0, dt=0.002, env=NO_GRAVITY, stop=FREE)
     assert res.compiled
     from flightdyn.simulation import _rk4
+
     ts_py, xs_py, _, _ = _rk4(ac, NO_GRAVITY, x0, lambda t, x: {}, 10.0, 0.002, FREE, None)
     for ts, xs in ((res.history.t, _states(res)), (ts_py, xs_py)):
         H = _angular_momentum_inertial(xs, I_of_t, ts)
@@ -83,13 +86,13 @@ def test_time_varying_inertia_conserves_inertial_angular_momentum():
 def test_ballistic_flight_matches_closed_form():
     ac = bare_body(ConstantMass(500.0, [0, 0, 0], np.diag([100.0, 200.0, 250.0])))
     env = Environment()
-    u0, w0 = 40.0, -15.0   # body axes, level attitude: w < 0 is climbing
+    u0, w0 = 40.0, -15.0  # body axes, level attitude: w < 0 is climbing
     x0 = initial_state(altitude=2000.0, u=u0, w=w0, theta=0.0)
     res = simulate(ac, x0=x0, duration=8.0, dt=0.01, env=env, stop=FREE)
     t = res.history.t
     g = env.gravity
     np.testing.assert_allclose(res.history["north"], u0 * t, rtol=1e-10, atol=1e-9)
-    np.testing.assert_allclose(res.history["altitude"], 2000.0 - w0 * t - 0.5 * g * t ** 2, rtol=1e-10, atol=1e-7)
+    np.testing.assert_allclose(res.history["altitude"], 2000.0 - w0 * t - 0.5 * g * t**2, rtol=1e-10, atol=1e-7)
     assert np.max(np.abs(res.history["east"])) < 1e-9
 
 
@@ -105,6 +108,7 @@ def _fit_damped(t, y):
 
     def model(t, A, s, wd, ph, c0, c1):
         return A * np.exp(-s * t) * np.sin(wd * t + ph) + c0 + c1 * t
+
     best = None
     for wd0 in (1.5, 2.5, 3.5):
         try:
@@ -119,8 +123,14 @@ def _fit_damped(t, y):
 
 def test_elevator_doublet_excites_the_textbook_short_period(navion_textbook):
     from flightdyn.inputs import Doublet
-    res = simulate(navion_textbook, duration=12.0, dt=0.005, trim={"speed": 53.6448, "altitude": 0.0 + 10.0},
-                   inputs={"elevator": Doublet(1.0, 0.6, np.radians(1.0))})
+
+    res = simulate(
+        navion_textbook,
+        duration=12.0,
+        dt=0.005,
+        trim={"speed": 53.6448, "altitude": 0.0 + 10.0},
+        inputs={"elevator": Doublet(1.0, 0.6, np.radians(1.0))},
+    )
     t, q = res.history.t, res.history["q"]
     m = (t >= 1.6) & (t <= 5.0)
     A, s, wd, ph, c0, c1 = _fit_damped(t[m] - 1.6, q[m])
@@ -134,8 +144,14 @@ def test_positive_aileron_rolls_left(navion_textbook):
     """Convention (docs/conventions.md): positive aileron = right aileron trailing edge down,
     a negative (left-wing-down) rolling moment for Clda < 0."""
     from flightdyn.inputs import Pulse
-    res = simulate(navion_textbook, duration=3.0, dt=0.01, trim={"speed": 53.6448, "altitude": 500.0},
-                   inputs={"aileron": Pulse(0.5, 1.0, np.radians(5.0))})
+
+    res = simulate(
+        navion_textbook,
+        duration=3.0,
+        dt=0.01,
+        trim={"speed": 53.6448, "altitude": 500.0},
+        inputs={"aileron": Pulse(0.5, 1.0, np.radians(5.0))},
+    )
     t, p, phi = res.history.t, res.history["p"], res.history["phi"]
     during = (t > 0.5) & (t <= 1.5)
     assert np.all(p[during] < 1e-9) and p.min() < -np.radians(5)
@@ -144,8 +160,14 @@ def test_positive_aileron_rolls_left(navion_textbook):
 
 def test_vertical_dive_through_theta_minus_90(navion):
     x0 = initial_state(altitude=2000.0, u=40.0, theta=-np.pi / 2 + 0.02)
-    res = simulate(navion, x0=x0, duration=3.0, dt=0.01, controls={"throttle": 0.0, "elevator": 0.0},
-                   stop=StopCriteria(nz_max=20, nz_min=-20))
+    res = simulate(
+        navion,
+        x0=x0,
+        duration=3.0,
+        dt=0.01,
+        controls={"throttle": 0.0, "elevator": 0.0},
+        stop=StopCriteria(nz_max=20, nz_min=-20),
+    )
     assert res.stop_reason == "duration"
     assert np.all(np.isfinite(res.history["theta"]))
     assert res.history["theta"].min() < np.radians(-85)
@@ -154,16 +176,22 @@ def test_vertical_dive_through_theta_minus_90(navion):
 
 def test_loop_passes_theta_plus_90(navion):
     x0 = initial_state(altitude=1500.0, u=85.0)
-    res = simulate(navion, x0=x0, duration=12.0, dt=0.005,
-                   controls={"throttle": 1.0, "elevator": np.radians(-12.0)},
-                   stop=StopCriteria(nz_max=20.0, nz_min=-20.0))
+    res = simulate(
+        navion,
+        x0=x0,
+        duration=12.0,
+        dt=0.005,
+        controls={"throttle": 1.0, "elevator": np.radians(-12.0)},
+        stop=StopCriteria(nz_max=20.0, nz_min=-20.0),
+    )
     assert res.stop_reason == "duration", res.message
     # the body x axis in NED: from north, through straight up, to pointing south
     from flightdyn.frames import euler_to_dcm
+
     C = euler_to_dcm(res.history["phi"], res.history["theta"], res.history["psi"])
-    nose = C[:, 0, :]           # rows of C are body axes in NED
-    assert nose[:, 2].min() < -0.99          # pointed straight up
-    assert nose[:, 0].min() < -0.5           # and then back over the top
+    nose = C[:, 0, :]  # rows of C are body axes in NED
+    assert nose[:, 2].min() < -0.99  # pointed straight up
+    assert nose[:, 0].min() < -0.5  # and then back over the top
     assert np.all(np.isfinite(res.history["q"]))
 
 
@@ -171,8 +199,9 @@ def test_state_derivative_is_batched(navion):
     x = np.stack([initial_state(altitude=1000.0 + 10 * i, u=50.0 + i, theta=0.01 * i) for i in range(5)])
     xd = state_derivative(0.0, x, {"elevator": np.zeros(5), "throttle": np.full(5, 0.6)}, navion)
     for i in range(5):
-        np.testing.assert_allclose(xd[i], state_derivative(0.0, x[i], {"elevator": 0.0, "throttle": 0.6}, navion),
-                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(
+            xd[i], state_derivative(0.0, x[i], {"elevator": 0.0, "throttle": 0.6}, navion), rtol=1e-12, atol=1e-12
+        )
 
 
 def test_steady_wind_acts_through_the_air_relative_velocity(navion):
@@ -184,17 +213,18 @@ def test_steady_wind_acts_through_the_air_relative_velocity(navion):
     np.testing.assert_allclose(windy.history["V"], calm.history["V"], atol=1e-9)
     np.testing.assert_allclose(windy.history["theta"], calm.history["theta"], atol=1e-9)
     ground = np.gradient(windy.history["north"], windy.history.t)
-    assert np.median(ground) == pytest.approx(np.median(np.gradient(calm.history["north"], calm.history.t)) - 10.0,
-                                              abs=1e-6)
+    assert np.median(ground) == pytest.approx(
+        np.median(np.gradient(calm.history["north"], calm.history.t)) - 10.0, abs=1e-6
+    )
 
 
 def test_up_gust_raises_alpha_by_atan_w_over_v(navion):
     """A sharp-edged-like 1-cosine up-gust: at its peak, before the airplane responds much,
     the angle of attack rises by close to atan(w_g / V) (the classic gust increment)."""
     from flightdyn.dynamics import OneMinusCosineGust
+
     g = OneMinusCosineGust(amplitude=3.0, start=1.0, duration=0.2)
-    res = simulate(navion, duration=1.2, dt=0.002, trim={"speed": 60.0, "altitude": 1000.0},
-                   env=Environment(gust=g))
+    res = simulate(navion, duration=1.2, dt=0.002, trim={"speed": 60.0, "altitude": 1000.0}, env=Environment(gust=g))
     a = res.history["alpha"]
     da = a.max() - a[0]
     assert da == pytest.approx(np.arctan(3.0 / 60.0), rel=0.15)
@@ -205,6 +235,7 @@ def test_stall_limits_lift_at_clmax_and_flat_plate_beyond(navion):
     """Lift follows the linear law, peaks at exactly CLmax, and at 60 deg is the flat-plate
     value CN90 sin(a) cos(a) (docs/aircraft-files.md), not the linear 4.6."""
     from flightdyn.aero.base import FlowState
+
     m = navion.aero
     d = m.d
     a = np.radians(np.linspace(-40, 89, 25801))
@@ -223,10 +254,11 @@ def test_adaptive_and_rk4_integrators_agree(navion):
     """From a perturbed trim (smooth motion, no input edges) RK4 at dt = 0.01 s and DOP853 at
     1e-10 agree to RK4's O(dt^4) truncation error."""
     from flightdyn.analysis.trim import trim
+
     tr = trim(navion, 55.0, 600.0)
     x0 = tr.state.copy()
-    x0[7] += 0.1      # pitch-rate kick
-    x0[6] += 0.2      # roll-rate kick
+    x0[7] += 0.1  # pitch-rate kick
+    x0[6] += 0.2  # roll-rate kick
     kw = dict(x0=x0, controls=tr.controls, duration=8.0, dt=0.01)
     a = simulate(navion, integrator="adaptive", rtol=1e-11, atol=1e-11, **kw)
     b = simulate(navion, integrator="rk4", **kw)
@@ -247,10 +279,13 @@ def test_trim_on_another_heading_in_wind_is_the_same_air_relative_flight(navion)
     """Trimmed for heading 90 deg in a north wind, the airplane flies east at the trim airspeed
     with the wind drifting it north; airspeed, alpha and altitude hold."""
     env = Environment(wind_ned=(6.0, 0.0, 0.0))
-    res = simulate(navion, duration=20.0, dt=0.01, env=env,
-                   trim={"speed": 60.0, "altitude": 800.0, "heading": np.radians(90.0)})
+    res = simulate(
+        navion, duration=20.0, dt=0.01, env=env, trim={"speed": 60.0, "altitude": 800.0, "heading": np.radians(90.0)}
+    )
     h = res.history
     assert np.max(np.abs(h["V"] - 60.0)) < 0.05
     assert np.max(np.abs(h["altitude"] - 800.0)) < 0.5
-    assert np.median(np.gradient(h["east"], h.t)) == pytest.approx(60.0 * np.cos(h["alpha"][0] - h["theta"][0]), rel=1e-3)
+    assert np.median(np.gradient(h["east"], h.t)) == pytest.approx(
+        60.0 * np.cos(h["alpha"][0] - h["theta"][0]), rel=1e-3
+    )
     assert np.median(np.gradient(h["north"], h.t)) == pytest.approx(6.0, abs=0.05)

@@ -1,6 +1,7 @@
 """The compiled kernels are cached once per installation: a later process loads them
 instead of compiling, the cache does not grow run after run, and a read-only cache
 location falls back to a writable one."""
+
 import json
 import os
 import subprocess
@@ -30,14 +31,14 @@ def _files(folder):
 
 
 def test_a_second_process_loads_the_kernels_from_the_cache():
-    _run(PROBE)                    # compiles only if this installation has never run it
+    _run(PROBE)  # compiles only if this installation has never run it
     second = _run(PROBE)
     assert second["compiled"] and second["hits"] == 1 and second["misses"] == 0
     files = _files(second["dir"])
     third = _run(PROBE)
     assert third["misses"] == 0
     added = set(_files(third["dir"])) - set(files)
-    assert not added, added        # nothing added run after run
+    assert not added, added  # nothing added run after run
 
 
 def test_cache_folder_is_versioned_and_falls_back_when_not_writable(tmp_path):
@@ -46,14 +47,16 @@ def test_cache_folder_is_versioned_and_falls_back_when_not_writable(tmp_path):
     ro.chmod(0o500)
     env = dict(os.environ, FLIGHTDYN_CACHE_DIR=str(ro))
     env.pop("NUMBA_CACHE_DIR", None)
-    code = ("import json, numba, flightdyn.engine as e; "
-            "print(json.dumps({'dir': numba.config.CACHE_DIR, 'wanted': str(e.cache_dir())}))")
+    code = (
+        "import json, numba, flightdyn.engine as e; "
+        "print(json.dumps({'dir': numba.config.CACHE_DIR, 'wanted': str(e.cache_dir())}))"
+    )
     try:
         got = _run(code, env)
     finally:
         ro.chmod(0o700)
     assert Path(got["wanted"]).parent == ro
     assert Path(got["wanted"]).name.startswith("kernels-")
-    if os.geteuid() != 0:       # root can write anywhere: the fallback is then not needed
+    if os.geteuid() != 0:  # root can write anywhere: the fallback is then not needed
         assert not got["dir"].startswith(str(ro))
     assert os.access(got["dir"], os.W_OK)

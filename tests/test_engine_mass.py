@@ -1,5 +1,6 @@
 """Mass properties as a function of the configuration (moving point masses) and the
 inertia-rate term they feed: closed forms, finite differences, conservation."""
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -17,18 +18,27 @@ def wing_mav(cg_moves=False):
     el_r, el_l = (0.0, 0.20, 0.0), (0.0, -0.20, 0.0)
     z = (0.0, 0.0, 1.0)
     I_in = inertia_tensor(2e-4, 1e-5, 2.1e-4, Ixy=3e-6)
-    I_in_left = inertia_tensor(2e-4, 1e-5, 2.1e-4, Ixy=-3e-6)     # the mirror image
+    I_in_left = inertia_tensor(2e-4, 1e-5, 2.1e-4, Ixy=-3e-6)  # the mirror image
     I_out = inertia_tensor(3e-4, 2e-5, 3.2e-4, Ixz=4e-6)
     masses = (
         PointMass(0.05, (0.01, 0.12, 0.0), I_in, (JointRotation(sh_r, z, "mu1", -1.0),)),
-        PointMass(0.04, (0.015, 0.32, -0.005), I_out,
-                  (JointRotation(el_r, z, "mu2", -1.0), JointRotation(sh_r, z, "mu1", -1.0))),
+        PointMass(
+            0.04,
+            (0.015, 0.32, -0.005),
+            I_out,
+            (JointRotation(el_r, z, "mu2", -1.0), JointRotation(sh_r, z, "mu1", -1.0)),
+        ),
         PointMass(0.05, (0.01, -0.12, 0.0), I_in_left, (JointRotation(sh_l, z, "mu3", 1.0),)),
-        PointMass(0.04, (0.015, -0.32, -0.005), I_out,
-                  (JointRotation(el_l, z, "mu4", 1.0), JointRotation(sh_l, z, "mu3", 1.0))),
+        PointMass(
+            0.04,
+            (0.015, -0.32, -0.005),
+            I_out,
+            (JointRotation(el_l, z, "mu4", 1.0), JointRotation(sh_l, z, "mu3", 1.0)),
+        ),
     )
-    return ConfigurationMass(0.4, (-0.02, 0.0, 0.01), inertia_tensor(4e-3, 6e-3, 9e-3, Ixz=2e-4), masses,
-                             NAMES, cg_moves=cg_moves)
+    return ConfigurationMass(
+        0.4, (-0.02, 0.0, 0.01), inertia_tensor(4e-3, 6e-3, 9e-3, Ixz=2e-4), masses, NAMES, cg_moves=cg_moves
+    )
 
 
 def reference_state(model, mu):
@@ -107,15 +117,27 @@ def test_morphing_body_conserves_inertial_angular_momentum():
     from flightdyn.dynamics import Environment, initial_state
     from flightdyn.frames import euler_to_quat, quat_to_dcm
     from flightdyn.simulation import StopCriteria, simulate
+
     ref = Reference(0.2, 0.8, 0.25)
     specs = {n: ConfigSpec(n, -0.6, 0.6) for n in NAMES}
     model = wing_mav()
     ac = Aircraft("morphing body", ref, model, DerivativeModel(StabilityDerivatives(), ref), configuration=specs)
-    sched = ConfigSchedule.linear(NAMES, [0.0, 1.0, 2.5, 4.0], [[0, 0, 0, 0], [0.5, -0.3, 0.2, 0.4],
-                                                               [-0.4, 0.2, 0.5, -0.5], [0, 0, 0, 0]], smooth=True)
+    sched = ConfigSchedule.linear(
+        NAMES,
+        [0.0, 1.0, 2.5, 4.0],
+        [[0, 0, 0, 0], [0.5, -0.3, 0.2, 0.4], [-0.4, 0.2, 0.5, -0.5], [0, 0, 0, 0]],
+        smooth=True,
+    )
     x0 = initial_state(altitude=1000.0, p=3.0, q=-1.5, r=2.0)
-    res = simulate(ac, x0=x0, duration=4.0, dt=0.0005, env=Environment(gravity=0.0), config=sched,
-                   stop=StopCriteria(altitude_min=-1e9, speed_max=1e9, rate_max=1e9))
+    res = simulate(
+        ac,
+        x0=x0,
+        duration=4.0,
+        dt=0.0005,
+        env=Environment(gravity=0.0),
+        config=sched,
+        stop=StopCriteria(altitude_min=-1e9, speed_max=1e9, rate_max=1e9),
+    )
     assert res.compiled
     h = res.history
     cfg, _ = sched.sample(h.t)
@@ -139,19 +161,27 @@ def test_linearised_morphing_rate_input_carries_the_inertia_rate_term():
     from flightdyn.aircraft import Aircraft, ControlSpec
     from flightdyn.analysis.linearize import linearize
     from flightdyn.dynamics import initial_state
+
     ref = Reference(0.2, 0.8, 0.25)
     model = wing_mav()
-    ac = Aircraft("mav", ref, model, DerivativeModel(StabilityDerivatives(CLa=4.0, Cma=-0.5), ref),
-                  controls={"elevator": ControlSpec("elevator", -0.4, 0.4)},
-                  configuration={n: ConfigSpec(n, -0.6, 0.6) for n in NAMES})
+    ac = Aircraft(
+        "mav",
+        ref,
+        model,
+        DerivativeModel(StabilityDerivatives(CLa=4.0, Cma=-0.5), ref),
+        controls={"elevator": ControlSpec("elevator", -0.4, 0.4)},
+        configuration={n: ConfigSpec(n, -0.6, 0.6) for n in NAMES},
+    )
     cfg = {"mu1": 0.2, "mu2": -0.1, "mu3": 0.3, "mu4": 0.05}
     x = initial_state(altitude=100.0, u=18.0, w=1.0, p=0.4, q=0.2, r=-0.3)
     ss = linearize(ac, {"state": x, "controls": {"elevator": 0.0}, "config": cfg}, morphing=("mu1", "mu3"))
     st = model.state(0.0, cfg)
     for name in ("mu1", "mu3"):
         h = 1e-6
-        dI = (model.state(0.0, dict(cfg, **{name: cfg[name] + h})).inertia
-              - model.state(0.0, dict(cfg, **{name: cfg[name] - h})).inertia) / (2 * h)
+        dI = (
+            model.state(0.0, dict(cfg, **{name: cfg[name] + h})).inertia
+            - model.state(0.0, dict(cfg, **{name: cfg[name] - h})).inertia
+        ) / (2 * h)
         want = -st.inertia_inv @ (dI @ x[6:9])
         col = ss.B[:, ss.inputs.index(f"{name}_rate")]
         np.testing.assert_allclose([col[ss.states.index(k)] for k in ("p", "q", "r")], want, rtol=1e-6, atol=1e-9)
@@ -166,6 +196,7 @@ def test_tabulated_inertia_is_linear_between_knots_and_flies_compiled():
     from flightdyn.aircraft import Aircraft
     from flightdyn.dynamics import Environment, evaluate, initial_state
     from flightdyn.mass import PrescribedInertia
+
     ts = np.linspace(0.0, 4.0, 9)
     I0 = inertia_tensor(2.0, 3.0, 4.0, Ixz=0.2)
     table = np.array([I0 * (1.0 + 0.1 * t) for t in ts])
@@ -185,5 +216,6 @@ def test_tabulated_inertia_is_linear_between_knots_and_flies_compiled():
             return m.state(t)
 
     import dataclasses
+
     b = evaluate(1.25, x, {}, dataclasses.replace(ac, mass=PyMass()), Environment())
     np.testing.assert_allclose(a.xdot, b.xdot, rtol=1e-13, atol=1e-15)

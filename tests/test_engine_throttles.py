@@ -3,6 +3,7 @@ at throttle x throttle_k.  Engine out: the yawing moment is the live engine's th
 its arm (closed form), and the trim needs rudder to hold it; the compiled engine and the
 Python path agree; a failure in flight (throttle_2 stepped to 0) yaws the airplane toward
 the dead engine."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -18,18 +19,20 @@ from flightdyn.dynamics import evaluate, initial_state
 from flightdyn.errors import InputError
 from flightdyn.inputs import Step
 
-ARM = 1.5            # m, each engine's lateral offset
-T_MAX = 4000.0       # N, each engine's maximum thrust
+ARM = 1.5  # m, each engine's lateral offset
+T_MAX = 4000.0  # N, each engine's maximum thrust
 
 
 def _twin_file(tmp_path, controls_extra: str = "", engines: int = 2):
     from flightdyn.examples import resolve
+
     src = resolve("navion", kind="aircraft file").read_text()
     head, tail = src.split("propulsion:", 1)
     tail = tail.split("controls:", 1)[1]
     ys = [-ARM, ARM, 0.0][:engines]
     props = "propulsion:\n" + "".join(
-        f"  - {{type: constant, max_thrust: {T_MAX} N, position: [0 m, {y} m, 0 m]}}\n" for y in ys)
+        f"  - {{type: constant, max_thrust: {T_MAX} N, position: [0 m, {y} m, 0 m]}}\n" for y in ys
+    )
     f = tmp_path / "twin.yaml"
     f.write_text(head.replace("name: Ryan Navion", "name: Twin Navion") + props + "controls:" + controls_extra + tail)
     return f
@@ -72,13 +75,19 @@ def test_engine_out_trim_needs_rudder(twin):
     # the yawing moment balance: the rudder (and the sideslip it leaves) cancel ARM T1 (nose right);
     # Cndr < 0: a positive rudder (trailing edge left) yaws the nose left, against the live engine
     d = twin.aero.d
-    qSb = 0.5 * float(density(1000.0)) * 55.0 ** 2 * twin.reference.area * twin.reference.span
+    qSb = 0.5 * float(density(1000.0)) * 55.0**2 * twin.reference.area * twin.reference.span
     assert out.controls["rudder"] > np.radians(0.5)
     a, b = out.alpha, out.beta
-    Cn_stab = d.Cnb * b + d.controls["rudder"]["Cn"] * out.controls["rudder"] + d.controls["aileron"]["Cn"] * \
-        out.controls["aileron"]
-    Cl_stab = d.Clb * b + d.controls["rudder"]["Cl"] * out.controls["rudder"] + d.controls["aileron"]["Cl"] * \
-        out.controls["aileron"]
+    Cn_stab = (
+        d.Cnb * b
+        + d.controls["rudder"]["Cn"] * out.controls["rudder"]
+        + d.controls["aileron"]["Cn"] * out.controls["aileron"]
+    )
+    Cl_stab = (
+        d.Clb * b
+        + d.controls["rudder"]["Cl"] * out.controls["rudder"]
+        + d.controls["aileron"]["Cl"] * out.controls["aileron"]
+    )
     Cn_body = Cl_stab * np.sin(a) + Cn_stab * np.cos(a)
     assert qSb * Cn_body == pytest.approx(-ARM * T1, rel=1e-6)
     assert np.max(np.abs(out.residual)) < 1e-6
@@ -86,8 +95,10 @@ def test_engine_out_trim_needs_rudder(twin):
 
 def test_engine_failure_in_flight_on_the_compiled_engine_and_the_python_path(twin):
     from test_engine_parity import _python_twin
-    kw = dict(duration=4.0, trim={"speed": 55.0, "altitude": 1000.0},
-              inputs={"throttle_2": Step(start=1.0, amplitude=-1.0)})
+
+    kw = dict(
+        duration=4.0, trim={"speed": 55.0, "altitude": 1000.0}, inputs={"throttle_2": Step(start=1.0, amplitude=-1.0)}
+    )
     a = fd.simulate(twin, **kw)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -96,17 +107,18 @@ def test_engine_failure_in_flight_on_the_compiled_engine_and_the_python_path(twi
     h = a.history
     assert h["throttle_2"][0] == 1.0 and h["throttle_2"][-1] == 0.0
     assert h["thrust"][-1] == pytest.approx(0.5 * h["thrust"][0], rel=1e-9)
-    assert h["r"][-1] > 0.01                  # the live left engine yaws the nose right
+    assert h["r"][-1] > 0.01  # the live left engine yaws the nose right
     for ch in ("r", "beta", "phi", "V"):
-        np.testing.assert_allclose(a.history[ch], b.history[ch], rtol=0,
-                                   atol=1e-9 * (np.max(np.abs(b.history[ch])) + 1.0), err_msg=ch)
+        np.testing.assert_allclose(
+            a.history[ch], b.history[ch], rtol=0, atol=1e-9 * (np.max(np.abs(b.history[ch])) + 1.0), err_msg=ch
+        )
 
 
 def test_simulate_holds_an_engine_out_in_its_trim(twin):
     r = fd.simulate(twin, duration=2.0, trim={"speed": 55.0, "altitude": 1000.0}, controls={"throttle_2": 0.0})
     h = r.history
     assert r.initial_controls["rudder"] > np.radians(0.5)
-    assert np.max(np.abs(h["r"])) < 1e-6 and np.max(np.abs(h["p"])) < 1e-6      # a trim: it stays put
+    assert np.max(np.abs(h["r"])) < 1e-6 and np.max(np.abs(h["p"])) < 1e-6  # a trim: it stays put
 
 
 def test_throttle_of_a_missing_engine_and_bad_held_controls_are_refused(tmp_path, twin):
@@ -126,12 +138,16 @@ def test_throttle_of_a_missing_engine_and_bad_held_controls_are_refused(tmp_path
 
 def test_a_scenario_trims_with_an_engine_out(tmp_path):
     f = tmp_path / "s.yaml"
-    f.write_text(f"aircraft: {_twin_file(tmp_path)}\nduration: 1 s\n"
-                 "initial: {trim: {speed: 55 m/s, altitude: 1000 m, controls: {throttle_2: 0}}}\n")
+    f.write_text(
+        f"aircraft: {_twin_file(tmp_path)}\nduration: 1 s\n"
+        "initial: {trim: {speed: 55 m/s, altitude: 1000 m, controls: {throttle_2: 0}}}\n"
+    )
     r = fd.run_scenario(f)
     assert r.initial_controls["throttle_2"] == 0.0 and r.initial_controls["rudder"] > np.radians(0.5)
     assert np.max(np.abs(r.history["r"])) < 1e-6
-    f.write_text(f"aircraft: {_twin_file(tmp_path)}\n"
-                 "initial: {trim: {speed: 55 m/s, altitude: 1000 m, controls: {throttle_9: 0}}}\n")
+    f.write_text(
+        f"aircraft: {_twin_file(tmp_path)}\n"
+        "initial: {trim: {speed: 55 m/s, altitude: 1000 m, controls: {throttle_9: 0}}}\n"
+    )
     with pytest.raises(InputError, match=r"initial\.trim\.controls\.throttle_9"):
         fd.run_scenario(f)

@@ -1,5 +1,6 @@
 """Malformed aircraft files: one clear message naming file, field, value and expectation,
 and exit code 2 from the CLI (no traceback)."""
+
 import re
 from pathlib import Path
 
@@ -22,6 +23,7 @@ def _write(tmp_path: Path, data, name="plane.yaml") -> Path:
 
 def _with(path_keys, value):
     import copy
+
     d = copy.deepcopy(BASE)
     node = d
     for k in path_keys[:-1]:
@@ -60,8 +62,15 @@ def test_malformed_file_gives_clear_error(tmp_path, case):
         assert re.search(pat, msg, re.IGNORECASE), f"{pat!r} not in {msg!r}"
 
 
-@pytest.mark.parametrize("text,pattern", [("", "empty"), ("name: [unclosed\n  x: {", "not valid YAML.*line"),
-                                          ("- just\n- a list\n", "not a mapping"), ("# only a comment\n", "no data")])
+@pytest.mark.parametrize(
+    "text,pattern",
+    [
+        ("", "empty"),
+        ("name: [unclosed\n  x: {", "not valid YAML.*line"),
+        ("- just\n- a list\n", "not a mapping"),
+        ("# only a comment\n", "no data"),
+    ],
+)
 def test_empty_or_non_yaml_file(tmp_path, text, pattern):
     p = _write(tmp_path, text)
     with pytest.raises(InputError, match=pattern):
@@ -87,5 +96,5 @@ def test_units_are_converted_to_si():
     assert ac.reference.area == pytest.approx(184 * 0.09290304)
     assert ac.reference.span == pytest.approx(33.4 * 0.3048)
     assert ac.mass.state(0).mass == pytest.approx(2750 * 0.45359237)
-    assert ac.mass.state(0).inertia[0, 0] == pytest.approx(1048 * 14.593903 * 0.3048 ** 2, rel=1e-6)
+    assert ac.mass.state(0).inertia[0, 0] == pytest.approx(1048 * 14.593903 * 0.3048**2, rel=1e-6)
     assert ac.controls["elevator"].min == pytest.approx(-0.5235988, rel=1e-6)

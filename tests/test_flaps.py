@@ -1,6 +1,7 @@
 """Flaps as a control (positive trailing edge down) with CLdf, CDdf, Cmdf: the coefficients
 against the derivative model's closed form, the forces of the compiled engine, the trim with
 the flap held, and the checks of the file."""
+
 from __future__ import annotations
 
 import warnings
@@ -15,17 +16,20 @@ from flightdyn.dynamics import evaluate, initial_state
 from flightdyn.engine.api import aero_coefficients
 from flightdyn.errors import InputError
 
-CLDF, CDDF, CMDF = 0.9, 0.12, -0.25           # per rad of flap
+CLDF, CDDF, CMDF = 0.9, 0.12, -0.25  # per rad of flap
 DF = np.radians(20.0)
 
 
 def _flap_file(tmp_path, extra: str = "", stall: bool = False):
     from flightdyn.examples import resolve
+
     src = resolve("navion-textbook", kind="aircraft file").read_text()
-    if not stall:                   # no stall blend: the linear model holds exactly
+    if not stall:  # no stall blend: the linear model holds exactly
         src = "\n".join(line for line in src.splitlines() if not line.strip().startswith("CLmax:")) + "\n"
     src = src.replace("  CLde:", f"  CLdf: {CLDF}\n  CDdf: {CDDF}\n  Cmdf: {CMDF}\n{extra}  CLde:", 1)
-    src = src.replace("controls:\n", "controls:\n  flap: {min: 0 deg, max: 40 deg, description: trailing edge down}\n", 1)
+    src = src.replace(
+        "controls:\n", "controls:\n  flap: {min: 0 deg, max: 40 deg, description: trailing edge down}\n", 1
+    )
     f = tmp_path / "flapped.yaml"
     f.write_text(src)
     return f
@@ -46,9 +50,9 @@ def test_flap_coefficients_are_the_derivative_closed_form(flapped):
     down = aero_coefficients(flapped.aero, flow, {"flap": DF}, names)
     CL0, CD0 = up[1]
     CL1, CD1 = down[1]
-    np.testing.assert_allclose(CL1 - CL0, CLDF * DF, rtol=0, atol=1e-14)                  # delta CL = CLdf df
+    np.testing.assert_allclose(CL1 - CL0, CLDF * DF, rtol=0, atol=1e-14)  # delta CL = CLdf df
     CL_att = d.CL0 + d.CLa * a
-    np.testing.assert_allclose(CD1 - CD0, CDDF * DF + d.k * ((CL_att + CLDF * DF) ** 2 - CL_att ** 2), atol=1e-14)
+    np.testing.assert_allclose(CD1 - CD0, CDDF * DF + d.k * ((CL_att + CLDF * DF) ** 2 - CL_att**2), atol=1e-14)
     np.testing.assert_allclose(np.asarray(down[0].Cm) - np.asarray(up[0].Cm), CMDF * DF, atol=1e-14)
 
 
@@ -65,10 +69,14 @@ def test_the_compiled_engine_feels_the_flap(flapped):
     qS = 0.5 * float(e0.rho) * V * V * flapped.reference.area
     CL_att = d.CL0 + d.CLa * a + d.controls["elevator"]["CL"] * base["elevator"]
     dCL = CLDF * DF
-    dCD = CDDF * DF + d.k * ((CL_att + dCL) ** 2 - CL_att ** 2)
+    dCD = CDDF * DF + d.k * ((CL_att + dCL) ** 2 - CL_att**2)
     dF = np.asarray(e1.aero_force) - np.asarray(e0.aero_force)
-    np.testing.assert_allclose(dF, qS * np.array([dCL * np.sin(a) - dCD * np.cos(a), 0.0,
-                                                  -dCL * np.cos(a) - dCD * np.sin(a)]), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(
+        dF,
+        qS * np.array([dCL * np.sin(a) - dCD * np.cos(a), 0.0, -dCL * np.cos(a) - dCD * np.sin(a)]),
+        rtol=1e-12,
+        atol=1e-9,
+    )
     assert d.CLad == 0.0 and np.allclose(flapped.reference.point, flapped.mass.state(0.0).cg)
     dM = np.asarray(e1.aero_moment) - np.asarray(e0.aero_moment)
     c = flapped.reference.chord
@@ -76,7 +84,8 @@ def test_the_compiled_engine_feels_the_flap(flapped):
     assert abs(dad) > 0.01
     assert dM[1] == pytest.approx(qS * c * (CMDF * DF + d.Cmad * dad * c / (2 * V)), rel=1e-12)
     from flightdyn.dynamics import packed_for
-    assert packed_for(flapped, fd.dynamics.Environment()) is not None          # compiled
+
+    assert packed_for(flapped, fd.dynamics.Environment()) is not None  # compiled
 
 
 def test_trim_with_the_flap_held(flapped):
@@ -103,16 +112,18 @@ def test_trim_with_the_flap_held(flapped):
 
 def test_a_flap_step_pitches_the_airplane_on_the_compiled_engine(flapped):
     from flightdyn.inputs import Step
-    r = fd.simulate(flapped, duration=3.0, trim={"speed": 45.0, "altitude": 300.0},
-                    inputs={"flap": Step(start=1.0, amplitude=DF)})
+
+    r = fd.simulate(
+        flapped, duration=3.0, trim={"speed": 45.0, "altitude": 300.0}, inputs={"flap": Step(start=1.0, amplitude=DF)}
+    )
     assert r.compiled
     h = r.history
-    i = int(np.searchsorted(h.t, 1.0 - 1e-9))          # t = 1 s: the flap is down, the state still the trim's
+    i = int(np.searchsorted(h.t, 1.0 - 1e-9))  # t = 1 s: the flap is down, the state still the trim's
     assert h["flap"][i] == DF and h["flap"][i - 1] == 0.0
     W = flapped.mass.state(0.0).mass * 9.80665
-    jump = h["qbar"][i] * flapped.reference.area * CLDF * DF / W     # the flap's lift, qS CLdf df / W
+    jump = h["qbar"][i] * flapped.reference.area * CLDF * DF / W  # the flap's lift, qS CLdf df / W
     assert h["nz"][i] - h["nz"][i - 1] == pytest.approx(jump, rel=0.02)
-    assert np.min(h["q"][i:]) < -0.05                  # Cmdf < 0: the flap pitches the nose down
+    assert np.min(h["q"][i:]) < -0.05  # Cmdf < 0: the flap pitches the nose down
 
 
 def test_flap_checks(tmp_path, flapped):

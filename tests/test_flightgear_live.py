@@ -2,6 +2,7 @@
 streamed to its native-FDM input, and its property tree must show the aircraft where the
 last packet put it.  Skipped, with the reason printed, where FlightGear or Xvfb is not
 installed (Debian: apt-get install flightgear xvfb dbus)."""
+
 from __future__ import annotations
 
 import math
@@ -19,10 +20,13 @@ from flightdyn.realtime.flightgear import PropertyClient, fgfs_binary, fgfs_comm
 FGFS = fgfs_binary()
 XVFB = shutil.which("Xvfb")
 if FGFS is None or XVFB is None or fg_root() is None:
-    pytest.skip(f"FlightGear end-to-end test skipped: {'fgfs' if FGFS is None else 'Xvfb' if XVFB is None else 'FG_ROOT'} "
-                f"is not installed here (Debian: apt-get install flightgear xvfb dbus)", allow_module_level=True)
+    pytest.skip(
+        f"FlightGear end-to-end test skipped: {'fgfs' if FGFS is None else 'Xvfb' if XVFB is None else 'FG_ROOT'} "
+        f"is not installed here (Debian: apt-get install flightgear xvfb dbus)",
+        allow_module_level=True,
+    )
 
-STARTUP = 240.0      # s: FlightGear loads scenery and aircraft with software rendering
+STARTUP = 240.0  # s: FlightGear loads scenery and aircraft with software rendering
 
 
 def _free_port(kind=socket.SOCK_STREAM) -> int:
@@ -45,19 +49,26 @@ def flightgear(tmp_path_factory):
     log = tmp_path_factory.mktemp("fgfs")
     disp = _free_display()
     fdm_port, props_port, ctrls_port = _free_port(socket.SOCK_DGRAM), _free_port(), _free_port(socket.SOCK_DGRAM)
-    xvfb = subprocess.Popen([XVFB, f":{disp}", "-screen", "0", "800x600x24", "-nolisten", "tcp"],
-                            stdout=open(log / "xvfb.log", "w"), stderr=subprocess.STDOUT, start_new_session=True)
+    xvfb = subprocess.Popen(
+        [XVFB, f":{disp}", "-screen", "0", "800x600x24", "-nolisten", "tcp"],
+        stdout=open(log / "xvfb.log", "w"),
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
     env = dict(os.environ, DISPLAY=f":{disp}", FG_HOME=str(log / "fghome"))
     from flightdyn.realtime.pilot import FlightGearPilot
-    cockpit = FlightGearPilot(ctrls_port)            # listening before FlightGear sends
+
+    cockpit = FlightGearPilot(ctrls_port)  # listening before FlightGear sends
     # the ufo: FlightGear's lightest aircraft, whose controls are plain properties (the c172p's
     # scripts hold its throttle and parking brake while its engine is not running)
-    cmd = fgfs_command(port=fdm_port, props=props_port, ctrls_port=ctrls_port, airport="KSFO", display=False,
-                       aircraft="ufo")
+    cmd = fgfs_command(
+        port=fdm_port, props=props_port, ctrls_port=ctrls_port, airport="KSFO", display=False, aircraft="ufo"
+    )
     cmd = [c.replace(f",,{fdm_port},", f",127.0.0.1,{fdm_port},") for c in cmd]
     runner = ["dbus-run-session", "--"] if shutil.which("dbus-run-session") else []
-    fg = subprocess.Popen(runner + cmd, env=env, stdout=open(log / "fgfs.log", "w"), stderr=subprocess.STDOUT,
-                          start_new_session=True)
+    fg = subprocess.Popen(
+        runner + cmd, env=env, stdout=open(log / "fgfs.log", "w"), stderr=subprocess.STDOUT, start_new_session=True
+    )
     props = None
     t0 = time.time()
     try:
@@ -103,42 +114,60 @@ def test_flightgear_shows_the_aircraft_where_the_simulation_says(flightgear, nav
     from flightdyn.realtime import netfdm
     from flightdyn.realtime.flightgear import FlightGearSender
     from flightdyn.realtime.fly import fly
+
     props, port, _ = flightgear
     origin = find_runway("KSFO", "28R")
     sender = FlightGearSender("127.0.0.1", port)
     try:
-        r = fly(navion, trim={"speed": 50.0, "altitude": origin.elevation + 300.0, "bank": math.radians(20.0)},
-                duration=6.0, origin=origin, sender=sender, fdm_rate=60.0)
-        assert r.outcome == "duration" and sender.sent == 300 and sender.errors == 0     # one a 20 ms frame
+        r = fly(
+            navion,
+            trim={"speed": 50.0, "altitude": origin.elevation + 300.0, "bank": math.radians(20.0)},
+            duration=6.0,
+            origin=origin,
+            sender=sender,
+            fdm_rate=60.0,
+        )
+        assert r.outcome == "duration" and sender.sent == 300 and sender.errors == 0  # one a 20 ms frame
         last = sender.last
         for _ in range(120):
             sender.sock.send(last)
             time.sleep(1 / 60)
         time.sleep(0.3)
         d = netfdm.unpack_fdm(last)
-        props.sock.settimeout(180.0)     # FlightGear may be busy loading the scenery the flight reached
-        got = {k: props.get_float(p) for k, p in (("alt_ft", "/position/altitude-ft"), ("roll", "/orientation/roll-deg"),
-                                                  ("pitch", "/orientation/pitch-deg"),
-                                                  ("heading", "/orientation/heading-deg"),
-                                                  ("lat", "/position/latitude-deg"), ("lon", "/position/longitude-deg"))}
+        props.sock.settimeout(180.0)  # FlightGear may be busy loading the scenery the flight reached
+        got = {
+            k: props.get_float(p)
+            for k, p in (
+                ("alt_ft", "/position/altitude-ft"),
+                ("roll", "/orientation/roll-deg"),
+                ("pitch", "/orientation/pitch-deg"),
+                ("heading", "/orientation/heading-deg"),
+                ("lat", "/position/latitude-deg"),
+                ("lon", "/position/longitude-deg"),
+            )
+        }
     finally:
         sender.close()
-    print(f"\nFlightGear: {got}\npacket: alt {d['altitude']:.3f} m, roll {math.degrees(d['phi']):.3f}, "
-          f"pitch {math.degrees(d['theta']):.3f}, heading {math.degrees(d['psi']):.3f} deg")
+    print(
+        f"\nFlightGear: {got}\npacket: alt {d['altitude']:.3f} m, roll {math.degrees(d['phi']):.3f}, "
+        f"pitch {math.degrees(d['theta']):.3f}, heading {math.degrees(d['psi']):.3f} deg"
+    )
     assert got["alt_ft"] * 0.3048 == pytest.approx(d["altitude"], abs=1.0)
     assert got["roll"] == pytest.approx(math.degrees(d["phi"]), abs=0.5)
     assert got["pitch"] == pytest.approx(math.degrees(d["theta"]), abs=0.5)
     dh = (got["heading"] - math.degrees(d["psi"]) + 180.0) % 360.0 - 180.0
     assert abs(dh) < 0.5
-    print(f"latitude {got['lat'] - math.degrees(d['latitude']):.2e} deg, longitude "
-          f"{got['lon'] - math.degrees(d['longitude']):.2e} deg off")
+    print(
+        f"latitude {got['lat'] - math.degrees(d['latitude']):.2e} deg, longitude "
+        f"{got['lon'] - math.degrees(d['longitude']):.2e} deg off"
+    )
     assert got["lat"] == pytest.approx(math.degrees(d["latitude"]), abs=1e-5)
     assert got["lon"] == pytest.approx(math.degrees(d["longitude"]), abs=1e-5)
     # and the last packet is the flight's last recorded state
     h = r.history.channels
     assert d["altitude"] == pytest.approx(h["altitude"][-1], abs=1e-9)
     assert math.degrees(d["latitude"]) == pytest.approx(h["latitude"][-1], abs=1e-9)
-    assert math.degrees(d["phi"]) == pytest.approx(math.degrees(h["phi"][-1]), abs=1e-4)     # a float32
+    assert math.degrees(d["phi"]) == pytest.approx(math.degrees(h["phi"][-1]), abs=1e-4)  # a float32
 
 
 def test_flightgear_as_the_cockpit(flightgear):
@@ -171,6 +200,7 @@ def test_ground_elevation_from_flightgear(flightgear, navion):
 
     from flightdyn.realtime.flightgear import FlightGearSender, ground_elevation
     from flightdyn.realtime.fly import fly
+
     props, port, _ = flightgear
     origin = find_runway("KSFO", "28R")
     sender = FlightGearSender("127.0.0.1", port)
@@ -186,7 +216,9 @@ def test_ground_elevation_from_flightgear(flightgear, navion):
     finally:
         sender.close()
     cg = r.history.channels["altitude"][-1] - h
-    print(f"\nFlightGear's ground at KSFO 28R: {h:.2f} m (airport data {origin.elevation:.2f} m); height above it "
-          f"in FlightGear {agl:.3f} m, in the flight {cg:.3f} m")
+    print(
+        f"\nFlightGear's ground at KSFO 28R: {h:.2f} m (airport data {origin.elevation:.2f} m); height above it "
+        f"in FlightGear {agl:.3f} m, in the flight {cg:.3f} m"
+    )
     assert r.outcome == "duration" and 0.5 < cg < 2.0
     assert agl == pytest.approx(cg, abs=0.1)

@@ -1,4 +1,5 @@
 """Rotations: round trips, known rotations, wind angles (conventions of docs/conventions.md)."""
+
 import numpy as np
 import pytest
 
@@ -57,8 +58,14 @@ def test_quaternion_rate_matches_finite_rotation():
     dq = np.r_[np.cos(ang / 2), np.sin(ang / 2) * ax]
     q0, q1, q2, q3 = q
     a0, a1, a2, a3 = dq
-    q_next = np.array([q0 * a0 - q1 * a1 - q2 * a2 - q3 * a3, q0 * a1 + q1 * a0 + q2 * a3 - q3 * a2,
-                       q0 * a2 - q1 * a3 + q2 * a0 + q3 * a1, q0 * a3 + q1 * a2 - q2 * a1 + q3 * a0])
+    q_next = np.array(
+        [
+            q0 * a0 - q1 * a1 - q2 * a2 - q3 * a3,
+            q0 * a1 + q1 * a0 + q2 * a3 - q3 * a2,
+            q0 * a2 - q1 * a3 + q2 * a0 + q3 * a1,
+            q0 * a3 + q1 * a2 - q2 * a1 + q3 * a0,
+        ]
+    )
     np.testing.assert_allclose(frames.quat_rate(q, *w), (q_next - q) / dt, atol=1e-6)
 
 
@@ -75,7 +82,7 @@ def test_body_to_wind_puts_velocity_on_x_wind():
     vb = np.array(frames.wind_to_body_velocity(1.0, alpha, beta))
     np.testing.assert_allclose(frames.body_to_wind(alpha, beta) @ vb, [1, 0, 0], atol=1e-15)
     vs = frames.body_to_stability(alpha) @ vb
-    assert vs[2] == pytest.approx(0.0, abs=1e-15)   # stability x lies in the plane of V and body x
+    assert vs[2] == pytest.approx(0.0, abs=1e-15)  # stability x lies in the plane of V and body x
 
 
 @pytest.mark.parametrize("theta", [np.pi / 2, -np.pi / 2, np.pi / 2 - 1e-9, -np.pi / 2 + 1e-12])

@@ -1,6 +1,7 @@
 """An aircraft without an engine trims in a steady glide: the flight-path angle is set by the
 speed, with tan(gamma) = -D/L (steady gliding flight, e.g. Anderson, Aircraft Performance and
 Design, sec. 5.7)."""
+
 import numpy as np
 import pytest
 
@@ -25,6 +26,7 @@ def test_glide_angle_is_minus_drag_over_lift(glider, V):
 
 def test_glider_modes_run_from_the_glide_trim(glider):
     from flightdyn.analysis.modes import analyze
+
     tr, ss, modes = analyze(glider, 40.0, 1500.0)
     assert tr.condition == "glide"
     names = {m.name for m in modes.modes}

@@ -1,5 +1,6 @@
 """The ground model (engine/ground.py, realtime/gear.py) against closed forms, and flights
 that take off, land and crash on it (realtime/fly.py)."""
+
 from __future__ import annotations
 
 import math
@@ -16,14 +17,25 @@ from flightdyn.realtime.gear import Contact, Gear, estimate_gear
 from flightdyn.realtime.pilot import PilotCommand, ScriptedPilot
 
 G0 = 9.80665
-M, K = 1000.0, 50000.0        # kg, N/m per wheel
+M, K = 1000.0, 50000.0  # kg, N/m per wheel
 
 
 def box(c=0.0, mu_roll=0.0, mu_side=0.0, braking=0.0, brake="none"):
     """A body without aerodynamics on four equal wheels around the cg, 1 m below it."""
-    wheels = tuple(Contact(f"w{i}", (sx, sy, 1.0), K, c, rolling=mu_roll, side=mu_side, braking=braking, brake=brake,
-                           max_compression=10.0)
-                   for i, (sx, sy) in enumerate(((1, -1), (1, 1), (-1, -1), (-1, 1))))
+    wheels = tuple(
+        Contact(
+            f"w{i}",
+            (sx, sy, 1.0),
+            K,
+            c,
+            rolling=mu_roll,
+            side=mu_side,
+            braking=braking,
+            brake=brake,
+            max_compression=10.0,
+        )
+        for i, (sx, sy) in enumerate(((1, -1), (1, 1), (-1, -1), (-1, 1)))
+    )
     ac = bare_body(ConstantMass(M, [0.0, 0.0, 0.0], np.diag([800.0, 1200.0, 1800.0])))
     return ac, Gear(wheels)
 
@@ -40,18 +52,25 @@ def test_static_deflection_is_weight_over_stiffness():
     assert r.outcome == "duration"
     assert np.abs(h["altitude"] - (1.0 - d)).max() < 1e-9
     assert h["ground_force"] == pytest.approx(M * G0, rel=1e-9)
-    assert h["nz"] == pytest.approx(1.0, abs=1e-9)     # the accelerometer reads 1 g at rest
+    assert h["nz"] == pytest.approx(1.0, abs=1e-9)  # the accelerometer reads 1 g at rest
 
 
 def test_static_deflection_with_unequal_springs_balances_moments():
     """An estimated tricycle gear: the solved start has no pitching acceleration and the
     wheel loads sum to the weight (the moment balance of runway_state)."""
     import flightdyn as fd
+
     ac = fd.load_aircraft("navion")
     gear = estimate_gear(ac)
     x0 = runway_state(ac, gear, 10.0)
-    r = fly(ac, x0=x0, gear=gear, duration=1.0, realtime=False,
-            origin=__import__("flightdyn.realtime.geo", fromlist=["Origin"]).Origin(0.0, 0.0, elevation=10.0))
+    r = fly(
+        ac,
+        x0=x0,
+        gear=gear,
+        duration=1.0,
+        realtime=False,
+        origin=__import__("flightdyn.realtime.geo", fromlist=["Origin"]).Origin(0.0, 0.0, elevation=10.0),
+    )
     h = r.history.channels
     W = float(ac.mass.state(0.0).mass) * G0
     assert h["ground_force"][-1] == pytest.approx(W, rel=1e-6)
@@ -75,7 +94,7 @@ def test_drop_conserves_energy():
     # energy: kinetic + potential + spring, constant to the integrator's error
     v = r.history.channels["w"]
     comp = np.maximum(1.0 - alt, 0.0)
-    E = 0.5 * M * v ** 2 + M * G0 * alt + 0.5 * kt * comp ** 2
+    E = 0.5 * M * v**2 + M * G0 * alt + 0.5 * kt * comp**2
     assert np.ptp(E) / E[0] < 1e-5
     assert r.outcome in ("duration", "landed") and r.touchdowns[0]["within_limits"]
     low = int(np.argmin(alt))
@@ -96,7 +115,7 @@ def test_rolling_friction_deceleration(mu, brake):
     rolling = u > 1.0
     k = np.polyfit(t[rolling & (t > 1.0)], u[rolling & (t > 1.0)], 1)
     assert -k[0] == pytest.approx(a, rel=2e-3)
-    assert north[-1] == pytest.approx(15.0 ** 2 / (2 * a), rel=5e-3)
+    assert north[-1] == pytest.approx(15.0**2 / (2 * a), rel=5e-3)
     assert abs(u[-1]) < 0.01
 
 
@@ -107,7 +126,7 @@ def test_side_friction_holds_a_crosswise_slide():
     x0[4] = 2.0
     r = fly(ac, x0=x0, gear=gear, duration=3.0, realtime=False, stop_when_stopped=False)
     east = r.history.channels["east"]
-    assert east[-1] == pytest.approx(2.0 ** 2 / (2 * 0.5 * G0), rel=0.03)
+    assert east[-1] == pytest.approx(2.0**2 / (2 * 0.5 * G0), rel=0.03)
 
 
 class Circuit:
@@ -128,11 +147,21 @@ class Circuit:
             self.phase = "flare"
         if self.phase == "flare" and agl < 0.05:
             self.phase = "rollout"
-        thc, thr, brake = {"roll": (None, 1.0, 0.0), "climb": (8.0, 1.0, 0.0), "descend": (-1.0, 0.25, 0.0),
-                           "flare": (4.0, 0.0, 0.0), "rollout": (0.0, 0.0, 1.0)}[self.phase]
+        thc, thr, brake = {
+            "roll": (None, 1.0, 0.0),
+            "climb": (8.0, 1.0, 0.0),
+            "descend": (-1.0, 0.25, 0.0),
+            "flare": (4.0, 0.0, 0.0),
+            "rollout": (0.0, 0.0, 1.0),
+        }[self.phase]
         e = 0.0 if thc is None else 3.0 * (th - math.radians(thc)) + x[7]
-        return PilotCommand(elevator=float(np.clip(e, -1, 1)), aileron=float(np.clip(2.0 * phi + 0.5 * x[6], -1, 1)),
-                            throttle=thr, brake_left=brake, brake_right=brake)
+        return PilotCommand(
+            elevator=float(np.clip(e, -1, 1)),
+            aileron=float(np.clip(2.0 * phi + 0.5 * x[6], -1, 1)),
+            throttle=thr,
+            brake_left=brake,
+            brake_right=brake,
+        )
 
 
 def test_take_off_circuit_and_landing_end_landed(navion):
@@ -141,26 +170,32 @@ def test_take_off_circuit_and_landing_end_landed(navion):
     r = fly(navion, runway=True, throttle=1.0, duration=150.0, realtime=False, pilot=ScriptedPilot(Circuit(h0)))
     h = r.history.channels
     assert r.outcome == "landed", r.message
-    assert h["altitude"].max() - h0 > 25.0             # it flew
+    assert h["altitude"].max() - h0 > 25.0  # it flew
     (td,) = r.touchdowns
     assert td["within_limits"] and td["sink_rate"] < limit_sink_rate(navion)
-    assert math.hypot(h["u"][-1], h["v"][-1]) < 0.5     # and stopped on its wheels
+    assert math.hypot(h["u"][-1], h["v"][-1]) < 0.5  # and stopped on its wheels
     assert h["wheels_on_ground"][-1] == 3
 
 
 def test_approach_and_landing_end_landed(navion):
     """A trimmed 3 deg approach from 15 m: touchdown at V sin(3 deg), then idle and brakes."""
     pilot = ScriptedPilot(lambda t: PilotCommand(throttle=None if t < 9 else 0.0, brake_left=1.0, brake_right=1.0))
-    r = fly(navion, trim={"speed": 35.0, "altitude": 15.0, "gamma": math.radians(-3.0)}, duration=60.0,
-            realtime=False, pilot=pilot)
+    r = fly(
+        navion,
+        trim={"speed": 35.0, "altitude": 15.0, "gamma": math.radians(-3.0)},
+        duration=60.0,
+        realtime=False,
+        pilot=pilot,
+    )
     assert r.outcome == "landed", r.message
     (td,) = r.touchdowns
     assert td["sink_rate"] == pytest.approx(35.0 * math.sin(math.radians(3.0)), rel=0.05)
 
 
 def test_steep_descent_into_the_ground_is_a_crash(navion):
-    x0 = initial_state(altitude=20.0, u=50 * math.cos(math.radians(5)), w=50 * math.sin(math.radians(5)),
-                       theta=math.radians(-25))
+    x0 = initial_state(
+        altitude=20.0, u=50 * math.cos(math.radians(5)), w=50 * math.sin(math.radians(5)), theta=math.radians(-25)
+    )
     r = fly(navion, x0=x0, controls={"throttle": 0.5}, duration=20.0, realtime=False)
     assert r.outcome == "crashed"
     assert "sink rate" in r.message and r.touchdowns[0]["sink_rate"] > 20.0

@@ -1,11 +1,20 @@
 """Mode identification from time responses (the Navion report, eqs. 34-38; least squares)."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from flightdyn.analysis.identify import (SHORT_EXPERIMENTS, extrema, first_order, fit_damped_sinusoid,
-                                         fit_modes, identify_modes, log_decrement, step_overshoot)
+from flightdyn.analysis.identify import (
+    SHORT_EXPERIMENTS,
+    extrema,
+    first_order,
+    fit_damped_sinusoid,
+    fit_modes,
+    identify_modes,
+    log_decrement,
+    step_overshoot,
+)
 from flightdyn.analysis.modes import analyze
 from flightdyn.errors import InputError
 from flightdyn.io.files import load_aircraft
@@ -14,7 +23,7 @@ V0 = 176 * 0.3048
 
 
 def _damped(t, zeta, wn, amp=0.5, phase=0.4, offset=1.0):
-    wd = wn * np.sqrt(1 - zeta ** 2)
+    wd = wn * np.sqrt(1 - zeta**2)
     return offset + amp * np.exp(-zeta * wn * t) * np.cos(wd * t + phase)
 
 
@@ -47,18 +56,19 @@ def test_seed_003_worked_numbers():
 
 def test_step_overshoot_of_a_second_order_system():
     from scipy.signal import step
+
     zeta, wn = 0.35, 3.0
     t = np.linspace(0, 15, 15001)
-    _, y = step(([wn ** 2], [1, 2 * zeta * wn, wn ** 2]), T=t)
+    _, y = step(([wn**2], [1, 2 * zeta * wn, wn**2]), T=t)
     r = step_overshoot(t, y, t_step=0.0, y_ss=1.0)
-    assert r.details["Mp"] == pytest.approx(np.exp(-np.pi * zeta / np.sqrt(1 - zeta ** 2)), rel=1e-4)
+    assert r.details["Mp"] == pytest.approx(np.exp(-np.pi * zeta / np.sqrt(1 - zeta**2)), rel=1e-4)
     assert r.zeta == pytest.approx(zeta, rel=1e-3)
     assert r.wn == pytest.approx(wn, rel=1e-3)
 
 
 def test_least_squares_fit_with_a_slow_trend():
     t = np.arange(0.0, 8.0, 0.01)
-    y = _damped(t, 0.7, 3.6, amp=0.02) + 0.001 * t          # slow drift (phugoid-like)
+    y = _damped(t, 0.7, 3.6, amp=0.02) + 0.001 * t  # slow drift (phugoid-like)
     r = fit_damped_sinusoid(t, y)
     assert r.zeta == pytest.approx(0.7, rel=1e-6)
     assert r.wn == pytest.approx(3.6, rel=1e-6)
@@ -82,7 +92,7 @@ def test_extrema_and_errors():
     tp, yp = extrema(t, np.sin(t))
     np.testing.assert_allclose(tp, [np.pi / 2, 3 * np.pi / 2, 5 * np.pi / 2], atol=1e-4)
     with pytest.raises(InputError):
-        log_decrement(t, np.exp(-t))                       # no oscillation
+        log_decrement(t, np.exp(-t))  # no oscillation
     with pytest.raises(InputError):
         log_decrement(t[:5], t[:5])
 
@@ -95,8 +105,11 @@ def navion_identification():
 
 
 def _records(recs, mode, method_prefix, channel=None):
-    return [r for r in recs if r["mode"] == mode and r["method"].startswith(method_prefix)
-            and (channel is None or r["channel"] == channel)]
+    return [
+        r
+        for r in recs
+        if r["mode"] == mode and r["method"].startswith(method_prefix) and (channel is None or r["channel"] == channel)
+    ]
 
 
 @pytest.mark.parametrize("mode", ["short period", "Dutch roll"])
@@ -105,7 +118,7 @@ def test_least_squares_identification_within_five_percent(navion_identification,
     squares, agree with the eigenvalues of the linearisation within 5 % (issue 3)."""
     recs, ma = navion_identification
     found = _records(recs, mode, "least-squares damped")
-    assert len(found) == 2                                    # doublet and pulse
+    assert len(found) == 2  # doublet and pulse
     for r in found:
         assert r["stop_reason"] == "duration"
         assert r["wn"] == pytest.approx(ma[mode].wn, rel=0.05), r["input"]

@@ -1,4 +1,5 @@
 """Input signals: their defining shapes, sums, file forms, and clipping at control limits."""
+
 import numpy as np
 import pytest
 
@@ -36,8 +37,11 @@ def test_table_interpolates_and_holds():
 
 
 def test_file_form_with_units_and_errors():
-    s = signal_from_spec({"type": "doublet", "start": "1 s", "duration": "1000 ms", "amplitude": "2 deg"},
-                         control="elevator", file="f.yaml")
+    s = signal_from_spec(
+        {"type": "doublet", "start": "1 s", "duration": "1000 ms", "amplitude": "2 deg"},
+        control="elevator",
+        file="f.yaml",
+    )
     assert s(1.2) == pytest.approx(np.radians(2))
     with pytest.raises(InputError, match="inputs.elevator.type"):
         signal_from_spec({"type": "sine"}, control="elevator", file="f.yaml")
@@ -47,7 +51,13 @@ def test_file_form_with_units_and_errors():
 
 def test_inputs_are_clipped_at_the_control_limits(navion):
     from flightdyn.simulation import simulate
-    with pytest.warns(UserWarning, match="'elevator' reaches .* beyond its limit"):     # said before the run
-        res = simulate(navion, duration=1.0, dt=0.01, trim={"speed": 60.0, "altitude": 1000.0},
-                       inputs={"elevator": Step(0.2, np.radians(80.0))})
+
+    with pytest.warns(UserWarning, match="'elevator' reaches .* beyond its limit"):  # said before the run
+        res = simulate(
+            navion,
+            duration=1.0,
+            dt=0.01,
+            trim={"speed": 60.0, "altitude": 1000.0},
+            inputs={"elevator": Step(0.2, np.radians(80.0))},
+        )
     assert res.history["elevator"].max() == pytest.approx(navion.controls["elevator"].max)

@@ -13,6 +13,7 @@ docs/validation/jsbsim.md).
 Tolerances are set from the measured, explained residuals (docs/validation/jsbsim.md has the
 full tables), each with a margin of about 2-3; none is widened to make a test pass.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -24,8 +25,11 @@ import pytest
 
 # exc_type=ImportError (pytest >= 8.2): a broken install (e.g. a missing shared library) skips too
 _SKIP_ON = {"exc_type": ImportError} if "exc_type" in inspect.signature(pytest.importorskip).parameters else {}
-jsbsim = pytest.importorskip("jsbsim", reason="JSBSim's Python bindings (pip install jsbsim, the 'peers' "
-                                               "extra) are needed for the JSBSim cross-check", **_SKIP_ON)
+jsbsim = pytest.importorskip(
+    "jsbsim",
+    reason="JSBSim's Python bindings (pip install jsbsim, the 'peers' extra) are needed for the JSBSim cross-check",
+    **_SKIP_ON,
+)
 
 from conftest import bare_body  # noqa: E402
 from flightdyn import atmosphere  # noqa: E402
@@ -37,11 +41,11 @@ from flightdyn.mass import ConstantMass, inertia_tensor  # noqa: E402
 from flightdyn.simulation import simulate  # noqa: E402
 
 ROOT = Path(__file__).parent / "data" / "jsbsim"
-FT = 0.3048                                  # m
-LB = 0.45359237                              # kg (pound-mass)
-SLUG = LB * atmosphere.G0 / FT               # kg, 14.5939...
-SLUG_FT2 = SLUG * FT * FT                    # kg m^2, 1.35582
-AB4 = (5, 5, 5, 5)                           # Adams-Bashforth 4 for all four JSBSim integrators
+FT = 0.3048  # m
+LB = 0.45359237  # kg (pound-mass)
+SLUG = LB * atmosphere.G0 / FT  # kg, 14.5939...
+SLUG_FT2 = SLUG * FT * FT  # kg m^2, 1.35582
+AB4 = (5, 5, 5, 5)  # Adams-Bashforth 4 for all four JSBSim integrators
 _INTEGRATORS = ("rate/rotational", "rate/translational", "position/rotational", "position/translational")
 
 
@@ -56,6 +60,7 @@ def exported(name: str = "navion-textbook", planet: str = "flat", model: str = "
         import tempfile
 
         from flightdyn.io.jsbsim import export_jsbsim
+
         folder = tempfile.mkdtemp(prefix="flightdyn-jsbsim-")
         info = export_jsbsim(load_aircraft(name), folder, name=model, planet=planet, speed=NAV_SPEED, altitude=NAV_ALT)
         _EXPORTS[key] = (folder, info)
@@ -65,10 +70,10 @@ def exported(name: str = "navion-textbook", planet: str = "flat", model: str = "
 def new_fdm(model: str, dt: float, integrators=AB4):
     fdm = jsbsim.FGFDMExec(root_dir=str(ROOT))
     fdm.set_debug_level(0)
-    if model == "fd_navion_textbook":            # flightdyn's export, not a file of tests/data
+    if model == "fd_navion_textbook":  # flightdyn's export, not a file of tests/data
         fdm.set_aircraft_path(exported())
     assert fdm.load_model(model), f"JSBSim could not load {model}"
-    fdm["simulation/gravity-model"] = 0          # spherical GM/r^2 (the model's <planet>), not WGS84+J2
+    fdm["simulation/gravity-model"] = 0  # spherical GM/r^2 (the model's <planet>), not WGS84+J2
     if integrators is not None:
         for name, code in zip(_INTEGRATORS, integrators):
             fdm[f"simulation/integrator/{name}"] = code
@@ -155,8 +160,9 @@ def jsbsim_tumble(model: str):
 
 
 def flightdyn_tumble(inertia: np.ndarray, mass: float):
-    h = simulate(bare_body(ConstantMass(mass, [0.0, 0.0, 0.0], inertia)), x0=TUMBLE_X0, duration=TUMBLE_T,
-                 dt=TUMBLE_DT).history
+    h = simulate(
+        bare_body(ConstantMass(mass, [0.0, 0.0, 0.0], inertia)), x0=TUMBLE_X0, duration=TUMBLE_T, dt=TUMBLE_DT
+    ).history
     pqr = np.column_stack([h.channels["p"], h.channels["q"], h.channels["r"]])
     return pqr, euler_to_dcm(h.channels["phi"], h.channels["theta"], h.channels["psi"])
 
@@ -207,11 +213,13 @@ def test_tumble_check_sees_a_product_sign_error():
 #     from a level trim
 # ---------------------------------------------------------------------------------------------
 
-NAV_SPEED, NAV_ALT, NAV_T = 53.64, 1000.0, 20.0     # 176 ft/s, m, s
+NAV_SPEED, NAV_ALT, NAV_T = 53.64, 1000.0, 20.0  # 176 ft/s, m, s
+
 
 def stall_centres(ac) -> tuple[float, float]:
     """The centres of flightdyn's logistic stall blend (where sigma = 1/2 on each side)."""
     from scipy.optimize import brentq
+
     f = lambda a: float(ac.aero.stall_blend(np.asarray(a))) - 0.5  # noqa: E731
     return brentq(f, 0.0, 1.5, xtol=1e-14), brentq(f, -1.5, 0.0, xtol=1e-14)
 
@@ -231,6 +239,7 @@ def test_navion_mirror_coefficients():
     surfaces), each fed the same flow (JSBSim's V, alpha, beta, rates and alpha-dot).
     Both sides evaluate the same closed-form expressions: agreement to round-off (1e-12)."""
     from flightdyn.aero.base import FlowState
+
     ac = load_aircraft("navion-textbook")
     fdm = load_navion_mirror(ac, 0.01)
     rng = np.random.default_rng(7)
@@ -238,28 +247,56 @@ def test_navion_mirror_coefficients():
     for _ in range(12):
         V = rng.uniform(30.0, 80.0)
         a, b = rng.uniform(np.radians(-10.0), np.radians(35.0)), rng.uniform(-0.2, 0.2)
-        ctl = {"elevator": rng.uniform(-0.3, 0.2), "aileron": rng.uniform(-0.3, 0.3), "rudder": rng.uniform(-0.25, 0.25)}
-        x = initial_state(altitude=1000.0, u=V * np.cos(a) * np.cos(b), v=V * np.sin(b), w=V * np.sin(a) * np.cos(b),
-                          p=rng.normal(0, 0.5), q=rng.normal(0, 0.3), r=rng.normal(0, 0.3),
-                          phi=rng.normal(0, 0.3), theta=rng.normal(0, 0.2), psi=rng.uniform(-3, 3))
+        ctl = {
+            "elevator": rng.uniform(-0.3, 0.2),
+            "aileron": rng.uniform(-0.3, 0.3),
+            "rudder": rng.uniform(-0.25, 0.25),
+        }
+        x = initial_state(
+            altitude=1000.0,
+            u=V * np.cos(a) * np.cos(b),
+            v=V * np.sin(b),
+            w=V * np.sin(a) * np.cos(b),
+            p=rng.normal(0, 0.5),
+            q=rng.normal(0, 0.3),
+            r=rng.normal(0, 0.3),
+            phi=rng.normal(0, 0.3),
+            theta=rng.normal(0, 0.2),
+            psi=rng.uniform(-3, 3),
+        )
         set_ic(fdm, x)
         for name, val in ctl.items():
             fdm[f"fcs/fd/{name}-cmd-rad"] = val
         fdm["fcs/fd/throttle-cmd"] = 0.0
         fdm.run_ic()
-        flow = FlowState(V=fdm["velocities/vt-fps"] * FT, alpha=fdm["aero/alpha-rad"], beta=fdm["aero/beta-rad"],
-                         p=fdm["velocities/p-aero-rad_sec"], q=fdm["velocities/q-aero-rad_sec"],
-                         r=fdm["velocities/r-aero-rad_sec"], alpha_dot=fdm["aero/alphadot-rad_sec"])
+        flow = FlowState(
+            V=fdm["velocities/vt-fps"] * FT,
+            alpha=fdm["aero/alpha-rad"],
+            beta=fdm["aero/beta-rad"],
+            p=fdm["velocities/p-aero-rad_sec"],
+            q=fdm["velocities/q-aero-rad_sec"],
+            r=fdm["velocities/r-aero-rad_sec"],
+            alpha_dot=fdm["aero/alphadot-rad_sec"],
+        )
         assert flow.V == pytest.approx(V, rel=1e-12) and flow.alpha == pytest.approx(a, abs=1e-12)
         assert flow.beta == pytest.approx(b, abs=1e-12) and flow.p == pytest.approx(x[6], abs=1e-12)
         fd = ac.aero.coefficients(flow, ctl).as_array()
         qS = fdm["aero/qbar-psf"] * 184.0
-        js = np.array([fdm["forces/fbx-aero-lbs"] / qS, fdm["forces/fby-aero-lbs"] / qS, fdm["forces/fbz-aero-lbs"] / qS,
-                       fdm["moments/l-aero-lbsft"] / (qS * 33.4), fdm["moments/m-aero-lbsft"] / (qS * 5.7),
-                       fdm["moments/n-aero-lbsft"] / (qS * 33.4)])
+        js = np.array(
+            [
+                fdm["forces/fbx-aero-lbs"] / qS,
+                fdm["forces/fby-aero-lbs"] / qS,
+                fdm["forces/fbz-aero-lbs"] / qS,
+                fdm["moments/l-aero-lbsft"] / (qS * 33.4),
+                fdm["moments/m-aero-lbsft"] / (qS * 5.7),
+                fdm["moments/n-aero-lbsft"] / (qS * 33.4),
+            ]
+        )
         worst = max(worst, np.abs(js - fd).max())
         assert np.abs(js - fd).max() < 1e-12, (np.degrees(a), js, fd)
     print(f"\nmax |d(CX, CY, CZ, Cl, Cm, Cn)| over 12 random states: {worst:.2e}")
+
+
 DE = np.radians(2.0)
 # a doublet with 0.1 s ramps (an actuator-shaped doublet): both integrators then see a
 # continuous input, so the comparison does not depend on where a step edge falls in a step
@@ -286,7 +323,7 @@ def navion_flightdyn():
 
 
 def jsbsim_density(fdm) -> float:
-    return fdm["atmosphere/rho-slugs_ft3"] * SLUG / FT ** 3
+    return fdm["atmosphere/rho-slugs_ft3"] * SLUG / FT**3
 
 
 def jsbsim_navion(ac, res, inputs, dt: float, integrators=AB4, match_density: bool = True):
@@ -295,11 +332,15 @@ def jsbsim_navion(ac, res, inputs, dt: float, integrators=AB4, match_density: bo
     in each frame, then computes the forces at the new time: the inputs for the frame ending
     at t(n+1) are therefore set to their values at t(n+1).  Returns the channels (SI, rad)."""
     h, c = res.history, res.initial_controls
-    x0 = initial_state(**{k: h.channels[k][0] for k in ("north", "east", "altitude", "u", "v", "w", "p", "q", "r",
-                                                         "phi", "theta", "psi")})
+    x0 = initial_state(
+        **{
+            k: h.channels[k][0]
+            for k in ("north", "east", "altitude", "u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
+        }
+    )
     fdm = load_navion_mirror(ac, dt, integrators)
     set_ic(fdm, x0)
-    fdm["fcs/fd/throttle-cmd"] = c["throttle"]            # the export: constant thrust, 800 lbf x throttle
+    fdm["fcs/fd/throttle-cmd"] = c["throttle"]  # the export: constant thrust, 800 lbf x throttle
     for name in ("elevator", "aileron", "rudder"):
         fdm[f"fcs/fd/{name}-cmd-rad"] = c.get(name, 0.0)
     fdm.run_ic()
@@ -318,9 +359,17 @@ def jsbsim_navion(ac, res, inputs, dt: float, integrators=AB4, match_density: bo
             fdm.run()
         u, v, w = fdm["velocities/u-fps"], fdm["velocities/v-fps"], fdm["velocities/w-fps"]
         V = np.sqrt(u * u + v * v + w * w)
-        out[i] = (np.arctan2(w, u), np.arcsin(v / V), fdm["velocities/p-rad_sec"], fdm["velocities/q-rad_sec"],
-                  fdm["velocities/r-rad_sec"], fdm["attitude/phi-rad"], fdm["attitude/theta-rad"], V * FT,
-                  fdm["position/h-sl-ft"] * FT)
+        out[i] = (
+            np.arctan2(w, u),
+            np.arcsin(v / V),
+            fdm["velocities/p-rad_sec"],
+            fdm["velocities/q-rad_sec"],
+            fdm["velocities/r-rad_sec"],
+            fdm["attitude/phi-rad"],
+            fdm["attitude/theta-rad"],
+            V * FT,
+            fdm["position/h-sl-ft"] * FT,
+        )
     assert abs(fdm["simulation/sim-time-sec"] - NAV_T) < 1e-6
     return dict(zip(("alpha", "beta", "p", "q", "r", "phi", "theta", "V", "altitude"), out.T)), offset
 
@@ -391,7 +440,7 @@ def _check_case(navion_flightdyn, case, channels, tol, converging):
 
 def test_navion_elevator_doublet_matches_jsbsim(navion_flightdyn):
     excursion = _check_case(navion_flightdyn, "elevator", NAV_CHANNELS, NAV_TOL, NAV_CHANNELS)
-    assert excursion["alpha"] > np.radians(3.0) and excursion["q"] > 0.15   # a real short-period response
+    assert excursion["alpha"] > np.radians(3.0) and excursion["q"] > 0.15  # a real short-period response
 
 
 def test_navion_lateral_doublets_match_jsbsim(navion_flightdyn):

@@ -8,6 +8,7 @@ from the undisturbed flight; the propeller function against flightdyn's thrust; 
 inertia tensor through a torque-free tumble; the pilot's normalised controls; the ground
 reactions at rest; the command line.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -19,8 +20,11 @@ import numpy as np
 import pytest
 
 _SKIP_ON = {"exc_type": ImportError} if "exc_type" in inspect.signature(pytest.importorskip).parameters else {}
-jsbsim = pytest.importorskip("jsbsim", reason="JSBSim's Python bindings (pip install jsbsim, the test extra) are "
-                                               "needed for the export's cross-check", **_SKIP_ON)
+jsbsim = pytest.importorskip(
+    "jsbsim",
+    reason="JSBSim's Python bindings (pip install jsbsim, the test extra) are needed for the export's cross-check",
+    **_SKIP_ON,
+)
 
 import flightdyn as fd  # noqa: E402
 from flightdyn.inputs import Table  # noqa: E402
@@ -48,8 +52,12 @@ def load(info, folder, dt=DT_JS, flat=False):
 def navion_export(tmp_path_factory):
     folder = tmp_path_factory.mktemp("jsbsim")
     ac = fd.load_aircraft("navion")
-    return ac, folder, export_jsbsim(ac, folder, speed=V0, altitude=H0), export_jsbsim(
-        ac, folder, name="navion_flat", speed=V0, altitude=H0, planet="flat")
+    return (
+        ac,
+        folder,
+        export_jsbsim(ac, folder, speed=V0, altitude=H0),
+        export_jsbsim(ac, folder, name="navion_flat", speed=V0, altitude=H0, planet="flat"),
+    )
 
 
 def test_trim_holds_in_jsbsim(navion_export):
@@ -76,8 +84,10 @@ def _doublet(t0, amp):
     return Table((t0, t0 + 0.1, t0 + 1.0, t0 + 1.2, t0 + 2.0, t0 + 2.1), (0.0, amp, amp, -amp, -amp, 0.0))
 
 
-CASES = {"elevator": {"elevator": _doublet(1.0, DE)},
-         "lateral": {"aileron": _doublet(1.0, DA), "rudder": _doublet(5.0, DR)}}
+CASES = {
+    "elevator": {"elevator": _doublet(1.0, DE)},
+    "lateral": {"aileron": _doublet(1.0, DA), "rudder": _doublet(5.0, DR)},
+}
 CHANNELS = ("altitude", "theta", "alpha", "q", "phi", "beta", "p", "r")
 
 
@@ -91,10 +101,17 @@ def fly_jsbsim(info, folder, inputs):
             for name, sig in inputs.items():
                 fdm[f"fcs/fd/{name}-cmd-rad"] = base[name] + sig(i * DT_JS)
             fdm.run()
-        out[i] = (fdm["position/h-sl-ft"] * FT, fdm["attitude/theta-rad"], fdm["aero/alpha-rad"],
-                  fdm["velocities/q-rad_sec"], fdm["attitude/phi-rad"], fdm["aero/beta-rad"],
-                  fdm["velocities/p-rad_sec"], fdm["velocities/r-rad_sec"])
-    return out[::int(round(0.01 / DT_JS))]
+        out[i] = (
+            fdm["position/h-sl-ft"] * FT,
+            fdm["attitude/theta-rad"],
+            fdm["aero/alpha-rad"],
+            fdm["velocities/q-rad_sec"],
+            fdm["attitude/phi-rad"],
+            fdm["aero/beta-rad"],
+            fdm["velocities/p-rad_sec"],
+            fdm["velocities/r-rad_sec"],
+        )
+    return out[:: int(round(0.01 / DT_JS))]
 
 
 def fly_flightdyn(ac, inputs):
@@ -114,8 +131,16 @@ def fly_flightdyn(ac, inputs):
 # heading the lateral doublets change; the same export on the flat planet of
 # test_jsbsim_crosscheck agrees to 1e-4 deg).  The issue's aim: 1 m and 0.2 deg; asserted:
 # 2.5-3x the measured residuals, within that aim.
-TOL = {"altitude": 0.06, "theta": math.radians(0.08), "alpha": math.radians(0.07), "q": math.radians(0.2),
-       "phi": math.radians(0.2), "beta": math.radians(0.2), "p": math.radians(0.5), "r": math.radians(0.5)}
+TOL = {
+    "altitude": 0.06,
+    "theta": math.radians(0.08),
+    "alpha": math.radians(0.07),
+    "q": math.radians(0.2),
+    "phi": math.radians(0.2),
+    "beta": math.radians(0.2),
+    "p": math.radians(0.5),
+    "r": math.radians(0.5),
+}
 
 
 @pytest.mark.parametrize("case", ["elevator", "lateral"])
@@ -126,8 +151,13 @@ def test_doublet_on_the_round_earth_matches_flightdyn(navion_export, case):
     djs, dfd = js1 - js0, fd1 - fd0
     err = np.abs(djs - dfd).max(axis=0)
     exc = np.ptp(dfd, axis=0)
-    print(f"\n{case}: " + ", ".join(f"{c} {e if c == 'altitude' else math.degrees(e):.3g} (of {x if c == 'altitude' else math.degrees(x):.3g})"
-                                   for c, e, x in zip(CHANNELS, err, exc)))
+    print(
+        f"\n{case}: "
+        + ", ".join(
+            f"{c} {e if c == 'altitude' else math.degrees(e):.3g} (of {x if c == 'altitude' else math.degrees(x):.3g})"
+            for c, e, x in zip(CHANNELS, err, exc)
+        )
+    )
     drift = np.ptp(js0[:, 0])
     assert drift > 0.1, "JSBSim flies its round rotating earth here: the undisturbed flight drifts"
     active = ("altitude", "theta", "alpha", "q") if case == "elevator" else ("phi", "beta", "p", "r")
@@ -164,6 +194,7 @@ def test_full_inertia_tensor_through_a_torque_free_tumble(tmp_path):
     from conftest import bare_body
     from flightdyn.dynamics import initial_state
     from flightdyn.mass import ConstantMass, inertia_tensor
+
     I = inertia_tensor(1000.0, 2500.0, 3000.0, 150.0, -220.0, 90.0)
     ac = replace(bare_body(ConstantMass(1200.0, [0.4, -0.05, 0.2], I)), name="tumbler")
     x0 = initial_state(altitude=10000.0, p=1.0, q=0.5, r=-0.3)
@@ -171,7 +202,7 @@ def test_full_inertia_tensor_through_a_torque_free_tumble(tmp_path):
     info = export_jsbsim(ac, tmp_path, trim_result=tr, planet="flat")
     fdm = load(info, tmp_path, dt=0.001, flat=True)
     for name in ("rate/rotational", "rate/translational", "position/rotational", "position/translational"):
-        fdm[f"simulation/integrator/{name}"] = 5            # Adams-Bashforth 4, as test_jsbsim_crosscheck
+        fdm[f"simulation/integrator/{name}"] = 5  # Adams-Bashforth 4, as test_jsbsim_crosscheck
     for k, v in zip(("p", "q", "r"), (1.0, 0.5, -0.3)):
         fdm[f"ic/{k}-rad_sec"] = v
     fdm.run_ic()
@@ -188,11 +219,12 @@ def test_full_inertia_tensor_through_a_torque_free_tumble(tmp_path):
     err = np.abs(js - fdr).max()
     print(f"\ntumble: max |d(p, q, r)| = {err:.2e} rad/s over an excursion of {np.ptp(fdr, axis=0)}")
     assert np.ptp(fdr, axis=0).min() > 0.1 and err < 1e-6
-    for flip in ((0, 1), (0, 2), (1, 2)):            # the check sees a sign error of any product
+    for flip in ((0, 1), (0, 2), (1, 2)):  # the check sees a sign error of any product
         J = I.copy()
         J[flip], J[flip[::-1]] = -I[flip], -I[flip]
-        h = fd.simulate(replace(ac, mass=ConstantMass(1200.0, [0.4, -0.05, 0.2], J)), x0=x0, duration=5.0,
-                        dt=0.001).history.channels
+        h = fd.simulate(
+            replace(ac, mass=ConstantMass(1200.0, [0.4, -0.05, 0.2], J)), x0=x0, duration=5.0, dt=0.001
+        ).history.channels
         assert np.abs(js - np.column_stack([h["p"], h["q"], h["r"]])).max() > 0.01, flip
 
 
@@ -212,7 +244,7 @@ def test_pilot_commands_map_onto_the_control_ranges(navion_export):
     assert fdm["fcs/fd/rudder-rad"] == pytest.approx(0.5 * c["rudder"].max)
     fdm["fcs/elevator-cmd-norm"], fdm["fcs/pitch-trim-cmd-norm"] = -1.0, -0.5
     fdm.run_ic()
-    assert fdm["fcs/fd/elevator-rad"] == pytest.approx(c["elevator"].min)      # clipped at full up
+    assert fdm["fcs/fd/elevator-rad"] == pytest.approx(c["elevator"].min)  # clipped at full up
 
 
 def test_ground_reactions_hold_the_weight_in_jsbsim(tmp_path):
@@ -222,6 +254,7 @@ def test_ground_reactions_hold_the_weight_in_jsbsim(tmp_path):
     from flightdyn.frames import quat_to_euler
     from flightdyn.realtime.fly import runway_state
     from flightdyn.realtime.gear import estimate_gear
+
     ac = fd.load_aircraft("navion")
     x0 = runway_state(ac, estimate_gear(ac), 0.0)
     tr = type("T", (), {"state": x0, "controls": {"throttle": 0.0}})()
@@ -231,8 +264,10 @@ def test_ground_reactions_hold_the_weight_in_jsbsim(tmp_path):
         fdm.run()
     h, th = fdm["position/h-sl-ft"] * FT, fdm["attitude/theta-rad"]
     theta0 = float(quat_to_euler(x0[9:13])[1])
-    print(f"\nJSBSim at rest: cg {h:.4f} m (flightdyn {-x0[2]:.4f}), pitch {math.degrees(th):.3f} deg "
-          f"(flightdyn {math.degrees(theta0):.3f})")
+    print(
+        f"\nJSBSim at rest: cg {h:.4f} m (flightdyn {-x0[2]:.4f}), pitch {math.degrees(th):.3f} deg "
+        f"(flightdyn {math.degrees(theta0):.3f})"
+    )
     assert h == pytest.approx(-x0[2], abs=1e-3)
     assert th == pytest.approx(theta0, abs=math.radians(0.05))
     assert fdm["gear/unit[0]/WOW"] == 1 and fdm["gear/unit[1]/WOW"] == 1
@@ -240,6 +275,7 @@ def test_ground_reactions_hold_the_weight_in_jsbsim(tmp_path):
 
 def test_export_command(tmp_path, capsys):
     from flightdyn.cli import main
+
     assert main(["export", "jsbsim", "navion", "--out", str(tmp_path), "--speed", "100 kt", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert set(d) == {"name", "path", "reset"} and d["name"] == "ryan_navion"
@@ -258,6 +294,7 @@ def test_twin_with_flaps_exports_its_engines_and_flap(tmp_path):
     JSBSim export is in equilibrium too: the live engine's yawing moment T1 x 1 m is balanced."""
     import yaml
     from flightdyn.examples import resolve
+
     data = yaml.safe_load(resolve("navion", kind="file").read_text())
     prop = dict(data["propulsion"])
     data["propulsion"] = [{**prop, "position": ["0 m", f"{y} m", "0 m"]} for y in (-1.0, 1.0)]
@@ -267,6 +304,7 @@ def test_twin_with_flaps_exports_its_engines_and_flap(tmp_path):
     path.write_text(yaml.safe_dump(data))
     ac = fd.load_aircraft(path)
     from flightdyn.analysis.trim import trim
+
     tr = trim(ac, V0, H0, controls={"throttle_2": 0.0, "flap": math.radians(10.0)})
     info = export_jsbsim(ac, tmp_path / "out", trim_result=tr, planet="flat")
     fdm = load(info, tmp_path / "out", flat=True)

@@ -5,6 +5,7 @@ Nelson, *Flight Stability and Automatic Control*, 2nd ed., ch. 4 (longitudinal) 
 (lateral), i.e. Etkin & Reid, *Dynamics of Flight*, 3rd ed., ch. 4, in stability
 axes with theta0 = 0, constant thrust, CLad = 0.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -20,7 +21,7 @@ from flightdyn.errors import InputError
 from flightdyn.io.files import load_aircraft
 from flightdyn.mass import PrescribedInertia, inertia_tensor
 
-V0 = 176 * 0.3048          # 53.6448 m/s
+V0 = 176 * 0.3048  # 53.6448 m/s
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +41,7 @@ def navion_alpha0(navion):
     model (CLmax = inf): the textbook matrices are those of the linear lift curve."""
     rho = Environment().density(0.0)
     W = navion.mass.state(0.0).mass * 9.80665
-    cl = W / (0.5 * rho * V0 ** 2 * navion.reference.area)
+    cl = W / (0.5 * rho * V0**2 * navion.reference.area)
     return _with_derivatives(navion, CL0=cl, CLmax=float("inf"))
 
 
@@ -52,7 +53,7 @@ def classical_matrices(ac, V, rho, g=9.80665):
     m, Ix, Iy, Iz = ms.mass, ms.inertia[0, 0], ms.inertia[1, 1], ms.inertia[2, 2]
     S, b, c = ref.area, ref.span, ref.chord
     Q = 0.5 * rho * V * V
-    CL, CD = d.CL0, d.CD0              # at alpha = 0 with zero elevator
+    CL, CD = d.CL0, d.CD0  # at alpha = 0 with zero elevator
     Xu = -2 * CD * Q * S / (m * V)
     Xw = (CL - d.CDa) * Q * S / (m * V)
     Zu = -2 * CL * Q * S / (m * V)
@@ -61,27 +62,53 @@ def classical_matrices(ac, V, rho, g=9.80665):
     Mw = d.Cma * Q * S * c / (Iy * V)
     Mwd = d.Cmad * Q * S * c * c / (2 * Iy * V * V)
     Mq = d.Cmq * Q * S * c * c / (2 * Iy * V)
-    lon = np.array([[Xu, Xw, 0.0, -g],
-                    [Zu, Zw, V + Zq, 0.0],
-                    [Mwd * Zu, Mw + Mwd * Zw, Mq + Mwd * (V + Zq), 0.0],
-                    [0.0, 0.0, 1.0, 0.0]])
+    lon = np.array(
+        [
+            [Xu, Xw, 0.0, -g],
+            [Zu, Zw, V + Zq, 0.0],
+            [Mwd * Zu, Mw + Mwd * Zw, Mq + Mwd * (V + Zq), 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ]
+    )
     Yv = d.CYb * Q * S / (m * V)
-    Lv, Lp, Lr = (d.Clb * Q * S * b / (Ix * V), d.Clp * Q * S * b * b / (2 * Ix * V),
-                  d.Clr * Q * S * b * b / (2 * Ix * V))
-    Nv, Np, Nr = (d.Cnb * Q * S * b / (Iz * V), d.Cnp * Q * S * b * b / (2 * Iz * V),
-                  d.Cnr * Q * S * b * b / (2 * Iz * V))
-    lat = np.array([[Yv, 0.0, -V, g, 0.0],
-                    [Lv, Lp, Lr, 0.0, 0.0],
-                    [Nv, Np, Nr, 0.0, 0.0],
-                    [0.0, 1.0, 0.0, 0.0, 0.0],
-                    [0.0, 0.0, 1.0, 0.0, 0.0]])
+    Lv, Lp, Lr = (
+        d.Clb * Q * S * b / (Ix * V),
+        d.Clp * Q * S * b * b / (2 * Ix * V),
+        d.Clr * Q * S * b * b / (2 * Ix * V),
+    )
+    Nv, Np, Nr = (
+        d.Cnb * Q * S * b / (Iz * V),
+        d.Cnp * Q * S * b * b / (2 * Iz * V),
+        d.Cnr * Q * S * b * b / (2 * Iz * V),
+    )
+    lat = np.array(
+        [
+            [Yv, 0.0, -V, g, 0.0],
+            [Lv, Lp, Lr, 0.0, 0.0],
+            [Nv, Np, Nr, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0],
+        ]
+    )
     return lon, lat
 
 
 def test_state_names():
     assert state_names() == ("u", "w", "q", "theta", "v", "p", "r", "phi", "psi")
-    assert state_names("wind", position=True) == ("V", "alpha", "q", "theta", "altitude", "north",
-                                                  "beta", "p", "r", "phi", "psi", "east")
+    assert state_names("wind", position=True) == (
+        "V",
+        "alpha",
+        "q",
+        "theta",
+        "altitude",
+        "north",
+        "beta",
+        "p",
+        "r",
+        "phi",
+        "psi",
+        "east",
+    )
     with pytest.raises(InputError):
         state_names("polar")
 
@@ -128,9 +155,9 @@ def test_input_matrix_elevator_column(navion_alpha0):
     ac = navion_alpha0
     ss = linearize(ac, trim(ac, V0, 0.0))
     d, ref, ms = ac.aero.d, ac.reference, ac.mass.state(0.0)
-    Q = 0.5 * Environment().density(0.0) * V0 ** 2
+    Q = 0.5 * Environment().density(0.0) * V0**2
     Zde = -d.controls["elevator"]["CL"] * Q * ref.area / ms.mass
-    Mwd = d.Cmad * Q * ref.area * ref.chord ** 2 / (2 * ms.inertia[1, 1] * V0 ** 2)
+    Mwd = d.Cmad * Q * ref.area * ref.chord**2 / (2 * ms.inertia[1, 1] * V0**2)
     Mde = d.controls["elevator"]["Cm"] * Q * ref.area * ref.chord / ms.inertia[1, 1] + Mwd * Zde
     j = ss.inputs.index("elevator")
     assert ss.B[ss.index("w"), j] == pytest.approx(Zde, rel=1e-6)
@@ -154,13 +181,14 @@ def test_ixz_couples_roll_and_yaw_but_not_the_planes(navion):
     Ix, Iy, Iz, Ixz = ms.inertia[0, 0], ms.inertia[1, 1], ms.inertia[2, 2], 200.0
     I = inertia_tensor(Ix, Iy, Iz, Ixz=Ixz)
     from flightdyn.mass import ConstantMass
+
     ac = dataclasses.replace(navion, mass=ConstantMass(ms.mass, ms.cg, I))
     tr = trim(ac, V0, 0.0)
     ss = linearize(ac, tr)
     ss0 = linearize(navion, trim(navion, V0, 0.0))
     assert ss.coupling()["norm"] < 1e-12
     # moments per unit state from the symmetric model (same aero): L = Ix * p_dot0, N = Iz * r_dot0
-    G = Ix * Iz - Ixz ** 2
+    G = Ix * Iz - Ixz**2
     for s in ("v", "p", "r"):
         L = Ix * ss0.A[ss0.index("p"), ss0.index(s)]
         N = Iz * ss0.A[ss0.index("r"), ss0.index(s)]
@@ -175,9 +203,12 @@ def test_ixz_in_a_turn_gives_the_inertial_coupling(navion):
     in the turn, alpha-dot depends on p and r kinematically (w_dot = ... - p v) and would add
     an aerodynamic part to these entries."""
     from flightdyn.mass import ConstantMass
+
     ms = navion.mass.state(0.0)
     Ix, Iy, Iz, Ixz = ms.inertia[0, 0], ms.inertia[1, 1], ms.inertia[2, 2], 200.0
-    ac = dataclasses.replace(_with_derivatives(navion, Cmad=0.0), mass=ConstantMass(ms.mass, ms.cg, inertia_tensor(Ix, Iy, Iz, Ixz=Ixz)))
+    ac = dataclasses.replace(
+        _with_derivatives(navion, Cmad=0.0), mass=ConstantMass(ms.mass, ms.cg, inertia_tensor(Ix, Iy, Iz, Ixz=Ixz))
+    )
     tr = trim(ac, V0, 0.0, bank=np.radians(30))
     p0, _, r0 = tr.state[6:9]
     ss = linearize(ac, tr)
@@ -212,7 +243,7 @@ def test_asymmetric_derivative_gives_the_expected_coupling(navion_alpha0):
     assert abs(tr.alpha) < 1e-9
     ss = linearize(ac, tr)
     ms, ref = ac.mass.state(0.0), ac.reference
-    Q = 0.5 * Environment().density(0.0) * V0 ** 2
+    Q = 0.5 * Environment().density(0.0) * V0**2
     expected = Q * ref.area * ref.span * cla / (ms.inertia[0, 0] * V0)
     assert ss.A[ss.index("p"), ss.index("w")] == pytest.approx(expected, rel=1e-5)
     assert ss.coupling()["A_lat_lon"] > 1e-3
@@ -220,14 +251,19 @@ def test_asymmetric_derivative_gives_the_expected_coupling(navion_alpha0):
 
 
 def test_elevator_roll_derivative_couples_through_B(navion_alpha0):
-    ac = _with_derivatives(navion_alpha0, controls={**navion_alpha0.aero.d.controls,
-                                                    "elevator": {**navion_alpha0.aero.d.controls["elevator"],
-                                                                 "Cl": 0.02}})
+    ac = _with_derivatives(
+        navion_alpha0,
+        controls={
+            **navion_alpha0.aero.d.controls,
+            "elevator": {**navion_alpha0.aero.d.controls["elevator"], "Cl": 0.02},
+        },
+    )
     ss = linearize(ac, trim(ac, V0, 0.0))
     ms, ref = ac.mass.state(0.0), ac.reference
-    Q = 0.5 * Environment().density(0.0) * V0 ** 2
+    Q = 0.5 * Environment().density(0.0) * V0**2
     assert ss.B[ss.index("p"), ss.inputs.index("elevator")] == pytest.approx(
-        Q * ref.area * ref.span * 0.02 / ms.inertia[0, 0], rel=1e-6)
+        Q * ref.area * ref.span * 0.02 / ms.inertia[0, 0], rel=1e-6
+    )
     assert ss.coupling()["B_lat_lon"] > 1e-3
 
 
@@ -261,7 +297,8 @@ def test_outputs_C_and_D(navion):
     assert ss.C[2, ss.index("q")] == pytest.approx(1.0)
     # normal load factor per elevator: -Z_de m / W  (Nelson: nz = -Z/W)
     assert ss.D[1, ss.inputs.index("elevator")] == pytest.approx(
-        -ss.B[ss.index("w"), ss.inputs.index("elevator")] / 9.80665, rel=1e-3)
+        -ss.B[ss.index("w"), ss.inputs.index("elevator")] / 9.80665, rel=1e-3
+    )
 
 
 def test_bad_arguments(navion):
@@ -298,20 +335,22 @@ class _MorphingAero:
         d_sym = np.asarray(flow.config.get("d_sym", 0.0))
         a = np.asarray(flow.alpha)
         dCD = self.k_d * d_sym
-        return dataclasses.replace(co, Cl=co.Cl + self.k_l * d_asym, CX=co.CX - dCD * np.cos(a),
-                                   CZ=co.CZ - dCD * np.sin(a))
+        return dataclasses.replace(
+            co, Cl=co.Cl + self.k_l * d_asym, CX=co.CX - dCD * np.cos(a), CZ=co.CZ - dCD * np.sin(a)
+        )
 
 
 def test_configuration_variables_as_inputs(navion):
     ac = dataclasses.replace(navion, aero=_MorphingAero(navion.aero))
     tr = trim(ac, V0, 0.0, config={"d_asym": 0.1, "d_sym": 0.0})
     assert tr.config == {"d_asym": 0.1, "d_sym": 0.0}
-    assert tr.controls["aileron"] != 0.0                     # the aileron holds the asymmetry
+    assert tr.controls["aileron"] != 0.0  # the aileron holds the asymmetry
     ss = linearize(ac, tr, inputs=("elevator", "aileron", "rudder", "throttle", "d_asym"))
     ms, ref = ac.mass.state(0.0), ac.reference
-    qS = 0.5 * Environment().density(0.0) * V0 ** 2 * ref.area
-    assert ss.B[ss.index("p"), ss.inputs.index("d_asym")] == pytest.approx(qS * ref.span * 0.02 / ms.inertia[0, 0],
-                                                                          rel=1e-6)
+    qS = 0.5 * Environment().density(0.0) * V0**2 * ref.area
+    assert ss.B[ss.index("p"), ss.inputs.index("d_asym")] == pytest.approx(
+        qS * ref.span * 0.02 / ms.inertia[0, 0], rel=1e-6
+    )
     with pytest.raises(InputError, match="configuration"):
         linearize(ac, tr, inputs=("d_wing",))
 
@@ -325,7 +364,7 @@ def test_morphing_states_and_rate_inputs(navion):
     ss = linearize(ac, tr, morphing=("d_asym",))
     assert ss.states[-1] == "d_asym" and ss.inputs[-1] == "d_asym_rate"
     ms, ref = ac.mass.state(0.0), ac.reference
-    qS = 0.5 * Environment().density(0.0) * V0 ** 2 * ref.area
+    qS = 0.5 * Environment().density(0.0) * V0**2 * ref.area
     k = ss.index("d_asym")
     assert ss.A[ss.index("p"), k] == pytest.approx(qS * ref.span * 0.02 / ms.inertia[0, 0], rel=1e-6)
     assert ss.B[k, -1] == 1.0 and np.all(ss.B[:k, -1] == 0.0)
@@ -357,11 +396,12 @@ def test_input_at_its_limit_gets_a_one_sided_difference(navion):
     clip and halve dT/d(throttle); the one-sided one matches the slope just inside."""
     from flightdyn.analysis.linearize import linearize
     from flightdyn.analysis.trim import trim
+
     tr = trim(navion, 55.0, 1000.0)
     at_zero = {"state": tr.state, "controls": {**tr.controls, "throttle": 0.0}}
     inside = {"state": tr.state, "controls": {**tr.controls, "throttle": 1e-3}}
     b0 = linearize(navion, at_zero).B
     b1 = linearize(navion, inside).B
     j = list(linearize(navion, at_zero).inputs).index("throttle")
-    i = 0   # u
+    i = 0  # u
     assert b0[i, j] == pytest.approx(b1[i, j], rel=1e-3)

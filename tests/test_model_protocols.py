@@ -1,6 +1,7 @@
 """The optional members of the aero- and mass-model protocols: a model written in Python that
 leaves them out flies exactly as one that declares their defaults, and the package's models
 declare their own values at construction."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -29,6 +30,7 @@ class _WrappedWithDefaults(AeroModelBase, _Wrapped):
 def test_a_model_without_the_optional_members_flies_as_one_with_their_defaults(navion):
     from flightdyn.analysis.trim import trim
     from flightdyn.dynamics import evaluate
+
     t = trim(navion, 50.0, 1000.0)
     x = np.stack([t.state, t.state * [1, 1, 1, 1.1, 1, 1.2, 0.05, -0.03, 0.02, 1, 0, 0, 0]])
     bare = dataclasses.replace(navion, aero=_Wrapped(navion.aero))
@@ -43,6 +45,7 @@ def test_a_model_without_the_optional_members_flies_as_one_with_their_defaults(n
 
 def test_bundled_models_declare_their_values():
     from flightdyn.io.files import load_aircraft
+
     navion = load_aircraft("navion")
     d = navion.aero.d
     assert navion.aero.uses_alpha_dot == bool(d.CLad or d.Cmad)
@@ -50,4 +53,4 @@ def test_bundled_models_declare_their_values():
     # the model: vlm aero model keeps the lattice solution its derivatives come from
     res = uav.aero.vlm_result
     assert uav.aero.d.CLa == res.derivatives["CLa"] and uav.aero.d.Cmq == res.derivatives["Cmq"]
-    assert uav.aero.uses_alpha_dot is True          # the derivative model's default
+    assert uav.aero.uses_alpha_dot is True  # the derivative model's default

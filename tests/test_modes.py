@@ -5,6 +5,7 @@ References (../shared/reference/navion/README.md):
   thrust, Zq from CLq, alpha-dot terms) -- the *second* table;
 * the Navion report, Appendix 2 (textbook figures, which neglect Zq and round).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -20,14 +21,14 @@ from flightdyn.io.files import load_aircraft
 
 V0 = 176 * 0.3048
 
-FULL_REFERENCE = {                      # README, second table
+FULL_REFERENCE = {  # README, second table
     "short period": complex(-2.496, 2.556),
     "phugoid": complex(-0.0169, 0.2149),
     "roll": complex(-8.431, 0.0),
     "spiral": complex(-0.0082, 0.0),
     "Dutch roll": complex(-0.4867, 2.3467),
 }
-SEED_003 = {                            # the Navion report, Appendix 2: (zeta, wn) or real eigenvalue
+SEED_003 = {  # the Navion report, Appendix 2: (zeta, wn) or real eigenvalue
     "short period": (0.6957, 3.6083),
     "phugoid": (0.0801, 0.2137),
     "Dutch roll": (0.204, 2.385),
@@ -113,7 +114,7 @@ def test_modal_parameter_definitions():
     assert p["time_to_half"] == pytest.approx(np.log(2))
     assert p["time_to_double"] is None
     assert p["time_constant"] == pytest.approx(1.0)
-    q = modal_parameters(0.061)                     # Grant's thesis, Table 3-3: tau = -16.393 s
+    q = modal_parameters(0.061)  # Grant's thesis, Table 3-3: tau = -16.393 s
     assert q["time_constant"] == pytest.approx(-16.393, rel=1e-4)
     assert q["time_to_double"] == pytest.approx(np.log(2) / 0.061)
     assert q["time_to_half"] is None and q["period"] is None
@@ -123,7 +124,7 @@ def test_mode_shapes_are_normalised_eigenvectors(navion_modes):
     _, ss, ma = navion_modes
     for m in ma.modes:
         mags = np.array([v[0] for v in m.shape.values()])
-        assert np.sum(mags ** 2) == pytest.approx(1.0)
+        assert np.sum(mags**2) == pytest.approx(1.0)
         k = int(np.argmax(mags))
         assert list(m.shape.values())[k][1] == pytest.approx(0.0, abs=1e-9)
         lam = m.eigenvalue if m.wn > 0 else 0.0
@@ -188,7 +189,7 @@ def test_cli_modes_json_layout(capsys):
         assert key in m["short period"]
     assert m["short period"]["eigenvalue"][1] > 0
     assert set(m["short period"]["shape"]) == {"u", "w", "q", "theta", "v", "p", "r", "phi", "psi"}
-    roll = m["roll"]["shape"]            # unit-norm eigenvector: magnitude (SI) and phase_deg per state
+    roll = m["roll"]["shape"]  # unit-norm eigenvector: magnitude (SI) and phase_deg per state
     assert set(roll["p"]) == {"magnitude", "phase_deg"}
     assert sum(v["magnitude"] ** 2 for v in roll.values()) == pytest.approx(1.0, rel=1e-9)
     lam = complex(*m["Dutch roll"]["eigenvalue"])
@@ -231,8 +232,9 @@ class _AsymmetricAero:
 
     def coefficients(self, flow, controls):
         co = self.base.coefficients(flow, controls)
-        return dataclasses.replace(co, Cl=co.Cl + self.cla * np.asarray(flow.alpha),
-                                   Cm=co.Cm + self.cmb * np.asarray(flow.beta))
+        return dataclasses.replace(
+            co, Cl=co.Cl + self.cla * np.asarray(flow.alpha), Cm=co.Cm + self.cmb * np.asarray(flow.beta)
+        )
 
 
 def test_naming_of_an_asymmetric_coupled_aircraft(navion, navion_modes):

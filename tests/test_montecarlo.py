@@ -2,6 +2,7 @@
 draws with the stated distributions and correlations, statistics against closed forms (the
 default start speed 1.3 V_stall ~ sqrt(m): its mean and spread under a mass dispersion by
 the delta method), reproducible across processes, the command line."""
+
 import json
 import math
 import subprocess
@@ -11,14 +12,14 @@ import numpy as np
 import pytest
 
 from flightdyn.errors import InputError
-from flightdyn.montecarlo import (load_dispersions, prepare_study, quantile_interval, run_montecarlo, statistics,
-                                  wilson)
+from flightdyn.montecarlo import load_dispersions, prepare_study, quantile_interval, run_montecarlo, statistics, wilson
 
 
 @pytest.fixture(scope="module")
 def navion_raw():
     from flightdyn.examples import resolve
     from flightdyn.io.files import read_yaml
+
     return read_yaml(resolve("navion"), "aircraft")
 
 
@@ -37,6 +38,7 @@ def test_mass_dispersion_gives_the_delta_method_spread_of_the_start_speed(tmp_pa
     the Wilson interval."""
     from flightdyn.io.files import load_aircraft
     from flightdyn.simulation import default_start
+
     ac = load_aircraft("navion")
     v0 = default_start(ac)["speed"]
     m0 = ac.mass.state(0.0).mass
@@ -70,11 +72,16 @@ def test_draws_follow_the_distributions_and_the_correlation(navion_raw):
     """Normal and uniform marginals (mean, spread) and the requested correlation, each inside
     its 99.9 % sampling interval (the Fisher z interval for the correlation)."""
     from scipy.stats import norm
-    disp = load_dispersions({"mass.mass": {"normal": {"std": "100 kg", "mean": "1400 kg"}},
-                             "mass.Iyy": {"normal": {"std": "10 %"}},
-                             "aerodynamics.Cma": {"uniform": {"low": "-0.8", "high": "-0.6"}},
-                             "correlation": [["mass.mass", "mass.Iyy", 0.8], ["mass.mass", "aerodynamics.Cma", -0.5]]},
-                            aircraft_raw=navion_raw)
+
+    disp = load_dispersions(
+        {
+            "mass.mass": {"normal": {"std": "100 kg", "mean": "1400 kg"}},
+            "mass.Iyy": {"normal": {"std": "10 %"}},
+            "aerodynamics.Cma": {"uniform": {"low": "-0.8", "high": "-0.6"}},
+            "correlation": [["mass.mass", "mass.Iyy", 0.8], ["mass.mass", "aerodynamics.Cma", -0.5]],
+        },
+        aircraft_raw=navion_raw,
+    )
     n = 20000
     X = disp.sample(n, seed=5)
     z = norm.ppf(0.9995)
@@ -111,8 +118,12 @@ def test_aerodynamic_and_scenario_dispersions_reach_the_runs(tmp_path):
     from flightdyn.engine import layout as L
     from flightdyn.engine.pack import pack_aircraft
     from flightdyn.io.files import aircraft_from_mapping
-    d = write(tmp_path, "aerodynamics.Cma: {uniform: {low: -10 %, high: +10 %}}\n"
-                        "wind.east: {normal: {std: 3 m/s}}\ninitial.trim.speed: {normal: {std: 1 m/s}}\n")
+
+    d = write(
+        tmp_path,
+        "aerodynamics.Cma: {uniform: {low: -10 %, high: +10 %}}\n"
+        "wind.east: {normal: {std: 3 m/s}}\ninitial.trim.speed: {normal: {std: 1 m/s}}\n",
+    )
     st = prepare_study("navion", d, scenario="navion-scenario", runs=4, seed=2)
     for i in range(4):
         m = st.member(i)
@@ -127,6 +138,7 @@ def test_aerodynamic_and_scenario_dispersions_reach_the_runs(tmp_path):
     import copy
 
     from flightdyn.montecarlo import _set, _written
+
     for i in range(3):
         fast = st.member(i)["aircraft"]
         raw = copy.deepcopy(st.aircraft_raw)
@@ -141,12 +153,14 @@ def test_aerodynamic_and_scenario_dispersions_reach_the_runs(tmp_path):
 def test_same_seed_same_study_in_another_process(tmp_path):
     """The draws and the results of a seeded study are the same in a fresh process."""
     d = write(tmp_path, "mass.mass: {normal: {std: 4 %}}\ninitial.trim.speed: {uniform: {low: -5 %, high: +5 %}}\n")
-    code = ("import sys, json, numpy as np\n"
-            "from flightdyn.montecarlo import prepare_study, run_montecarlo\n"
-            f"st = prepare_study('navion', {str(d)!r}, scenario='navion-scenario', runs=6, seed=42, duration=1.0)\n"
-            f"ds = run_montecarlo(st, out={str(tmp_path / 'b')!r}, scheduler='serial').dataset\n"
-            "print(json.dumps({'x': st.values.tolist(), 'alt': ds['altitude_min'].values.tolist(), "
-            "'nz': ds['nz_max'].values.tolist()}))\n")
+    code = (
+        "import sys, json, numpy as np\n"
+        "from flightdyn.montecarlo import prepare_study, run_montecarlo\n"
+        f"st = prepare_study('navion', {str(d)!r}, scenario='navion-scenario', runs=6, seed=42, duration=1.0)\n"
+        f"ds = run_montecarlo(st, out={str(tmp_path / 'b')!r}, scheduler='serial').dataset\n"
+        "print(json.dumps({'x': st.values.tolist(), 'alt': ds['altitude_min'].values.tolist(), "
+        "'nz': ds['nz_max'].values.tolist()}))\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True)
     other = json.loads(out.stdout.strip().splitlines()[-1])
     st = prepare_study("navion", d, scenario="navion-scenario", runs=6, seed=42, duration=1.0)
@@ -163,6 +177,7 @@ def test_runs_that_cannot_start_are_counted_not_hidden(tmp_path):
     counted under 'failed', its reason kept) and the statistics are over the others."""
     from flightdyn.analysis.trim import stall_speed
     from flightdyn.io.files import load_aircraft
+
     d = write(tmp_path, "initial.trim.speed: {uniform: {low: 15 m/s, high: 45 m/s}}\n")
     st = prepare_study("navion", d, scenario="navion-scenario", runs=12, seed=3, duration=0.2)
     res = run_montecarlo(st, out=tmp_path / "o", scheduler="serial", chunk=3)
@@ -178,7 +193,7 @@ def test_runs_that_cannot_start_are_counted_not_hidden(tmp_path):
     failed = int(np.sum(code == -1))
     assert stats["failed"] == failed and "below the stall speed" in stats["failed_runs"]["first"]
     said = ds.attrs["errors"]
-    assert all(f"run {i}:" in said for i in np.flatnonzero(code == -1))     # every chunk's failures kept
+    assert all(f"run {i}:" in said for i in np.flatnonzero(code == -1))  # every chunk's failures kept
     assert stats["outcomes"]["V_min"]["n"] == 12 - failed
 
 
@@ -186,6 +201,7 @@ def test_runs_that_cannot_start_are_counted_not_hidden(tmp_path):
 @pytest.fixture(scope="module")
 def dive():
     from flightdyn.morphing.mission import design, load_mission
+
     m = load_mission("dive")
     return m, design(m)
 
@@ -198,11 +214,13 @@ def test_mission_runs_are_the_mission_flights_in_their_gusts(dive):
     from flightdyn.montecarlo import mission_study, run_mission_chunk
     from flightdyn.morphing.mission import MissionResult, fly, judge
     from flightdyn.simulation import simulate
+
     m, des = dive
-    disp = {"environment": {"gust": {"amplitude": "0 m/s", "start": "1.5 s", "duration": "0.6 s",
-                                     "direction": [0, 0, -1]}},
-            "wind.gust.amplitude": {"uniform": {"low": "0 m/s", "high": "3 m/s"}},
-            "wind.east": {"normal": {"std": "0.5 m/s"}}}
+    disp = {
+        "environment": {"gust": {"amplitude": "0 m/s", "start": "1.5 s", "duration": "0.6 s", "direction": [0, 0, -1]}},
+        "wind.gust.amplitude": {"uniform": {"low": "0 m/s", "high": "3 m/s"}},
+        "wind.east": {"normal": {"std": "0.5 m/s"}},
+    }
     st = mission_study("dive", disp, runs=4, seed=2, design=des)
     ds = run_mission_chunk(st, np.arange(4))
     kw = st.flight()
@@ -229,35 +247,80 @@ def test_mission_study_probabilities_and_cli(dive, tmp_path):
 
     from flightdyn.cli import app, main
     from flightdyn.montecarlo import mission_study, run_mission_montecarlo
+
     m, des = dive
-    d = write(tmp_path, "environment:\n  gust: {amplitude: 0 m/s, start: 1.5 s, duration: 0.6 s}\n"
-                        "wind.gust.amplitude: {uniform: {low: 0 m/s, high: 4 m/s}}\n"
-                        "events:\n  close: 'miss_distance < 0.3 m'\n")
-    res = run_mission_montecarlo(mission_study("dive", d, runs=12, seed=1, design=des), out=tmp_path / "a",
-                                 scheduler="serial")
+    d = write(
+        tmp_path,
+        "environment:\n  gust: {amplitude: 0 m/s, start: 1.5 s, duration: 0.6 s}\n"
+        "wind.gust.amplitude: {uniform: {low: 0 m/s, high: 4 m/s}}\n"
+        "events:\n  close: 'miss_distance < 0.3 m'\n",
+    )
+    res = run_mission_montecarlo(
+        mission_study("dive", d, runs=12, seed=1, design=des), out=tmp_path / "a", scheduler="serial"
+    )
     st = res.statistics()
     counts = [e["count"] for e in st["mission_outcomes"].values()]
     assert sum(counts) == 12
     for e in st["mission_outcomes"].values():
         assert list(e["interval"]) == list(wilson(e["count"], 12))
-    r = CliRunner().invoke(app, ["montecarlo", "morphing-mav", "--mission", "dive", "--dispersions", str(d),
-                                 "--runs", "12", "--seed", "1", "--scheduler", "serial", "--out", str(tmp_path / "c"),
-                                 "--json"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "montecarlo",
+            "morphing-mav",
+            "--mission",
+            "dive",
+            "--dispersions",
+            str(d),
+            "--runs",
+            "12",
+            "--seed",
+            "1",
+            "--scheduler",
+            "serial",
+            "--out",
+            str(tmp_path / "c"),
+            "--json",
+        ],
+    )
     assert r.exit_code == 0, r.output
     out = json.loads(r.stdout)
     assert out["statistics"]["mission_outcomes"] == st["mission_outcomes"]
     assert out["file"].endswith(".nc")
     bad = write(tmp_path, "mass.mass: {normal: {std: 5 %}}\n", "bad.yaml")
-    assert main(["montecarlo", "morphing-mav", "--mission", "dive", "--dispersions", str(bad), "--runs", "2",
-                 "--out", str(tmp_path / "b")]) == 2
+    assert (
+        main(
+            [
+                "montecarlo",
+                "morphing-mav",
+                "--mission",
+                "dive",
+                "--dispersions",
+                str(bad),
+                "--runs",
+                "2",
+                "--out",
+                str(tmp_path / "b"),
+            ]
+        )
+        == 2
+    )
 
 
 # ----------------------------------------------------------------------------- bad input
 BAD = [
-    ("mass.mas: {normal: {std: 5 %}}\n", "field 'mass.mas' is not a value of the aircraft file; did you mean 'mass.mass'?"),
-    ("masss.mass: {normal: {std: 5 %}}\n", "field 'masss.mass' is not a path into the aircraft file or the scenario; "
-                                          "did you mean 'mass.mass'?"),
-    ("mass.mass: {normal: {std: -5 kg}}\n", "field 'mass.mass.normal.std': got '-5 kg'; expected a standard deviation >= 0"),
+    (
+        "mass.mas: {normal: {std: 5 %}}\n",
+        "field 'mass.mas' is not a value of the aircraft file; did you mean 'mass.mass'?",
+    ),
+    (
+        "masss.mass: {normal: {std: 5 %}}\n",
+        "field 'masss.mass' is not a path into the aircraft file or the scenario; did you mean 'mass.mass'?",
+    ),
+    (
+        "mass.mass: {normal: {std: -5 kg}}\n",
+        "field 'mass.mass.normal.std': got '-5 kg'; expected a standard deviation >= 0",
+    ),
     ("mass.mass: {uniform: {low: 1500 kg, high: 1400 kg}}\n", "field 'mass.mass.uniform'"),
     ("mass.mass: {normal: {sigma: 5 %}}\n", "'mass.mass.normal.sigma' is not a parameter of a normal distribution"),
     ("mass.mass: {normal: {std: 5}}\n", "a mass such as '2750 lb' with its unit (a bare number is ambiguous)"),
@@ -265,13 +328,19 @@ BAD = [
     ("mass: {normal: {std: 5 %}}\n", "field 'mass' is a section, not a value"),
     ("duration: {normal: {std: 1 s}}\n", "duration is shared by every run"),
     ("mass.Ixy: {normal: {std: 5 %}}\n", "the nominal value is 0, a percentage of it is 0"),
-    ("mass.mass: {normal: {std: 5 %}}\nmass.Ixx: {normal: {std: 5 %}}\nmass.Iyy: {normal: {std: 5 %}}\n"
-     "correlation:\n  - [mass.mass, mass.Ixx, 0.9]\n  - [mass.mass, mass.Iyy, 0.9]\n  - [mass.Ixx, mass.Iyy, -0.9]\n",
-     "a consistent (positive semi-definite) correlation matrix"),
-    ("mass.mass: {normal: {std: 5 %}}\ncorrelation:\n  - [mass.mass, mass.Ixx, 0.5]\n",
-     "'mass.Ixx' is not a dispersed parameter"),
-    ("mass.mass: {normal: {std: 5 %}}\nevents:\n  low: 'altitude_mn < 3 m'\n",
-     "'altitude_mn' is not a result of a run; did you mean 'altitude_min'?"),
+    (
+        "mass.mass: {normal: {std: 5 %}}\nmass.Ixx: {normal: {std: 5 %}}\nmass.Iyy: {normal: {std: 5 %}}\n"
+        "correlation:\n  - [mass.mass, mass.Ixx, 0.9]\n  - [mass.mass, mass.Iyy, 0.9]\n  - [mass.Ixx, mass.Iyy, -0.9]\n",
+        "a consistent (positive semi-definite) correlation matrix",
+    ),
+    (
+        "mass.mass: {normal: {std: 5 %}}\ncorrelation:\n  - [mass.mass, mass.Ixx, 0.5]\n",
+        "'mass.Ixx' is not a dispersed parameter",
+    ),
+    (
+        "mass.mass: {normal: {std: 5 %}}\nevents:\n  low: 'altitude_mn < 3 m'\n",
+        "'altitude_mn' is not a result of a run; did you mean 'altitude_min'?",
+    ),
     ("wind.gust.amplitude: {normal: {std: 1 m/s}}\n", "has no 'wind.gust' section to disperse"),
 ]
 
@@ -288,24 +357,84 @@ def test_cli_json_and_exit_codes(tmp_path):
     from typer.testing import CliRunner
 
     from flightdyn.cli import app, main
+
     d = write(tmp_path, "mass.mass: {normal: {std: 3 %}}\nevents:\n  high: 'nz_max > 1.05'\n")
-    r = CliRunner().invoke(app, ["montecarlo", "navion", "--dispersions", str(d), "--runs", "8", "--seed", "4",
-                                 "--scenario", "navion-scenario", "--duration", "2", "--scheduler", "serial",
-                                 "--out", str(tmp_path / "o"), "--json", "--plot"])
+    r = CliRunner().invoke(
+        app,
+        [
+            "montecarlo",
+            "navion",
+            "--dispersions",
+            str(d),
+            "--runs",
+            "8",
+            "--seed",
+            "4",
+            "--scenario",
+            "navion-scenario",
+            "--duration",
+            "2",
+            "--scheduler",
+            "serial",
+            "--out",
+            str(tmp_path / "o"),
+            "--json",
+            "--plot",
+        ],
+    )
     assert r.exit_code == 0, r.output
     out = json.loads(r.stdout)
     assert out["runs"] == 8 and out["seed"] == 4 and out["file"].endswith("montecarlo.nc")
     assert set(out["statistics"]) >= {"stop_reasons", "events", "outcomes", "parameters"}
-    assert "alpha_max_deg" in out["statistics"]["outcomes"] and out["statistics"]["outcomes"]["alpha_max_deg"]["unit"] == "deg"
-    assert (tmp_path / "o" / "montecarlo_histograms.png").is_file() and (tmp_path / "o" / "montecarlo_scatter.png").is_file()
+    assert (
+        "alpha_max_deg" in out["statistics"]["outcomes"]
+        and out["statistics"]["outcomes"]["alpha_max_deg"]["unit"] == "deg"
+    )
+    assert (tmp_path / "o" / "montecarlo_histograms.png").is_file() and (
+        tmp_path / "o" / "montecarlo_scatter.png"
+    ).is_file()
     # the same command again: the finished study is read, nothing computed
-    r2 = CliRunner().invoke(app, ["montecarlo", "navion", "--dispersions", str(d), "--runs", "8", "--seed", "4",
-                                  "--scenario", "navion-scenario", "--duration", "2", "--scheduler", "serial",
-                                  "--out", str(tmp_path / "o"), "--json"])
+    r2 = CliRunner().invoke(
+        app,
+        [
+            "montecarlo",
+            "navion",
+            "--dispersions",
+            str(d),
+            "--runs",
+            "8",
+            "--seed",
+            "4",
+            "--scenario",
+            "navion-scenario",
+            "--duration",
+            "2",
+            "--scheduler",
+            "serial",
+            "--out",
+            str(tmp_path / "o"),
+            "--json",
+        ],
+    )
     assert r2.exit_code == 0 and json.loads(r2.stdout)["computed"] == 0
     assert json.loads(r2.stdout)["statistics"] == out["statistics"]
     bad = write(tmp_path, "mass.mass: {normal: {std: -1 %}}\n", "bad.yaml")
     assert main(["montecarlo", "navion", "--dispersions", str(bad), "--runs", "4", "--out", str(tmp_path / "b")]) == 2
     assert main(["montecarlo", "navion", "--dispersions", str(d), "--runs", "0", "--out", str(tmp_path / "b")]) == 2
-    assert main(["montecarlo", "navion", "--dispersions", str(d), "--runs", "4", "--scheduler", "10.0.0.1",
-                 "--out", str(tmp_path / "b")]) == 2
+    assert (
+        main(
+            [
+                "montecarlo",
+                "navion",
+                "--dispersions",
+                str(d),
+                "--runs",
+                "4",
+                "--scheduler",
+                "10.0.0.1",
+                "--out",
+                str(tmp_path / "b"),
+            ]
+        )
+        == 2
+    )

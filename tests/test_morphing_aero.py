@@ -7,6 +7,7 @@ direct lattice model at its nodes, the poles of the representative asymmetric
 configuration, the constant-thrust speed trend of the dive family, and the command line.
 
 Tables are small here (nodes at 0 and 15 deg) and not written to the user cache."""
+
 from __future__ import annotations
 
 import json
@@ -49,8 +50,7 @@ def test_scale_factors_closed_form():
     """F_force = S_i/S, F_Cm = S_i c_i/(S c), F_Cl = F_Cn = S_i b_i/(S b); the rates add c_i/c
     (q) and b_i/b (p, r); k = CDi/CL^2 becomes k S/S_i."""
     own, com = (2.0, 4.0, 0.5), (1.0, 2.0, 1.0)
-    vals = {"CLa": 1.0, "CLq": 1.0, "Cma": 1.0, "Cmp": 1.0, "Clq": 1.0, "Cnr": 1.0, "CYb": 1.0, "k": 1.0,
-            "CD0": 1.0}
+    vals = {"CLa": 1.0, "CLq": 1.0, "Cma": 1.0, "Cmp": 1.0, "Clq": 1.0, "Cnr": 1.0, "CYb": 1.0, "k": 1.0, "CD0": 1.0}
     out, ctrl = MA.rescale(vals, {"elevator": {"CL": 1.0, "Cm": 1.0, "Cl": 1.0}}, own, com)
     f = 2.0
     assert out["CLa"] == pytest.approx(f)
@@ -73,7 +73,7 @@ def test_rescaling_equals_the_lattice_solved_on_the_common_reference(config):
     mu = deg(*config)
     g = lattice_geometry(mu)
     ref = MA.common_reference()
-    assert abs(g.sref - ref.area) > 1e-3 * ref.area          # the references do differ
+    assert abs(g.sref - ref.area) > 1e-3 * ref.area  # the references do differ
     own_v, own_c = MA.lattice_derivatives(g)
     res_v, res_c = MA.rescale(own_v, own_c, (g.sref, g.bref, g.cref), (ref.area, ref.span, ref.chord))
     forced = replace(g, sref=ref.area, bref=ref.span, cref=ref.chord)
@@ -148,9 +148,16 @@ def test_mirror_image_equals_the_mirrored_lattice():
 
 # ----------------------------------------------------------------------------- tables
 def _coefficients(model, config, controls):
-    flow = FlowState(V=np.array([21.0]), alpha=np.array([0.04]), beta=np.array([-0.03]), p=np.array([0.4]),
-                     q=np.array([-0.3]), r=np.array([0.2]), rho=np.array([1.2]),
-                     config={k: np.array([x]) for k, x in config.items()})
+    flow = FlowState(
+        V=np.array([21.0]),
+        alpha=np.array([0.04]),
+        beta=np.array([-0.03]),
+        p=np.array([0.4]),
+        q=np.array([-0.3]),
+        r=np.array([0.2]),
+        rho=np.array([1.2]),
+        config={k: np.array([x]) for k, x in config.items()},
+    )
     return model.coefficients(flow, {k: np.array([x]) for k, x in controls.items()}).as_array()[0]
 
 
@@ -161,14 +168,20 @@ def test_table_equals_the_direct_lattice_model_at_its_nodes(small):
     for mu in (deg(0, 0, 0, 0), MC.REPRESENTATIVE, deg(15, 0, 15, 15)):
         direct = MA.configuration_model(mu)
         cfg = dict(zip(CONFIG_NAMES, mu))
-        np.testing.assert_allclose(_coefficients(small.aero, cfg, ctrl), _coefficients(direct, {}, ctrl),
-                                   rtol=1e-10, atol=1e-13)
+        np.testing.assert_allclose(
+            _coefficients(small.aero, cfg, ctrl), _coefficients(direct, {}, ctrl), rtol=1e-10, atol=1e-13
+        )
     # between nodes the parameters are interpolated multilinearly: at the centre of a cell in
     # mu3, mu4 a static coefficient is the mean of its four corners
     corners = [small.aero.models[0, 0, i, j].d.Cl0 for i in (0, 1) for j in (0, 1)]
     mid = dict(zip(CONFIG_NAMES, deg(0, 0, 7.5, 7.5)))
-    f = FlowState(V=np.array([21.0]), alpha=np.array([0.0]), beta=np.array([0.0]), rho=np.array([1.2]),
-                  config={k: np.array([x]) for k, x in mid.items()})
+    f = FlowState(
+        V=np.array([21.0]),
+        alpha=np.array([0.0]),
+        beta=np.array([0.0]),
+        rho=np.array([1.2]),
+        config={k: np.array([x]) for k, x in mid.items()},
+    )
     assert small.aero.coefficients(f, {}).Cl[0] == pytest.approx(np.mean(corners), rel=1e-9)
 
 
@@ -179,8 +192,12 @@ def test_family_table_and_mass_follow_the_gains():
     d = R(15)
     mu = [g * d for g in MA.FAMILIES["turn"]]
     ctrl = {"elevator": R(1)}
-    np.testing.assert_allclose(_coefficients(ac.aero, {"d": d}, ctrl),
-                               _coefficients(MA.configuration_model(mu), {}, ctrl), rtol=1e-10, atol=1e-13)
+    np.testing.assert_allclose(
+        _coefficients(ac.aero, {"d": d}, ctrl),
+        _coefficients(MA.configuration_model(mu), {}, ctrl),
+        rtol=1e-10,
+        atol=1e-13,
+    )
     I_fam = ac.mass.state(0.0, {"d": d}).inertia
     I_4 = mass_model().state(0.0, dict(zip(CONFIG_NAMES, mu))).inertia
     np.testing.assert_allclose(I_fam, I_4, rtol=1e-12, atol=1e-15)
@@ -205,8 +222,10 @@ def test_table_cache_round_trip(tmp_path):
 
 
 # ----------------------------------------------------------------------------- the fuselage
-@pytest.mark.parametrize("fineness, k1, k2", [(2.99, 0.122, 0.803), (3.99, 0.082, 0.860), (6.01, 0.045, 0.918),
-                                              (8.01, 0.029, 0.945), (9.97, 0.021, 0.960)])
+@pytest.mark.parametrize(
+    "fineness, k1, k2",
+    [(2.99, 0.122, 0.803), (3.99, 0.082, 0.860), (6.01, 0.045, 0.918), (8.01, 0.029, 0.945), (9.97, 0.021, 0.960)],
+)
 def test_apparent_mass_factors_of_a_prolate_spheroid(fineness, k1, k2):
     """Lamb's coefficients (Lamb, *Hydrodynamics*, 1932, sec. 373; the factors of Munk, NACA
     Report 184, 1924), against Lamb's table (printed to three decimals, at his fineness
@@ -237,6 +256,7 @@ def test_fuselage_terms_against_slender_body_theory():
     -2 K Vol/(S b).  Both destabilise: CYb < 0 (a force away from the wind's side, like the
     fin's), Cnb < 0 (the fin's Cnb > 0)."""
     from flightdyn.morphing import vehicle
+
     v = vehicle()
     ref = MA.common_reference(v)
     t = MA.fuselage_terms(v, ref)
@@ -245,7 +265,7 @@ def test_fuselage_terms_against_slender_body_theory():
     assert t.K == pytest.approx(0.9447 - 0.0293, abs=2e-4)
     assert t.volume == pytest.approx(math.pi / 6 * l * d * d, rel=1e-12)
     assert t.x0 == pytest.approx(0.905 * l, rel=1e-12)
-    x_m = -ref.point[0] - v.fuselage.x_nose                  # the fixed cg from the nose (x aft)
+    x_m = -ref.point[0] - v.fuselage.x_nose  # the fixed cg from the nose (x aft)
     assert t.x_ref == pytest.approx(x_m, rel=1e-12) and 0.5 * l < x_m < 0.6 * l
     cy, cn = _slender_body(l, d, x_m, t.x0, ref.area, ref.span, t.K)
     assert t.CYb == pytest.approx(cy, rel=1e-6)
@@ -278,10 +298,12 @@ def test_fuselage_separates_sideslip_from_rudder():
     come from the fin at the same arm, and the determinant of the wings-level trim's lateral
     equations CYb Cn_dr - CY_dr Cnb nearly vanishes (2 % of either product); the pod's side
     force near the cg and its couple make it a third of them."""
+
     def det(nd):
         v, r = nd.values, nd.controls["rudder"]
         a, b = v["CYb"] * r["Cn"], r["CY"] * v["Cnb"]
         return abs(a - b) / max(abs(a), abs(b))
+
     assert det(MA.configuration_data(MC.REPRESENTATIVE, fuselage=False)) < 0.03
     assert det(MA.configuration_data(MC.REPRESENTATIVE)) > 0.25
 
@@ -303,6 +325,7 @@ def test_turn_family_trims_straight_and_level_to_full_sweep():
 def test_table_cache_key_names_the_table_version(monkeypatch):
     """Tables built before the fuselage terms are not reused: the key carries a version."""
     from flightdyn.morphing import vehicle
+
     args = (vehicle(), ("d",), (np.array([0.0, 0.1]),), (1.0, 1.0, -1.0, -1.0), MA.ProfileDrag(), 0.0)
     k = MA._key(*args)
     monkeypatch.setattr(MA, "_TABLE_VERSION", MA._TABLE_VERSION - 1)
@@ -334,6 +357,7 @@ def test_aircraft_parts(small):
 def test_load_aircraft_returns_the_morphing_mav(monkeypatch):
     """``load_aircraft("morphing-mav")`` is :func:`build`'s aircraft (a coarse grid here)."""
     from flightdyn.io.files import load_aircraft
+
     monkeypatch.setattr(MC, "DEFAULT_STEP", R(30))
     ac = load_aircraft("morphing-mav")
     assert ac.name == "morphing-mav" and tuple(ac.configuration) == CONFIG_NAMES
@@ -358,9 +382,9 @@ def test_representative_configuration_poles(small):
     assert ma.unstable_poles == 1 and sum(lam.real < 0) == 7
     assert ma.oscillatory_poles == 6
     real = np.sort(lam[np.abs(lam.imag) < 1e-9].real)
-    assert real[0] == pytest.approx(-37.22, rel=0.15)            # roll-like convergence
-    assert 0.02 < real[1] < 0.12                                 # slow spiral-like divergence
-    assert -real[0] / real[1] > 100                              # "two orders of magnitude" apart
+    assert real[0] == pytest.approx(-37.22, rel=0.15)  # roll-like convergence
+    assert 0.02 < real[1] < 0.12  # slow spiral-like divergence
+    assert -real[0] / real[1] > 100  # "two orders of magnitude" apart
     osc = sorted((m for m in ma.modes if m.oscillatory), key=lambda m: -m.wn)
     assert [m.name for m in osc] == ["short period", "Dutch roll", "phugoid"]
     assert osc[0].wn == pytest.approx(31.73, rel=0.35) and 0.2 < osc[0].zeta < 0.7
@@ -398,6 +422,7 @@ def test_dive_family_trims_faster_as_it_sweeps_back():
 def mav_file(tmp_path_factory):
     """A copy of the bundled vehicle with a small table (nodes 0 and 15 deg)."""
     from flightdyn.examples import resolve
+
     text = resolve("morphing-mav").read_text(encoding="utf-8")
     p = tmp_path_factory.mktemp("mav") / "mav.yaml"
     p.write_text(text + "\naircraft:\n  nodes: [0, 15]\n", encoding="utf-8")
@@ -408,21 +433,20 @@ def test_cli_trim_and_modes_with_config(mav_file, capsys):
     assert main(["trim", str(mav_file), "--speed", "22", "--altitude", "50", "--config", "0,0,15,15", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["speed"] == pytest.approx(22.0)
-    assert d["controls"]["aileron_deg"] != 0.0 and d["beta_deg"] != 0.0    # the asymmetric wing rolls and yaws
-    assert main(["trim", str(mav_file), "--thrust", "2", "--altitude", "50", "--config", "0,0,15,15",
-                 "--json"]) == 0
+    assert d["controls"]["aileron_deg"] != 0.0 and d["beta_deg"] != 0.0  # the asymmetric wing rolls and yaws
+    assert main(["trim", str(mav_file), "--thrust", "2", "--altitude", "50", "--config", "0,0,15,15", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert 20.0 < d["fast"]["speed"] < 24.0
-    assert main(["modes", str(mav_file), "--speed", "22", "--altitude", "50", "--config", "0,0,15,15",
-                 "--json"]) == 0
+    assert main(["modes", str(mav_file), "--speed", "22", "--altitude", "50", "--config", "0,0,15,15", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["unstable_poles"] == 1 and d["oscillatory_poles"] == 6
     assert main(["linearize", str(mav_file), "--speed", "22", "--config", "0,0,0,0", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["decoupled"] is True
 
 
-@pytest.mark.parametrize("config, field", [("0,0,35,15", "mu3"), ("0,0,15", "--config"), ("0,0,x,0", "mu3"),
-                                           ("0,0,nan,0", "mu3")])
+@pytest.mark.parametrize(
+    "config, field", [("0,0,35,15", "mu3"), ("0,0,15", "--config"), ("0,0,x,0", "mu3"), ("0,0,nan,0", "mu3")]
+)
 def test_cli_bad_config_exits_2(mav_file, capsys, config, field):
     assert main(["trim", str(mav_file), "--speed", "22", "--config", config]) == 2
     err = capsys.readouterr().err
@@ -437,9 +461,13 @@ def test_cli_config_of_a_rigid_aircraft_exits_2(capsys):
 def test_bad_aircraft_section_names_the_field(tmp_path):
     from flightdyn.examples import resolve
     from flightdyn.io.files import load_aircraft
+
     text = resolve("morphing-mav").read_text(encoding="utf-8")
-    for extra, field in (("  family: glide\n", "aircraft.family"), ("  table_step: 7 deg\n", "aircraft.table_step"),
-                         ("  wings: 2\n", "aircraft.wings")):
+    for extra, field in (
+        ("  family: glide\n", "aircraft.family"),
+        ("  table_step: 7 deg\n", "aircraft.table_step"),
+        ("  wings: 2\n", "aircraft.wings"),
+    ):
         p = tmp_path / "bad.yaml"
         p.write_text(text + "\naircraft:\n" + extra, encoding="utf-8")
         with pytest.raises(InputError) as exc:

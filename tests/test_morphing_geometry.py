@@ -2,6 +2,7 @@
 Multi-Joint Morphing Aircraft*, M.S. thesis, University of Florida, 2009): rigid-section
 kinematics, closed-form span and area, the thesis's Table 3-1, the lattice against AVL
 itself, and refused inputs."""
+
 from __future__ import annotations
 
 import json
@@ -32,7 +33,7 @@ def union_area(p, n=1500):
     independent of the outline construction (each side clipped at the centreline)."""
     total = 0.0
     for s, sg in ((p.right, 1.0), (p.left, -1.0)):
-        polys = [P * np.array([1.0, sg]) for P in s.pieces.values()]       # right-wing coordinates
+        polys = [P * np.array([1.0, sg]) for P in s.pieces.values()]  # right-wing coordinates
         xs = np.linspace(min(P[:, 0].min() for P in polys), max(P[:, 0].max() for P in polys), n)
         ys = np.linspace(0.0, max(P[:, 1].max() for P in polys), n)
         X, Y = np.meshgrid(xs, ys)
@@ -62,9 +63,9 @@ def test_sections_are_rigid_and_rotate_about_their_joints(mu):
         for name, L in (("inboard", W.inboard_length), ("outboard", W.outboard_length)):
             P = s.pieces[name]
             edges = np.linalg.norm(np.roll(P, -1, axis=0) - P, axis=1)
-            np.testing.assert_allclose(edges, [L, W.chord, L, W.chord], rtol=1e-12)   # still a rectangle
+            np.testing.assert_allclose(edges, [L, W.chord, L, W.chord], rtol=1e-12)  # still a rectangle
     ms = p.stations()
-    assert np.all(ms[:, 2] > 0) and np.all(np.diff(ms[:, 0]) > 0)      # one continuous surface, left to right
+    assert np.all(ms[:, 2] > 0) and np.all(np.diff(ms[:, 0]) > 0)  # one continuous surface, left to right
     # the elbow and the shoulders are sections of the lattice (the surface bends there, no gap)
     for s in (p.right, p.left):
         for j in (s.shoulder, s.elbow):
@@ -83,13 +84,18 @@ def test_span_and_area_closed_forms():
     for d in (10.0, 25.0):
         lam = R(d)
         p = planform(V, cfg(-d, 0, -d, 0))
-        assert p.span == pytest.approx(2 * (W.shoulder_y + (W.inboard_length + W.outboard_length) * math.cos(lam)),
-                                       rel=1e-12)
-        fan = 0.5 * W.chord**2 * 6 * math.sin(lam / 6)                 # 6-segment fan polygon
-        assert p.area == pytest.approx(2 * (W.semi_span * W.chord + fan), rel=2e-4)   # the pointed tip's 2 % sliver
+        assert p.span == pytest.approx(
+            2 * (W.shoulder_y + (W.inboard_length + W.outboard_length) * math.cos(lam)), rel=1e-12
+        )
+        fan = 0.5 * W.chord**2 * 6 * math.sin(lam / 6)  # 6-segment fan polygon
+        assert p.area == pytest.approx(2 * (W.semi_span * W.chord + fan), rel=2e-4)  # the pointed tip's 2 % sliver
     p = planform(V, cfg(12, -20, 3, 17))
-    assert p.span == pytest.approx(W.shoulder_y * 2 + W.inboard_length * (math.cos(R(12)) + math.cos(R(3)))
-                                   + W.outboard_length * (math.cos(R(-8)) + math.cos(R(20))), rel=1e-12)
+    assert p.span == pytest.approx(
+        W.shoulder_y * 2
+        + W.inboard_length * (math.cos(R(12)) + math.cos(R(3)))
+        + W.outboard_length * (math.cos(R(-8)) + math.cos(R(20))),
+        rel=1e-12,
+    )
 
 
 @pytest.mark.parametrize("mu", [cfg(15, 30, 15, 30), cfg(-15, -30, -15, -30), cfg(-30, 30, 20, -25), cfg(0, 0, 15, 15)])
@@ -126,13 +132,13 @@ def test_table_3_1_reproduced():
         p = planform(V, cfg(inb, outb, inb, outb))
         assert p.span == pytest.approx(t["span"], rel=5e-3), (inb, outb)
         assert p.area == pytest.approx(t["area"], rel=3.5e-2), (inb, outb)
-        extent = np.ptp(p.stations()[:, 0])                              # >= span when a tip is swept forward
-        assert p.chord >= p.area / extent * (1 - 1e-12)                  # ours is a MAC
+        extent = np.ptp(p.stations()[:, 0])  # >= span when a tip is swept forward
+        assert p.chord >= p.area / extent * (1 - 1e-12)  # ours is a MAC
         if inb == 0:
             assert p.chord == pytest.approx(t["chord"], rel=1e-2)
         else:
             assert p.chord == pytest.approx(t["chord"], rel=0.15), (inb, outb)
-        if inb > 0:                                                       # the table's back rows
+        if inb > 0:  # the table's back rows
             assert t["chord"] < t["area"] / t["span"]
     # the trends the table shows: area falls with back sweep, span peaks unswept
     keys = sorted(rows)
@@ -155,14 +161,30 @@ def _avl(path: Path, alpha: float) -> dict:
         t, d, ref = s.get_total_forces(), s.get_stab_derivs(), s.get_reference_data()
     finally:
         os.chdir(cwd)
-    return {"CL": t["CL"], "Cl": t["Cl'"], "Cm": t["Cm"], "Cn": t["Cn'"], "CY": t["CY"],
-            "CLa": d["dCL/dalpha"], "Cma": d["dCm/dalpha"], "Clp": d["dCl'/dp'"], "Cnb": d["dCn'/dbeta"],
-            "Cmq": d["dCm/dq'"], "Cnr": d["dCn'/dr'"], "Clb": d["dCl'/dbeta"],
-            "Sref": ref["Sref"], "Cref": ref["Cref"], "Bref": ref["Bref"]}
+    return {
+        "CL": t["CL"],
+        "Cl": t["Cl'"],
+        "Cm": t["Cm"],
+        "Cn": t["Cn'"],
+        "CY": t["CY"],
+        "CLa": d["dCL/dalpha"],
+        "Cma": d["dCm/dalpha"],
+        "Clp": d["dCl'/dp'"],
+        "Cnb": d["dCn'/dbeta"],
+        "Cmq": d["dCm/dq'"],
+        "Cnr": d["dCn'/dr'"],
+        "Clb": d["dCl'/dbeta"],
+        "Sref": ref["Sref"],
+        "Cref": ref["Cref"],
+        "Bref": ref["Bref"],
+    }
 
 
-@pytest.mark.parametrize("mu", [cfg(0, 0, 0, 0), cfg(10, 20, 10, 20), cfg(0, 0, 15, 15)],
-                         ids=["unswept", "symmetric 10/20", "asymmetric 0/0/15/15"])
+@pytest.mark.parametrize(
+    "mu",
+    [cfg(0, 0, 0, 0), cfg(10, 20, 10, 20), cfg(0, 0, 15, 15)],
+    ids=["unswept", "symmetric 10/20", "asymmetric 0/0/15/15"],
+)
 def test_avl_reads_the_written_file_and_agrees_with_the_package_vlm(mu, tmp_path):
     """AVL 3.36 (optvl) on the written file against the package's lattice of the same
     configuration: CLa, Cma, Clp, Cnb (and Cmq, Cnr, Clb) and, asymmetric, the static
@@ -204,14 +226,20 @@ def test_cma_grows_with_forward_sweep_as_the_thesis_reports():
 
 
 # ----------------------------------------------------------------------------- bad input
-@pytest.mark.parametrize("value,rad,field", [
-    ("0,0,31,0", [0, 0, R(31), 0], "mu3"), ("-30.5,0,0,0", [R(-30.5), 0, 0, 0], "mu1"),
-    ("0,0,0,nan", [0, 0, 0, float("nan")], "mu4"), ("0,inf,0,0", [0, float("inf"), 0, 0], "mu2"),
-    ("0,0,x,0", [0, 0, "x", 0], "mu3")])
+@pytest.mark.parametrize(
+    "value,rad,field",
+    [
+        ("0,0,31,0", [0, 0, R(31), 0], "mu3"),
+        ("-30.5,0,0,0", [R(-30.5), 0, 0, 0], "mu1"),
+        ("0,0,0,nan", [0, 0, 0, float("nan")], "mu4"),
+        ("0,inf,0,0", [0, float("inf"), 0, 0], "mu2"),
+        ("0,0,x,0", [0, 0, "x", 0], "mu3"),
+    ],
+)
 def test_bad_angles_are_refused_naming_the_angle(value, rad, field):
     with pytest.raises(InputError, match=field):
         parse_config(value, joint_range=V.joint_range)
-    with pytest.raises(InputError, match=field):           # the Python API (radians) refuses them too
+    with pytest.raises(InputError, match=field):  # the Python API (radians) refuses them too
         planform(V, rad)
     with pytest.raises(InputError, match=field):
         lattice_geometry(rad)
@@ -223,8 +251,16 @@ def test_wrong_counts_are_refused():
             planform(V, bad)
 
 
-@pytest.mark.parametrize("args", [["--config", "0,0,31,0"], ["--config", "0,0,0"], ["--config", "0,0,0,0,0"],
-                                  ["--config", "0,nan,0,0"], ["--config", "a,b,c,d"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--config", "0,0,31,0"],
+        ["--config", "0,0,0"],
+        ["--config", "0,0,0,0,0"],
+        ["--config", "0,nan,0,0"],
+        ["--config", "a,b,c,d"],
+    ],
+)
 def test_cli_refuses_bad_configurations_with_exit_code_2(args, capsys):
     assert main(["geometry", "morphing-mav", *args]) == 2
     err = capsys.readouterr().err
@@ -239,6 +275,7 @@ def test_cli_refuses_an_unknown_vehicle_and_a_non_morphing_file(capsys):
 
 def test_vehicle_file_errors_name_the_field(tmp_path):
     from flightdyn.morphing import load_vehicle
+
     src = (Path(__file__).parents[1] / "src" / "flightdyn" / "examples" / "morphing_mav.yaml").read_text()
     bad = tmp_path / "bad.yaml"
     bad.write_text(src.replace("chord: 11.8 cm", "chord: -11.8 cm"))
@@ -252,8 +289,20 @@ def test_vehicle_file_errors_name_the_field(tmp_path):
 # ----------------------------------------------------------------------------- command line
 def test_geometry_cli_json_avl_and_plot(tmp_path, capsys):
     avl = tmp_path / "mav.avl"
-    code = main(["geometry", "morphing-mav", "--config", "10,20,10,20", "--json", "--avl", str(avl),
-                 "--plot", "--out", str(tmp_path)])
+    code = main(
+        [
+            "geometry",
+            "morphing-mav",
+            "--config",
+            "10,20,10,20",
+            "--json",
+            "--avl",
+            str(avl),
+            "--plot",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     assert code == 0
     d = json.loads(capsys.readouterr().out)
     p = planform(V, cfg(10, 20, 10, 20))

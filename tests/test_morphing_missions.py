@@ -1,5 +1,6 @@
 """The mission machinery: the linear-system controller block, the inertia-rate switch, the
 mission file's checks, the outcome geometry, and the missions themselves."""
+
 import math
 
 import numpy as np
@@ -15,6 +16,7 @@ from test_engine_mass import NAMES, wing_mav
 @pytest.fixture(scope="module")
 def navion():
     from flightdyn.io.files import load_aircraft
+
     return load_aircraft("navion")
 
 
@@ -25,23 +27,39 @@ def test_linear_system_realising_a_pid_flies_identically(navion):
     """A PI law u = kp e + ki int(e), e = sp - theta, written as xc_dot = -(theta - sp),
     u = ki xc - kp (theta - sp): the same equations, so the same flight to round-off."""
     from flightdyn.simulation import simulate
+
     kp, ki, sp = -2.0, -0.5, math.radians(5)
     a = simulate(navion, duration=6, trim=TRIM, controllers=[PID("theta", "elevator", kp=kp, ki=ki, setpoint=sp)])
-    b = simulate(navion, duration=6, trim=TRIM, controllers=[LinearSystem(
-        ("theta",), ("elevator",), A=np.zeros((1, 1)), B=[[-1.0]], C=[[ki]], D=[[-kp]], reference={"theta": sp})])
+    b = simulate(
+        navion,
+        duration=6,
+        trim=TRIM,
+        controllers=[
+            LinearSystem(
+                ("theta",), ("elevator",), A=np.zeros((1, 1)), B=[[-1.0]], C=[[ki]], D=[[-kp]], reference={"theta": sp}
+            )
+        ],
+    )
     for k in ("theta", "elevator", "altitude", "V"):
         np.testing.assert_allclose(a.history[k], b.history[k], rtol=0, atol=1e-12)
-    assert abs(a.history["theta"][-1] - sp) < abs(a.history["theta"][0] - sp)      # it does track
+    assert abs(a.history["theta"][-1] - sp) < abs(a.history["theta"][0] - sp)  # it does track
 
 
 def test_linear_system_static_gain_equals_state_feedback(navion):
     """With no states, u = D (y - y_ref) is state feedback with K = -D."""
     from flightdyn.simulation import simulate
+
     K = np.array([[0.0, 0.02, -0.3, -1.2]])
     states = ("u", "w", "q", "theta")
     a = simulate(navion, duration=5, trim=TRIM, controllers=[StateFeedback(states, ("elevator",), K)])
-    b = simulate(navion, duration=5, trim=TRIM, controllers=[LinearSystem(
-        states, ("elevator",), A=np.zeros((0, 0)), B=np.zeros((0, 4)), C=np.zeros((1, 0)), D=-K)])
+    b = simulate(
+        navion,
+        duration=5,
+        trim=TRIM,
+        controllers=[
+            LinearSystem(states, ("elevator",), A=np.zeros((0, 0)), B=np.zeros((0, 4)), C=np.zeros((1, 0)), D=-K)
+        ],
+    )
     np.testing.assert_allclose(a.history["q"], b.history["q"], atol=1e-12)
 
 
@@ -50,6 +68,7 @@ def test_scheduled_bias_switches_like_a_step_input(navion):
     after) is the open-loop elevator step of 0.02 rad at 2 s."""
     from flightdyn.inputs import Step
     from flightdyn.simulation import simulate
+
     sys0 = (np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[0.0]], [0.0], [0.0])
     sys1 = (np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[0.0]], [0.0], [0.02])
     blk = LinearSystem.scheduled("t", [0.0, 2.0], [sys0, sys1], inputs=("t",), controls=("elevator",))
@@ -59,14 +78,18 @@ def test_scheduled_bias_switches_like_a_step_input(navion):
     np.testing.assert_allclose(a.history["q"], b.history["q"], atol=1e-9)
 
 
-@pytest.mark.parametrize("kw, field", [
-    (dict(A=np.zeros((2, 3))), "A"),
-    (dict(D=np.zeros((2, 1))), "D"),
-    (dict(B=[[np.nan]]), "B"),
-    (dict(reference={"q": 0.0}), "reference.q"),
-])
+@pytest.mark.parametrize(
+    "kw, field",
+    [
+        (dict(A=np.zeros((2, 3))), "A"),
+        (dict(D=np.zeros((2, 1))), "D"),
+        (dict(B=[[np.nan]]), "B"),
+        (dict(reference={"q": 0.0}), "reference.q"),
+    ],
+)
 def test_linear_system_bad_shapes_are_named(navion, kw, field):
     from flightdyn.controllers import validate
+
     base = dict(inputs=("theta",), controls=("elevator",), A=np.zeros((1, 1)), B=[[1.0]], C=[[1.0]], D=[[0.0]])
     base.update(kw)
     with pytest.raises(InputError, match=field.replace(".", r"\.")):
@@ -84,15 +107,30 @@ def test_without_inertia_rates_the_angular_momentum_changes_by_the_dropped_term(
     from flightdyn.dynamics import Environment, initial_state
     from flightdyn.frames import euler_to_quat, quat_to_dcm
     from flightdyn.simulation import StopCriteria, simulate
+
     ref = Reference(0.2, 0.8, 0.25)
     model = wing_mav()
-    ac = Aircraft("morphing body", ref, model, DerivativeModel(StabilityDerivatives(), ref),
-                  configuration={n: ConfigSpec(n, -0.6, 0.6) for n in NAMES})
-    sched = ConfigSchedule.linear(NAMES, [0.0, 1.0, 2.0], [[0, 0, 0, 0], [0.5, -0.3, 0.2, 0.4], [0, 0, 0, 0]],
-                                  smooth=True)
+    ac = Aircraft(
+        "morphing body",
+        ref,
+        model,
+        DerivativeModel(StabilityDerivatives(), ref),
+        configuration={n: ConfigSpec(n, -0.6, 0.6) for n in NAMES},
+    )
+    sched = ConfigSchedule.linear(
+        NAMES, [0.0, 1.0, 2.0], [[0, 0, 0, 0], [0.5, -0.3, 0.2, 0.4], [0, 0, 0, 0]], smooth=True
+    )
     x0 = initial_state(altitude=1000.0, p=3.0, q=-1.5, r=2.0)
-    res = simulate(ac, x0=x0, duration=2.0, dt=0.0005, env=Environment(gravity=0.0), config=sched,
-                   inertia_rates=False, stop=StopCriteria(altitude_min=-1e9, speed_max=1e9, rate_max=1e9))
+    res = simulate(
+        ac,
+        x0=x0,
+        duration=2.0,
+        dt=0.0005,
+        env=Environment(gravity=0.0),
+        config=sched,
+        inertia_rates=False,
+        stop=StopCriteria(altitude_min=-1e9, speed_max=1e9, rate_max=1e9),
+    )
     assert res.compiled
     h = res.history
     cfg, rate = sched.sample(h.t)
@@ -106,7 +144,7 @@ def test_without_inertia_rates_the_angular_momentum_changes_by_the_dropped_term(
     H, G = np.array(H), np.array(G)
     dH = H[-1] - H[0]
     integral = np.trapezoid(G, h.t, axis=0)
-    assert np.linalg.norm(dH) > 1e-3 * np.linalg.norm(H[0])          # the term matters here
+    assert np.linalg.norm(dH) > 1e-3 * np.linalg.norm(H[0])  # the term matters here
     np.testing.assert_allclose(dH, integral, atol=1e-6 * np.linalg.norm(H[0]))
 
 
@@ -136,25 +174,33 @@ def _write(tmp_path, text):
 
 def test_mission_file_reads(tmp_path):
     from flightdyn.morphing.mission import load_mission
+
     m = load_mission(_write(tmp_path, DIVE))
     assert m.kind == "dive" and m.window.axis == 0 and m.window.side == -1
     assert len(m.nodes) == 7 and math.isclose(m.altitude_command, 20.0)
 
 
-@pytest.mark.parametrize("old, new, field", [
-    ("window: {building: block, north: 60 m", "window: {building: block, north: 61 m", "window"),
-    ("height: 20 m, size: 1 m}", "height: 39.8 m, size: 1 m}", "window"),
-    ("window: {building: block,", "window: {building: tower,", "window.building"),
-    ("  - {name: block, north: [60 m, 75 m], east: [-20 m, 20 m], height: [0 m, 40 m]}",
-     "  - {name: block, north: [60 m, 75 m], east: [-20 m, 20 m], height: [0 m, 40 m]}\n"
-     "  - {name: annex, north: [70 m, 90 m], east: [10 m, 30 m], height: [0 m, 10 m]}", r"buildings\[1\]"),
-    ("rate: 30 deg/s}", "rate: .nan deg/s}", r"schedules\.continuous\.rate"),
-    ("rate: 60 deg/s,", "rate: 0 deg/s,", r"schedules\.fast\.rate"),
-    ("{at: 1.5 s, to: 0 deg}", "{at: 1.5 s, to: 45 deg}", r"segments\[1\]\.to"),
-    ("thrust: 2 N", "thrust: 2 N\nthrus: 3 N", "thrus"),
-])
+@pytest.mark.parametrize(
+    "old, new, field",
+    [
+        ("window: {building: block, north: 60 m", "window: {building: block, north: 61 m", "window"),
+        ("height: 20 m, size: 1 m}", "height: 39.8 m, size: 1 m}", "window"),
+        ("window: {building: block,", "window: {building: tower,", "window.building"),
+        (
+            "  - {name: block, north: [60 m, 75 m], east: [-20 m, 20 m], height: [0 m, 40 m]}",
+            "  - {name: block, north: [60 m, 75 m], east: [-20 m, 20 m], height: [0 m, 40 m]}\n"
+            "  - {name: annex, north: [70 m, 90 m], east: [10 m, 30 m], height: [0 m, 10 m]}",
+            r"buildings\[1\]",
+        ),
+        ("rate: 30 deg/s}", "rate: .nan deg/s}", r"schedules\.continuous\.rate"),
+        ("rate: 60 deg/s,", "rate: 0 deg/s,", r"schedules\.fast\.rate"),
+        ("{at: 1.5 s, to: 0 deg}", "{at: 1.5 s, to: 45 deg}", r"segments\[1\]\.to"),
+        ("thrust: 2 N", "thrust: 2 N\nthrus: 3 N", "thrus"),
+    ],
+)
 def test_bad_mission_files_are_refused_naming_the_field(tmp_path, old, new, field):
     from flightdyn.morphing.mission import load_mission
+
     assert old in DIVE
     with pytest.raises(InputError, match=field):
         load_mission(_write(tmp_path, DIVE.replace(old, new)))
@@ -164,6 +210,7 @@ def test_stepped_and_continuous_profiles(tmp_path):
     """Stepped: 5 deg steps at 60 deg/s separated by 0.1 s dwells reach 30 deg after 6 steps
     and 5 dwells (1.0 s); continuous: 30 deg at 30 deg/s in 1 s; then back from 1.5 s."""
     from flightdyn.morphing.mission import load_mission, profile
+
     m = load_mission(_write(tmp_path, DIVE))
     t, d = profile(m, "fast")
     i = int(np.argmax(d))
@@ -171,14 +218,14 @@ def test_stepped_and_continuous_profiles(tmp_path):
     steps = np.diff(d)
     assert np.all(np.isclose(np.abs(steps[np.abs(steps) > 0]), math.radians(5)))
     t, d = profile(m, "continuous")
-    np.testing.assert_allclose(np.interp([0.5, 1.0, 1.5, 2.0, 2.5], t, d),
-                               np.radians([15, 30, 30, 15, 0]), atol=1e-12)
+    np.testing.assert_allclose(np.interp([0.5, 1.0, 1.5, 2.0, 2.5], t, d), np.radians([15, 30, 30, 15, 0]), atol=1e-12)
 
 
 def test_outcome_geometry():
     """Straight paths at a wall: through the window, beside it, over the building, and a
     path that turns away before the wall."""
     from flightdyn.morphing.mission import Building, Mission, Window, judge
+
     b = Building("wall", np.array([10.0, -5.0, 0.0]), np.array([12.0, 5.0, 8.0]))
     w = Window("wall", np.array([10.0, 1.0, 4.0]), 1.0, 0, -1)
     m = Mission("t", "dive", "t", {}, 2.0, 1.0, 0.01, (0.0,), (), {}, (b,), w)
@@ -186,6 +233,7 @@ def test_outcome_geometry():
 
     def path(e, h):
         return np.column_stack([np.linspace(0, 20, 11), np.full(11, e), np.full(11, h)])
+
     o = judge(t, path(1.3, 4.2), m)
     assert o.outcome == "hit-window" and math.isclose(o.miss_distance, math.hypot(0.3, 0.2))
     assert math.isclose(o.time, 0.5) and o.point[0] == pytest.approx(10.0)
@@ -203,12 +251,14 @@ def test_outcome_geometry():
 @pytest.fixture(scope="module")
 def dive():
     from flightdyn.morphing.mission import design, load_mission
+
     m = load_mission("dive")
     return m, design(m)
 
 
 def test_mission_outcome_is_identical_run_to_run(dive):
     from flightdyn.morphing.mission import fly
+
     m, des = dive
     a, b = fly(m, "fast", des=des), fly(m, "fast", des=des)
     assert a.outcome == b.outcome
@@ -221,6 +271,7 @@ def test_lpv_matches_the_nonlinear_flight_for_a_small_command(dive):
     from dataclasses import replace
 
     from flightdyn.morphing.mission import fly
+
     m, des = dive
     small = replace(m, altitude_command=m.start["altitude"] - 1.0)
     des = replace(des, controller=replace(des.controller, altitude_command=small.altitude_command))
@@ -238,6 +289,7 @@ def test_dive_controller_design_is_the_lqr_of_the_short_period_model(dive):
 
     from flightdyn.analysis.control_design import bryson
     from flightdyn.morphing.control import TRACKER_LIMITS
+
     m, des = dive
     g = des.controller.nominal
     node = next(n for n in des.controller.nodes if n.d == g.d)
@@ -260,8 +312,10 @@ def test_mission_cli_json_and_files(tmp_path):
     from typer.testing import CliRunner
 
     from flightdyn.cli import app
-    r = CliRunner().invoke(app, ["mission", "dive", "morphing-mav", "--schedule", "straight", "--json",
-                                 "--out", str(tmp_path)])
+
+    r = CliRunner().invoke(
+        app, ["mission", "dive", "morphing-mav", "--schedule", "straight", "--json", "--out", str(tmp_path)]
+    )
     assert r.exit_code == 0, r.output
     d = json.loads(r.output)
     assert d["outcome"] in ("hit-window", "hit-building", "miss")
@@ -273,9 +327,14 @@ def test_mission_cli_json_and_files(tmp_path):
 
 def test_mission_cli_bad_input_exits_2(tmp_path, capsys):
     from flightdyn.cli import main
+
     bad = tmp_path / "bad.yaml"
-    bad.write_text(DIVE.replace("  - {name: block,", "  - {name: annex, north: [70 m, 90 m], east: [0 m, 30 m], "
-                                "height: [0 m, 10 m]}\n  - {name: block,"))
+    bad.write_text(
+        DIVE.replace(
+            "  - {name: block,",
+            "  - {name: annex, north: [70 m, 90 m], east: [0 m, 30 m], height: [0 m, 10 m]}\n  - {name: block,",
+        )
+    )
     assert main(["mission", "dive", "--file", str(bad), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "buildings[1]" in err and "overlap" in err
@@ -290,6 +349,7 @@ def test_symmetric_dive_keeps_the_lateral_states_at_zero(dive):
     longitudinal and lateral motion cancel, so the lateral-directional states stay at zero,
     however fast the wings move."""
     from flightdyn.morphing.mission import fly
+
     m, des = dive
     r = fly(m, "fast", des=des)
     assert np.ptp(r.channels["d"]) > math.radians(25)

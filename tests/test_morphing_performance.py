@@ -4,6 +4,7 @@ after Grant, *Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft*,
 University of Florida, 2009, Figs. 3-27, 3-29 and 3-38: the physics each analysis must obey
 (moment balance at the sideslip limit, mirror symmetry, the parabolic polar behind the drag
 curve, the constant-thrust crossing) and its bad input."""
+
 from __future__ import annotations
 
 import json
@@ -41,6 +42,7 @@ def turn_ac():
 
 def _point_aircraft(base, mu):
     from dataclasses import replace
+
     ac, ref = base
     return replace(ac, aero=S._model(configuration_data(mu, reference=ref), ref))
 
@@ -62,8 +64,16 @@ def test_sideslip_limit_is_where_a_control_saturates(base):
     ok = trim(a, p.speed, 50.0, sideslip=p.beta, config=cfg, control_limits=SURFACE_LIMIT, diagnose=False)
     assert ok.beta == pytest.approx(p.beta)
     with pytest.raises(TrimError):
-        trim(a, p.speed, 50.0, sideslip=p.beta + r(0.05), config=cfg, control_limits=SURFACE_LIMIT,
-             x0=ok.initial_guess(), diagnose=False)
+        trim(
+            a,
+            p.speed,
+            50.0,
+            sideslip=p.beta + r(0.05),
+            config=cfg,
+            control_limits=SURFACE_LIMIT,
+            x0=ok.initial_guess(),
+            diagnose=False,
+        )
     # the airspeed is the configuration's own 2 N level trim (throttle 0.5 of the 4 N engine)
     level = trim(a, p.speed, 50.0, config=cfg, diagnose=False)
     assert level.thrust == pytest.approx(THRUST, rel=1e-6)
@@ -114,6 +124,7 @@ def test_map_points_without_level_trim_and_json(base, tmp_path):
     files = m.write(tmp_path) + m.plot(tmp_path)
     assert all(f.exists() for f in files)
     import xarray as xr
+
     ds = xr.open_dataset(tmp_path / "morphing_crosswind.nc", engine="scipy")
     np.testing.assert_allclose(ds["max_sideslip_deg"].values, np.degrees(m.max_sideslip))
     assert ds["max_sideslip_deg"].dims == ("right_deg", "left_deg")
@@ -168,7 +179,7 @@ def test_level_drag_curve_is_the_parabolic_polar(dive_ac):
         alpha, de = np.linalg.solve([[v["CLa"], e["CL"]], [v["Cma"], e["Cm"]]], [-v["CL0"], -v["Cm0"]])
         cd_zero_lift = v["CD0"] + v["CDa"] * alpha + e.get("CD", 0.0) * de
         assert A == pytest.approx(0.5 * rho * ref.area * cd_zero_lift, rel=3e-3)
-        assert B == pytest.approx(v["k"] * W ** 2 / (0.5 * rho * ref.area), rel=0.02)
+        assert B == pytest.approx(v["k"] * W**2 / (0.5 * rho * ref.area), rel=0.02)
 
 
 def test_banked_turn_raises_only_the_induced_drag(turn_ac):
@@ -214,20 +225,48 @@ def test_no_crossing_gives_null_trim_speed(dive_ac):
 
 
 def test_cli_drag_curves_json_and_files(tmp_path, capsys):
-    code = main(["drag-curves", "morphing-mav", "--family", "dive", "--angles", "0:30:30", "--speeds",
-                 "20:24:1", "--thrust", "2N", "--json", "--plot", "--out", str(tmp_path)])
+    code = main(
+        [
+            "drag-curves",
+            "morphing-mav",
+            "--family",
+            "dive",
+            "--angles",
+            "0:30:30",
+            "--speeds",
+            "20:24:1",
+            "--thrust",
+            "2N",
+            "--json",
+            "--plot",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     assert code == 0
     d = json.loads(capsys.readouterr().out)
     assert d["family"] == "dive" and d["angles_deg"] == [0.0, 30.0] and d["speeds"] == [20.0, 21.0, 22.0, 23.0, 24.0]
     assert len(d["thrust"]) == 2 and all(len(row) == 5 for row in d["thrust"])
-    assert d["trim_speed"][0] < d["trim_speed"][1]           # the thesis's Fig. 3-29 trend
+    assert d["trim_speed"][0] < d["trim_speed"][1]  # the thesis's Fig. 3-29 trend
     for f in ("morphing_drag_dive.nc", "morphing_drag_dive.csv", "morphing_drag_dive.png"):
         assert (tmp_path / f).exists()
 
 
 def test_cli_crosswind_json(tmp_path, capsys):
-    code = main(["sweep", "morphing-mav", "--crosswind", "--right", "0:0:15", "--left", "-30:0:30", "--json",
-                 "--out", str(tmp_path)])
+    code = main(
+        [
+            "sweep",
+            "morphing-mav",
+            "--crosswind",
+            "--right",
+            "0:0:15",
+            "--left",
+            "-30:0:30",
+            "--json",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     assert code == 0
     cap = capsys.readouterr()
     d = json.loads(cap.out)
@@ -239,29 +278,32 @@ def test_cli_crosswind_json(tmp_path, capsys):
 
 
 # ----------------------------------------------------------------------------- bad input
-@pytest.mark.parametrize("args, option", [
-    (["sweep", "morphing-mav", "--crosswind", "--right", "-40:0:10"], "--right"),
-    (["sweep", "morphing-mav", "--crosswind", "--left", "0:35:5"], "--left"),
-    (["sweep", "morphing-mav", "--crosswind", "--left", "0:10:0"], "--left"),
-    (["sweep", "morphing-mav", "--crosswind", "--speed", "-3"], "--speed"),
-    (["sweep", "morphing-mav", "--crosswind", "--speed", "nan"], "--speed"),
-    (["sweep", "morphing-mav", "--crosswind", "--inboard", "0:10:5"], "--inboard"),
-    (["sweep", "morphing-mav", "--symmetric", "--right", "0:10:5"], "--right"),
-    (["sweep", "morphing-mav", "--symmetric", "--crosswind"], "--symmetric/--asymmetric/--crosswind"),
-    (["drag-curves", "morphing-mav", "--family", "climb"], "--family"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--angles", "-40:0:5"], "--angles"),
-    (["drag-curves", "morphing-mav", "--family", "turn", "--angles", "0:31:1"], "--angles"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "0:35:1"], "--speeds"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "10:35:0"], "--speeds"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "10:inf:1"], "--speeds"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "30:10:1"], "--speeds"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "inf"], "--thrust"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "nan"], "--thrust"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "-2"], "--thrust"),
-    (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "2 m"], "--thrust"),
-    (["drag-curves", "morphing-mav", "--family", "turn", "--bank", "95"], "--bank"),
-    (["drag-curves", "morphing-mav", "--family", "turn", "--bank", "nan"], "--bank"),
-])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["sweep", "morphing-mav", "--crosswind", "--right", "-40:0:10"], "--right"),
+        (["sweep", "morphing-mav", "--crosswind", "--left", "0:35:5"], "--left"),
+        (["sweep", "morphing-mav", "--crosswind", "--left", "0:10:0"], "--left"),
+        (["sweep", "morphing-mav", "--crosswind", "--speed", "-3"], "--speed"),
+        (["sweep", "morphing-mav", "--crosswind", "--speed", "nan"], "--speed"),
+        (["sweep", "morphing-mav", "--crosswind", "--inboard", "0:10:5"], "--inboard"),
+        (["sweep", "morphing-mav", "--symmetric", "--right", "0:10:5"], "--right"),
+        (["sweep", "morphing-mav", "--symmetric", "--crosswind"], "--symmetric/--asymmetric/--crosswind"),
+        (["drag-curves", "morphing-mav", "--family", "climb"], "--family"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--angles", "-40:0:5"], "--angles"),
+        (["drag-curves", "morphing-mav", "--family", "turn", "--angles", "0:31:1"], "--angles"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "0:35:1"], "--speeds"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "10:35:0"], "--speeds"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "10:inf:1"], "--speeds"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--speeds", "30:10:1"], "--speeds"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "inf"], "--thrust"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "nan"], "--thrust"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "-2"], "--thrust"),
+        (["drag-curves", "morphing-mav", "--family", "dive", "--thrust", "2 m"], "--thrust"),
+        (["drag-curves", "morphing-mav", "--family", "turn", "--bank", "95"], "--bank"),
+        (["drag-curves", "morphing-mav", "--family", "turn", "--bank", "nan"], "--bank"),
+    ],
+)
 def test_bad_input_exits_2_naming_the_option(args, option, capsys, tmp_path):
     assert main([*args, "--out", str(tmp_path)]) == 2
     assert option in capsys.readouterr().err

@@ -2,6 +2,7 @@
 sweep``) against the trends Grant's thesis states for its Figs. 3-11 to 3-25 (Grant,
 *Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft*, M.S. thesis, University of
 Florida, 2009).  Grids are 3 x 3 (-30, 0, 30 deg) so the tests run in seconds."""
+
 from __future__ import annotations
 
 import json
@@ -56,7 +57,7 @@ def test_lift_curve_slope_ridge_and_fall_off(sym):
     opposite = (c[I_FWD, I_AFT], c[I_AFT, I_FWD])
     same = (c[I_FWD, I_FWD], c[I_AFT, I_AFT])
     assert min(opposite) > max(same)
-    assert c[I_AFT, I_AFT] < 0.7 * c[I_0, I_0]          # "falls markedly" swept back
+    assert c[I_AFT, I_AFT] < 0.7 * c[I_0, I_0]  # "falls markedly" swept back
     assert np.all((c > 2.0) & (c < 6.5))
 
 
@@ -91,7 +92,7 @@ def test_pole_counts_are_consistent(sym, asym):
         for tag in ("long", "lat", "coupled"):
             o = m.maps[f"oscillatory_poles_{tag}"]
             ok = np.isfinite(o)
-            assert np.all(o[ok] % 2 == 0), (m.mode, tag)      # complex poles come in pairs
+            assert np.all(o[ok] % 2 == 0), (m.mode, tag)  # complex poles come in pairs
             assert np.all(o[ok] <= (8 if tag == "coupled" else 4))
     # symmetric: the linear model decouples exactly, so the full model's poles are the blocks'
     ok = np.isfinite(sym.maps["unstable_poles_coupled"])
@@ -121,7 +122,7 @@ def test_asymmetric_map_trims_everywhere_with_one_unstable_pole_for_most(asym):
     assert asym.failed == []
     u, o = asym.maps["unstable_poles_coupled"], asym.maps["oscillatory_poles_coupled"]
     assert np.sum(u == 1) >= 7 and np.all(o[u == 1] == 6)
-    assert np.all(u[I_0:, :] == 1)                  # left inboard straight or swept back
+    assert np.all(u[I_0:, :] == 1)  # left inboard straight or swept back
 
 
 def test_representative_point_matches_the_thesis_structure(ac):
@@ -129,7 +130,7 @@ def test_representative_point_matches_the_thesis_structure(ac):
     m = S.sweep_map("asymmetric", [math.radians(15)], [math.radians(15)], ac=ac)
     assert m.maps["unstable_poles_coupled"][0, 0] == 1
     assert m.maps["oscillatory_poles_coupled"][0, 0] == 6
-    assert m.trim_speed[0, 0] == pytest.approx(22.26, abs=0.02)    # docs/morphing.md
+    assert m.trim_speed[0, 0] == pytest.approx(22.26, abs=0.02)  # docs/morphing.md
 
 
 def test_fast_trim_and_stall_centres_change_nothing(ac):
@@ -137,19 +138,23 @@ def test_fast_trim_and_stall_centres_change_nothing(ac):
     exact route (trim_constant_thrust, blend centres solved for CLmax)."""
     from flightdyn.analysis.trim import trim_constant_thrust
     from flightdyn.morphing.aero import common_reference
+
     ref = common_reference()
     mu = (math.radians(10), math.radians(-20), math.radians(10), math.radians(-20))
     _, c1, t1, s1 = S.point(ac, ref, mu)
     _, c2, t2, s2 = S.point(ac, ref, mu, exact_centres=True)
     assert c1 == c2
     assert t1.speed == pytest.approx(t2.speed, rel=1e-5)
-    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(s1.A)), np.sort_complex(np.linalg.eigvals(s2.A)),
-                               rtol=1e-3, atol=1e-6)
+    np.testing.assert_allclose(
+        np.sort_complex(np.linalg.eigvals(s1.A)), np.sort_complex(np.linalg.eigvals(s2.A)), rtol=1e-3, atol=1e-6
+    )
     from dataclasses import replace
     from flightdyn.morphing.aero import configuration_model
+
     a = replace(ac, aero=configuration_model(mu, reference=ref))
-    ref_trim = trim_constant_thrust(a, 50.0, thrust=2.0, config=dict(zip(("mu1", "mu2", "mu3", "mu4"), mu)),
-                                    speed_range=(12.0, 40.0), n_grid=15).fast
+    ref_trim = trim_constant_thrust(
+        a, 50.0, thrust=2.0, config=dict(zip(("mu1", "mu2", "mu3", "mu4"), mu)), speed_range=(12.0, 40.0), n_grid=15
+    ).fast
     assert t1.speed == pytest.approx(ref_trim.speed, rel=1e-5)
 
 
@@ -164,6 +169,7 @@ def _row_major_reference(ac, mode, inboard, outboard):
     previous successful point of its row, the first of a row from the first of the row above
     (the serial algorithm the parallel one must reproduce)."""
     from flightdyn.morphing.aero import common_reference
+
     ref = common_reference()
     shape = (len(inboard), len(outboard))
     maps = {n: np.full(shape, np.nan) for n in S.MAPS}
@@ -198,14 +204,19 @@ def test_parallel_map_equals_the_serial_one_exactly(ac, mode):
         for n in S.MAPS:
             np.testing.assert_array_equal(m.maps[n], ref_maps[n], err_msg=f"{n}, {w} workers")
         np.testing.assert_array_equal(m.trim_speed, ref_speeds, err_msg=f"speed, {w} workers")
-        assert m.failed == [(float(a), float(b)) for i, a in enumerate(ib) for j, b in enumerate(ob)
-                            if not np.isfinite(ref_speeds[i, j])]
+        assert m.failed == [
+            (float(a), float(b))
+            for i, a in enumerate(ib)
+            for j, b in enumerate(ob)
+            if not np.isfinite(ref_speeds[i, j])
+        ]
     if mode == "symmetric":
         assert len(m.failed) >= 1
 
 
 def test_workers_option_checked(ac, monkeypatch):
     from flightdyn.errors import InputError
+
     with pytest.raises(InputError, match="workers"):
         S.sweep_map("symmetric", [0.0], [0.0], ac=ac, workers=0)
     assert S.default_workers(13, 169) >= 1 and S.default_workers(3, 9) == 1
@@ -217,8 +228,20 @@ def test_workers_option_checked(ac, monkeypatch):
 
 
 def test_cli_json_shapes_files_and_failed_points(tmp_path, capsys):
-    code = main(["sweep", "morphing-mav", "--asymmetric", "--inboard", "0:30:30", "--outboard", "-30:30:30",
-                 "--json", "--out", str(tmp_path)])
+    code = main(
+        [
+            "sweep",
+            "morphing-mav",
+            "--asymmetric",
+            "--inboard",
+            "0:30:30",
+            "--outboard",
+            "-30:30:30",
+            "--json",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     assert code == 0
     cap = capsys.readouterr()
     d = json.loads(cap.out)
@@ -230,6 +253,7 @@ def test_cli_json_shapes_files_and_failed_points(tmp_path, capsys):
     nulls = sum(x is None for r in d["maps"]["unstable_poles_coupled"] for x in r)
     assert f"{nulls} of 6 points failed to trim" in cap.err
     import xarray as xr
+
     ds = xr.open_dataset(tmp_path / "morphing_sweep_asymmetric.nc", engine="scipy")
     assert ds["CLa"].dims == ("inboard_deg", "outboard_deg") and ds["CLa"].shape == (2, 3)
     np.testing.assert_allclose(ds["CLa"].values, np.array(d["maps"]["CLa"], float))
@@ -238,17 +262,20 @@ def test_cli_json_shapes_files_and_failed_points(tmp_path, capsys):
     assert len(lines) == 1 + 6 and lines[0].startswith("inboard_deg,outboard_deg,CLa")
 
 
-@pytest.mark.parametrize("args, option", [
-    (["--symmetric", "--asymmetric"], "--symmetric/--asymmetric"),
-    ([], "--symmetric/--asymmetric"),
-    (["--symmetric", "--inboard", "-40:0:10"], "--inboard"),
-    (["--symmetric", "--outboard", "0:35:5"], "--outboard"),
-    (["--symmetric", "--inboard", "0:10:0"], "--inboard"),
-    (["--symmetric", "--outboard", "0:10:-5"], "--outboard"),
-    (["--symmetric", "--inboard", "10:0:5"], "--inboard"),
-    (["--symmetric", "--inboard", "a:b"], "--inboard"),
-    (["--symmetric", "--speed", "-3"], "--speed"),
-])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["--symmetric", "--asymmetric"], "--symmetric/--asymmetric"),
+        ([], "--symmetric/--asymmetric"),
+        (["--symmetric", "--inboard", "-40:0:10"], "--inboard"),
+        (["--symmetric", "--outboard", "0:35:5"], "--outboard"),
+        (["--symmetric", "--inboard", "0:10:0"], "--inboard"),
+        (["--symmetric", "--outboard", "0:10:-5"], "--outboard"),
+        (["--symmetric", "--inboard", "10:0:5"], "--inboard"),
+        (["--symmetric", "--inboard", "a:b"], "--inboard"),
+        (["--symmetric", "--speed", "-3"], "--speed"),
+    ],
+)
 def test_bad_input_exits_2_naming_the_option(args, option, capsys, tmp_path):
     assert main(["sweep", "morphing-mav", *args, "--out", str(tmp_path)]) == 2
     assert option in capsys.readouterr().err

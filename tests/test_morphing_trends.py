@@ -7,6 +7,7 @@ statements the maps show are asserted here; those they do not show are explained
 
 Coarse grids (15 deg: -30, -15, 0, 15, 30) keep the file fast; the 13 x 13 maps of the page
 give the same picture."""
+
 from __future__ import annotations
 
 import math
@@ -62,7 +63,7 @@ def test_S2_pitch_stiffness_turns_positive_swept_forward(sym):
     m = sym.maps["Cma"]
     assert m[FWD, FWD] > m[F15, F15] > 0 > m[ZERO, ZERO] > m[B15, B15]
     assert m[BACK, BACK] < 0
-    assert np.all(np.diff(m[FWD]) < 0)          # sweeping the outboard back stabilises
+    assert np.all(np.diff(m[FWD]) < 0)  # sweeping the outboard back stabilises
 
 
 def test_S3_roll_damping_negative_largest_on_the_ridge(sym):
@@ -95,7 +96,7 @@ def test_S5_longitudinal_stability_needs_back_outboard_for_forward_inboard(sym):
     for i in range(G.size):
         js = np.flatnonzero(stable[i])
         if js.size:
-            assert np.all(stable[i, js[0]:] | ~ok[i, js[0]:])     # an upper interval of outboard
+            assert np.all(stable[i, js[0] :] | ~ok[i, js[0] :])  # an upper interval of outboard
             first.append(js[0])
         else:
             first.append(G.size)
@@ -145,7 +146,7 @@ def test_A5_coupling_derivatives_measure_the_asymmetry(sym, asym):
     the left wing is swept (magnitudes of order 0.1 to 0.8 in the thesis)."""
     for name in ("Cmp", "Clq", "Cnq"):
         assert np.max(np.abs(sym.maps[name])) < 1e-10
-        col = np.abs(asym.maps[name][:, ZERO])            # the left inboard swept, outboard neutral
+        col = np.abs(asym.maps[name][:, ZERO])  # the left inboard swept, outboard neutral
         assert col[ZERO] < 1e-10
         assert col[F15] < col[FWD] and col[B15] < col[BACK] and min(col[F15], col[B15]) > 1e-3
     for name in ("Cmp", "Clq"):
@@ -207,14 +208,21 @@ def test_symmetric_morphing_keeps_the_lateral_inertia_terms_zero():
     rates are present (p. 83).  Ixy = Iyz = 0 and their rates vanish along the
     dive family at any morphing rate; along the turn family all three products and rates do not."""
     from flightdyn.morphing import mass_model
+
     m = mass_model()
     for d in (0.1, 0.3, 0.5):
-        dive = m.state(0.0, dict(zip(("mu1", "mu2", "mu3", "mu4"), (d / 2, d, d / 2, d))),
-                       dict(zip(("mu1", "mu2", "mu3", "mu4"), (0.25, 0.5, 0.25, 0.5))))
+        dive = m.state(
+            0.0,
+            dict(zip(("mu1", "mu2", "mu3", "mu4"), (d / 2, d, d / 2, d))),
+            dict(zip(("mu1", "mu2", "mu3", "mu4"), (0.25, 0.5, 0.25, 0.5))),
+        )
         for M in (dive.inertia, dive.inertia_rate):
             assert abs(M[0, 1]) < 1e-15 and abs(M[1, 2]) < 1e-15
         assert abs(dive.inertia[0, 2]) > 1e-5 and abs(dive.inertia_rate[0, 2]) > 1e-7
-        turn = m.state(0.0, dict(zip(("mu1", "mu2", "mu3", "mu4"), (d, d, -d, -d))),
-                       dict(zip(("mu1", "mu2", "mu3", "mu4"), (0.5, 0.5, -0.5, -0.5))))
+        turn = m.state(
+            0.0,
+            dict(zip(("mu1", "mu2", "mu3", "mu4"), (d, d, -d, -d))),
+            dict(zip(("mu1", "mu2", "mu3", "mu4"), (0.5, 0.5, -0.5, -0.5))),
+        )
         for M in (turn.inertia, turn.inertia_rate):
             assert min(abs(M[0, 1]), abs(M[0, 2]), abs(M[1, 2])) > 1e-8

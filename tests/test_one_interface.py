@@ -12,6 +12,7 @@ output folder the same way, and draws plots where no line hides another.
 9. plots: throttle on its own panel, control lines in distinct styles, the pole plot's inset
    on the slow modes, the ground track.
 """
+
 from __future__ import annotations
 
 import json
@@ -37,6 +38,7 @@ def _run(args: list[str]) -> tuple[int, str, str]:
     """The CLI in this process, for module fixtures (capsys is per test): code, stdout, stderr."""
     import contextlib
     import io
+
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = main(args)
@@ -44,11 +46,21 @@ def _run(args: list[str]) -> tuple[int, str, str]:
 
 
 # ------------------------------------------------------------ 1. scenario control names
-@pytest.mark.parametrize("section, typo, meant", [
-    ("inputs:\n  elevatr: {type: doublet, start: 1 s, duration: 1 s, amplitude: 2 deg}\n", "inputs.elevatr", "elevator"),
-    ("initial:\n  state: {altitude: 500 m, u: 50 m/s, controls: {throtle: 0.6}}\n",
-     "initial.state.controls.throtle", "throttle"),
-])
+@pytest.mark.parametrize(
+    "section, typo, meant",
+    [
+        (
+            "inputs:\n  elevatr: {type: doublet, start: 1 s, duration: 1 s, amplitude: 2 deg}\n",
+            "inputs.elevatr",
+            "elevator",
+        ),
+        (
+            "initial:\n  state: {altitude: 500 m, u: 50 m/s, controls: {throtle: 0.6}}\n",
+            "initial.state.controls.throtle",
+            "throttle",
+        ),
+    ],
+)
 def test_a_scenario_control_typo_gets_did_you_mean(section, typo, meant, tmp_path, capsys):
     sc = tmp_path / "typo.yaml"
     sc.write_text(section + "duration: 1 s\n")
@@ -68,14 +80,20 @@ def test_an_unknown_control_far_from_any_lists_them_without_a_guess(tmp_path, ca
 # ------------------------------------------------------------ 2. sweeps
 def test_value_lists_and_ranges_with_units():
     from flightdyn.cli._common import quantity_list as ql
+
     deg = lambda text: [round(v / DEG, 9) for v in ql(text, "angle", "--alpha", "deg")]  # noqa: E731
     assert deg("0,2,4") == deg("0,2,4deg") == deg("0:4:2") == deg("0:4:2 deg") == [0.0, 2.0, 4.0]
     assert deg("10:0:-5") == [10.0, 5.0, 0.0] and deg("-4:4:4,8") == [-4.0, 0.0, 4.0, 8.0]
-    assert deg("0:1:0.1")[-1] == 1.0 and len(deg("0:1:0.1")) == 11       # B included despite round-off
-    assert deg("0, 0.1 rad") == [0.0, round(0.1 / DEG, 9)]                # the last item's unit for all
+    assert deg("0:1:0.1")[-1] == 1.0 and len(deg("0:1:0.1")) == 11  # B included despite round-off
+    assert deg("0, 0.1 rad") == [0.0, round(0.1 / DEG, 9)]  # the last item's unit for all
     assert ql("100,120 kt", "speed", "--speed") == pytest.approx([100 * 0.514444, 120 * 0.514444], rel=1e-5)
-    for bad, words in (("0:10:0", "STEP is non-zero"), ("0:10:-1", "towards B"), ("0:1e6:1", "at most 1000"),
-                       ("0,2,4 m", "wrong dimension"), ("", "at least one value")):
+    for bad, words in (
+        ("0:10:0", "STEP is non-zero"),
+        ("0:10:-1", "towards B"),
+        ("0:1e6:1", "at most 1000"),
+        ("0,2,4 m", "wrong dimension"),
+        ("", "at least one value"),
+    ):
         with pytest.raises(InputError, match=re.escape(words)):
             ql(bad, "angle", "--alpha", "deg")
 
@@ -114,8 +132,8 @@ def test_vlm_sweep_table_plot_and_errors(tmp_path, capsys, monkeypatch):
     assert main(["vlm", "vlm-uav.avl", "--alpha", "0,2,4deg", "--plot", str(png)]) == 0
     out = capsys.readouterr().out
     rows = [r for r in out.splitlines() if r.startswith("│")]
-    assert [float(r.split("│")[1]) for r in rows] == [0.0, 2.0, 4.0]      # one row per alpha
-    assert png.stat().st_size > 10_000                                      # the folder was made
+    assert [float(r.split("│")[1]) for r in rows] == [0.0, 2.0, 4.0]  # one row per alpha
+    assert png.stat().st_size > 10_000  # the folder was made
     assert main(["vlm", "vlm-uav.avl", "--beta", "0,2"]) == 2
     assert "sweeps run over --alpha" in _err(capsys)
     assert main(["vlm", "vlm-uav.avl", "--alpha", "0:10:0"]) == 2
@@ -124,6 +142,7 @@ def test_vlm_sweep_table_plot_and_errors(tmp_path, capsys, monkeypatch):
 
 def test_vlm_sweep_figure_draws_the_coefficients():
     from flightdyn.plots import vlm_sweep_figure
+
     fig = vlm_sweep_figure([0, 2, 4], {"CL": [0.1, 0.3, 0.5], "CD": [0.01, 0.02, 0.04], "Cm": [0.05, 0.0, -0.05]})
     got = {ax.get_ylabel(): list(ax.lines[0].get_ydata()) for ax in fig.axes}
     assert got == {"CL": [0.1, 0.3, 0.5], "CD": [0.01, 0.02, 0.04], "Cm": [0.05, 0.0, -0.05]}
@@ -140,7 +159,7 @@ def speed_sweep():
 def test_modes_speed_sweep_lists_each_speed_and_the_untrimmable_ones(speed_sweep, capsys):
     sweep, err = speed_sweep
     assert [p["speed"] for p in sweep] == pytest.approx([20, 40, 50, 60])
-    assert "stall" in sweep[0]["error"] and "no trim at 20 m/s" in err        # said, not dropped
+    assert "stall" in sweep[0]["error"] and "no trim at 20 m/s" in err  # said, not dropped
     # each element is what that one speed prints
     assert main(["modes", "navion", "--speed", "50", "--altitude", "1000", "--json"]) == 0
     one = json.loads(capsys.readouterr().out)
@@ -178,6 +197,7 @@ def test_root_locus_figure_has_a_track_per_mode_and_the_speed_scale():
     from flightdyn.analysis.modes import analyze
     from flightdyn.io.files import load_aircraft
     from flightdyn.plots import root_locus_figure
+
     ac = load_aircraft("navion")
     speeds = [40.0, 50.0, 60.0]
     analyses = [analyze(ac, v, 1000.0)[2] for v in speeds]
@@ -192,11 +212,14 @@ def test_root_locus_figure_has_a_track_per_mode_and_the_speed_scale():
 
 
 # ------------------------------------------------------------ 3. no lattice, no spin geometry
-@pytest.mark.parametrize("args, words", [
-    (["vlm", "navion"], ["Ryan Navion", "has no vortex-lattice geometry", "model: derivatives", "vlm-uav.avl"]),
-    (["spin", "navion"], ["navion.yaml", "aerodynamics.spin_geometry", "has no spin geometry", "model-a"]),
-    (["spin-modes", "navion-textbook"], ["has no spin geometry", "model-a"]),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["vlm", "navion"], ["Ryan Navion", "has no vortex-lattice geometry", "model: derivatives", "vlm-uav.avl"]),
+        (["spin", "navion"], ["navion.yaml", "aerodynamics.spin_geometry", "has no spin geometry", "model-a"]),
+        (["spin-modes", "navion-textbook"], ["has no spin geometry", "model-a"]),
+    ],
+)
 def test_a_missing_geometry_is_named_with_the_files_that_have_one(args, words, capsys):
     assert main(args) == 2
     err = _err(capsys)
@@ -208,6 +231,7 @@ def test_a_missing_geometry_is_named_with_the_files_that_have_one(args, words, c
 # ------------------------------------------------------------ 4. flaps
 def test_a_flap_derivative_without_flaps_says_so(tmp_path):
     from flightdyn.io.files import load_aircraft
+
     for name in ("CLdf", "Cm_delta_f"):
         p = tmp_path / f"{name}.yaml"
         p.write_text(TEXTBOOK.replace("  CLde:", f"  {name}: 0.5\n  CLde:", 1))
@@ -223,6 +247,7 @@ def test_a_flap_derivative_of_a_model_with_flaps_but_no_flap_control_says_so():
     from flightdyn.aero.base import Reference
     from flightdyn.aero.checks import check_control_derivatives
     from flightdyn.aero.derivatives import DerivativeModel, StabilityDerivatives
+
     model = DerivativeModel(StabilityDerivatives(CLa=4.4, controls={"flap": {"CL": 0.5}}), Reference(1, 1, 1))
     with pytest.raises(InputError, match=re.escape("this aircraft has no flaps (no 'flap' control under controls:)")):
         check_control_derivatives(model, {"CLdf": 0.5}, {"elevator": None}, "plane.yaml")
@@ -231,6 +256,7 @@ def test_a_flap_derivative_of_a_model_with_flaps_but_no_flap_control_says_so():
 # ------------------------------------------------------------ 5. output folders
 def test_output_folder_is_created_or_refused_clearly(tmp_path, monkeypatch):
     from flightdyn.cli._common import output_file, output_folder
+
     deep = tmp_path / "a" / "b" / "c"
     assert output_folder(deep) == deep and deep.is_dir()
     afile = tmp_path / "afile"
@@ -242,18 +268,22 @@ def test_output_folder_is_created_or_refused_clearly(tmp_path, monkeypatch):
     with pytest.raises(InputError, match=r"--plot.*a file name \(this is a folder\)"):
         output_file(tmp_path, "--plot")
     import os
+
     monkeypatch.setattr(os, "access", lambda *a, **k: False)
     with pytest.raises(InputError, match="no write permission"):
         output_folder(tmp_path / "a")
 
 
-@pytest.mark.parametrize("args", [
-    ["simulate", "navion", "--duration", "1", "--out", "{file}"],
-    ["spin", "model-a", "--out", "{file}"],
-    ["spin-modes", "model-a", "--fly", "--plot", "--out", "{file}/sub"],
-    ["vlm", "vlm-uav.avl", "--plot", "{file}/x.png"],
-    ["modes", "navion", "--speed", "50", "--plot-file", "{file}/x.png"],
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "navion", "--duration", "1", "--out", "{file}"],
+        ["spin", "model-a", "--out", "{file}"],
+        ["spin-modes", "model-a", "--fly", "--plot", "--out", "{file}/sub"],
+        ["vlm", "vlm-uav.avl", "--plot", "{file}/x.png"],
+        ["modes", "navion", "--speed", "50", "--plot-file", "{file}/x.png"],
+    ],
+)
 def test_every_command_refuses_an_output_path_under_a_file(args, tmp_path, capsys):
     afile = tmp_path / "afile"
     afile.write_text("x")
@@ -268,6 +298,7 @@ def test_help_shows_flags_without_a_type(name):
     from typer.testing import CliRunner
 
     from flightdyn.cli import app
+
     res = CliRunner().invoke(app, [name, "--help"] if name else ["--help"], env={"COLUMNS": "200"})
     assert res.exit_code == 0
     assert "<bool>" not in res.output and "BOOLEAN" not in res.output
@@ -293,8 +324,10 @@ def test_spin_modes_pro_spin_controls_are_the_free_spin_test_setting(pro_spin_ta
     assert d["controls"] == "pro-spin"
     assert d["controls_deg"] == pytest.approx({"elevator": -25.0, "rudder": -25.0, "aileron": 0.0})
     steep = next(o for o in d["observed"] if o["mode"] == "moderately steep")
-    assert any(e["stable"] and abs(e["alpha_deg"] - steep["alpha_deg"]) <= 10
-               and abs(e["omega"] - steep["omega"]) <= 0.15 for e in d["equilibria"])
+    assert any(
+        e["stable"] and abs(e["alpha_deg"] - steep["alpha_deg"]) <= 10 and abs(e["omega"] - steep["omega"]) <= 0.15
+        for e in d["equilibria"]
+    )
 
 
 def test_spin_modes_equilibria_balance_the_rotary_model_with_those_controls(pro_spin_tail4):
@@ -303,6 +336,7 @@ def test_spin_modes_equilibria_balance_the_rotary_model_with_those_controls(pro_
     from flightdyn.analysis.spin.equilibrium import model_residuals
     from flightdyn.analysis.spin.mass import mass_data
     from flightdyn.io.files import load_aircraft
+
     ac = load_aircraft("model-a", tail=4)
     ctl = {k: v * DEG for k, v in pro_spin_tail4["controls_deg"].items()}
     assert pro_spin_tail4["equilibria"]
@@ -318,14 +352,31 @@ def test_spin_modes_anti_spin_controls_leave_no_spin_and_limits_are_enforced(pro
     assert d["controls_deg"] == pytest.approx({"elevator": 5.0, "rudder": 25.0, "aileron": 0.0})
     assert d["equilibria"] == []
     # the surfaces one by one are the same setting as the named one
-    assert main(["spin-modes", "model-a", "--tail", "4", "--elevator", "-25", "--rudder", "-25 deg", "--no-linear",
-                 "--json"]) == 0
+    assert (
+        main(
+            [
+                "spin-modes",
+                "model-a",
+                "--tail",
+                "4",
+                "--elevator",
+                "-25",
+                "--rudder",
+                "-25 deg",
+                "--no-linear",
+                "--json",
+            ]
+        )
+        == 0
+    )
     same = json.loads(capsys.readouterr().out)
     pairs = lambda d: [x for e in d["equilibria"] for x in (e["alpha_deg"], e["omega"])]  # noqa: E731
     assert pairs(same) == pytest.approx(pairs(pro_spin_tail4))
-    for args, words in ((["--rudder", "40"], ["--rudder", "40 deg", "-25.0 to +25.0 deg"]),
-                        (["--controls", "sideways"], ["--controls", "neutral, pro-spin, anti-spin"]),
-                        (["--controls", "pro-spin", "--config", "BW"], ["--config", "BWHV", "no control surfaces"])):
+    for args, words in (
+        (["--rudder", "40"], ["--rudder", "40 deg", "-25.0 to +25.0 deg"]),
+        (["--controls", "sideways"], ["--controls", "neutral, pro-spin, anti-spin"]),
+        (["--controls", "pro-spin", "--config", "BW"], ["--config", "BWHV", "no control surfaces"]),
+    ):
         assert main(["spin-modes", "model-a", "--no-linear", *args]) == 2
         err = _err(capsys)
         for w in words:
@@ -335,6 +386,7 @@ def test_spin_modes_anti_spin_controls_leave_no_spin_and_limits_are_enforced(pro
 def test_spin_controls_follow_the_aircraft_limits():
     from flightdyn.analysis.spin.controls import spin_controls
     from flightdyn.io.files import load_aircraft
+
     navion = load_aircraft("navion")
     pro = spin_controls("pro-spin", navion)
     assert pro["elevator"] == navion.controls["elevator"].min and pro["rudder"] == navion.controls["rudder"].min
@@ -348,11 +400,19 @@ def test_spin_controls_follow_the_aircraft_limits():
 def flight():
     import flightdyn as fd
     from flightdyn.inputs import Doublet, Pulse, Step
+
     ac = fd.load_aircraft("navion")
-    return fd.simulate(ac, duration=12.0, trim={"speed": 55.0, "altitude": 1000.0}, output_rate=20.0,
-                       inputs={"elevator": Doublet(start=1.0, duration=1.0, amplitude=2 * DEG),
-                               "aileron": Pulse(start=4.0, duration=1.0, amplitude=3 * DEG),
-                               "throttle": Step(start=6.0, amplitude=0.2)}).history
+    return fd.simulate(
+        ac,
+        duration=12.0,
+        trim={"speed": 55.0, "altitude": 1000.0},
+        output_rate=20.0,
+        inputs={
+            "elevator": Doublet(start=1.0, duration=1.0, amplitude=2 * DEG),
+            "aileron": Pulse(start=4.0, duration=1.0, amplitude=3 * DEG),
+            "throttle": Step(start=6.0, amplitude=0.2),
+        },
+    ).history
 
 
 def _boxes_overlap(a, b, tol=1.0) -> bool:
@@ -361,23 +421,25 @@ def _boxes_overlap(a, b, tol=1.0) -> bool:
 
 def test_history_plot_gives_throttle_its_own_panel_and_no_label_collides(flight):
     from flightdyn.plots import history_figure
+
     fig = history_figure(flight, "test")
     axes = fig._flightdyn_axes
     thr, ctl = axes["throttle [%]"], axes["control surfaces [deg]"]
-    assert thr is not ctl and len(fig.axes) == 10                      # ten panels, no twin axes
+    assert thr is not ctl and len(fig.axes) == 10  # ten panels, no twin axes
     assert [ln.get_label() for ln in thr.lines] == ["throttle"]
     assert "throttle" not in [ln.get_label() for ln in ctl.lines]
     assert thr.lines[0].get_ydata() == pytest.approx(100 * np.asarray(flight["throttle"]))
     renderer = fig.canvas.get_renderer()
-    boxes = {k: ax.get_tightbbox(renderer) for k, ax in axes.items()}   # with tick and axis labels
+    boxes = {k: ax.get_tightbbox(renderer) for k, ax in axes.items()}  # with tick and axis labels
     names = list(boxes)
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             assert not _boxes_overlap(boxes[a], boxes[b]), (a, b)
 
 
 def test_history_plot_control_lines_differ_in_style(flight):
     from flightdyn.plots import history_figure
+
     ctl = history_figure(flight)._flightdyn_axes["control surfaces [deg]"]
     lines = {ln.get_label(): ln for ln in ctl.lines}
     assert {"elevator", "aileron", "rudder"} <= set(lines)
@@ -391,6 +453,7 @@ def test_history_plot_control_lines_differ_in_style(flight):
 
 def test_history_plot_ground_track_is_north_against_east(flight):
     from flightdyn.plots import history_figure
+
     ax = history_figure(flight)._flightdyn_axes["ground track"]
     track = next(ln for ln in ax.lines if ln.get_label() == "track")
     assert track.get_xdata() == pytest.approx(np.asarray(flight["east"]))
@@ -405,13 +468,31 @@ def test_spin_entry_plot_keeps_the_elevator_visible_under_the_rudder(monkeypatch
 
     from flightdyn.aero.spin.plots import plot_spin_entry
     from flightdyn.results import TimeHistory
+
     t = np.linspace(0.0, 10.0, 101)
     same = np.where(t > 2.0, -25 * DEG, 0.0)
     zero = np.zeros_like(t)
-    h = TimeHistory(t=t, channels={"alpha": zero, "beta": zero, "V": zero + 30, "altitude": zero + 1000,
-                                   "elevator": same, "rudder": same, "aileron": zero},
-                    units={"alpha": "rad", "beta": "rad", "V": "m/s", "altitude": "m", "elevator": "rad",
-                           "rudder": "rad", "aileron": "rad"})
+    h = TimeHistory(
+        t=t,
+        channels={
+            "alpha": zero,
+            "beta": zero,
+            "V": zero + 30,
+            "altitude": zero + 1000,
+            "elevator": same,
+            "rudder": same,
+            "aileron": zero,
+        },
+        units={
+            "alpha": "rad",
+            "beta": "rad",
+            "V": "m/s",
+            "altitude": "m",
+            "elevator": "rad",
+            "rudder": "rad",
+            "aileron": "rad",
+        },
+    )
     res = SimpleNamespace(histories={"run": SimpleNamespace(history=h), "omega": zero}, predicted=[], tail=4)
     kept = []
     monkeypatch.setattr(plt, "close", lambda fig=None: kept.append(fig))
@@ -419,7 +500,7 @@ def test_spin_entry_plot_keeps_the_elevator_visible_under_the_rudder(monkeypatch
     ax = next(a for a in kept[0].axes if a.get_ylabel() == "controls [deg]")
     lines = {ln.get_label(): ln for ln in ax.lines}
     el, ru = lines["elevator"], lines["rudder"]
-    assert el.get_ydata() == pytest.approx(ru.get_ydata())            # the same values ...
+    assert el.get_ydata() == pytest.approx(ru.get_ydata())  # the same values ...
     assert el.get_linestyle() != ru.get_linestyle() and el.get_linewidth() > ru.get_linewidth()  # ... both seen
     assert el.get_ydata().min() == pytest.approx(-25.0)
 
@@ -428,6 +509,7 @@ def test_pole_plot_zooms_on_the_slow_modes(flight):
     from flightdyn.analysis.modes import analyze
     from flightdyn.io.files import load_aircraft
     from flightdyn.plots import poles_figure
+
     _, _, ma = analyze(load_aircraft("navion"), 55.0, 1000.0)
     fig = poles_figure(ma)
     ins = fig._flightdyn_inset
@@ -441,7 +523,8 @@ def test_pole_plot_zooms_on_the_slow_modes(flight):
     sp = by_name["short period"]
     assert not (x0 < sp.real < x1 and y0 < sp.imag < y1)
     mx = main_ax.get_xlim()
-    assert (x1 - x0) < 0.2 * (mx[1] - mx[0])                            # a zoom, not a copy
+    assert (x1 - x0) < 0.2 * (mx[1] - mx[0])  # a zoom, not a copy
     # the inset's poles are the same points as the main axes' (it redraws, it does not move them)
-    assert sorted(round(float(x), 9) for ln in ins.lines for x in ln.get_xdata() if ln.get_marker() == "x") == \
-        sorted(round(float(x), 9) for ln in main_ax.lines for x in ln.get_xdata() if ln.get_marker() == "x")
+    assert sorted(round(float(x), 9) for ln in ins.lines for x in ln.get_xdata() if ln.get_marker() == "x") == sorted(
+        round(float(x), 9) for ln in main_ax.lines for x in ln.get_xdata() if ln.get_marker() == "x"
+    )

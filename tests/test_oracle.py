@@ -9,6 +9,7 @@ to the documented Beard & McLain form) and the lift the polar squares (the docum
 was corrected: the static lift, which keeps the model affine in alpha-dot).  The parity
 tests run the oracle with its documented readings.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -23,8 +24,12 @@ import strategies as fst
 from flightdyn.dynamics import Environment, evaluate
 
 RTOL = 1e-9
-PARITY = settings(max_examples=200, deadline=None, derandomize=True,
-                  suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+PARITY = settings(
+    max_examples=200,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
 FEW = settings(PARITY, max_examples=40)
 
 
@@ -51,11 +56,11 @@ def compare(oa: oracle.OracleAircraft, ac, x, controls, wind, t=0.0) -> list[str
     qS = out["qbar"] * oa.S
     F_scale = qS * (1.0 + _norm(out["coefficients"][:3])) + out["thrust"] + _norm(out["force"])
     arms = [_norm(np.subtract(oa.ref_point, oa.cg))] + [_norm(np.subtract(e.position, oa.cg)) for e in oa.engines]
-    M_scale = (qS * (oa.b + oa.c) * (1.0 + _norm(out["coefficients"][3:])) + max(arms) * F_scale
-               + _norm(out["moment"]))
+    M_scale = qS * (oa.b + oa.c) * (1.0 + _norm(out["coefficients"][3:])) + max(arms) * F_scale + _norm(out["moment"])
     acc_scale = F_scale / oa.m + oracle.G0 + _norm(omega) * _norm(v_b)
     rate_scale = np.linalg.norm(np.linalg.inv(I), 2) * (
-        M_scale + np.linalg.norm(oa.inertia_rate, 2) * _norm(omega) + _norm(omega) ** 2 * np.linalg.norm(I, 2))
+        M_scale + np.linalg.norm(oa.inertia_rate, 2) * _norm(omega) + _norm(omega) ** 2 * np.linalg.norm(I, 2)
+    )
     V = out["V"]
     f: list[str] = []
     _close("xdot[pos]", xd[0:3], ev.xdot[0:3], _norm(v_b), f)
@@ -77,8 +82,13 @@ def compare(oa: oracle.OracleAircraft, ac, x, controls, wind, t=0.0) -> list[str
     _close("aero_force", out["aero_force"], ev.aero_force, F_scale, f)
     _close("moment", out["moment"], ev.moment, M_scale, f)
     _close("aero_moment", out["aero_moment"], ev.aero_moment, M_scale, f)
-    _close("coefficients", out["coefficients"], ev.coefficients,
-           _norm(out["coefficients"]) + 1.0 + abs(out["alpha_dot"]) * oa.c / V * 10.0, f)
+    _close(
+        "coefficients",
+        out["coefficients"],
+        ev.coefficients,
+        _norm(out["coefficients"]) + 1.0 + abs(out["alpha_dot"]) * oa.c / V * 10.0,
+        f,
+    )
     return f
 
 
@@ -144,12 +154,15 @@ def _hand_built(stall=True, CLq=0.0, k=0.0, sharpness=30.0):
     from flightdyn.aero.derivatives import DerivativeModel, StabilityDerivatives
     from flightdyn.aircraft import Aircraft
     from flightdyn.mass import ConstantMass, inertia_tensor
+
     ref = Reference(0.5, 2.0, 0.25)
     opts = dict(CLmax=1.0, stall_sharpness=sharpness) if stall else {}
-    d = StabilityDerivatives(CL0=0.0, CLa=6.5, CLq=CLq, CD0=0.03, k=k, Cma=-0.5, Cmq=-10.0, CYb=-0.3,
-                             Clp=-0.5, Cnb=0.05, **opts)
-    return Aircraft("hand-built", ref, ConstantMass(5.0, (0, 0, 0), inertia_tensor(0.5, 0.6, 1.0)),
-                    DerivativeModel(d, ref))
+    d = StabilityDerivatives(
+        CL0=0.0, CLa=6.5, CLq=CLq, CD0=0.03, k=k, Cma=-0.5, Cmq=-10.0, CYb=-0.3, Clp=-0.5, Cnb=0.05, **opts
+    )
+    return Aircraft(
+        "hand-built", ref, ConstantMass(5.0, (0, 0, 0), inertia_tensor(0.5, 0.6, 1.0)), DerivativeModel(d, ref)
+    )
 
 
 def _level_state(V, alpha, q=0.0):
@@ -234,7 +247,7 @@ def test_oracle_static_thrust_closed_form():
     e = oracle.OracleEngine("momentum", diameter=1.8, rated_power=150e3, efficiency=0.8)
     T_atm, p, rho, a = oracle.isa(1000.0)
     T = oracle.engine_thrust(e, np.zeros(3), rho, 0.7)
-    A = np.pi * 1.8 ** 2 / 4
+    A = np.pi * 1.8**2 / 4
     P = 0.8 * 150e3 * 0.7 * rho / oracle.RHO_SL
     assert abs(T - (2 * rho * A) ** (1 / 3) * P ** (2 / 3)) <= 1e-12 * T
 
@@ -269,31 +282,36 @@ def test_blended_lift_peaks_at_CLmax(ac):
     round-off, because the package maximises on a 2.5e-4 rad grid (measured overshoot up to
     2e-5 at stall_sharpness 100: curvature ~ M^2/4 times (half the grid step)^2 / 2)."""
     from scipy.optimize import minimize_scalar
+
     oa = oracle.OracleAircraft.from_flightdyn(ac)
     oa = dataclasses.replace(oa, derivatives={**oa.derivatives, "CLq": 0.0, "CLad": 0.0})
     lift = lambda a: oracle.aero_coefficients(oa, 10.0, a, 0.0, 0.0, 0.0, 0.0, 0.0, {})["CL"]
     for sign, centre in ((1, oa.alpha_stall_pos), (-1, oa.alpha_stall_neg)):
         bounds = (centre - 0.2, centre + 0.1) if sign > 0 else (centre - 0.1, centre + 0.2)
-        res = minimize_scalar(lambda a: -sign * lift(a), bounds=bounds, method="bounded",
-                              options={"xatol": 1e-12})
+        res = minimize_scalar(lambda a: -sign * lift(a), bounds=bounds, method="bounded", options={"xatol": 1e-12})
         assert abs(-res.fun - oa.CLmax) <= 5e-5, (sign, -res.fun, oa.CLmax)
 
 
 @settings(FEW)
-@given(st.lists(st.tuples(st.floats(0.1, 10.0), st.floats(-3, 3), st.floats(-3, 3), st.floats(-3, 3)),
-                min_size=3, max_size=8))
+@given(
+    st.lists(
+        st.tuples(st.floats(0.1, 10.0), st.floats(-3, 3), st.floats(-3, 3), st.floats(-3, 3)), min_size=3, max_size=8
+    )
+)
 def test_inertia_tensor_convention(points):
     """mass.py / Etkin & Reid eq. 4.5,6: for point masses I = sum m (|r|^2 1 - r r^T), i.e.
     Ixx = sum m (y^2 + z^2) and the product Ixy = sum m x y enters with a minus sign; the
     oracle takes the tensor as numbers, so the convention is checked here on its own."""
     from flightdyn.mass import inertia_tensor
+
     m = np.array([p[0] for p in points])
     r = np.array([p[1:] for p in points])
     I_ref = sum(mi * (ri @ ri * np.eye(3) - np.outer(ri, ri)) for mi, ri in zip(m, r))
     Ixx, Iyy, Izz = (np.sum(m * (r[:, (i + 1) % 3] ** 2 + r[:, (i + 2) % 3] ** 2)) for i in range(3))
     Ixy, Ixz, Iyz = (np.sum(m * r[:, i] * r[:, j]) for i, j in ((0, 1), (0, 2), (1, 2)))
-    np.testing.assert_allclose(inertia_tensor(Ixx, Iyy, Izz, Ixy, Ixz, Iyz), I_ref, rtol=1e-12,
-                               atol=1e-12 * np.abs(I_ref).max())
+    np.testing.assert_allclose(
+        inertia_tensor(Ixx, Iyy, Izz, Ixy, Ixz, Iyz), I_ref, rtol=1e-12, atol=1e-12 * np.abs(I_ref).max()
+    )
 
 
 @settings(FEW)

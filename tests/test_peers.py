@@ -1,4 +1,5 @@
 """The peers' environment: optvl's fixed library link repaired (flightdyn.peers)."""
+
 import os
 
 import pytest
@@ -11,6 +12,7 @@ def test_a_dangling_optvl_link_is_pointed_at_this_environment(tmp_path, monkeypa
     """A link left by a deleted environment (it dangles) is replaced by one into this
     environment's optvl libraries; a right link is left alone."""
     import importlib.util
+
     spec = importlib.util.find_spec("optvl")
     if spec is None:
         pytest.skip("optvl (AVL) is not installed: the link is not needed")

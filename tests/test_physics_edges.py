@@ -1,4 +1,5 @@
 """Edge cases of the equations: each asserts the physically right behaviour."""
+
 import numpy as np
 import pytest
 
@@ -22,6 +23,7 @@ def test_alpha_dot_term_stays_bounded_in_a_flat_sideslip(navion_textbook):
 
 def test_theta_from_gamma_satisfies_the_flight_path_relation_everywhere():
     from flightdyn.analysis.trim import theta_from_gamma
+
     rng = np.random.default_rng(3)
     a, b = rng.uniform(-0.5, 1.4, 4000), rng.uniform(-0.5, 0.5, 4000)
     ph, g = rng.uniform(-1.2, 1.2, 4000), rng.uniform(-1.5, 1.5, 4000)
@@ -40,6 +42,7 @@ def test_adaptive_integrator_honours_a_one_sided_load_factor_limit(navion_textbo
     from dataclasses import replace
     from flightdyn.aircraft import Limits
     from flightdyn.inputs import Step
+
     ac = replace(navion_textbook, limits=Limits(nz_max=2.0))
     kw = dict(duration=10.0, trim={"speed": 53.64, "altitude": 1000.0}, inputs={"elevator": Step(0.5, -0.2)})
     a = simulate(ac, integrator="adaptive", **kw)
@@ -55,16 +58,24 @@ def test_alpha_dot_in_a_gust_is_the_rate_of_the_air_relative_alpha(navion_textbo
     t, alpha = res.history.t, res.history["alpha"]
     beta = res.history["beta"]
     numeric = np.gradient(alpha, t) * np.cos(beta) ** 2
-    model = np.array([float(evaluate(ti, xi, {k: res.history[k][i] for k in navion_textbook.controls},
-                                     navion_textbook, env).alpha_dot)
-                      for i, (ti, xi) in enumerate(zip(t, _states(res)))])
+    model = np.array(
+        [
+            float(
+                evaluate(
+                    ti, xi, {k: res.history[k][i] for k in navion_textbook.controls}, navion_textbook, env
+                ).alpha_dot
+            )
+            for i, (ti, xi) in enumerate(zip(t, _states(res)))
+        ]
+    )
     inside = (t > 1.1) & (t < 1.9)
     np.testing.assert_allclose(model[inside], numeric[inside], atol=2e-3 * np.max(np.abs(numeric[inside])) + 1e-4)
-    assert np.max(np.abs(numeric[inside])) > 0.1     # the gust really changes alpha quickly
+    assert np.max(np.abs(numeric[inside])) > 0.1  # the gust really changes alpha quickly
 
 
 def _states(res):
     from flightdyn.frames import euler_to_quat
+
     h = res.history
     q = euler_to_quat(h["phi"], h["theta"], h["psi"])
     return np.column_stack([h["north"], h["east"], -h["altitude"], h["u"], h["v"], h["w"], h["p"], h["q"], h["r"], q])
@@ -87,8 +98,14 @@ def test_drag_never_negative(navion_textbook):
 
 def test_fast_path_names_the_stop_reason_in_wind(navion):
     env = Environment(wind_ned=(-20.0, 0.0, 0.0))
-    res = simulate(navion, duration=5.0, dt=0.01, env=env, trim={"speed": 60.0, "altitude": 800.0},
-                   stop=StopCriteria(speed_max=59.0))
+    res = simulate(
+        navion,
+        duration=5.0,
+        dt=0.01,
+        env=env,
+        trim={"speed": 60.0, "altitude": 800.0},
+        stop=StopCriteria(speed_max=59.0),
+    )
     assert res.stop_reason == "diverged" and "airspeed" in res.message
 
 
@@ -104,6 +121,7 @@ def test_clmax_the_lift_curve_cannot_peak_at_is_a_clear_error():
     from flightdyn.aero.base import Reference
     from flightdyn.aero.derivatives import DerivativeModel, StabilityDerivatives
     from flightdyn.errors import InputError
+
     for clmax in (0.5, 0.12):
         with pytest.raises(InputError) as e:
             DerivativeModel(StabilityDerivatives(CL0=0.1, CLa=4.4, CLmax=clmax), Reference(1.0, 1.0, 1.0))
@@ -118,6 +136,7 @@ def test_rk4_stability_limit_closed_forms():
     """RK4's stability region crosses the negative real axis at -2.7853 and reaches the
     imaginary axis at +/-2.8284 (2 sqrt 2)."""
     from flightdyn.simulation import _rk4_amplification, rk4_step_limit
+
     assert rk4_step_limit(-1.0) == pytest.approx(2.785293563, rel=1e-8)
     assert abs(_rk4_amplification(-2.785293563)) == pytest.approx(1.0, abs=1e-8)
     assert rk4_step_limit(-1e-6 + 1j) == pytest.approx(2.0 * np.sqrt(2.0), rel=1e-4)
@@ -129,6 +148,7 @@ def test_a_step_beyond_rk4_stability_is_refused_before_flying(navion):
     it is refused, naming dt, the limit and the mode; a step just inside the limit flies
     (with a warning that the mode is poorly resolved)."""
     from flightdyn.errors import InputError
+
     trim = {"speed": 53.64, "altitude": 1000.0}
     with pytest.raises(InputError) as e:
         simulate(navion, duration=20.0, dt=1.0, trim=trim)

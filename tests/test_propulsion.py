@@ -1,4 +1,5 @@
 """Momentum-theory propeller against its closed form (the Navion report, eqs. 32-33)."""
+
 import numpy as np
 import pytest
 
@@ -11,7 +12,7 @@ def test_static_thrust_closed_form():
     rho = 1.225
     A = PROP.disc_area
     P = 0.8 * 212.5e3
-    T0 = (2 * rho * A) ** (1 / 3) * P ** (2 / 3)     # from T = 2 rho A vi^2, P = T vi
+    T0 = (2 * rho * A) ** (1 / 3) * P ** (2 / 3)  # from T = 2 rho A vi^2, P = T vi
     assert float(PROP.thrust(0.0, rho, 1.0)) == pytest.approx(T0, rel=1e-10)
 
 

@@ -11,6 +11,7 @@ plausible wrong number.
    Mach number of low-speed derivatives, are warned about;
 and the bundled aircraft load and fly without any of these warnings.
 """
+
 from __future__ import annotations
 
 import json
@@ -50,9 +51,11 @@ def _line_of(text: str, line: str, nth: int = 0) -> int:
 
 def _user_warnings(record) -> list[str]:
     """UserWarnings of flightdyn (its own, or pointed at the caller), not other packages'."""
+
     def ours(filename: str) -> bool:
         f = str(filename).replace("\\", "/")
-        return "/flightdyn/" in f or "site-packages" not in f      # flightdyn installed or in place
+        return "/flightdyn/" in f or "site-packages" not in f  # flightdyn installed or in place
+
     return [str(w.message) for w in record if issubclass(w.category, UserWarning) and ours(w.filename)]
 
 
@@ -65,6 +68,7 @@ def _textbook_with(**subs) -> str:
 
 
 # ----------------------------------------------------------------- 1. duplicate keys
+
 
 def test_a_derivative_written_twice_is_an_error_with_both_lines(tmp_path):
     text = TEXTBOOK.replace("  Cmq: -9.96\n", "  Cmq: -9.96\n  Cma: 0.2\n")
@@ -79,16 +83,30 @@ def test_a_derivative_written_twice_is_an_error_with_both_lines(tmp_path):
 
 
 def test_duplicate_keys_in_a_scenario_and_a_geometry_file(tmp_path):
-    sc = _write(tmp_path, "initial:\n  trim: {speed: 50 m/s, altitude: 500 m}\nduration: 10 s\ndt: 0.01 s\n"
-                          "duration: 20 s\n", "sc.yaml")
+    sc = _write(
+        tmp_path,
+        "initial:\n  trim: {speed: 50 m/s, altitude: 500 m}\nduration: 10 s\ndt: 0.01 s\nduration: 20 s\n",
+        "sc.yaml",
+    )
     with pytest.raises(InputError, match=r"key 'duration' is written twice \(line 3 and line 5\)"):
         load_scenario(sc)
-    geom = {"title": "w", "reference": {"area": "10 m^2", "chord": "1 m", "span": "10 m"},
-            "surfaces": [{"name": "Wing", "n_chord": 4, "n_span": 6, "y_duplicate": 0.0,
-                          "sections": [{"le": [0, 0, 0], "chord": 1.0}, {"le": [0, 5, 0], "chord": 1.0}]}]}
+    geom = {
+        "title": "w",
+        "reference": {"area": "10 m^2", "chord": "1 m", "span": "10 m"},
+        "surfaces": [
+            {
+                "name": "Wing",
+                "n_chord": 4,
+                "n_span": 6,
+                "y_duplicate": 0.0,
+                "sections": [{"le": [0, 0, 0], "chord": 1.0}, {"le": [0, 5, 0], "chord": 1.0}],
+            }
+        ],
+    }
     text = yaml.safe_dump(geom, sort_keys=False).replace("  chord: 1 m\n", "  chord: 1 m\n  chord: 2 m\n", 1)
     g = _write(tmp_path, text, "wing.yaml")
     from flightdyn.aero.vlm import load_geometry
+
     with pytest.raises(InputError, match=r"wing\.yaml: key 'reference\.chord' is written twice"):
         load_geometry(g)
 
@@ -115,6 +133,7 @@ def test_strict_loader_reads_what_safe_load_reads_and_keeps_merge_keys():
 
 # ----------------------------------------------------------------- 2. undeclared controls
 
+
 def test_aileron_derivatives_without_an_aileron_are_an_error(tmp_path):
     text = re.sub(r"  aileron: \{.*\}\n", "", TEXTBOOK)
     p = _write(tmp_path, text)
@@ -134,14 +153,17 @@ def test_no_controls_section_with_elevator_derivatives_is_an_error(tmp_path, cap
         load_aircraft(p)
     msg = str(exc.value)
     assert "'elevator'" in msg and "CLde" in msg and "Cmde" in msg
-    assert main(["trim", str(p), "--speed", "53.6"]) == 2       # not "no pitch control"
+    assert main(["trim", str(p), "--speed", "53.6"]) == 2  # not "no pitch control"
     assert "elevator" in capsys.readouterr().err
 
 
 def test_a_zero_derivative_of_an_undeclared_control_is_accepted(tmp_path):
-    text = re.sub(r"  aileron: \{.*\}\n", "", TEXTBOOK).replace("  Clda: -0.134\n", "  Clda: 0\n") \
+    text = (
+        re.sub(r"  aileron: \{.*\}\n", "", TEXTBOOK)
+        .replace("  Clda: -0.134\n", "  Clda: 0\n")
         .replace("  Cnda: -0.0035\n", "")
-    ac = load_aircraft(_write(tmp_path, text))      # nothing is lost: no error
+    )
+    ac = load_aircraft(_write(tmp_path, text))  # nothing is lost: no error
     assert "aileron" not in ac.controls
 
 
@@ -171,6 +193,7 @@ def test_rotary_static_model_controls_are_checked():
 
 # ----------------------------------------------------------------- 3. inputs beyond limits
 
+
 @pytest.fixture(scope="module")
 def navion():
     return load_aircraft("navion")
@@ -178,8 +201,9 @@ def navion():
 
 def test_throttle_step_beyond_its_limit_warns_and_is_clipped(navion):
     with pytest.warns(UserWarning) as rec:
-        res = fd.simulate(navion, duration=2.0, trim={"speed": 53.6, "altitude": 1000.0},
-                          inputs={"throttle": Step(1.0, 5.0)})
+        res = fd.simulate(
+            navion, duration=2.0, trim={"speed": 53.6, "altitude": 1000.0}, inputs={"throttle": Step(1.0, 5.0)}
+        )
     msgs = [m for m in _user_warnings(rec) if "'throttle'" in m]
     assert len(msgs) == 1
     thr0 = res.initial_controls["throttle"]
@@ -202,8 +226,12 @@ def test_elevator_of_90_deg_warns_in_degrees(navion):
 
 def test_input_that_starts_before_t0_warns(navion):
     with pytest.warns(UserWarning, match=r"'aileron' starts at t = -1 s, before the run begins"):
-        fd.simulate(navion, duration=1.0, trim={"speed": 53.6, "altitude": 1000.0},
-                    inputs={"aileron": Pulse(-1.0, 0.5, 2 * DEG)})
+        fd.simulate(
+            navion,
+            duration=1.0,
+            trim={"speed": 53.6, "altitude": 1000.0},
+            inputs={"aileron": Pulse(-1.0, 0.5, 2 * DEG)},
+        )
 
 
 def test_signal_check_sees_a_pulse_between_grid_points(navion):
@@ -220,8 +248,12 @@ def test_signal_check_sees_a_pulse_between_grid_points(navion):
 
 
 def test_cli_scenario_with_a_clipped_input_reports_it(tmp_path, capsys):
-    sc = _write(tmp_path, "initial:\n  trim: {speed: 53.6 m/s, altitude: 1000 m}\n"
-                          "inputs:\n  throttle: {type: step, start: 1 s, amplitude: 5}\nduration: 2 s\n", "sc.yaml")
+    sc = _write(
+        tmp_path,
+        "initial:\n  trim: {speed: 53.6 m/s, altitude: 1000 m}\n"
+        "inputs:\n  throttle: {type: step, start: 1 s, amplitude: 5}\nduration: 2 s\n",
+        "sc.yaml",
+    )
     assert main(["simulate", "navion", "--scenario", str(sc), "--out", str(tmp_path), "--json"]) == 0
     out = capsys.readouterr()
     assert "warning: input 'throttle' reaches" in out.err
@@ -230,6 +262,7 @@ def test_cli_scenario_with_a_clipped_input_reports_it(tmp_path, capsys):
 
 
 # ----------------------------------------------------------------- 4. plausibility
+
 
 def test_lift_slope_per_degree_by_mistake_warns(tmp_path):
     p = _write(tmp_path, _textbook_with(**{"  CLa: 4.44\n": "  CLa: 4.44 1/deg\n"}))
@@ -241,15 +274,18 @@ def test_lift_slope_per_degree_by_mistake_warns(tmp_path):
     assert "per-degree" in msg and "2 pi" in msg and "Nelson" in msg
 
 
-@pytest.mark.parametrize("old, new, words", [
-    ("  Cmq: -9.96\n", "  Cmq: 9.96\n", ["aerodynamics.Cmq = +9.96 per rad", "pitch damping", "-3 to -40"]),
-    ("  Clp: -0.410\n", "  Clp: 0.41\n", ["aerodynamics.Clp = +0.41 per rad", "roll damping", "-0.3 to -0.8"]),
-    ("  Cnb: 0.071\n", "  Cnb: -0.071\n", ["aerodynamics.Cnb = -0.071 per rad", "directionally unstable"]),
-    ("  Cma: -0.683\n", "  Cma: 0.2\n", ["aerodynamics.Cma = +0.2 per rad", "statically unstable", "legal"]),
-    ("  CLa: 4.44\n", "  CLa: -4.44\n", ["aerodynamics.CLa = -4.44 per rad", "negative"]),
-    # (without a stall: with CLmax, a lift that never reaches it within 30 deg is an error first)
-    ("  CLa: 4.44\n", "  CLa: 0.0775\n", ["aerodynamics.CLa = 0.0775 per rad", "per-degree value", "4.44 per rad"]),
-])
+@pytest.mark.parametrize(
+    "old, new, words",
+    [
+        ("  Cmq: -9.96\n", "  Cmq: 9.96\n", ["aerodynamics.Cmq = +9.96 per rad", "pitch damping", "-3 to -40"]),
+        ("  Clp: -0.410\n", "  Clp: 0.41\n", ["aerodynamics.Clp = +0.41 per rad", "roll damping", "-0.3 to -0.8"]),
+        ("  Cnb: 0.071\n", "  Cnb: -0.071\n", ["aerodynamics.Cnb = -0.071 per rad", "directionally unstable"]),
+        ("  Cma: -0.683\n", "  Cma: 0.2\n", ["aerodynamics.Cma = +0.2 per rad", "statically unstable", "legal"]),
+        ("  CLa: 4.44\n", "  CLa: -4.44\n", ["aerodynamics.CLa = -4.44 per rad", "negative"]),
+        # (without a stall: with CLmax, a lift that never reaches it within 30 deg is an error first)
+        ("  CLa: 4.44\n", "  CLa: 0.0775\n", ["aerodynamics.CLa = 0.0775 per rad", "per-degree value", "4.44 per rad"]),
+    ],
+)
 def test_implausible_derivative_warns(tmp_path, old, new, words):
     subs = {old: new, "  CLmax: 1.47\n": ""} if new == "  CLa: 0.0775\n" else {old: new}
     p = _write(tmp_path, _textbook_with(**subs))
@@ -257,7 +293,7 @@ def test_implausible_derivative_warns(tmp_path, old, new, words):
         warnings.simplefilter("always")
         try:
             load_aircraft(p)
-        except InputError:      # a negative lift slope has no stall to place: the warning came first
+        except InputError:  # a negative lift slope has no stall to place: the warning came first
             pass
     msgs = _user_warnings(rec)
     assert len(msgs) == 1, msgs
@@ -283,6 +319,7 @@ def test_cli_simulate_lists_load_warnings_in_the_summary(tmp_path, capsys):
 def test_stall_cl_reported_is_the_files_clmax(tmp_path):
     from flightdyn.analysis.trim import stall_speed
     from flightdyn.errors import TrimError
+
     # a sharp stall (the 0.1 deg grid alone misses its peak by 1e-4)
     p = _write(tmp_path, _textbook_with(**{"  CLmax: 1.47\n": "  CLmax: 1.2345\n  stall_sharpness: 200\n"}))
     ac = load_aircraft(p)
@@ -296,6 +333,7 @@ def test_stall_cl_reported_is_the_files_clmax(tmp_path):
 
 def test_trim_names_both_clmax_when_the_curve_cannot_reach_the_files(tmp_path):
     from flightdyn.errors import TrimError
+
     p = _write(tmp_path, _textbook_with(**{"  CLa: 4.44\n": "  CLa: 4.44 1/deg\n"}))
     with pytest.warns(UserWarning):
         ac = load_aircraft(p)
@@ -305,6 +343,7 @@ def test_trim_names_both_clmax_when_the_curve_cannot_reach_the_files(tmp_path):
 
 
 # ----------------------------------------------------------------- 5. VLM range, Mach
+
 
 def test_vlm_at_95_deg_warns_in_text_and_json(capsys):
     assert main(["vlm", "vlm-uav.avl", "--alpha", "95", "--json"]) == 0
@@ -322,6 +361,7 @@ def test_vlm_at_95_deg_warns_in_text_and_json(capsys):
 
 def test_vlm_sideslip_and_mach_beyond_the_lattice_warn():
     from flightdyn.aero.vlm import VortexLattice, load_geometry
+
     g = load_geometry("vlm-uav.avl")
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
@@ -337,6 +377,7 @@ def test_vlm_sideslip_and_mach_beyond_the_lattice_warn():
 
 def test_derivative_model_flight_at_high_mach_warns(navion):
     from flightdyn.dynamics import initial_state
+
     with pytest.warns(UserWarning, match=r"Ryan Navion starts at Mach 2\.0\d .*no compressibility"):
         fd.simulate(navion, duration=0.02, dt=0.01, x0=initial_state(altitude=10000.0, u=2.0 * 299.53))
     with pytest.warns(UserWarning, match=r"Mach 0\.7\d .*Prandtl-Glauert factor .* is 1\.4\d"):
@@ -345,14 +386,19 @@ def test_derivative_model_flight_at_high_mach_warns(navion):
 
 # ----------------------------------------------------------------- clean bundled aircraft
 
-@pytest.mark.parametrize("name, start", [
-    ("navion", {"trim": {"speed": 53.6, "altitude": 1000.0}}),
-    ("navion-textbook", {"trim": {"speed": 53.6, "altitude": 1000.0}}),
-    ("vlm-uav", {"trim": {"speed": 18.0, "altitude": 200.0}}),
-    ("model-a", {"state": dict(altitude=3000.0, u=31.69, w=4.45, theta=5 * DEG)}),
-])
+
+@pytest.mark.parametrize(
+    "name, start",
+    [
+        ("navion", {"trim": {"speed": 53.6, "altitude": 1000.0}}),
+        ("navion-textbook", {"trim": {"speed": 53.6, "altitude": 1000.0}}),
+        ("vlm-uav", {"trim": {"speed": 18.0, "altitude": 200.0}}),
+        ("model-a", {"state": dict(altitude=3000.0, u=31.69, w=4.45, theta=5 * DEG)}),
+    ],
+)
 def test_bundled_aircraft_load_and_fly_without_warnings(name, start):
     from flightdyn.dynamics import initial_state
+
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
         ac = load_aircraft(name)
@@ -367,7 +413,8 @@ def test_bundled_aircraft_load_and_fly_without_warnings(name, start):
 @pytest.mark.parametrize("scenario", ["navion-scenario", "navion-hold", "navion-altitude-hold", "model-a-spin"])
 def test_bundled_scenarios_report_no_warnings(tmp_path, capsys, scenario):
     aircraft = "model-a" if scenario.startswith("model-a") else "navion"
-    assert main(["simulate", aircraft, "--scenario", scenario, "--duration", "3", "--out", str(tmp_path),
-                 "--json"]) == 0
+    assert (
+        main(["simulate", aircraft, "--scenario", scenario, "--duration", "3", "--out", str(tmp_path), "--json"]) == 0
+    )
     capsys.readouterr()
     assert json.loads((tmp_path / "summary.json").read_text())["warnings"] == []

@@ -1,4 +1,5 @@
 """Physics of the TM-4009 spin strip theory (flightdyn.aero.spin): limits, symmetry, convergence."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -148,9 +149,20 @@ def test_flat_plate_wing_at_90_deg(ap):
 def _cylinder(ap, d=1.0, L=5.0, x_cg=2.0, cd=1.2):
     x = np.linspace(0.0, L, 11)
     phi = np.array([0.0, 45.0, 90.0])
-    bd = Body(x=(x_cg - x)[::-1].copy(), area=np.full(11, np.pi * d * d / 4), width=np.full(11, d), C1=1.0,
-              k2_minus_k1=0.9, eta=1.0, crossflow_phi_deg=phi, cx=np.full(3, cd), cy_rotary=np.zeros(3),
-              cy_static=np.zeros(3), side_force_symmetry="odd", strips=200)
+    bd = Body(
+        x=(x_cg - x)[::-1].copy(),
+        area=np.full(11, np.pi * d * d / 4),
+        width=np.full(11, d),
+        C1=1.0,
+        k2_minus_k1=0.9,
+        eta=1.0,
+        crossflow_phi_deg=phi,
+        cx=np.full(3, cd),
+        cy_rotary=np.zeros(3),
+        cy_static=np.zeros(3),
+        side_force_symmetry="odd",
+        strips=200,
+    )
     return dataclasses.replace(ap, body=bd, S=d * L, c=L, b=L)
 
 
@@ -180,7 +192,7 @@ def test_mccormick_full_stall_two_thirds_omega_squared(ap):
     """Both panels stalled to the tips: Delta C_N = (2/3) omega^2, Delta C_l = 0 (eq. 13)."""
     w = np.linspace(0.0, 0.9, 10)
     d = rotational_flow.wing_increment(ap, np.radians(60.0), w)
-    r = ap.wing.area / ap.S          # 9.1012 / 9.11: the reference area is Table I's rounded one
+    r = ap.wing.area / ap.S  # 9.1012 / 9.11: the reference area is Table I's rounded one
     assert np.allclose(d["CN"], r * 2.0 / 3.0 * w**2, rtol=1e-12, atol=1e-15)
     assert np.allclose(d["Cl"], 0.0, atol=1e-15)
     assert np.allclose(d["Cm"], -d["CN"] * 0.245 * 1.22 / ap.c, rtol=1e-3)
@@ -224,6 +236,7 @@ def test_section_polar_names_bad_cell(tmp_path):
 def test_bad_geometry_value_names_file_and_field(tmp_path):
     import yaml
     from flightdyn.examples import resolve
+
     raw = yaml.safe_load(resolve("model-a").read_text())
     raw["aerodynamics"]["spin_geometry"]["wing"]["span"] = "-3 m"
     raw["aerodynamics"]["spin_geometry"]["wing"]["section"] = "tm4009/wing_section.csv"
@@ -243,6 +256,7 @@ def test_unknown_tail_is_a_clear_error(ap):
 
 def test_viterna_corrigan_is_continuous_at_stall_and_a_plate_at_90_deg():
     from flightdyn.aero.sections import lift_drag_to_normal_axial, viterna_corrigan
+
     a_s, cl_s, cd_s = np.radians(14.0), 1.3, 0.04
     cl, cd = viterna_corrigan(a_s, cl_s, cd_s, a_s, aspect_ratio=10.0)
     assert cl == pytest.approx(cl_s) and cd == pytest.approx(cd_s)

@@ -1,4 +1,5 @@
 """`flightdyn spin` and `flightdyn spin-modes`: JSON layouts of issue 5, files, clear errors."""
+
 import csv
 import json
 
@@ -17,7 +18,7 @@ def test_spin_json_layout(capsys):
     for group in (d["components"], d["configurations"]):
         for co in group.values():
             assert set(co) == {"CY", "CN", "Cn", "Cl", "Cm"}
-            assert np.asarray(co["CN"]).shape == (2, 3)          # [alpha][omega]
+            assert np.asarray(co["CN"]).shape == (2, 3)  # [alpha][omega]
     # a build-up is the sum of its parts (eq. 80)
     tot = sum(np.asarray(d["components"][k]["Cn"]) for k in ("B", "W", "W_rot", "H", "H_rot", "V", "V_sec"))
     assert np.allclose(tot, d["configurations"]["BWHV"]["Cn"], atol=5e-6)
@@ -38,18 +39,21 @@ def test_spin_modes_json_layout(capsys):
     assert d["equilibria"], "tail 3 has zero-control equilibria"
     for e in d["equilibria"]:
         assert {"alpha_deg", "omega", "descent_speed", "spin_rate_deg_s", "stable"} <= set(e)
-        assert "spin_rate" not in e                  # rates in files and JSON are deg/s, named so
+        assert "spin_rate" not in e  # rates in files and JSON are deg/s, named so
         assert isinstance(e["stable"], bool)
     assert {o["mode"] for o in d["observed"]} == {"moderately steep", "flat"}
 
 
-@pytest.mark.parametrize("args, words", [
-    (["spin", "model-a", "--tail", "7"], ["tails", "7"]),
-    (["spin", "model-a", "--alpha", "3x"], ["--alpha", "3x"]),
-    (["spin", "model-a", "--config", "BXW"], ["--config", "BXW", "BWHV"]),
-    (["spin", "navion"], ["navion.yaml", "aerodynamics.spin_geometry", "no spin geometry", "model-a"]),
-    (["spin-modes", "model-a", "--density", "-1 kg/m^3"], ["rho", "-1"]),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["spin", "model-a", "--tail", "7"], ["tails", "7"]),
+        (["spin", "model-a", "--alpha", "3x"], ["--alpha", "3x"]),
+        (["spin", "model-a", "--config", "BXW"], ["--config", "BXW", "BWHV"]),
+        (["spin", "navion"], ["navion.yaml", "aerodynamics.spin_geometry", "no spin geometry", "model-a"]),
+        (["spin-modes", "model-a", "--density", "-1 kg/m^3"], ["rho", "-1"]),
+    ],
+)
 def test_bad_arguments_are_clear_errors(args, words, capsys):
     assert main(args) == 2
     err = capsys.readouterr().err
@@ -76,7 +80,7 @@ def test_spin_modes_without_equilibria_says_so(capsys):
     assert main(["spin-modes", "model-a", "--tail", "4", "--no-linear"]) == 0
     out = capsys.readouterr().out
     assert "no equilibrium spin" in out
-    assert "┏" not in out and "alpha [deg]" not in out     # no empty table
+    assert "┏" not in out and "alpha [deg]" not in out  # no empty table
 
 
 def test_spin_modes_plot_needs_fly(capsys):
@@ -92,12 +96,29 @@ def test_spin_modes_fly_prints_controls_as_text(monkeypatch, capsys):
 
     from flightdyn.analysis.spin import entry
     from flightdyn.cli.spin import controls_text
-    assert controls_text({"elevator": -25, "rudder": 25.04, "aileron": 0.0}) == \
-        "elevator -25.0 deg, rudder +25.0 deg, aileron +0.0 deg"
-    window = {"alpha_deg_mean": 35.4, "alpha_deg_std": 0.2, "omega_mean": 0.139, "omega_std": 0.001,
-              "descent_speed_mean": 42.4, "spin_rate_deg_s_mean": 90.0, "beta_deg_mean": -13.0}
-    fake = SimpleNamespace(window=window, pro_spin_controls_deg={"elevator": -25.0, "rudder": -25.0, "aileron": 0.0},
-                           predicted=[], nearest_with_sideslip=None, helical=None, settled=True, recovered=False)
+
+    assert (
+        controls_text({"elevator": -25, "rudder": 25.04, "aileron": 0.0})
+        == "elevator -25.0 deg, rudder +25.0 deg, aileron +0.0 deg"
+    )
+    window = {
+        "alpha_deg_mean": 35.4,
+        "alpha_deg_std": 0.2,
+        "omega_mean": 0.139,
+        "omega_std": 0.001,
+        "descent_speed_mean": 42.4,
+        "spin_rate_deg_s_mean": 90.0,
+        "beta_deg_mean": -13.0,
+    }
+    fake = SimpleNamespace(
+        window=window,
+        pro_spin_controls_deg={"elevator": -25.0, "rudder": -25.0, "aileron": 0.0},
+        predicted=[],
+        nearest_with_sideslip=None,
+        helical=None,
+        settled=True,
+        recovered=False,
+    )
     monkeypatch.setattr(entry, "simulate_spin_entry", lambda aircraft, **controls: fake)
     assert main(["spin-modes", "model-a", "--tail", "4", "--no-linear", "--fly"]) == 0
     out = " ".join(capsys.readouterr().out.split())
@@ -105,11 +126,13 @@ def test_spin_modes_fly_prints_controls_as_text(monkeypatch, capsys):
     assert "{" not in out and "'elevator'" not in out
 
 
-@pytest.mark.parametrize("omega, sense", [("-0.3", "left spin"), ("0.3", "right spin"),
-                                          ("-0.3,0.3", "right spin for omega > 0, left for omega < 0")])
+@pytest.mark.parametrize(
+    "omega, sense",
+    [("-0.3", "left spin"), ("0.3", "right spin"), ("-0.3,0.3", "right spin for omega > 0, left for omega < 0")],
+)
 def test_spin_table_title_follows_the_sign_of_omega(omega, sense, capsys):
     assert main(["spin", "model-a", "--tail", "4", "--config", "BWHV", "--alpha", "45", "--omega", omega]) == 0
-    out = " ".join(capsys.readouterr().out.split())      # the title wraps at the table width
+    out = " ".join(capsys.readouterr().out.split())  # the title wraps at the table width
     assert f"({sense}, body axes, cg)" in out
 
 
@@ -117,8 +140,26 @@ def test_spin_help_names_the_file_written(tmp_path, capsys):
     from typer.testing import CliRunner
 
     from flightdyn.cli import app
+
     text = " ".join(CliRunner().invoke(app, ["spin", "--help"], env={"COLUMNS": "300"}).output.split())
     assert "spin_tail4.csv" in text and "spin_tail.csv" not in text
-    assert main(["spin", "model-a", "--tail", "4", "--config", "BWHV", "--alpha", "45", "--omega", "0.3",
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "spin",
+                "model-a",
+                "--tail",
+                "4",
+                "--config",
+                "BWHV",
+                "--alpha",
+                "45",
+                "--omega",
+                "0.3",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "spin_tail4.csv").exists()

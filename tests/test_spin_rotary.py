@@ -1,4 +1,5 @@
 """The rotary-balance AeroModel (flightdyn.aero.rotary) and a spin flown in the 6-DOF engine."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -56,8 +57,12 @@ def test_zero_rate_rotary_equals_static_strip_theory(ac):
 @pytest.mark.parametrize("alpha_deg", [5.0, 15.0, 40.0, 70.0])
 def test_left_spin_mirrors_right_spin_in_the_rotary_model(ac, alpha_deg):
     a = np.radians(alpha_deg)
-    r = ac.aero.coefficients(_spin_flow(a, 0.4, beta=np.radians(3.0)), {"elevator": -0.1, "aileron": 0.05, "rudder": -0.2})
-    l = ac.aero.coefficients(_spin_flow(a, -0.4, beta=np.radians(-3.0)), {"elevator": -0.1, "aileron": -0.05, "rudder": 0.2})
+    r = ac.aero.coefficients(
+        _spin_flow(a, 0.4, beta=np.radians(3.0)), {"elevator": -0.1, "aileron": 0.05, "rudder": -0.2}
+    )
+    l = ac.aero.coefficients(
+        _spin_flow(a, -0.4, beta=np.radians(-3.0)), {"elevator": -0.1, "aileron": -0.05, "rudder": 0.2}
+    )
     for c in ("CX", "CZ", "Cm"):
         assert float(getattr(l, c)) == pytest.approx(float(getattr(r, c)), abs=1e-12)
     for c in ("CY", "Cl", "Cn"):
@@ -81,7 +86,7 @@ def test_spin_entry_settles_on_the_predicted_equilibrium_and_recovers():
     r = simulate_spin_entry(load_aircraft("model-a", tail=4), duration=32.0, recovery_time=25.0, dt=0.02)
     assert r.settled, (r.window, r.nearest)
     assert abs(r.nearest["d_alpha_deg"]) <= 5.0 and abs(r.nearest["d_omega"]) <= 0.05
-    assert r.window["omega_mean"] > 0.05                      # a right spin
+    assert r.window["omega_mean"] > 0.05  # a right spin
     assert r.recovered and r.recovery_time_s < 3.0
 
 

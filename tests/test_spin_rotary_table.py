@@ -1,4 +1,5 @@
 """A user's rotary-balance table (``aerodynamics.table``) in place of the strip theory."""
+
 from __future__ import annotations
 
 import csv
@@ -23,7 +24,18 @@ def _write_table(path, alpha_deg, omega):
         w.writerow(["alpha_deg", "omega", "CX", "CY", "CZ", "Cl", "Cm", "Cn"])
         for i, a in enumerate(alpha_deg):
             for j, o in enumerate(omega):
-                w.writerow([a, o, -co["CA"][i, j], co["CY"][i, j], -co["CN"][i, j], co["Cl"][i, j], co["Cm"][i, j], co["Cn"][i, j]])
+                w.writerow(
+                    [
+                        a,
+                        o,
+                        -co["CA"][i, j],
+                        co["CY"][i, j],
+                        -co["CN"][i, j],
+                        co["Cl"][i, j],
+                        co["Cm"][i, j],
+                        co["Cn"][i, j],
+                    ]
+                )
 
 
 def _aircraft_with_table(tmp_path, rows=None):
@@ -49,8 +61,9 @@ def test_user_table_gives_the_same_model_on_its_grid(tmp_path):
             ar = np.radians(a)
             flow = FlowState(V=30.0, alpha=ar, beta=0.0, p=Om * np.cos(ar), r=Om * np.sin(ar))
             z = {"elevator": 0.0, "aileron": 0.0, "rudder": 0.0}
-            assert np.allclose(ac.aero.coefficients(flow, z).as_array(), ref.aero.coefficients(flow, z).as_array(),
-                               atol=1e-9)
+            assert np.allclose(
+                ac.aero.coefficients(flow, z).as_array(), ref.aero.coefficients(flow, z).as_array(), atol=1e-9
+            )
 
 
 def test_incomplete_user_table_is_a_clear_error(tmp_path):

@@ -7,6 +7,7 @@ reconstructed input curve (section data, body cross-flow data, fitted shielded a
 Cells used to build inputs are not counted; the known, explained disagreements are listed in
 validation.KNOWN_DISAGREEMENTS and discussed in docs/validation/tm4009.md.
 """
+
 from __future__ import annotations
 
 import pytest
@@ -24,8 +25,11 @@ def test_solid_cells_agree_within_tolerance(cells):
     solid = [c for c in cells if c.confidence == "high" and c.role == "validation"]
     assert len(solid) > 600
     bad = [c for c in solid if not c.within and known_disagreement(c) is None]
-    msg = "\n".join(f"Table {c.table} {c.code} a={c.alpha_deg} w={c.omega}: paper {c.paper} ours {c.ours:.4f} "
-                    f"(tol {c.tolerance:.4f})" for c in bad)
+    msg = "\n".join(
+        f"Table {c.table} {c.code} a={c.alpha_deg} w={c.omega}: paper {c.paper} ours {c.ours:.4f} "
+        f"(tol {c.tolerance:.4f})"
+        for c in bad
+    )
     assert not bad, msg
 
 

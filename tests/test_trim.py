@@ -1,4 +1,5 @@
 """Trim: steady-flight identities, constant thrust, largest sideslip, infeasibility."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -7,8 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from flightdyn.analysis.trim import (max_sideslip, required_thrust_curve, stall_speed, trim,
-                                     trim_constant_thrust)
+from flightdyn.analysis.trim import max_sideslip, required_thrust_curve, stall_speed, trim, trim_constant_thrust
 from flightdyn.cli import main
 from flightdyn.dynamics import evaluate
 from flightdyn.errors import FlightdynError, TrimError
@@ -53,7 +53,7 @@ def test_level_turn_identities(navion, bank_deg):
     tr = trim(navion, V0, 0.0, bank=np.radians(bank_deg))
     ev = evaluate(0.0, tr.state, tr.controls, navion)
     assert np.max(np.abs(ev.xdot[3:9])) < 1e-8
-    assert abs(float(ev.ny)) < 1e-9                       # ball centred
+    assert abs(float(ev.ny)) < 1e-9  # ball centred
     assert abs(tr.climb_rate) < 1e-9
     x = V0 * tr.turn_rate / G
     assert tr.load_factor == pytest.approx(np.sqrt(1 + x * x), rel=1e-9)
@@ -67,7 +67,7 @@ def test_level_turn_textbook_relations(navion):
     30 deg here), so 1e-3 bounds it."""
     b = np.radians(30.0)
     tr = trim(navion, V0, 0.0, bank=b)
-    assert tr.theta ** 2 < 1e-3
+    assert tr.theta**2 < 1e-3
     assert tr.load_factor == pytest.approx(1 / np.cos(b), rel=1e-3)
     assert tr.turn_rate == pytest.approx(G * np.tan(b) / V0, rel=1e-3)
 
@@ -113,7 +113,7 @@ def test_steady_sideslip(navion):
     tr = trim(navion, V0, 0.0, sideslip=b)
     assert np.max(np.abs(_accel(navion, tr))) < 1e-8
     assert tr.beta == pytest.approx(b)
-    assert tr.controls["rudder"] > 0          # rudder TE left (positive) holds +beta (Cnb > 0, Cndr < 0)
+    assert tr.controls["rudder"] > 0  # rudder TE left (positive) holds +beta (Cnb > 0, Cndr < 0)
     assert tr.phi != 0
 
 
@@ -128,7 +128,7 @@ def test_max_sideslip_matches_the_linear_moment_balance(navion):
     M = np.array([[d.Clb, c["aileron"]["Cl"]], [d.Cnb, c["aileron"]["Cn"]]])
     rhs = -np.array([c["rudder"]["Cl"], c["rudder"]["Cn"]]) * np.radians(15)
     beta_lin, _ = np.linalg.solve(M, rhs)
-    assert res.beta == pytest.approx(beta_lin, abs=np.radians(0.02))   # bisection tolerance 0.01 deg
+    assert res.beta == pytest.approx(beta_lin, abs=np.radians(0.02))  # bisection tolerance 0.01 deg
     assert res.trim.controls["rudder"] == pytest.approx(np.radians(15), abs=np.radians(0.05))
     small = max_sideslip(navion, V0, 0.0, limit=np.radians(10))
     assert small.beta == pytest.approx(beta_lin * 10 / 15, abs=np.radians(0.02))
@@ -173,7 +173,6 @@ def test_constant_thrust_below_minimum_drag(navion_prop):
     assert e.value.nearest == pytest.approx(np.nanmin(T), rel=0.02)
 
 
-
 def test_below_the_least_thrust_at_the_lowest_trimmable_speed_says_what_limits_it():
     """The morphing MAV at 0/0/15/15 deg trims level from about 15.5 m/s up: at the sampled
     speeds below it the elevator is at its -15 deg limit.  The least required thrust of the
@@ -186,7 +185,7 @@ def test_below_the_least_thrust_at_the_lowest_trimmable_speed_says_what_limits_i
     speeds, T, _, _ = required_thrust_curve(mav, 50.0, np.geomspace(12.0, 40.0, 15), config=cfg)
     ok = np.flatnonzero(np.isfinite(T))
     j = ok[0]
-    assert j > 0 and T[j + 1] > T[j]                     # the curve rises from the lowest trimmable speed
+    assert j > 0 and T[j + 1] > T[j]  # the curve rises from the lowest trimmable speed
     assert e.value.constraint == "thrust" and e.value.nearest == T[j]
     with pytest.raises(TrimError) as below:
         trim(mav, float(speeds[j - 1]), 50.0, config=cfg, diagnose=False)
@@ -199,6 +198,7 @@ def test_below_the_least_thrust_at_the_lowest_trimmable_speed_says_what_limits_i
     with pytest.raises(TrimError) as e:
         trim_constant_thrust(navion_prop, 1000.0, thrust=1000.0)
     assert str(e.value).endswith("(minimum-drag speed)")
+
 
 def test_constant_throttle(navion_prop):
     res = trim_constant_thrust(navion_prop, 1000.0, throttle=0.6)
@@ -227,7 +227,7 @@ def test_constant_throttle_json_has_no_nulls_and_stops_at_full_throttle(navion_p
     assert trim(navion_prop, v_last, 0.0).controls["throttle"] <= 1.0
     step = res.speeds[-1] / res.speeds[-2]
     with pytest.raises(TrimError) as e:
-        trim(navion_prop, v_last * step ** 2, 0.0)
+        trim(navion_prop, v_last * step**2, 0.0)
     assert e.value.constraint == "throttle"
     # a given thrust is reported as given
     assert res.to_dict()["thrust"] == pytest.approx(res.fast.thrust)
@@ -242,7 +242,7 @@ def test_below_stall_speed(navion):
     v_s, _ = stall_speed(navion, 0.0)
     near = e.value.nearest
     assert v_s <= near < 1.05 * v_s
-    trim(navion, near, 0.0)                     # the nearest value trims
+    trim(navion, near, 0.0)  # the nearest value trims
 
 
 def test_bank_89_and_structural_limit(navion):
@@ -284,12 +284,14 @@ def test_conflicting_conditions(navion):
 
 def test_turn_in_wind_is_refused(navion):
     from flightdyn.dynamics import Environment
+
     with pytest.raises(TrimError, match="wind"):
         trim(navion, V0, 0.0, bank=0.3, env=Environment(wind_ned=(5.0, 0.0, 0.0)))
 
 
 def test_trim_in_a_steady_wind_is_air_relative(navion):
     from flightdyn.dynamics import Environment
+
     env = Environment(wind_ned=(-10.0, 4.0, 0.0))
     tr = trim(navion, V0, 0.0, env=env)
     ev = evaluate(0.0, tr.state, tr.controls, navion, env)
@@ -301,14 +303,14 @@ def test_trim_in_a_steady_wind_is_air_relative(navion):
 
 def test_simulate_still_trims(navion):
     from flightdyn.simulation import simulate
+
     res = simulate(navion, duration=1.0, trim={"speed": V0, "altitude": 1000.0}, integrator="adaptive")
     assert res.stop_reason == "duration"
     assert res.history["altitude"][-1] == pytest.approx(1000.0, abs=1e-3)
 
 
 def test_cli_trim(capsys):
-    assert main(["trim", "navion-textbook", "--speed", "176 ft/s", "--altitude", "0 m", "--bank", "30",
-                 "--json"]) == 0
+    assert main(["trim", "navion-textbook", "--speed", "176 ft/s", "--altitude", "0 m", "--bank", "30", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["condition"] == "turn" and out["phi_deg"] == pytest.approx(30.0)
     assert out["load_factor"] == pytest.approx(1 / np.cos(np.radians(30)), rel=1e-3)
@@ -349,8 +351,7 @@ def test_constant_thrust_speed_follows_the_configuration_drag(navion_prop):
     """Grant's thesis, Fig. 3-29: at one thrust, a configuration with more drag trims slower on the
     fast branch (drag = thrust is met at a lower dynamic pressure)."""
     ac = dataclasses.replace(navion_prop, aero=_DragConfigAero(navion_prop.aero, k_d=0.01))
-    speeds = [trim_constant_thrust(ac, 1000.0, thrust=2000.0, config={"d_sym": s}).fast.speed
-              for s in (0.0, 0.5, 1.0)]
+    speeds = [trim_constant_thrust(ac, 1000.0, thrust=2000.0, config={"d_sym": s}).fast.speed for s in (0.0, 0.5, 1.0)]
     assert speeds[0] > speeds[1] > speeds[2]
     base = trim_constant_thrust(navion_prop, 1000.0, thrust=2000.0).fast.speed
     assert speeds[0] == pytest.approx(base, rel=1e-9)
@@ -371,10 +372,14 @@ def test_docs_examples_are_real_output(capsys):
     import re
     import shlex
     from pathlib import Path
+
     root = Path(__file__).resolve().parents[1]
     lines = (root / "docs" / "analysis.md").read_text().splitlines()
-    pairs = [(lines[i].strip()[2:], lines[i + 1].strip()) for i in range(len(lines) - 1)
-             if lines[i].strip().startswith("$ flightdyn trim") and lines[i + 1].strip().startswith("error:")]
+    pairs = [
+        (lines[i].strip()[2:], lines[i + 1].strip())
+        for i in range(len(lines) - 1)
+        if lines[i].strip().startswith("$ flightdyn trim") and lines[i + 1].strip().startswith("error:")
+    ]
     assert len(pairs) >= 2
     for cmd, expected in pairs:
         args = shlex.split(cmd)[1:]
@@ -382,7 +387,9 @@ def test_docs_examples_are_real_output(capsys):
         err = capsys.readouterr().err
         assert expected in err.splitlines(), (cmd, err)
     assert "12.19 m/s" not in "\n".join(lines)
-    assert any(l.strip().removeprefix("$ ") == "flightdyn trim model-a --speed 36" for l in lines)   # runs: test_docs_snippets
+    assert any(
+        l.strip().removeprefix("$ ") == "flightdyn trim model-a --speed 36" for l in lines
+    )  # runs: test_docs_snippets
     assert "--no-linear" in "\n".join(lines) and "stable_linear" in "\n".join(lines)
     ac = load_aircraft("model-a")
     tr = trim(ac, 36.0, 0.0)
@@ -437,13 +444,13 @@ def test_trims_balance_the_forces(case):
     D, L = -Fa @ vhat, Fa[0] * np.sin(a) - Fa[2] * np.cos(a)
     assert T * np.cos(a) * np.cos(b) == pytest.approx(D + W * np.sin(gam), rel=1e-12, abs=1e-12 * W)
     assert -ev.xdot[2] == pytest.approx(V * np.sin(gam), abs=1e-12)
-    n = np.sqrt(F @ F - (F @ vhat) ** 2) / W           # load factor normal to the path
+    n = np.sqrt(F @ F - (F @ vhat) ** 2) / W  # load factor normal to the path
     if tr.turn_rate == 0.0:
         assert n == pytest.approx(np.cos(gam), rel=1e-12)
         assert L + T * np.sin(a) == pytest.approx(W * np.cos(gam), rel=1e-12 if b == 0.0 else 1e-8)
     else:
         R = V / tr.turn_rate
         mu = np.arccos(1.0 / n)
-        assert np.tan(mu) == pytest.approx(V ** 2 / (G * R), rel=1e-12)
+        assert np.tan(mu) == pytest.approx(V**2 / (G * R), rel=1e-12)
         assert np.sin(tr.phi) * np.cos(tr.theta) == pytest.approx(np.cos(b) * np.sin(mu), rel=1e-12)
-        assert abs(np.tan(tr.phi) / (V ** 2 / (G * R)) - 1) < (tr.theta ** 2 + b ** 2) / np.cos(tr.phi) ** 2
+        assert abs(np.tan(tr.phi) / (V**2 / (G * R)) - 1) < (tr.theta**2 + b**2) / np.cos(tr.phi) ** 2

@@ -1,4 +1,5 @@
 """AVL/YAML geometry input and bad-geometry errors: clear messages, never NaN."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,8 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flightdyn.aero.vlm import (DEG, Geometry, Section, Surface, VortexLattice, geometry_from_mapping, load_geometry, panel,
-                                read_avl)
+from flightdyn.aero.vlm import (
+    DEG,
+    Geometry,
+    Section,
+    Surface,
+    VortexLattice,
+    geometry_from_mapping,
+    load_geometry,
+    panel,
+    read_avl,
+)
 from flightdyn.errors import GeometryError, InputError
 
 DATA = Path(__file__).parent / "data" / "avl"
@@ -41,8 +51,8 @@ def test_header_and_keywords_are_read():
     srf = g.surfaces[0]
     assert srf.y_duplicate == 0.0
     s0 = srf.sections[0]
-    assert s0.leading_edge == pytest.approx((0.1, 0.3, 0.05))          # TRANSLATE
-    assert s0.incidence == pytest.approx(2.0 * DEG)                    # ANGLE added
+    assert s0.leading_edge == pytest.approx((0.1, 0.3, 0.05))  # TRANSLATE
+    assert s0.incidence == pytest.approx(2.0 * DEG)  # ANGLE added
     assert s0.claf == pytest.approx(1.1)
     assert [c.name for c in s0.controls] == ["slat", "flap"]
     assert s0.controls[0].x_hinge == pytest.approx(-0.15)
@@ -65,18 +75,25 @@ def test_body_is_skipped_with_a_warning():
     assert any("BODY 'Fuse' skipped" in w and "t.avl:6" in w for w in g.warnings)
 
 
-@pytest.mark.parametrize("text,where,what", [
-    (HEADER + WING.replace("0.0 5.0 0.0 1.0 0.0", "0.0 5.0 0.0 0.0 0.0"), "t.avl:14", "chord"),
-    (HEADER + WING.replace("4 1.0 6 1.0", "4 1.0 6"), "t.avl:8", "Nchord Cspace"),
-    (HEADER + WING + "WINGLET\n", "t.avl:15", "surface keyword"),
-    (HEADER + WING.replace("SECTION\n0.0 5.0 0.0 1.0 0.0\n", "SECTION\n0.0 5.0 zero 1.0 0.0\n"), "t.avl:14", "Xle Yle Zle"),
-    (HEADER + WING + "NACA\n23012\n", "t.avl:16", "4-digit"),
-    (HEADER + WING + "CONTROL\nflap 1.0 0.7\n", "t.avl:16", "name gain Xhinge"),
-    (HEADER + WING + "AFILE\nmissing.dat\n", "t.avl:16", "cannot be read"),
-    (HEADER.replace("10.0 1.0 10.0", "10.0 0.0 10.0") + WING, "t.avl:4", "positive Sref Cref Bref"),
-    (HEADER + "SURFACE\nWing\n4 1.0\nSECTION\n0 0 0 1 0\nSECTION\n0 5 0 1 0\n", "t.avl:10", "Nspan"),
-    (HEADER + "SURFACE\nWing\n4 1.0 6 1.0\nSECTION\n0 0 0 1 0\n", "t.avl:6", "at least two"),
-])
+@pytest.mark.parametrize(
+    "text,where,what",
+    [
+        (HEADER + WING.replace("0.0 5.0 0.0 1.0 0.0", "0.0 5.0 0.0 0.0 0.0"), "t.avl:14", "chord"),
+        (HEADER + WING.replace("4 1.0 6 1.0", "4 1.0 6"), "t.avl:8", "Nchord Cspace"),
+        (HEADER + WING + "WINGLET\n", "t.avl:15", "surface keyword"),
+        (
+            HEADER + WING.replace("SECTION\n0.0 5.0 0.0 1.0 0.0\n", "SECTION\n0.0 5.0 zero 1.0 0.0\n"),
+            "t.avl:14",
+            "Xle Yle Zle",
+        ),
+        (HEADER + WING + "NACA\n23012\n", "t.avl:16", "4-digit"),
+        (HEADER + WING + "CONTROL\nflap 1.0 0.7\n", "t.avl:16", "name gain Xhinge"),
+        (HEADER + WING + "AFILE\nmissing.dat\n", "t.avl:16", "cannot be read"),
+        (HEADER.replace("10.0 1.0 10.0", "10.0 0.0 10.0") + WING, "t.avl:4", "positive Sref Cref Bref"),
+        (HEADER + "SURFACE\nWing\n4 1.0\nSECTION\n0 0 0 1 0\nSECTION\n0 5 0 1 0\n", "t.avl:10", "Nspan"),
+        (HEADER + "SURFACE\nWing\n4 1.0 6 1.0\nSECTION\n0 0 0 1 0\n", "t.avl:6", "at least two"),
+    ],
+)
 def test_parse_errors_name_file_line_and_text(text, where, what):
     with pytest.raises(GeometryError) as ei:
         parse(text)
@@ -91,14 +108,30 @@ def test_truncated_file():
 
 def test_yaml_form_equals_avl_form():
     data = {
-        "title": "Test", "reference": {"area": "10 m^2", "chord": "1 m", "span": "10 m", "point": [0.25, 0, 0]},
-        "surfaces": [{"name": "Wing", "n_chord": 4, "c_space": 1.0, "n_span": 6, "s_space": 1.0, "y_duplicate": 0.0,
-                      "sections": [{"le": [0, 0, 0], "chord": 1.0, "naca": "2412", "incidence": "2 deg"},
-                                   {"le": [0, 5, 0], "chord": "1 m", "naca": 2412}]}],
+        "title": "Test",
+        "reference": {"area": "10 m^2", "chord": "1 m", "span": "10 m", "point": [0.25, 0, 0]},
+        "surfaces": [
+            {
+                "name": "Wing",
+                "n_chord": 4,
+                "c_space": 1.0,
+                "n_span": 6,
+                "s_space": 1.0,
+                "y_duplicate": 0.0,
+                "sections": [
+                    {"le": [0, 0, 0], "chord": 1.0, "naca": "2412", "incidence": "2 deg"},
+                    {"le": [0, 5, 0], "chord": "1 m", "naca": 2412},
+                ],
+            }
+        ],
     }
     gy = geometry_from_mapping(data, source="t.yaml")
-    ga = parse(HEADER + WING.replace("0.0 0.0 0.0 1.0 0.0", "0.0 0.0 0.0 1.0 2.0\nNACA\n2412")
-               .replace("0.0 5.0 0.0 1.0 0.0", "0.0 5.0 0.0 1.0 0.0\nNACA\n2412"))
+    ga = parse(
+        HEADER
+        + WING.replace("0.0 0.0 0.0 1.0 0.0", "0.0 0.0 0.0 1.0 2.0\nNACA\n2412").replace(
+            "0.0 5.0 0.0 1.0 0.0", "0.0 5.0 0.0 1.0 0.0\nNACA\n2412"
+        )
+    )
     ry = VortexLattice(gy).solve(alpha=3 * DEG)
     ra = VortexLattice(ga).solve(alpha=3 * DEG)
     assert ry.CL == pytest.approx(ra.CL, rel=1e-12)
@@ -107,9 +140,13 @@ def test_yaml_form_equals_avl_form():
 
 def test_yaml_errors_name_the_field():
     with pytest.raises(InputError, match=r"surfaces\[0\].sections\[1\].le"):
-        geometry_from_mapping({"reference": {"area": 1, "chord": 1, "span": 1},
-                               "surfaces": [{"sections": [{"le": [0, 0, 0], "chord": 1}, {"le": [0, 1], "chord": 1}]}]},
-                              source="g.yaml")
+        geometry_from_mapping(
+            {
+                "reference": {"area": 1, "chord": 1, "span": 1},
+                "surfaces": [{"sections": [{"le": [0, 0, 0], "chord": 1}, {"le": [0, 1], "chord": 1}]}],
+            },
+            source="g.yaml",
+        )
 
 
 def test_bundled_example_loads_by_name():
@@ -130,7 +167,7 @@ def test_zero_chord_is_an_error():
 
 def test_zero_span_and_coincident_sections_are_errors():
     with pytest.raises(GeometryError, match="coincident"):
-        panel(_wing([Section((0, 1, 0), 1.0), Section((0.5, 1, 0), 1.0)]))     # zero span
+        panel(_wing([Section((0, 1, 0), 1.0), Section((0.5, 1, 0), 1.0)]))  # zero span
     with pytest.raises(GeometryError, match="coincident"):
         panel(_wing([Section((0, 0, 0), 1.0), Section((0, 1, 0), 1.0), Section((0, 1, 0), 0.5)]))
 
@@ -138,8 +175,13 @@ def test_zero_span_and_coincident_sections_are_errors():
 def test_surface_crossing_its_symmetry_plane_is_an_error():
     with pytest.raises(GeometryError, match="crosses the plane"):
         panel(_wing([Section((0, -1, 0), 1.0), Section((0, 1, 0), 1.0)], y_duplicate=0.0))
-    g = Geometry((Surface("w", (Section((0, -1, 0), 1.0), Section((0, 1, 0), 1.0)), n_chord=2, n_span=4),),
-                 sref=1.0, cref=1.0, bref=1.0, iysym=1)
+    g = Geometry(
+        (Surface("w", (Section((0, -1, 0), 1.0), Section((0, 1, 0), 1.0)), n_chord=2, n_span=4),),
+        sref=1.0,
+        cref=1.0,
+        bref=1.0,
+        iysym=1,
+    )
     with pytest.raises(GeometryError, match="iYsym"):
         panel(g)
 
@@ -177,6 +219,7 @@ def test_public_names_of_the_package_and_the_re_exporting_paths():
     import flightdyn.aero.avl as avl_path
     import flightdyn.aero.geometry as geometry_path
     import flightdyn.aero.vlm as V
+
     for name, module in V._EXPORTS.items():
         assert getattr(V, name) is getattr(importlib.import_module(f"flightdyn.aero.vlm.{module}"), name)
     assert set(V.__all__) == set(V._EXPORTS) | {"USE_COMPILED"}
@@ -188,7 +231,10 @@ def test_public_names_of_the_package_and_the_re_exporting_paths():
 def test_importing_the_geometry_loads_neither_scipy_nor_numba():
     import subprocess
     import sys
-    code = ("import sys, flightdyn.aero.vlm, flightdyn.aero.avl, flightdyn.aero.geometry, flightdyn.morphing; "
-            "print(sorted(m for m in ('scipy', 'numba') if m in sys.modules))")
+
+    code = (
+        "import sys, flightdyn.aero.vlm, flightdyn.aero.avl, flightdyn.aero.geometry, flightdyn.morphing; "
+        "print(sorted(m for m in ('scipy', 'numba') if m in sys.modules))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"

@@ -1,4 +1,5 @@
 """``model: vlm`` in an aircraft file, the engine on VLM aerodynamics, and ``flightdyn vlm``."""
+
 from __future__ import annotations
 
 import json
@@ -24,6 +25,7 @@ def _direct(alpha):
 
 def test_aircraft_file_with_model_vlm_matches_a_direct_solve():
     from flightdyn.io.files import load_aircraft
+
     ac = load_aircraft("vlm-uav")
     d = ac.aero.d
     r = _direct(2 * DEG)
@@ -52,6 +54,7 @@ def test_aircraft_file_with_model_vlm_matches_a_direct_solve():
 def test_vlm_aircraft_trims_and_is_statically_stable():
     from flightdyn.io.files import load_aircraft
     from flightdyn.analysis.trim import trim
+
     ac = load_aircraft("vlm-uav")
     t = trim(ac, 18.0, 0.0)
     assert 0.0 < math.degrees(t.alpha) < 6.0
@@ -61,6 +64,7 @@ def test_vlm_aircraft_trims_and_is_statically_stable():
 def test_builder_errors_are_clear(tmp_path):
     from flightdyn.aero.registry import BuildContext, build_aero_model
     from flightdyn.aero.base import Reference
+
     ctx = BuildContext(file="plane.yaml", base_dir=EXAMPLES, reference=Reference(0.56, 2.0, 0.285))
     with pytest.raises(InputError, match=r"'aerodynamics\.geometry' is missing; it is required: the AVL \(\.avl\)"):
         build_aero_model({"model": "vlm"}, ctx)
@@ -68,18 +72,28 @@ def test_builder_errors_are_clear(tmp_path):
         build_aero_model({"model": "vlm", "geometry": "nope.avl"}, ctx)
     with pytest.raises(InputError, match="aerodynamics.controls.elevator"):
         build_aero_model({"model": "vlm", "geometry": "vlm_uav.avl", "controls": {"elevator": "flap"}}, ctx)
-    with pytest.raises(InputError, match=r"'aerodynamics\.cd0' is not a known key of 'aerodynamics'; did you mean 'CD0'"):
+    with pytest.raises(
+        InputError, match=r"'aerodynamics\.cd0' is not a known key of 'aerodynamics'; did you mean 'CD0'"
+    ):
         build_aero_model({"model": "vlm", "geometry": "vlm_uav.avl", "cd0": 0.02}, ctx)
-    m = build_aero_model({"model": "vlm", "geometry": "vlm_uav.avl", "controls": {"rudder": "-rudder"},
-                          "polar": {"CL": [0.0, 0.5, 1.0], "CD": [0.02, 0.025, 0.04]}}, ctx)
+    m = build_aero_model(
+        {
+            "model": "vlm",
+            "geometry": "vlm_uav.avl",
+            "controls": {"rudder": "-rudder"},
+            "polar": {"CL": [0.0, 0.5, 1.0], "CD": [0.02, 0.025, 0.04]},
+        },
+        ctx,
+    )
     assert m.d.CD0 == pytest.approx(0.02, abs=2e-3)
-    assert m.d.controls["rudder"]["Cn"] > 0                       # sign flipped by '-rudder'
+    assert m.d.controls["rudder"]["Cn"] > 0  # sign flipped by '-rudder'
 
 
 def test_cli_json_keys_and_plot(tmp_path):
     from flightdyn.cli import main
     import contextlib
     import io
+
     buf = io.StringIO()
     png = tmp_path / "uav.png"
     with contextlib.redirect_stdout(buf):
@@ -97,6 +111,7 @@ def test_cli_json_keys_and_plot(tmp_path):
 
 def test_cli_bad_input_exits_2(capsys):
     from flightdyn.cli import main
+
     assert main(["vlm", "vlm-uav.avl", "--panels", "lots"]) == 2
     assert "--panels" in capsys.readouterr().err
     assert main(["vlm", "no-such-plane.avl"]) == 2
@@ -104,6 +119,7 @@ def test_cli_bad_input_exits_2(capsys):
 
 def test_cli_panels_option_refines():
     from flightdyn.cli.vlm import _panels
+
     g = load_geometry("vlm-uav.avl")
     g2 = _panels(g, "x2")
     n1 = VortexLattice(g).lattice.n

@@ -15,6 +15,7 @@ References
   line Gamma/(2 pi h), a semi-infinite one half of that in its end plane (Katz & Plotkin,
   Low-Speed Aerodynamics, 2nd ed., ch. 2, Biot-Savart law).
 """
+
 from __future__ import annotations
 
 import math
@@ -23,8 +24,17 @@ import numpy as np
 import pytest
 
 from flightdyn.aero import vlm as V
-from flightdyn.aero.vlm import (DEG, Geometry, Section, Surface, VortexLattice, chordwise_spacing, horseshoe_velocity,
-                                kernel, spanwise_spacing)
+from flightdyn.aero.vlm import (
+    DEG,
+    Geometry,
+    Section,
+    Surface,
+    VortexLattice,
+    chordwise_spacing,
+    horseshoe_velocity,
+    kernel,
+    spanwise_spacing,
+)
 
 
 def elliptic_wing(AR: float, nsec: int, n_chord: int, c0: float = 1.0) -> Geometry:
@@ -34,7 +44,7 @@ def elliptic_wing(AR: float, nsec: int, n_chord: int, c0: float = 1.0) -> Geomet
     th = np.linspace(0.0, math.pi / 2, nsec)
     ys = b / 2 * np.sin(th)
     cs = c0 * np.cos(th)
-    cs[-1] = 1e-3 * c0                       # a chord must be positive
+    cs[-1] = 1e-3 * c0  # a chord must be positive
     secs = tuple(Section(leading_edge=(-0.25 * c, y, 0.0), chord=c, n_span=1, s_space=0.0) for y, c in zip(ys, cs))
     S = 2 * float(np.sum(np.diff(ys) * (cs[:-1] + cs[1:]) / 2))
     srf = Surface("wing", secs, n_chord=n_chord, c_space=1.0, y_duplicate=0.0)
@@ -55,7 +65,7 @@ def test_elliptic_induced_drag_converges_to_lifting_line():
         errs.append(abs(r.CDi_trefftz / (r.CL_trefftz**2 / (math.pi * AR)) - 1.0))
     assert all(b < a for a, b in zip(errs, errs[1:])), errs
     ratios = [a / b for a, b in zip(errs, errs[1:])]
-    assert all(q > 1.8 for q in ratios), ratios                # at least first-order convergence
+    assert all(q > 1.8 for q in ratios), ratios  # at least first-order convergence
     assert errs[-1] < 0.01
 
 
@@ -91,7 +101,7 @@ def test_bertin_cummings_swept_wing_example():
     g = Geometry((Surface("wing", secs, n_chord=1, c_space=0.0, y_duplicate=0.0),), sref=b * c, cref=c, bref=b)
     alpha = 1 * DEG
     r = VortexLattice(g).solve(alpha=alpha)
-    gam = r.gamma[:4] / (4 * math.pi * b * alpha)     # U = 1
+    gam = r.gamma[:4] / (4 * math.pi * b * alpha)  # U = 1
     np.testing.assert_allclose(gam, [0.0273, 0.0287, 0.0286, 0.0250], atol=5e-5)
     assert r.derivatives["CLa"] * DEG == pytest.approx(0.0601, abs=5e-5)
     assert r.derivatives["CLa"] == pytest.approx(3.443, abs=3e-3)
@@ -102,7 +112,8 @@ def test_biot_savart_limits():
     # horseshoe with bound leg from (0,-L,0) to (0,L,0), point a distance h ahead of its
     # middle: bound leg 2L/(h R), legs -2L/(R (R + h)) (all over 4 pi), R = sqrt(L^2 + h^2)
     L, h = 100.0, 0.7
-    A = np.array([[0.0, -L, 0.0]]); B = np.array([[0.0, L, 0.0]])
+    A = np.array([[0.0, -L, 0.0]])
+    B = np.array([[0.0, L, 0.0]])
     R = math.hypot(L, h)
     v = horseshoe_velocity(np.array([[-h, 0.0, 0.0]]), A, B)[0, 0]
     assert v[2] == pytest.approx((2 * L / (h * R) - 2 * L / (R * (R + h))) / (4 * math.pi), rel=1e-12)
@@ -117,7 +128,8 @@ def test_biot_savart_limits():
 
 
 def test_point_on_a_filament_gets_nothing_from_it():
-    A = np.array([[0.0, 0.0, 0.0]]); B = np.array([[0.0, 1.0, 0.0]])
+    A = np.array([[0.0, 0.0, 0.0]])
+    B = np.array([[0.0, 1.0, 0.0]])
     on = np.array([[0.0, 0.5, 0.0], [0.0, 0.0, 0.0], [3.0, 1.0, 0.0]])
     v = horseshoe_velocity(on, A, B)
     assert np.all(np.isfinite(v))
@@ -126,7 +138,9 @@ def test_point_on_a_filament_gets_nothing_from_it():
 @pytest.mark.skipif(not kernel.AVAILABLE, reason="numba not installed: compiled kernel not used")
 def test_compiled_kernel_matches_numpy_reference():
     rng = np.random.default_rng(3)
-    P = rng.normal(size=(40, 3)); A = rng.normal(size=(30, 3)); B = A + rng.normal(scale=0.3, size=(30, 3))
+    P = rng.normal(size=(40, 3))
+    A = rng.normal(size=(30, 3))
+    B = A + rng.normal(scale=0.3, size=(30, 3))
     cs = np.r_[np.zeros(15, int), np.ones(15, int)]
     cp = rng.integers(0, 2, 40)
     for core in (None, np.full(30, 0.2)):
@@ -157,10 +171,10 @@ def test_use_compiled_switch_of_the_package_selects_the_kernel(monkeypatch):
 
 
 def test_spacing_closed_forms():
-    e, yc = spanwise_spacing(6, 1.0)          # cosine: (1 - cos(pi t))/2
+    e, yc = spanwise_spacing(6, 1.0)  # cosine: (1 - cos(pi t))/2
     np.testing.assert_allclose(e, 0.5 * (1 - np.cos(np.pi * np.arange(7) / 6)))
     np.testing.assert_allclose(yc, 0.5 * (1 - np.cos(np.pi * (np.arange(6) + 0.5) / 6)))
-    e, xv, xc = chordwise_spacing(5, 0.0)      # equal: 1/4 and 3/4 points
+    e, xv, xc = chordwise_spacing(5, 0.0)  # equal: 1/4 and 3/4 points
     np.testing.assert_allclose(xv, (np.arange(5) + 0.25) / 5)
     np.testing.assert_allclose(xc, (np.arange(5) + 0.75) / 5)
     e, xv, xc = chordwise_spacing(5, 3.0)
@@ -170,8 +184,12 @@ def test_spacing_closed_forms():
 def test_flat_plate_two_dimensional_limit():
     """A very long rectangular wing has a mid-span section lift slope near 2 pi."""
     secs = (Section((0, 0, 0), 1.0), Section((0, 500.0, 0), 1.0))
-    g = Geometry((Surface("w", secs, n_chord=6, c_space=1.0, n_span=40, s_space=-2.0, y_duplicate=0.0),),
-                 sref=1000.0, cref=1.0, bref=1000.0)
+    g = Geometry(
+        (Surface("w", secs, n_chord=6, c_space=1.0, n_span=40, s_space=-2.0, y_duplicate=0.0),),
+        sref=1000.0,
+        cref=1.0,
+        bref=1000.0,
+    )
     r = VortexLattice(g).solve(alpha=1 * DEG)
     mid = np.argmin(np.abs(r.span.y))
     assert r.span.cl[mid] / DEG == pytest.approx(2 * math.pi, rel=3e-3)
@@ -181,6 +199,7 @@ def test_derivatives_match_finite_differences_of_the_solution():
     from dataclasses import replace
     from flightdyn.aero.vlm import read_avl
     from pathlib import Path
+
     g = read_avl(Path(__file__).parent / "data" / "avl" / "plane_component.avl")
     # header CDp is a constant added along the wind (left out of derivatives, as in AVL)
     vl = VortexLattice(replace(g, cdp=0.0))
@@ -188,12 +207,14 @@ def test_derivatives_match_finite_differences_of_the_solution():
     r0 = vl.solve(**st)
     h = 1e-6
     for var, key in (("alpha", "a"), ("beta", "b"), ("p", "p"), ("q", "q"), ("r", "r")):
-        up = vl.solve(**{**st, var: st[var] + h}); dn = vl.solve(**{**st, var: st[var] - h})
+        up = vl.solve(**{**st, var: st[var] + h})
+        dn = vl.solve(**{**st, var: st[var] - h})
         for c in ("CL", "CD", "CY", "Cl", "Cm", "Cn"):
             fd = (getattr(up, c) - getattr(dn, c)) / (2 * h)
             assert r0.derivatives[c + key] == pytest.approx(fd, rel=1e-5, abs=1e-7), (c, key)
     for i, name in enumerate(vl.lattice.control_names):
-        up = vl.solve(**st, controls={name: 1e-4 * DEG}); dn = vl.solve(**st, controls={name: -1e-4 * DEG})
+        up = vl.solve(**st, controls={name: 1e-4 * DEG})
+        dn = vl.solve(**st, controls={name: -1e-4 * DEG})
         for c in ("CL", "Cl", "Cm", "Cn"):
             fd = (getattr(up, c) - getattr(dn, c)) / (2e-4 * DEG)
             assert r0.controls[name][c] == pytest.approx(fd, rel=1e-5, abs=1e-7), (name, c)
@@ -202,10 +223,11 @@ def test_derivatives_match_finite_differences_of_the_solution():
 def test_symmetric_wing_has_no_lateral_force_at_zero_sideslip():
     from flightdyn.aero.vlm import read_avl
     from pathlib import Path
+
     r = VortexLattice(read_avl(Path(__file__).parent / "data" / "avl" / "tapered_swept.avl")).solve(alpha=5 * DEG)
     assert abs(r.CY) < 1e-12 and abs(r.Cl) < 1e-12 and abs(r.Cn) < 1e-12
-    assert r.derivatives["Clb"] < 0            # dihedral effect of a dihedral wing
-    assert r.derivatives["Clp"] < 0            # roll damping
+    assert r.derivatives["Clb"] < 0  # dihedral effect of a dihedral wing
+    assert r.derivatives["Clp"] < 0  # roll damping
     assert r.derivatives["Cmq"] < 0
 
 
@@ -213,6 +235,7 @@ def test_morphing_joint_sweep_moves_neutral_point_aft_and_lowers_lift_slope():
     """Grant's variable-sweep wing: sweeping the joints back moves the neutral point aft
     and lowers the lift slope (swept-wing theory: the normal-to-span flow shrinks with cos)."""
     from dataclasses import replace
+
     secs = (Section((0, 0, 0), 0.15), Section((0, 0.1, 0), 0.14), Section((0, 0.35, 0), 0.10))
     wing = Surface("wing", secs, n_chord=6, c_space=1.0, n_span=16, s_space=-2.0, y_duplicate=0.0)
     g = Geometry((wing,), sref=0.08, cref=0.13, bref=0.7, xyz_ref=(0.04, 0, 0))
@@ -221,14 +244,18 @@ def test_morphing_joint_sweep_moves_neutral_point_aft_and_lowers_lift_slope():
     tip = np.asarray(swept.sections[2].leading_edge)
     elbow = np.asarray(swept.sections[1].leading_edge)
     assert elbow == pytest.approx([0.1 * math.sin(10 * DEG), 0.1 * math.cos(10 * DEG), 0.0])
-    assert np.linalg.norm(tip - elbow) == pytest.approx(0.25)            # segment lengths kept
+    assert np.linalg.norm(tip - elbow) == pytest.approx(0.25)  # segment lengths kept
     assert math.degrees(math.atan2(tip[0] - elbow[0], tip[1] - elbow[1])) == pytest.approx(30.0)
     r = VortexLattice(g.replace_surface("wing", swept)).solve(alpha=2 * DEG)
     assert r.Xnp > base.Xnp
     assert r.derivatives["CLa"] < base.derivatives["CLa"]
     # asymmetric sweep (right wing only, left unchanged) couples roll and yaw into symmetric flight
-    left = replace(wing, name="left", y_duplicate=None,
-                   sections=tuple(s.moved((s.leading_edge[0], -s.leading_edge[1], 0.0)) for s in secs))
+    left = replace(
+        wing,
+        name="left",
+        y_duplicate=None,
+        sections=tuple(s.moved((s.leading_edge[0], -s.leading_edge[1], 0.0)) for s in secs),
+    )
     right = replace(wing.with_joint_sweep(1, 25 * DEG), name="right", y_duplicate=None)
     ra = VortexLattice(Geometry((right, left), sref=0.08, cref=0.13, bref=0.7)).solve(alpha=2 * DEG)
     assert abs(ra.Cl) > 1e-4 and abs(ra.Cn) > 1e-6

@@ -6,6 +6,7 @@ derivatives within 0.5 % (absolute 1e-4 for values near zero).  CD, the Trefftz-
 CDi and e are checked too.  AVL reports control derivatives per degree; flightdyn per
 radian of the control variable, so AVL's are multiplied by 180/pi.
 """
+
 from __future__ import annotations
 
 import math
@@ -16,7 +17,9 @@ import pytest
 
 from flightdyn.aero.vlm import DEG, VortexLattice, read_avl
 
-optvl = pytest.importorskip("optvl", reason="optvl (AVL) is not installed: `pip install optvl` to run the AVL cross-checks")
+optvl = pytest.importorskip(
+    "optvl", reason="optvl (AVL) is not installed: `pip install optvl` to run the AVL cross-checks"
+)
 
 DATA = Path(__file__).parent / "data" / "avl"
 REL, ABS = 5e-3, 1e-4
@@ -27,18 +30,30 @@ VARS = {"alpha": "a", "beta": "b", "p'": "p", "q'": "q", "r'": "r"}
 def avl(fn: Path, alpha=0.0, beta=0.0, p=0.0, q=0.0, r=0.0) -> dict:
     """Run AVL through optvl (angles in degrees, rates p'b/2V ...); flat AVL-named dict."""
     cwd = os.getcwd()
-    os.chdir(fn.parent)              # AFILE names are relative to the .avl file
+    os.chdir(fn.parent)  # AFILE names are relative to the .avl file
     try:
         s = optvl.OVLSolver(geo_file=fn.name)
-        s.set_variable("alpha", alpha); s.set_variable("beta", beta)
-        s.set_variable("roll rate", p); s.set_variable("pitch rate", q); s.set_variable("yaw rate", r)
+        s.set_variable("alpha", alpha)
+        s.set_variable("beta", beta)
+        s.set_variable("roll rate", p)
+        s.set_variable("pitch rate", q)
+        s.set_variable("yaw rate", r)
         s.execute_run()
         t, d, c = s.get_total_forces(), s.get_stab_derivs(), s.get_control_stab_derivs()
         names = s.get_control_names()
     finally:
         os.chdir(cwd)
-    out = {"CL": t["CL"], "CD": t["CD"], "CY": t["CY"], "Cl": t["Cl'"], "Cm": t["Cm"], "Cn": t["Cn'"],
-           "CDi_trefftz": t["CDff"], "e": t["e"], "Xnp": d["neutral point"]}
+    out = {
+        "CL": t["CL"],
+        "CD": t["CD"],
+        "CY": t["CY"],
+        "Cl": t["Cl'"],
+        "Cm": t["Cm"],
+        "Cn": t["Cn'"],
+        "CDi_trefftz": t["CDff"],
+        "e": t["e"],
+        "Xnp": d["neutral point"],
+    }
     for k, v in d.items():
         if "/" in k:
             f, x = k.split("/")
@@ -51,8 +66,17 @@ def avl(fn: Path, alpha=0.0, beta=0.0, p=0.0, q=0.0, r=0.0) -> dict:
 
 def mine(fn: Path, alpha=0.0, beta=0.0, p=0.0, q=0.0, r=0.0) -> dict:
     res = VortexLattice(read_avl(fn)).solve(alpha=alpha * DEG, beta=beta * DEG, p=p, q=q, r=r)
-    out = {"CL": res.CL, "CD": res.CD, "CY": res.CY, "Cl": res.Cl, "Cm": res.Cm, "Cn": res.Cn,
-           "CDi_trefftz": res.CDi_trefftz, "e": res.e, "Xnp": res.Xnp}
+    out = {
+        "CL": res.CL,
+        "CD": res.CD,
+        "CY": res.CY,
+        "Cl": res.Cl,
+        "Cm": res.Cm,
+        "Cn": res.Cn,
+        "CDi_trefftz": res.CDi_trefftz,
+        "e": res.e,
+        "Xnp": res.Xnp,
+    }
     out.update(res.derivatives)
     return out
 
@@ -116,12 +140,12 @@ def test_alpha_derivatives_with_rates_equal_avls_own_finite_differences():
 
 
 def test_mach_number_prandtl_glauert_matches_avl():
-    fn = DATA / "plane_component.avl"       # Mach 0.3 in its header
+    fn = DATA / "plane_component.avl"  # Mach 0.3 in its header
     a, m = avl(fn, alpha=2.0), mine(fn, alpha=2.0)
     for k in ("CL", "CLa", "Cma", "Cmq", "CLd2", "Cmd2"):
         assert close(a[k], m[k]), (k, a[k], m[k])
     m0 = VortexLattice(read_avl(fn), mach=0.0).solve(alpha=2 * DEG)
-    assert m["CLa"] > m0.derivatives["CLa"] * 1.02       # compressibility raises the slope
+    assert m["CLa"] > m0.derivatives["CLa"] * 1.02  # compressibility raises the slope
 
 
 def test_deflected_control_matches_avl():
@@ -130,11 +154,13 @@ def test_deflected_control_matches_avl():
     os.chdir(fn.parent)
     try:
         s = optvl.OVLSolver(geo_file=fn.name)
-        s.set_variable("alpha", 4.0); s.set_control_deflection("flap", 10.0); s.execute_run()
+        s.set_variable("alpha", 4.0)
+        s.set_control_deflection("flap", 10.0)
+        s.execute_run()
         t = s.get_total_forces()
     finally:
         os.chdir(cwd)
-    r = VortexLattice(read_avl(fn)).solve(alpha=4 * DEG, controls={"flap": 10.0 * DEG})   # SI: rad
+    r = VortexLattice(read_avl(fn)).solve(alpha=4 * DEG, controls={"flap": 10.0 * DEG})  # SI: rad
     for k, v in (("CL", r.CL), ("Cm", r.Cm), ("CD", r.CD)):
         assert close(t[k], v), (k, t[k], v)
 
@@ -143,6 +169,7 @@ def test_deflected_control_matches_avl():
 def test_pure_numpy_path_matches_avl(name, monkeypatch):
     """The numpy reference kernel (used when numba is absent) gives the same answers."""
     from flightdyn.aero import vlm as V
+
     monkeypatch.setattr(V, "USE_COMPILED", False)
     fn = DATA / name
     a, m = avl(fn, alpha=3.0, beta=2.0), mine(fn, alpha=3.0, beta=2.0)

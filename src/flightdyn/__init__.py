@@ -20,6 +20,7 @@ Examples
 >>> round(fd.trim(ac, 53.64, 1000.0).controls["elevator"], 4)
 -0.0122
 """
+
 from __future__ import annotations
 
 #: the version, defined here only (pyproject.toml reads it); see CHANGELOG.md
@@ -36,13 +37,22 @@ _LAZY = {
     "trim": ("flightdyn.analysis.trim", "trim"),
 }
 
-__all__ = ["FlightdynError", "InputError", "__version__", "load_aircraft", "load_scenario", "run_scenario",
-           "simulate", "trim"]
+__all__ = [
+    "FlightdynError",
+    "InputError",
+    "__version__",
+    "load_aircraft",
+    "load_scenario",
+    "run_scenario",
+    "simulate",
+    "trim",
+]
 
 
 def __getattr__(name):  # lazy top-level API keeps `import flightdyn` cheap
     if name in _LAZY:
         import importlib
+
         module, attr = _LAZY[name]
         return getattr(importlib.import_module(module), attr)
     raise AttributeError(f"module 'flightdyn' has no attribute {name!r}")

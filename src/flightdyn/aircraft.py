@@ -3,6 +3,7 @@
 Built from a file by :func:`flightdyn.io.files.load_aircraft`, or in Python directly.
 Immutable; analyses take it and never change it.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -46,7 +47,7 @@ class ControlSpec:
     name: str
     min: float
     max: float
-    unit: str = "rad"          # 'rad' (surface) or '1' (throttle, fraction)
+    unit: str = "rad"  # 'rad' (surface) or '1' (throttle, fraction)
     description: str = ""
     #: the value where nothing sets it (a trim holds the controls it does not solve for here):
     #: None is zero clipped into the limits; an engine's own throttle is 1 (running)
@@ -176,10 +177,14 @@ class Aircraft:
             own = getattr(e, "throttle_control", None)
             if own is not None and own not in self.controls:
                 from .errors import InputError
-                raise InputError(field=f"propulsion[{k}].throttle_control", value=own,
-                                 expected=f"a control of {self.name or 'the aircraft'} (declare "
-                                          f"ControlSpec({own!r}, 0.0, 1.0, unit='1', neutral=1.0)); "
-                                          f"without it the engine would ignore its throttle")
+
+                raise InputError(
+                    field=f"propulsion[{k}].throttle_control",
+                    value=own,
+                    expected=f"a control of {self.name or 'the aircraft'} (declare "
+                    f"ControlSpec({own!r}, 0.0, 1.0, unit='1', neutral=1.0)); "
+                    f"without it the engine would ignore its throttle",
+                )
 
     def neutral_controls(self) -> dict[str, float]:
         """Each control at its neutral value.

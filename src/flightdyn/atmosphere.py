@@ -6,14 +6,15 @@ ICAO Doc 7488 / U.S. Standard Atmosphere 1976: sea level 288.15 K, 101325 Pa,
 altitude is below 0.3 % up to 20 km).  Below sea level the tropospheric law is continued
 down to -1 km (valley airfields, pressure altitude below zero).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
-G0 = 9.80665            # m/s^2, standard gravity
-R_AIR = 287.05287       # J/(kg K), specific gas constant of air (USSA 1976)
+G0 = 9.80665  # m/s^2, standard gravity
+R_AIR = 287.05287  # J/(kg K), specific gas constant of air (USSA 1976)
 GAMMA = 1.4
 T0, P0, RHO0 = 288.15, 101325.0, 1.225
 H_MIN, H_MAX = -1000.0, 32000.0
@@ -51,14 +52,15 @@ class AtmosphereState:
         Speed of sound [m/s].
     """
 
-    temperature: np.ndarray   # K
-    pressure: np.ndarray      # Pa
-    density: np.ndarray       # kg/m^3
+    temperature: np.ndarray  # K
+    pressure: np.ndarray  # Pa
+    density: np.ndarray  # kg/m^3
     speed_of_sound: np.ndarray  # m/s
 
 
 def _isa_table(altitude) -> np.ndarray:
     from .engine.models import isa_batch
+
     h = np.asarray(altitude, dtype=float)
     out = np.empty((h.size, 4))
     isa_batch(np.ascontiguousarray(h.ravel()), out)
@@ -142,7 +144,7 @@ def speed_of_sound(altitude):
 #: the speed of sound at sea level of the ISA [m/s] (a0 = sqrt(gamma R T0) = 340.294 m/s)
 A0 = float(np.sqrt(GAMMA * R_AIR * T0))
 AIRSPEED_KINDS = ("TAS", "CAS", "EAS")
-_RHO_SL = P0 / (R_AIR * T0)          # the ISA's own sea-level density (1.2250 kg/m^3)
+_RHO_SL = P0 / (R_AIR * T0)  # the ISA's own sea-level density (1.2250 kg/m^3)
 #: qc/p0 at which the calibrated airspeed reaches a0 (the subsonic and Rayleigh branches meet)
 _QC_SONIC = (1.0 + 0.5 * (GAMMA - 1.0)) ** (GAMMA / (GAMMA - 1.0)) - 1.0
 
@@ -181,8 +183,11 @@ def impact_pressure(mach, pressure):
     M2 = M * M
     sub = (1.0 + 0.5 * (g - 1.0) * M2) ** (g / (g - 1.0))
     with np.errstate(invalid="ignore", divide="ignore"):
-        sup = (((g + 1.0) ** 2 * M2 / (4.0 * g * M2 - 2.0 * (g - 1.0))) ** (g / (g - 1.0))
-               * (1.0 - g + 2.0 * g * M2) / (g + 1.0))
+        sup = (
+            ((g + 1.0) ** 2 * M2 / (4.0 * g * M2 - 2.0 * (g - 1.0))) ** (g / (g - 1.0))
+            * (1.0 - g + 2.0 * g * M2)
+            / (g + 1.0)
+        )
     return p * (np.where(M <= 1.0, sub, sup) - 1.0)
 
 
@@ -199,7 +204,7 @@ def _mach_from_impact_pressure(qc_over_p):
         lo, hi = np.ones(target.size), np.full(target.size, 2.0)
         while np.any(impact_pressure(hi, 1.0) < target):
             hi = np.where(impact_pressure(hi, 1.0) < target, 2.0 * hi, hi)
-        for _ in range(100):        # the Rayleigh qc grows monotonically with Mach: bisection
+        for _ in range(100):  # the Rayleigh qc grows monotonically with Mach: bisection
             mid = 0.5 * (lo + hi)
             low = impact_pressure(mid, 1.0) < target
             lo, hi = np.where(low, mid, lo), np.where(low, hi, mid)
@@ -309,8 +314,9 @@ def true_airspeed(speed, altitude, kind: str = "TAS"):
     raise ValueError(f"kind must be one of {AIRSPEED_KINDS}, got {kind!r}")
 
 
-def parse_airspeed(value, *, field: str | None = None, file: str | None = None,
-                   bare_is_si: bool = False) -> tuple[float, str]:
+def parse_airspeed(
+    value, *, field: str | None = None, file: str | None = None, bare_is_si: bool = False
+) -> tuple[float, str]:
     """An airspeed written with its kind, in m/s.
 
     Parameters
@@ -345,15 +351,17 @@ def parse_airspeed(value, *, field: str | None = None, file: str | None = None,
     """
     from .errors import InputError
     from .units import to_si
+
     if not isinstance(value, str):
         return to_si(value, "speed", field=field, file=file), "TAS"
     import re
+
     text = value.strip()
     kind = "TAS"
     m = re.match(r"^(.*?)\s*(k?)(tas|cas|eas)$", text, flags=re.IGNORECASE)
     if m:
         kind = m.group(3).upper()
-        text = m.group(1).strip() + (" kt" if m.group(2) else "")     # 120 KCAS: knots
+        text = m.group(1).strip() + (" kt" if m.group(2) else "")  # 120 KCAS: knots
     if not text:
         raise InputError(file=file, field=field, value=value, expected="an airspeed such as '120 kt CAS'")
     try:
@@ -363,8 +371,12 @@ def parse_airspeed(value, *, field: str | None = None, file: str | None = None,
         bare = False
     if bare:
         if not bare_is_si and float(text) != 0.0:
-            raise InputError(file=file, field=field, value=value,
-                             expected="an airspeed with its unit, such as '120 kt CAS' (a bare number is ambiguous)")
+            raise InputError(
+                file=file,
+                field=field,
+                value=value,
+                expected="an airspeed with its unit, such as '120 kt CAS' (a bare number is ambiguous)",
+            )
         return float(text), kind
     try:
         return to_si(text, "speed", field=field, file=file), kind

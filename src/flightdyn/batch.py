@@ -22,6 +22,7 @@ each member's stop reason and time, final state and the minimum, maximum and fin
 of the summary channels (:data:`CHANNELS`) at the recorded points (every
 ``record_every`` steps or at ``output_rate``, the final point included).
 """
+
 from __future__ import annotations
 
 import time
@@ -42,8 +43,17 @@ SHARED_KEYS = ("duration", "dt", "inputs", "config", "record_every", "output_rat
 CHUNK = 20000
 #: members prepared and flown at a time when only their summaries are kept (bounded memory)
 BLOCK = 4096
-STOP_REASONS = {-1: "failed", 0: "duration", 1: "ground_impact", 2: "load_factor", 3: "load_factor", 4: "diverged",
-                5: "diverged", 6: "non_finite", 7: "altitude_max"}
+STOP_REASONS = {
+    -1: "failed",
+    0: "duration",
+    1: "ground_impact",
+    2: "load_factor",
+    3: "load_factor",
+    4: "diverged",
+    5: "diverged",
+    6: "non_finite",
+    7: "altitude_max",
+}
 
 
 @dataclass
@@ -70,45 +80,85 @@ class Member:
 
     aircraft: Any
     env: Any
-    x0: np.ndarray              # 13 + controller states
-    base: dict                  # the base (trim) controls
+    x0: np.ndarray  # 13 + controller states
+    base: dict  # the base (trim) controls
     packed: Any
-    limits: np.ndarray          # the kernel's stop criteria
+    limits: np.ndarray  # the kernel's stop criteria
     stop: Any
     start: dict
 
 
-def _prepare(aircraft, *, duration, dt, x0, trim, controls, signals, env, stop, schedule, controllers,
-             inertia_rates, check_steps: bool, n: int) -> Member:
+def _prepare(
+    aircraft,
+    *,
+    duration,
+    dt,
+    x0,
+    trim,
+    controls,
+    signals,
+    env,
+    stop,
+    schedule,
+    controllers,
+    inertia_rates,
+    check_steps: bool,
+    n: int,
+) -> Member:
     """A member prepared as :func:`flightdyn.simulate` prepares a run (same checks, same
     trim, same realisation of the turbulence, same packing)."""
     from .engine.pack import NotCompilable, pack_aircraft
     from .inputs import check_run
     from .simulation import check_closed_loop_step, check_step, prepare_start
     from .turbulence import realise_for_run
+
     cfg0, controllers, x0, base, start, stop = prepare_start(
-        aircraft, schedule=schedule, trim=trim, x0=x0, controls=controls, env=env, stop=stop,
-        controllers=controllers, stacklevel=4)
+        aircraft,
+        schedule=schedule,
+        trim=trim,
+        x0=x0,
+        controls=controls,
+        env=env,
+        stop=stop,
+        controllers=controllers,
+        stacklevel=4,
+    )
     for name in signals:
         if name not in aircraft.controls:
-            raise InputError(field=f"inputs.{name}", value=name,
-                             expected=f"a control of {aircraft.name}: {', '.join(aircraft.controls)}")
+            raise InputError(
+                field=f"inputs.{name}",
+                value=name,
+                expected=f"a control of {aircraft.name}: {', '.join(aircraft.controls)}",
+            )
     for msg in check_run(aircraft, x0, env, signals, base, duration):
         warnings.warn(msg, UserWarning, stacklevel=3)
     if check_steps:
         check_step(aircraft, x0, base, env, dt, cfg0)
     env = realise_for_run(env, x0, duration, dt)
     if stop.events:
-        raise InputError(field="stop.events", value=len(stop.events),
-                         expected="no user stop events in a batch (they run in Python); fly such a run with "
-                                  "flightdyn.simulate")
+        raise InputError(
+            field="stop.events",
+            value=len(stop.events),
+            expected="no user stop events in a batch (they run in Python); fly such a run with flightdyn.simulate",
+        )
     try:
-        packed = pack_aircraft(aircraft, env, times=np.arange(2 * n + 1) * (0.5 * dt), config_schedule=schedule,
-                               controllers=controllers, x0=x0, controls0=base, inertia_rates=inertia_rates)
+        packed = pack_aircraft(
+            aircraft,
+            env,
+            times=np.arange(2 * n + 1) * (0.5 * dt),
+            config_schedule=schedule,
+            controllers=controllers,
+            x0=x0,
+            controls0=base,
+            inertia_rates=inertia_rates,
+        )
     except NotCompilable as exc:
-        raise InputError(field="aircraft", value=aircraft.name,
-                         expected=f"a model that runs on the compiled engine for a batch (here: {exc}); fly "
-                                  f"it with flightdyn.simulate") from None
+        raise InputError(
+            field="aircraft",
+            value=aircraft.name,
+            expected=f"a model that runs on the compiled engine for a batch (here: {exc}); fly "
+            f"it with flightdyn.simulate",
+        ) from None
     if controllers and check_steps:
         check_closed_loop_step(packed, x0, base, dt, schedule)
     nz_max = stop.nz_max if stop.nz_max is not None else aircraft.limits.nz_max
@@ -165,7 +215,7 @@ def signal_grid(control_names, signals, n: int, dt: float, every: int = 1, chunk
         grid = t0 + np.arange(k)[:, None] * dt + np.array([0.0, 0.5 * dt, dt])[None, :]
         for j, name in enumerate(control_names):
             if mode[j]:
-                SIG[start:start + k, :, j] = signals[name].sample(grid)
+                SIG[start : start + k, :, j] = signals[name].sample(grid)
         start += k
     return SIG, mode, chunk
 
@@ -213,7 +263,7 @@ class BatchResult:
         trims, step checks, packing).
     """
 
-    members: list               # the prepared members (kept with the histories only)
+    members: list  # the prepared members (kept with the histories only)
     stop_code: np.ndarray
     stop_time: np.ndarray
     steps: np.ndarray
@@ -228,8 +278,8 @@ class BatchResult:
     groups: int = 1
     bytes_per_member: float = 0.0
     starts: list = field(default_factory=list)
-    errors: dict = field(default_factory=dict)      # member -> why it could not be flown
-    kernel_seconds: float = 0.0                     # of ``seconds``: in the compiled kernel
+    errors: dict = field(default_factory=dict)  # member -> why it could not be flown
+    kernel_seconds: float = 0.0  # of ``seconds``: in the compiled kernel
 
     @property
     def n(self) -> int:
@@ -264,8 +314,12 @@ class BatchResult:
         """
         if name not in CHANNELS:
             from .io.files import _suggest
-            raise InputError(f"'{name}' is not a summary channel{_suggest(name, CHANNELS)} "
-                             f"(channels: {', '.join(CHANNELS)})", field="channel", value=name)
+
+            raise InputError(
+                f"'{name}' is not a summary channel{_suggest(name, CHANNELS)} (channels: {', '.join(CHANNELS)})",
+                field="channel",
+                value=name,
+            )
         arr = {"min": self.summary_min, "max": self.summary_max, "final": self.summary_final}.get(stat)
         if arr is None:
             raise InputError(field="stat", value=stat, expected="'min', 'max' or 'final'")
@@ -289,9 +343,11 @@ class BatchResult:
             For a batch flown with ``summary_only=True``.
         """
         from .results import build_history
+
         if self.histories is None:
-            raise InputError(field="summary_only", value=True,
-                             expected="a batch flown with summary_only=False to have histories")
+            raise InputError(
+                field="summary_only", value=True, expected="a batch flown with summary_only=False to have histories"
+            )
         m = self.members[i]
         ts, xs, us = self.histories[i]
         controls = {nm: us[:, j] for j, nm in enumerate(m.packed.control_names)}
@@ -311,18 +367,29 @@ class BatchResult:
             Its history, stop reason and time; the message names the reason and the time.
         """
         from .simulation import SimulationResult, _control_unit
+
         m = self.members[i]
         h = self.history(i)
         reason = self.stop_reason[i]
-        msg = (f"reached the end of the run ({float(self.stop_time[i]):g} s)" if reason == "duration"
-               else f"{reason.replace('_', ' ')} at t = {float(self.stop_time[i]):.3f} s")
+        msg = (
+            f"reached the end of the run ({float(self.stop_time[i]):g} s)"
+            if reason == "duration"
+            else f"{reason.replace('_', ' ')} at t = {float(self.stop_time[i]):.3f} s"
+        )
         ts, xs, _ = self.histories[i]
         ctrl_states = {nm: xs[:, 13 + k] for k, nm in enumerate(m.packed.controller_state_names)}
-        res = SimulationResult(history=h, stop_reason=reason, stop_time=float(h.t[-1]), message=msg,
-                               aircraft=m.aircraft.name, initial_controls=dict(m.base),
-                               initial_controls_units={k: _control_unit(m.aircraft.controls.get(k), k)
-                                                       for k in m.base},
-                               controller_states=ctrl_states, compiled=True, start=m.start)
+        res = SimulationResult(
+            history=h,
+            stop_reason=reason,
+            stop_time=float(h.t[-1]),
+            message=msg,
+            aircraft=m.aircraft.name,
+            initial_controls=dict(m.base),
+            initial_controls_units={k: _control_unit(m.aircraft.controls.get(k), k) for k in m.base},
+            controller_states=ctrl_states,
+            compiled=True,
+            start=m.start,
+        )
         res.turbulence = m.env.turbulence
         return res
 
@@ -341,9 +408,15 @@ class BatchResult:
             (SI, ``V_final`` ...).
         """
         import xarray as xr
-        data = {"stop_code": ("member", self.stop_code.astype(np.int64),
-                              {"long_name": "stop code: " + ", ".join(f"{k} {v}" for k, v in STOP_REASONS.items())}),
-                "stop_time": ("member", self.stop_time, {"units": "s"})}
+
+        data = {
+            "stop_code": (
+                "member",
+                self.stop_code.astype(np.int64),
+                {"long_name": "stop code: " + ", ".join(f"{k} {v}" for k, v in STOP_REASONS.items())},
+            ),
+            "stop_time": ("member", self.stop_time, {"units": "s"}),
+        }
         for k, name in enumerate(CHANNELS):
             for stat, arr in (("min", self.summary_min), ("max", self.summary_max), ("final", self.summary_final)):
                 data[f"{name}_{stat}"] = ("member", arr[:, k], {"units": CHANNEL_UNITS[name]})
@@ -359,30 +432,60 @@ def _as_members(members, shared_n=None) -> list[dict]:
             raise InputError(field="members", value=int(members), expected="at least one member")
         return [{} for _ in range(int(members))]
     if not isinstance(members, Sequence) or isinstance(members, (str, bytes)) or not members:
-        raise InputError(field="members", value=type(members).__name__,
-                         expected="a non-empty list of member settings (mappings of "
-                                  + ", ".join(MEMBER_KEYS) + "), or a number of identical members")
+        raise InputError(
+            field="members",
+            value=type(members).__name__,
+            expected="a non-empty list of member settings (mappings of "
+            + ", ".join(MEMBER_KEYS)
+            + "), or a number of identical members",
+        )
     out = []
     for i, m in enumerate(members):
         if not isinstance(m, Mapping):
-            raise InputError(field=f"members[{i}]", value=type(m).__name__,
-                             expected="a mapping of " + ", ".join(MEMBER_KEYS))
+            raise InputError(
+                field=f"members[{i}]", value=type(m).__name__, expected="a mapping of " + ", ".join(MEMBER_KEYS)
+            )
         for k in m:
             if k not in MEMBER_KEYS:
                 from .io.files import _suggest
-                hint = (" (it is shared by every member of a batch: give it to simulate_batch)"
-                        if k in SHARED_KEYS else _suggest(str(k), MEMBER_KEYS))
-                raise InputError(f"members[{i}]: '{k}' is not a per-member setting{hint}; per-member settings: "
-                                 + ", ".join(MEMBER_KEYS), field=f"members[{i}].{k}", value=k)
+
+                hint = (
+                    " (it is shared by every member of a batch: give it to simulate_batch)"
+                    if k in SHARED_KEYS
+                    else _suggest(str(k), MEMBER_KEYS)
+                )
+                raise InputError(
+                    f"members[{i}]: '{k}' is not a per-member setting{hint}; per-member settings: "
+                    + ", ".join(MEMBER_KEYS),
+                    field=f"members[{i}].{k}",
+                    value=k,
+                )
         out.append(dict(m))
     return out
 
 
-def simulate_batch(aircraft, members, *, duration: float | None = None, dt: float = 0.01, x0=None,
-                   trim: Mapping | None = None, controls: Mapping | None = None, inputs: Mapping | None = None,
-                   env=None, stop=None, record_every: int = 1, output_rate: float | None = None, config=None,
-                   controllers: Sequence = (), inertia_rates: bool = True, summary_only: bool = False,
-                   threads: int | None = None, check_steps: bool = True, on_error: str = "raise") -> BatchResult:
+def simulate_batch(
+    aircraft,
+    members,
+    *,
+    duration: float | None = None,
+    dt: float = 0.01,
+    x0=None,
+    trim: Mapping | None = None,
+    controls: Mapping | None = None,
+    inputs: Mapping | None = None,
+    env=None,
+    stop=None,
+    record_every: int = 1,
+    output_rate: float | None = None,
+    config=None,
+    controllers: Sequence = (),
+    inertia_rates: bool = True,
+    summary_only: bool = False,
+    threads: int | None = None,
+    check_steps: bool = True,
+    on_error: str = "raise",
+) -> BatchResult:
     """Fly the members of a batch at once (see the module docstring).
 
     Parameters
@@ -447,6 +550,7 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
     from .engine.batch import rk4_batch, stack, structure
     from .inputs import as_signal
     from .simulation import DEFAULT_DURATION, StopCriteria, steps_for
+
     t_start = time.perf_counter()
     duration = DEFAULT_DURATION if duration is None else float(duration)
     if not (duration > 0 and 0 < dt <= duration):
@@ -460,19 +564,29 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
     members = _as_members(members)
     signals = {nm: as_signal(s) for nm, s in (inputs or {}).items()}
     if any(s.state_dependent for s in signals.values()):
-        raise InputError(field="inputs", value=[k for k, s in signals.items() if s.state_dependent],
-                         expected="open-loop input signals in a batch (an input given as a Python function of the "
-                                  "state runs in Python: fly it with flightdyn.simulate)")
+        raise InputError(
+            field="inputs",
+            value=[k for k, s in signals.items() if s.state_dependent],
+            expected="open-loop input signals in a batch (an input given as a Python function of the "
+            "state runs in Python: fly it with flightdyn.simulate)",
+        )
     if output_rate is not None:
         if not (np.isfinite(output_rate) and output_rate > 0):
             raise InputError(field="output_rate", value=output_rate, expected="a positive rate [Hz]")
         record_every = max(1, int(round(1.0 / (output_rate * dt))))
     n, dt = steps_for(duration, dt)
     every = max(1, int(record_every))
-    shared = {"aircraft": aircraft, "x0": x0, "trim": trim, "controls": controls,
-              "env": Environment() if env is None else env, "controllers": controllers,
-              "stop": StopCriteria() if stop is None else stop}
+    shared = {
+        "aircraft": aircraft,
+        "x0": x0,
+        "trim": trim,
+        "controls": controls,
+        "env": Environment() if env is None else env,
+        "controllers": controllers,
+        "stop": StopCriteria() if stop is None else stop,
+    }
     from .errors import FlightdynError
+
     N = len(members)
     code = np.full(N, -1, np.int64)
     tend = np.full(N, np.nan)
@@ -492,6 +606,7 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
     # summaries only: prepared and flown in blocks, so that the memory stays bounded
     block = BLOCK if summary_only else max(1, N)
     import numba
+
     old_threads = numba.get_num_threads()
     try:
         if threads is not None:
@@ -506,17 +621,29 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
                 if "trim" in m and "x0" not in m:
                     kw["x0"] = None
                 try:
-                    prepared[i] = _prepare(kw["aircraft"], duration=duration, dt=dt, x0=kw["x0"], trim=kw["trim"],
-                                           controls=kw["controls"], signals=signals, env=kw["env"], stop=kw["stop"],
-                                           schedule=schedule, controllers=kw["controllers"],
-                                           inertia_rates=inertia_rates, check_steps=check_steps, n=n)
+                    prepared[i] = _prepare(
+                        kw["aircraft"],
+                        duration=duration,
+                        dt=dt,
+                        x0=kw["x0"],
+                        trim=kw["trim"],
+                        controls=kw["controls"],
+                        signals=signals,
+                        env=kw["env"],
+                        stop=kw["stop"],
+                        schedule=schedule,
+                        controllers=kw["controllers"],
+                        inertia_rates=inertia_rates,
+                        check_steps=check_steps,
+                        n=n,
+                    )
                 except FlightdynError as exc:
                     if on_error == "skip":
                         errors[i] = str(exc)
                         continue
                     if N == 1:
                         raise
-                    exc.args = (f"member {i}: {exc}",) + exc.args[1:]     # which member, same error
+                    exc.args = (f"member {i}: {exc}",) + exc.args[1:]  # which member, same error
                     raise
                 starts[i] = prepared[i].start
                 if not summary_only:
@@ -533,8 +660,9 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
                 G = len(idx)
                 SIG, mode, chunk = signal_grid(names, signals, n, dt, every)
                 X0 = np.ascontiguousarray(np.stack([prepared[i].x0 for i in idx]))
-                BASE = np.ascontiguousarray(np.array([[float(prepared[i].base.get(c, 0.0)) for c in names]
-                                                      for i in idx]).reshape(G, nu))
+                BASE = np.ascontiguousarray(
+                    np.array([[float(prepared[i].base.get(c, 0.0)) for c in names] for i in idx]).reshape(G, nu)
+                )
                 lims = np.stack([prepared[i].limits for i in idx])
                 LIM = np.ascontiguousarray(lims[:1] if np.all(lims == lims[:1]) else lims)
                 R = n // every + 2
@@ -552,11 +680,46 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
                 SMAX = np.zeros_like(SMIN)
                 SEND = np.zeros_like(SMIN)
                 tk = time.perf_counter()
-                rk4_batch(X0, BASE, SIG, mode, float(dt), int(n), int(chunk), int(every), *slots, LIM,
-                          not summary_only, TS, XS, US, NREC, CODE, STEPS, TEND, XEND, UEND, SMIN, SMAX, SEND)
+                rk4_batch(
+                    X0,
+                    BASE,
+                    SIG,
+                    mode,
+                    float(dt),
+                    int(n),
+                    int(chunk),
+                    int(every),
+                    *slots,
+                    LIM,
+                    not summary_only,
+                    TS,
+                    XS,
+                    US,
+                    NREC,
+                    CODE,
+                    STEPS,
+                    TEND,
+                    XEND,
+                    UEND,
+                    SMIN,
+                    SMAX,
+                    SEND,
+                )
                 kernel_seconds += time.perf_counter() - tk
-                total_bytes += nbytes + X0.nbytes + BASE.nbytes + LIM.nbytes + TS.nbytes + XS.nbytes + US.nbytes \
-                    + XEND.nbytes + UEND.nbytes + 3 * SMIN.nbytes + 3 * NREC.nbytes + TEND.nbytes
+                total_bytes += (
+                    nbytes
+                    + X0.nbytes
+                    + BASE.nbytes
+                    + LIM.nbytes
+                    + TS.nbytes
+                    + XS.nbytes
+                    + US.nbytes
+                    + XEND.nbytes
+                    + UEND.nbytes
+                    + 3 * SMIN.nbytes
+                    + 3 * NREC.nbytes
+                    + TEND.nbytes
+                )
                 for g, i in enumerate(idx):
                     code[i], tend[i], steps[i] = CODE[g], TEND[g], STEPS[g]
                     xend[i] = XEND[g, :13]
@@ -568,11 +731,25 @@ def simulate_batch(aircraft, members, *, duration: float | None = None, dt: floa
     finally:
         if numba.get_num_threads() != old_threads:
             numba.set_num_threads(old_threads)
-    return BatchResult(members=kept, stop_code=code, stop_time=tend, steps=steps, final_state=xend,
-                       final_controls=uend, summary_min=smin, summary_max=smax, summary_final=send,
-                       schedule=schedule, histories=hists, seconds=time.perf_counter() - t_start,
-                       groups=len(keys), bytes_per_member=total_bytes / max(1, N - len(errors)),
-                       starts=starts, errors=errors, kernel_seconds=kernel_seconds)
+    return BatchResult(
+        members=kept,
+        stop_code=code,
+        stop_time=tend,
+        steps=steps,
+        final_state=xend,
+        final_controls=uend,
+        summary_min=smin,
+        summary_max=smax,
+        summary_final=send,
+        schedule=schedule,
+        histories=hists,
+        seconds=time.perf_counter() - t_start,
+        groups=len(keys),
+        bytes_per_member=total_bytes / max(1, N - len(errors)),
+        starts=starts,
+        errors=errors,
+        kernel_seconds=kernel_seconds,
+    )
 
 
 __all__ = ["simulate_batch", "BatchResult", "CHANNELS", "MEMBER_KEYS", "SHARED_KEYS"]

@@ -10,6 +10,7 @@ trim and linearisation take a fixed configuration (a mapping name -> value).
 >>> s.times.tolist(), s.values[:, 0].tolist()
 ([0.0, 2.0, 4.0, 6.0], [0.0, 0.0, 0.5, 0.5])
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -51,8 +52,11 @@ class ConfigSchedule:
         object.__setattr__(self, "values", v)
         object.__setattr__(self, "names", tuple(self.names))
         if t.size == 0 or v.shape[1] != len(self.names):
-            raise InputError(field="config", value=f"{t.size} knots x {v.shape[1] if v.ndim == 2 else 0} values",
-                             expected=f"at least one knot with a value for each of {', '.join(self.names)}")
+            raise InputError(
+                field="config",
+                value=f"{t.size} knots x {v.shape[1] if v.ndim == 2 else 0} values",
+                expected=f"at least one knot with a value for each of {', '.join(self.names)}",
+            )
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
             raise InputError(field="config", value="non-finite time or value", expected="finite numbers")
         if t.size > 1 and np.any(np.diff(t) <= 0):
@@ -71,17 +75,23 @@ class ConfigSchedule:
         return cls(tuple(names), np.asarray(times, float), np.asarray(values, float), smooth)
 
     @classmethod
-    def steps(cls, names: Sequence[str], sets, *, rate: float, dwell: float, start: float = 0.0,
-              smooth: bool = False) -> "ConfigSchedule":
+    def steps(
+        cls, names: Sequence[str], sets, *, rate: float, dwell: float, start: float = 0.0, smooth: bool = False
+    ) -> "ConfigSchedule":
         """Move through the configuration ``sets`` one after the other: hold each for
         ``dwell`` seconds, then move to the next with every variable at most at ``rate``
         [unit/s] (all variables arrive together)."""
         sets = np.asarray(sets, dtype=float)
         if sets.ndim != 2 or sets.shape[1] != len(tuple(names)):
-            raise InputError(field="config.sets", value=sets.shape, expected=f"a list of sets of {len(tuple(names))} values")
+            raise InputError(
+                field="config.sets", value=sets.shape, expected=f"a list of sets of {len(tuple(names))} values"
+            )
         if not (rate > 0 and np.isfinite(rate)) or not (dwell >= 0 and np.isfinite(dwell)):
-            raise InputError(field="config", value={"rate": rate, "dwell": dwell},
-                             expected="a positive finite rate and a non-negative dwell")
+            raise InputError(
+                field="config",
+                value={"rate": rate, "dwell": dwell},
+                expected="a positive finite rate and a non-negative dwell",
+            )
         times, vals = [start], [sets[0]]
         t = start
         for k in range(len(sets)):
@@ -103,6 +113,7 @@ class ConfigSchedule:
         """(values, rates) at time t, by name."""
         from .engine.models import schedule
         from .engine.pack import TableStore
+
         ts = TableStore()
         tid = ts.add([self.times], self.values)
         TG, TI, TV = ts.arrays()
@@ -115,6 +126,7 @@ class ConfigSchedule:
         """Values and rates at the instants ``ts``: two arrays (len(ts), n_variables)."""
         from .engine.models import schedule_batch
         from .engine.pack import TableStore
+
         store = TableStore()
         tid = store.add([self.times], self.values)
         TG, TI, TV = store.arrays()
@@ -128,20 +140,28 @@ class ConfigSchedule:
         """Refuse variables the aircraft does not have and values outside their ranges."""
         for k, n in enumerate(self.names):
             if n not in specs:
-                raise InputError(file=file, field=f"{field}.{n}", value=n,
-                                 expected=f"a configuration variable of the aircraft "
-                                          f"({', '.join(specs) or 'it has none'})")
+                raise InputError(
+                    file=file,
+                    field=f"{field}.{n}",
+                    value=n,
+                    expected=f"a configuration variable of the aircraft ({', '.join(specs) or 'it has none'})",
+                )
             lo, hi = specs[n].min, specs[n].max
             v = self.values[:, k]
             bad = (v < lo - 1e-12) | (v > hi + 1e-12)
             if np.any(bad):
                 i = int(np.argmax(bad))
-                raise InputError(file=file, field=f"{field}.{n}", value=float(v[i]),
-                                 expected=f"a value in the range of {n}, {lo:g} to {hi:g} {specs[n].unit} "
-                                          f"(knot at t = {self.times[i]:g} s)")
+                raise InputError(
+                    file=file,
+                    field=f"{field}.{n}",
+                    value=float(v[i]),
+                    expected=f"a value in the range of {n}, {lo:g} to {hi:g} {specs[n].unit} "
+                    f"(knot at t = {self.times[i]:g} s)",
+                )
 
-    def check_ranges(self, ranges: Mapping[str, tuple[float, float]], what: str, file: str | None = None,
-                     field: str = "config") -> None:
+    def check_ranges(
+        self, ranges: Mapping[str, tuple[float, float]], what: str, file: str | None = None, field: str = "config"
+    ) -> None:
         """Refuse values outside ``ranges`` (name -> (lo, hi)), e.g. the grid of a model's table."""
         for k, n in enumerate(self.names):
             if n not in ranges:
@@ -151,8 +171,12 @@ class ConfigSchedule:
             bad = (v < lo - 1e-12) | (v > hi + 1e-12)
             if np.any(bad):
                 i = int(np.argmax(bad))
-                raise InputError(file=file, field=f"{field}.{n}", value=float(v[i]),
-                                 expected=f"a value inside {what}, {lo:g} to {hi:g} (knot at t = {self.times[i]:g} s)")
+                raise InputError(
+                    file=file,
+                    field=f"{field}.{n}",
+                    value=float(v[i]),
+                    expected=f"a value inside {what}, {lo:g} to {hi:g} (knot at t = {self.times[i]:g} s)",
+                )
 
     def pack(self, ctx) -> int:
         """A 1-D table over time with the aircraft's configuration vector (variables not in
@@ -177,12 +201,14 @@ def as_schedule(config, specs: Mapping[str, ConfigSpec]) -> ConfigSchedule | Non
         full = {n: s.default for n, s in specs.items()}
         full.update({k: float(v) for k, v in config.items()})
         return ConfigSchedule.constant(full)
-    raise InputError(field="config", value=type(config).__name__,
-                     expected="a ConfigSchedule or a mapping name -> value")
+    raise InputError(
+        field="config", value=type(config).__name__, expected="a ConfigSchedule or a mapping name -> value"
+    )
 
 
-def schedule_from_spec(spec, specs: Mapping[str, ConfigSpec], file: str | None = None,
-                       field: str = "config") -> ConfigSchedule:
+def schedule_from_spec(
+    spec, specs: Mapping[str, ConfigSpec], file: str | None = None, field: str = "config"
+) -> ConfigSchedule:
     """A schedule from a scenario file's ``config:`` section (units accepted)::
 
         config: {mu1: 10 deg, mu2: 0 deg}                         # fixed
@@ -191,10 +217,15 @@ def schedule_from_spec(spec, specs: Mapping[str, ConfigSpec], file: str | None =
 
     Variables not named keep their default value."""
     from .units import to_si
+
     if not isinstance(spec, dict) or not spec:
-        raise InputError(file=file, field=field, value=spec,
-                         expected="a mapping: fixed values {NAME: VALUE}, knots {time: [...], values: {...}} "
-                                  "or steps {steps: [...], rate: ..., dwell: ...}")
+        raise InputError(
+            file=file,
+            field=field,
+            value=spec,
+            expected="a mapping: fixed values {NAME: VALUE}, knots {time: [...], values: {...}} "
+            "or steps {steps: [...], rate: ..., dwell: ...}",
+        )
 
     def value(v, where, name):
         unit = specs[name].unit if name in specs else "rad"
@@ -204,31 +235,44 @@ def schedule_from_spec(spec, specs: Mapping[str, ConfigSpec], file: str | None =
     def names_ok(names, where):
         for n in names:
             if n not in specs:
-                raise InputError(file=file, field=f"{where}.{n}", value=n,
-                                 expected=f"a configuration variable of the aircraft ({', '.join(specs) or 'it has none'})")
+                raise InputError(
+                    file=file,
+                    field=f"{where}.{n}",
+                    value=n,
+                    expected=f"a configuration variable of the aircraft ({', '.join(specs) or 'it has none'})",
+                )
 
     defaults = {n: s.default for n, s in specs.items()}
     smooth = bool(spec.get("smooth", False))
     if "time" in spec or "values" in spec:
         extra = set(spec) - {"time", "values", "smooth"}
         if extra or not isinstance(spec.get("values"), dict) or not isinstance(spec.get("time"), list):
-            raise InputError(file=file, field=field, value=sorted(spec),
-                             expected="{time: [t0, t1, ...], values: {NAME: [v0, v1, ...]}, smooth: false}")
+            raise InputError(
+                file=file,
+                field=field,
+                value=sorted(spec),
+                expected="{time: [t0, t1, ...], values: {NAME: [v0, v1, ...]}, smooth: false}",
+            )
         times = [float(to_si(t, "time", field=f"{field}.time", file=file)) for t in spec["time"]]
         names_ok(spec["values"], f"{field}.values")
         names = tuple(specs)
         vals = np.array([[defaults[n]] * len(times) for n in names], dtype=float).T.reshape(len(times), len(names))
         for n, vs in spec["values"].items():
             if not isinstance(vs, list) or len(vs) != len(times):
-                raise InputError(file=file, field=f"{field}.values.{n}", value=vs,
-                                 expected=f"{len(times)} values, one per time")
+                raise InputError(
+                    file=file, field=f"{field}.values.{n}", value=vs, expected=f"{len(times)} values, one per time"
+                )
             vals[:, names.index(n)] = [value(v, f"{field}.values.{n}", n) for v in vs]
         sch = ConfigSchedule(names, np.array(times), vals, smooth)
     elif "steps" in spec:
         extra = set(spec) - {"steps", "rate", "dwell", "smooth", "start"}
         if extra or not isinstance(spec["steps"], list) or not spec["steps"]:
-            raise InputError(file=file, field=field, value=sorted(spec),
-                             expected="{steps: [{NAME: VALUE, ...}, ...], rate: 30 deg/s, dwell: 2 s}")
+            raise InputError(
+                file=file,
+                field=field,
+                value=sorted(spec),
+                expected="{steps: [{NAME: VALUE, ...}, ...], rate: 30 deg/s, dwell: 2 s}",
+            )
         names = tuple(specs)
         sets = []
         for k, st in enumerate(spec["steps"]):

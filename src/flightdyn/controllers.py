@@ -32,6 +32,7 @@ File form (scenario):
          K: [[...], [...]], integrators: [{measure: altitude, setpoint: 1000 m}]}
       - {type: filter, input: q, output: q_filtered, tau: 0.05 s}
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -135,11 +136,11 @@ class PID:
     kp: float = 0.0
     ki: float = 0.0
     kd: float = 0.0
-    setpoint: float | None = None           # None: the measure's initial value
-    output_min: float | None = None         # absolute control values; None: the control's limits
+    setpoint: float | None = None  # None: the measure's initial value
+    output_min: float | None = None  # absolute control values; None: the control's limits
     output_max: float | None = None
-    derivative_filter: float = 0.05         # s, when the measure has no exact rate
-    schedule: GainSchedule | None = None    # gains (n_points, 3): kp ki kd
+    derivative_filter: float = 0.05  # s, when the measure has no exact rate
+    schedule: GainSchedule | None = None  # gains (n_points, 3): kp ki kd
     name: str = ""
 
     def n_states(self) -> int:
@@ -174,10 +175,10 @@ class StateFeedback:
 
     states: tuple[str, ...]
     controls: tuple[str, ...]
-    K: np.ndarray                              # (n_controls, n_states + n_integrators)
+    K: np.ndarray  # (n_controls, n_states + n_integrators)
     integrators: tuple[Integrator, ...] = ()
-    reference: Mapping[str, float] = field(default_factory=dict)   # x_ref; default initial values
-    schedule: GainSchedule | None = None       # gains (n_points, n_controls, n_states + n_integrators)
+    reference: Mapping[str, float] = field(default_factory=dict)  # x_ref; default initial values
+    schedule: GainSchedule | None = None  # gains (n_points, n_controls, n_states + n_integrators)
     name: str = ""
 
     def n_states(self) -> int:
@@ -277,6 +278,7 @@ class LinearSystem:
     def n_states(self) -> int:
         """The number of controller states n (the size of A)."""
         import math
+
         return math.isqrt(np.asarray(self.A).size)
 
     def n_gains(self) -> int:
@@ -305,8 +307,18 @@ class LinearSystem:
         return np.concatenate([np.asarray(v, float).ravel() for v in (A, B, C, D, y_ref, u_bias)])
 
     @classmethod
-    def scheduled(cls, variable: str, points, systems, *, inputs, controls, interpolation: str = "step",
-                  state_names=(), name: str = "") -> "LinearSystem":
+    def scheduled(
+        cls,
+        variable: str,
+        points,
+        systems,
+        *,
+        inputs,
+        controls,
+        interpolation: str = "step",
+        state_names=(),
+        name: str = "",
+    ) -> "LinearSystem":
         """A system switched or blended over a signal.
 
         Parameters
@@ -343,11 +355,19 @@ class LinearSystem:
         """
         vecs = np.array([cls.gain_vector(*sys_) for sys_ in systems])
         A, B, C, D, y_ref, u_bias = systems[0]
-        return cls(inputs=tuple(inputs), controls=tuple(controls), A=np.asarray(A, float),
-                   B=np.asarray(B, float), C=np.asarray(C, float), D=np.asarray(D, float),
-                   reference=dict(zip(inputs, map(float, y_ref))), bias=dict(zip(controls, map(float, u_bias))),
-                   schedule=GainSchedule(variable, tuple(float(p) for p in points), vecs, interpolation),
-                   state_names=tuple(state_names), name=name)
+        return cls(
+            inputs=tuple(inputs),
+            controls=tuple(controls),
+            A=np.asarray(A, float),
+            B=np.asarray(B, float),
+            C=np.asarray(C, float),
+            D=np.asarray(D, float),
+            reference=dict(zip(inputs, map(float, y_ref))),
+            bias=dict(zip(controls, map(float, u_bias))),
+            schedule=GainSchedule(variable, tuple(float(p) for p in points), vecs, interpolation),
+            state_names=tuple(state_names),
+            name=name,
+        )
 
 
 Controller = PID | StateFeedback | FirstOrderFilter | LinearSystem
@@ -396,22 +416,35 @@ def validate(blocks: Sequence, aircraft, file: str | None = None, field_: str = 
         def need_signal(name, sub):
             if name not in signals:
                 if name == "nz":
-                    raise InputError(file=file, field=f"{where}.{sub}", value=name,
-                                     expected="a signal that depends on the state only (nz depends on the "
-                                              "controls: an algebraic loop); signals: " + ", ".join(signals))
-                raise InputError(file=file, field=f"{where}.{sub}", value=name,
-                                 expected="a measurable signal: " + ", ".join(signals))
+                    raise InputError(
+                        file=file,
+                        field=f"{where}.{sub}",
+                        value=name,
+                        expected="a signal that depends on the state only (nz depends on the "
+                        "controls: an algebraic loop); signals: " + ", ".join(signals),
+                    )
+                raise InputError(
+                    file=file, field=f"{where}.{sub}", value=name, expected="a measurable signal: " + ", ".join(signals)
+                )
 
         def need_control(name, sub):
             if name not in aircraft.controls:
-                raise InputError(file=file, field=f"{where}.{sub}", value=name,
-                                 expected=f"a control of {aircraft.name}: {', '.join(aircraft.controls)}")
+                raise InputError(
+                    file=file,
+                    field=f"{where}.{sub}",
+                    value=name,
+                    expected=f"a control of {aircraft.name}: {', '.join(aircraft.controls)}",
+                )
 
         if isinstance(b, FirstOrderFilter):
             need_signal(b.input, "input")
             if b.output in signals:
-                raise InputError(file=file, field=f"{where}.output", value=b.output,
-                                 expected="a new signal name (not one of the existing signals)")
+                raise InputError(
+                    file=file,
+                    field=f"{where}.output",
+                    value=b.output,
+                    expected="a new signal name (not one of the existing signals)",
+                )
             if not (np.isfinite(b.tau) and b.tau > 0):
                 raise InputError(file=file, field=f"{where}.tau", value=b.tau, expected="a positive time constant")
             signals.append(b.output)
@@ -423,17 +456,29 @@ def validate(blocks: Sequence, aircraft, file: str | None = None, field_: str = 
             if b.setpoint is not None:
                 _finite(b.setpoint, f"{where}.setpoint", file)
             if not b.derivative_filter > 0:
-                raise InputError(file=file, field=f"{where}.derivative_filter", value=b.derivative_filter,
-                                 expected="a positive time constant")
+                raise InputError(
+                    file=file,
+                    field=f"{where}.derivative_filter",
+                    value=b.derivative_filter,
+                    expected="a positive time constant",
+                )
             if b.output_min is not None and b.output_max is not None and not b.output_min < b.output_max:
-                raise InputError(file=file, field=f"{where}.output_min", value=[b.output_min, b.output_max],
-                                 expected="output_min < output_max")
+                raise InputError(
+                    file=file,
+                    field=f"{where}.output_min",
+                    value=[b.output_min, b.output_max],
+                    expected="output_min < output_max",
+                )
             if b.schedule is not None:
                 _check_schedule(b.schedule, (3,), signals, f"{where}.schedule", file)
         elif isinstance(b, StateFeedback):
             if not b.states or not b.controls:
-                raise InputError(file=file, field=f"{where}.states", value=list(b.states),
-                                 expected="at least one state and one control")
+                raise InputError(
+                    file=file,
+                    field=f"{where}.states",
+                    value=list(b.states),
+                    expected="at least one state and one control",
+                )
             for s in b.states:
                 need_signal(s, "states")
             for c in b.controls:
@@ -445,18 +490,27 @@ def validate(blocks: Sequence, aircraft, file: str | None = None, field_: str = 
             ncol = len(b.states) + len(b.integrators)
             K = _finite(b.K, f"{where}.K", file)
             if K.shape != (len(b.controls), ncol):
-                raise InputError(file=file, field=f"{where}.K", value=f"shape {K.shape}",
-                                 expected=f"{len(b.controls)} rows (controls {', '.join(b.controls)}) x {ncol} "
-                                          f"columns (states {', '.join(b.states)}"
-                                          + (f", then integrators of {', '.join(i.measure for i in b.integrators)}"
-                                             if b.integrators else "") + ")")
+                raise InputError(
+                    file=file,
+                    field=f"{where}.K",
+                    value=f"shape {K.shape}",
+                    expected=f"{len(b.controls)} rows (controls {', '.join(b.controls)}) x {ncol} "
+                    f"columns (states {', '.join(b.states)}"
+                    + (f", then integrators of {', '.join(i.measure for i in b.integrators)}" if b.integrators else "")
+                    + ")",
+                )
             if len(b.controls) * ncol > 64:
-                raise InputError(file=file, field=f"{where}.K", value=f"shape {K.shape}",
-                                 expected="at most 64 gains per block")
+                raise InputError(
+                    file=file, field=f"{where}.K", value=f"shape {K.shape}", expected="at most 64 gains per block"
+                )
             for s in b.reference:
                 if s not in b.states:
-                    raise InputError(file=file, field=f"{where}.reference.{s}", value=s,
-                                     expected=f"one of the block's states: {', '.join(b.states)}")
+                    raise InputError(
+                        file=file,
+                        field=f"{where}.reference.{s}",
+                        value=s,
+                        expected=f"one of the block's states: {', '.join(b.states)}",
+                    )
                 _finite(b.reference[s], f"{where}.reference.{s}", file)
             if b.schedule is not None:
                 _check_schedule(b.schedule, (len(b.controls), ncol), signals, f"{where}.schedule", file)
@@ -470,44 +524,71 @@ def validate(blocks: Sequence, aircraft, file: str | None = None, field_: str = 
             n, m, p = b.n_states(), len(b.inputs), len(b.controls)
             for nm, shape in (("A", (n, n)), ("B", (n, m)), ("C", (p, n)), ("D", (p, m))):
                 M = _finite(getattr(b, nm), f"{where}.{nm}", file)
-                if M.size != shape[0] * shape[1] or (M.ndim == 2 and M.size and M.shape != shape) \
-                        or (nm == "A" and M.size != n * n):
-                    raise InputError(file=file, field=f"{where}.{nm}", value=f"shape {M.shape}",
-                                     expected=f"shape {shape} ({n} states, {m} inputs, {p} controls)")
+                if (
+                    M.size != shape[0] * shape[1]
+                    or (M.ndim == 2 and M.size and M.shape != shape)
+                    or (nm == "A" and M.size != n * n)
+                ):
+                    raise InputError(
+                        file=file,
+                        field=f"{where}.{nm}",
+                        value=f"shape {M.shape}",
+                        expected=f"shape {shape} ({n} states, {m} inputs, {p} controls)",
+                    )
             if b.n_gains() > 64:
-                raise InputError(file=file, field=where, value=f"{b.n_gains()} gains",
-                                 expected="at most 64 numbers in [A, B, C, D, references, biases]")
+                raise InputError(
+                    file=file,
+                    field=where,
+                    value=f"{b.n_gains()} gains",
+                    expected="at most 64 numbers in [A, B, C, D, references, biases]",
+                )
             if b.state_names and len(b.state_names) != n:
-                raise InputError(file=file, field=f"{where}.state_names", value=list(b.state_names),
-                                 expected=f"{n} names")
+                raise InputError(
+                    file=file, field=f"{where}.state_names", value=list(b.state_names), expected=f"{n} names"
+                )
             for key, allowed in (("reference", b.inputs), ("bias", b.controls)):
                 for k2, v in getattr(b, key).items():
                     if k2 not in allowed:
-                        raise InputError(file=file, field=f"{where}.{key}.{k2}", value=k2,
-                                         expected="one of " + ", ".join(allowed))
+                        raise InputError(
+                            file=file, field=f"{where}.{key}.{k2}", value=k2, expected="one of " + ", ".join(allowed)
+                        )
                     _finite(v, f"{where}.{key}.{k2}", file)
             if b.schedule is not None:
                 _check_schedule(b.schedule, (b.n_gains(),), signals, f"{where}.schedule", file)
         else:
-            raise InputError(file=file, field=where, value=type(b).__name__,
-                             expected="a PID, StateFeedback, FirstOrderFilter or LinearSystem block")
+            raise InputError(
+                file=file,
+                field=where,
+                value=type(b).__name__,
+                expected="a PID, StateFeedback, FirstOrderFilter or LinearSystem block",
+            )
 
 
 def _check_schedule(s: GainSchedule, shape, signals, where, file):
     if s.variable not in signals:
-        raise InputError(file=file, field=f"{where}.variable", value=s.variable,
-                         expected="a measurable signal: " + ", ".join(signals))
+        raise InputError(
+            file=file,
+            field=f"{where}.variable",
+            value=s.variable,
+            expected="a measurable signal: " + ", ".join(signals),
+        )
     pts = _finite(s.points, f"{where}.points", file)
     if pts.ndim != 1 or pts.size < 1 or np.any(np.diff(pts) <= 0):
-        raise InputError(file=file, field=f"{where}.points", value=pts.tolist(),
-                         expected="one or more strictly increasing values")
+        raise InputError(
+            file=file, field=f"{where}.points", value=pts.tolist(), expected="one or more strictly increasing values"
+        )
     g = _finite(s.gains, f"{where}.gains", file)
     if g.shape != (pts.size,) + tuple(shape):
-        raise InputError(file=file, field=f"{where}.gains", value=f"shape {g.shape}",
-                         expected=f"one gain set of shape {tuple(shape)} per point ({pts.size} points)")
+        raise InputError(
+            file=file,
+            field=f"{where}.gains",
+            value=f"shape {g.shape}",
+            expected=f"one gain set of shape {tuple(shape)} per point ({pts.size} points)",
+        )
     if s.interpolation not in ("linear", "step"):
-        raise InputError(file=file, field=f"{where}.interpolation", value=s.interpolation,
-                         expected="'linear' or 'step'")
+        raise InputError(
+            file=file, field=f"{where}.interpolation", value=s.interpolation, expected="'linear' or 'step'"
+        )
 
 
 def pack_controllers(blocks, ctx, bus_names, CI, model_of, *, t0, x0, controls0):
@@ -541,6 +622,7 @@ def pack_controllers(blocks, ctx, bus_names, CI, model_of, *, t0, x0, controls0)
         updated configuration row.
     """
     from .engine.core import bus_batch
+
     bus_names = list(bus_names)
     for b in blocks:
         if isinstance(b, FirstOrderFilter):
@@ -554,13 +636,21 @@ def pack_controllers(blocks, ctx, bus_names, CI, model_of, *, t0, x0, controls0)
     TG, TI, TV = ctx.tables.arrays()
     M0 = model_of(TG, TI, TV, CI)
     from .engine.core import config_at
+
     cfg = np.zeros(len(ctx.config_names))
     crate = np.zeros(len(ctx.config_names))
     config_at(CI, TG, TI, TV, float(t0), cfg, crate)
     bus0 = np.zeros((1, len(bus_names)))
     xaug = np.r_[x0[:13], np.zeros(sum(b.n_states() for b in blocks))]
-    bus_batch(np.array([float(t0)]), xaug[None, :], np.zeros((1, len(ctx.control_names))), cfg[None, :],
-              M0, len(bus_names), bus0)
+    bus_batch(
+        np.array([float(t0)]),
+        xaug[None, :],
+        np.zeros((1, len(ctx.control_names))),
+        cfg[None, :],
+        M0,
+        len(bus_names),
+        bus0,
+    )
     bus0 = bus0[0]
     KI, KF, KL, xc0, names = [], [], [], [], []
     s_off = 0
@@ -602,8 +692,14 @@ def pack_controllers(blocks, ctx, bus_names, CI, model_of, *, t0, x0, controls0)
             row[L.KI_A], row[L.KI_B], row[L.KI_C] = n, m, p
             ref = [float(b.reference[s]) if s in b.reference else bus0[idx[s]] for s in b.inputs]
             bias = [float(b.bias.get(c, 0.0)) for c in b.controls]
-            KF += LinearSystem.gain_vector(np.reshape(b.A, (n, n)), np.reshape(b.B, (n, m)), np.reshape(b.C, (p, n)),
-                                           np.reshape(b.D, (p, m)), ref, bias).tolist()
+            KF += LinearSystem.gain_vector(
+                np.reshape(b.A, (n, n)),
+                np.reshape(b.B, (n, m)),
+                np.reshape(b.C, (p, n)),
+                np.reshape(b.D, (p, m)),
+                ref,
+                bias,
+            ).tolist()
             KL += [idx[s] for s in b.inputs] + [ctx.control_index(c) for c in b.controls]
             if b.schedule is not None:
                 row[L.KI_GAINS], row[L.KI_SCHED] = _pack_schedule(b.schedule, ctx, idx)
@@ -616,8 +712,11 @@ def pack_controllers(blocks, ctx, bus_names, CI, model_of, *, t0, x0, controls0)
             ref = [float(b.reference[s]) if s in b.reference else bus0[idx[s]] for s in b.states]
             sps = [bus0[idx[i.measure]] if i.setpoint is None else float(i.setpoint) for i in b.integrators]
             KF += ref + sps + np.asarray(b.K, float).ravel().tolist()
-            KL += [idx[s] for s in b.states] + [ctx.control_index(c) for c in b.controls] + \
-                [idx[i.measure] for i in b.integrators]
+            KL += (
+                [idx[s] for s in b.states]
+                + [ctx.control_index(c) for c in b.controls]
+                + [idx[i.measure] for i in b.integrators]
+            )
             if b.schedule is not None:
                 row[L.KI_GAINS], row[L.KI_SCHED] = _pack_schedule(b.schedule, ctx, idx)
             xc0 += [0.0] * ni
@@ -640,19 +739,22 @@ def _pack_schedule(s: GainSchedule, ctx, idx) -> tuple[int, int]:
 # ------------------------------------------------------------------------------ files
 def _num(spec, key, kind, file, where, default=None, unit_default=None):
     from .units import to_si
+
     if key not in spec:
         return default
     try:
-        return float(to_si(spec[key], kind, field=f"{where}.{key}", file=file, default_unit=unit_default)) \
-            if kind else float(spec[key])
+        return (
+            float(to_si(spec[key], kind, field=f"{where}.{key}", file=file, default_unit=unit_default))
+            if kind
+            else float(spec[key])
+        )
     except (TypeError, ValueError):
         raise InputError(file=file, field=f"{where}.{key}", value=spec[key], expected="a number") from None
 
 
 def _signal_kind(name: str) -> str:
     u = L.BUS_UNITS.get(name, "")
-    return {"rad": "angle", "rad/s": "angular_rate", "m": "length", "m/s": "speed", "s": "time"}.get(
-        u, "dimensionless")
+    return {"rad": "angle", "rad/s": "angular_rate", "m": "length", "m/s": "speed", "s": "time"}.get(u, "dimensionless")
 
 
 def from_spec(specs: Any, aircraft, file: str | None = None, field_: str = "controllers") -> tuple:
@@ -695,76 +797,130 @@ def from_spec(specs: Any, aircraft, file: str | None = None, field_: str = "cont
     if not isinstance(specs, list):
         raise InputError(file=file, field=field_, value=type(specs).__name__, expected="a list of controller blocks")
     blocks: list[Controller] = []
-    keys = {"pid": {"type", "measure", "control", "kp", "ki", "kd", "setpoint", "output_min", "output_max",
-                    "derivative_filter", "schedule", "name"},
-            "state_feedback": {"type", "states", "controls", "K", "integrators", "reference", "schedule", "name"},
-            "filter": {"type", "input", "output", "tau", "name"}}
+    keys = {
+        "pid": {
+            "type",
+            "measure",
+            "control",
+            "kp",
+            "ki",
+            "kd",
+            "setpoint",
+            "output_min",
+            "output_max",
+            "derivative_filter",
+            "schedule",
+            "name",
+        },
+        "state_feedback": {"type", "states", "controls", "K", "integrators", "reference", "schedule", "name"},
+        "filter": {"type", "input", "output", "tau", "name"},
+    }
     for k, s in enumerate(specs):
         where = f"{field_}[{k}]"
         if not isinstance(s, dict) or s.get("type") not in keys:
-            raise InputError(file=file, field=f"{where}.type", value=s.get("type") if isinstance(s, dict) else s,
-                             expected="one of " + ", ".join(keys))
+            raise InputError(
+                file=file,
+                field=f"{where}.type",
+                value=s.get("type") if isinstance(s, dict) else s,
+                expected="one of " + ", ".join(keys),
+            )
         extra = set(s) - keys[s["type"]]
         if extra:
-            raise InputError(file=file, field=f"{where}.{sorted(extra)[0]}", value=sorted(extra)[0],
-                             expected=f"a key of a {s['type']} block: {', '.join(sorted(keys[s['type']]))}")
+            raise InputError(
+                file=file,
+                field=f"{where}.{sorted(extra)[0]}",
+                value=sorted(extra)[0],
+                expected=f"a key of a {s['type']} block: {', '.join(sorted(keys[s['type']]))}",
+            )
         try:
             if s["type"] == "filter":
                 for req in ("input", "output", "tau"):
                     if req not in s:
                         raise InputError(file=file, field=f"{where}.{req}", value=None, expected="a value")
-                blocks.append(FirstOrderFilter(input=str(s["input"]), output=str(s["output"]),
-                                               tau=_num(s, "tau", "time", file, where, unit_default="s"),
-                                               name=str(s.get("name", ""))))
+                blocks.append(
+                    FirstOrderFilter(
+                        input=str(s["input"]),
+                        output=str(s["output"]),
+                        tau=_num(s, "tau", "time", file, where, unit_default="s"),
+                        name=str(s.get("name", "")),
+                    )
+                )
             elif s["type"] == "pid":
                 for req in ("measure", "control"):
                     if req not in s:
-                        raise InputError(file=file, field=f"{where}.{req}", value=None, expected="a signal or control name")
+                        raise InputError(
+                            file=file, field=f"{where}.{req}", value=None, expected="a signal or control name"
+                        )
                 meas = str(s["measure"])
                 ctl = str(s["control"])
                 ckind = "dimensionless" if ctl in aircraft.controls and aircraft.controls[ctl].unit == "1" else "angle"
-                blocks.append(PID(
-                    measure=meas, control=ctl,
-                    kp=_num(s, "kp", None, file, where, 0.0), ki=_num(s, "ki", None, file, where, 0.0),
-                    kd=_num(s, "kd", None, file, where, 0.0),
-                    setpoint=_num(s, "setpoint", _signal_kind(meas), file, where),
-                    output_min=_num(s, "output_min", ckind, file, where),
-                    output_max=_num(s, "output_max", ckind, file, where),
-                    derivative_filter=_num(s, "derivative_filter", "time", file, where, 0.05, unit_default="s"),
-                    schedule=_schedule_spec(s.get("schedule"), (3,), file, f"{where}.schedule", pid=True),
-                    name=str(s.get("name", ""))))
+                blocks.append(
+                    PID(
+                        measure=meas,
+                        control=ctl,
+                        kp=_num(s, "kp", None, file, where, 0.0),
+                        ki=_num(s, "ki", None, file, where, 0.0),
+                        kd=_num(s, "kd", None, file, where, 0.0),
+                        setpoint=_num(s, "setpoint", _signal_kind(meas), file, where),
+                        output_min=_num(s, "output_min", ckind, file, where),
+                        output_max=_num(s, "output_max", ckind, file, where),
+                        derivative_filter=_num(s, "derivative_filter", "time", file, where, 0.05, unit_default="s"),
+                        schedule=_schedule_spec(s.get("schedule"), (3,), file, f"{where}.schedule", pid=True),
+                        name=str(s.get("name", "")),
+                    )
+                )
             else:
                 states = s.get("states")
                 controls = s.get("controls")
                 if not isinstance(states, list) or not isinstance(controls, list):
-                    raise InputError(file=file, field=f"{where}.states", value=states,
-                                     expected="lists 'states' and 'controls' of names")
+                    raise InputError(
+                        file=file,
+                        field=f"{where}.states",
+                        value=states,
+                        expected="lists 'states' and 'controls' of names",
+                    )
                 ints = []
                 for i, it in enumerate(s.get("integrators") or []):
                     if isinstance(it, str):
                         it = {"measure": it}
                     if not isinstance(it, dict) or "measure" not in it:
-                        raise InputError(file=file, field=f"{where}.integrators[{i}]", value=it,
-                                         expected="{measure: NAME, setpoint: VALUE}")
-                    ints.append(Integrator(str(it["measure"]),
-                                           _num(it, "setpoint", _signal_kind(str(it["measure"])), file,
-                                                f"{where}.integrators[{i}]")))
+                        raise InputError(
+                            file=file,
+                            field=f"{where}.integrators[{i}]",
+                            value=it,
+                            expected="{measure: NAME, setpoint: VALUE}",
+                        )
+                    ints.append(
+                        Integrator(
+                            str(it["measure"]),
+                            _num(it, "setpoint", _signal_kind(str(it["measure"])), file, f"{where}.integrators[{i}]"),
+                        )
+                    )
                 if "K" not in s:
                     raise InputError(file=file, field=f"{where}.K", value=None, expected="a gain matrix")
                 try:
                     K = np.asarray(s["K"], dtype=float)
                 except (TypeError, ValueError):
-                    raise InputError(file=file, field=f"{where}.K", value=s["K"],
-                                     expected="a matrix of numbers (a list of rows)") from None
+                    raise InputError(
+                        file=file, field=f"{where}.K", value=s["K"], expected="a matrix of numbers (a list of rows)"
+                    ) from None
                 if K.ndim == 1 and len(controls) == 1:
                     K = K[None, :]
-                ref = {str(n): _num(s["reference"], n, _signal_kind(str(n)), file, f"{where}.reference")
-                       for n in (s.get("reference") or {})}
-                blocks.append(StateFeedback(
-                    states=tuple(map(str, states)), controls=tuple(map(str, controls)), K=K,
-                    integrators=tuple(ints), reference=ref,
-                    schedule=_schedule_spec(s.get("schedule"), None, file, f"{where}.schedule"),
-                    name=str(s.get("name", ""))))
+                ref = {
+                    str(n): _num(s["reference"], n, _signal_kind(str(n)), file, f"{where}.reference")
+                    for n in (s.get("reference") or {})
+                }
+                blocks.append(
+                    StateFeedback(
+                        states=tuple(map(str, states)),
+                        controls=tuple(map(str, controls)),
+                        K=K,
+                        integrators=tuple(ints),
+                        reference=ref,
+                        schedule=_schedule_spec(s.get("schedule"), None, file, f"{where}.schedule"),
+                        name=str(s.get("name", "")),
+                    )
+                )
         except KeyError as exc:
             raise InputError(file=file, field=f"{where}.{exc.args[0]}", value=None, expected="a value") from None
     out = tuple(blocks)
@@ -776,12 +932,18 @@ def _schedule_spec(s, shape, file, where, pid=False):
     if s is None:
         return None
     if not isinstance(s, dict) or "variable" not in s or "points" not in s:
-        raise InputError(file=file, field=where, value=s,
-                         expected="{variable: SIGNAL, points: [...], " + ("kp: [...], ki: [...], kd: [...]"
-                                                                          if pid else "K: [[[...]], ...]") + "}")
+        raise InputError(
+            file=file,
+            field=where,
+            value=s,
+            expected="{variable: SIGNAL, points: [...], "
+            + ("kp: [...], ki: [...], kd: [...]" if pid else "K: [[[...]], ...]")
+            + "}",
+        )
     var = str(s["variable"])
     kind = _signal_kind(var)
     from .units import to_si
+
     pts = [float(to_si(p, kind, field=f"{where}.points", file=file)) for p in s["points"]]
     if pid:
         n = len(pts)

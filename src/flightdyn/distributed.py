@@ -6,6 +6,7 @@ that computes the results of a chunk of them as an ``xarray.Dataset``; :func:`ma
 runs the chunks, writes each finished one at once and gathers them (docs/scale.md, "On a
 cluster").
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -89,9 +90,13 @@ def check_scheduler(scheduler: str | None, option: str = "--scheduler") -> str |
     s = str(scheduler)
     if "://" in s and s.split("://", 1)[1]:
         return s
-    raise InputError(file="argument", field=option, value=scheduler,
-                     expected="'local' (a cluster over this machine's cores), 'serial' (this process) or the address "
-                          "of a running Dask scheduler such as tcp://10.0.0.5:8786")
+    raise InputError(
+        file="argument",
+        field=option,
+        value=scheduler,
+        expected="'local' (a cluster over this machine's cores), 'serial' (this process) or the address "
+        "of a running Dask scheduler such as tcp://10.0.0.5:8786",
+    )
 
 
 def default_workers() -> int:
@@ -125,6 +130,7 @@ def _chunk_files(folder: Path) -> list[Path]:
 
 def _read(path: Path):
     import xarray as xr
+
     with xr.open_dataset(path, engine="scipy") as ds:
         return ds.load()
 
@@ -162,19 +168,23 @@ def existing(out: Path, key: str, dim: str) -> tuple[Any, set[int]]:
     if out.is_file():
         try:
             ds = _read(out)
-        except Exception as exc:            # a truncated or foreign file: say so, recompute
+        except Exception as exc:  # a truncated or foreign file: say so, recompute
             warnings.warn(f"{out}: not a readable result file ({exc}); it is replaced", UserWarning, stacklevel=3)
         else:
             if ds.attrs.get("study") == key and int(ds.attrs.get("complete", 0)) == 1:
                 return ds, set(int(i) for i in ds[dim].values)
-            warnings.warn(f"{out} holds another study (key {ds.attrs.get('study')}, this one {key}); it is replaced "
-                          f"when this study completes", UserWarning, stacklevel=3)
+            warnings.warn(
+                f"{out} holds another study (key {ds.attrs.get('study')}, this one {key}); it is replaced "
+                f"when this study completes",
+                UserWarning,
+                stacklevel=3,
+            )
     done: set[int] = set()
     for f in _chunk_files(out.with_suffix(".chunks")):
         try:
             ds = _read(f)
         except Exception:
-            f.unlink(missing_ok=True)     # a chunk cut short (it cannot be: written then renamed)
+            f.unlink(missing_ok=True)  # a chunk cut short (it cannot be: written then renamed)
             continue
         if ds.attrs.get("study") != key:
             warnings.warn(f"{f} belongs to another study; removed", UserWarning, stacklevel=3)
@@ -205,7 +215,7 @@ def split(items, chunk: int) -> list[np.ndarray]:
     [[0, 1], [2, 3], [4]]
     """
     items = np.asarray(sorted(items), dtype=np.int64)
-    return [items[k:k + chunk] for k in range(0, items.size, chunk)]
+    return [items[k : k + chunk] for k in range(0, items.size, chunk)]
 
 
 def default_chunk(n: int) -> int:
@@ -235,25 +245,50 @@ def default_chunk(n: int) -> int:
 def _client(scheduler: str, workers: int | None, timeout: float = 30.0):
     try:
         from distributed import Client, LocalCluster
-    except ImportError:     # pragma: no cover - a dependency of the package
-        raise InputError(field="scheduler", value=scheduler,
-                         expected="dask.distributed installed (pip install 'dask[distributed]') for a Dask "
-                                  "scheduler; or scheduler='serial'") from None
+    except ImportError:  # pragma: no cover - a dependency of the package
+        raise InputError(
+            field="scheduler",
+            value=scheduler,
+            expected="dask.distributed installed (pip install 'dask[distributed]') for a Dask "
+            "scheduler; or scheduler='serial'",
+        ) from None
     if scheduler == "local":
-        cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=40)
+        cluster = LocalCluster(
+            n_workers=workers or default_workers(),
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=40,
+        )
         return Client(cluster), cluster
     try:
         return Client(scheduler, timeout=timeout), None
     except OSError as exc:
-        raise InputError(file="argument", field="--scheduler", value=scheduler,
-                         expected=f"the address of a running Dask scheduler (cannot connect: {exc})") from None
+        raise InputError(
+            file="argument",
+            field="--scheduler",
+            value=scheduler,
+            expected=f"the address of a running Dask scheduler (cannot connect: {exc})",
+        ) from None
 
 
-def map_chunks(fn: Callable, payload: Any, n: int, *, out: str | Path, key: str, dim: str = "run",
-               chunk: int | None = None, scheduler: str | None = "serial", workers: int | None = None,
-               retries: int = 2, progress: Callable[[int, int], None] | None = None, attrs: dict | None = None,
-               keep_chunks: bool = False, connect_timeout: float = 30.0):
+def map_chunks(
+    fn: Callable,
+    payload: Any,
+    n: int,
+    *,
+    out: str | Path,
+    key: str,
+    dim: str = "run",
+    chunk: int | None = None,
+    scheduler: str | None = "serial",
+    workers: int | None = None,
+    retries: int = 2,
+    progress: Callable[[int, int], None] | None = None,
+    attrs: dict | None = None,
+    keep_chunks: bool = False,
+    connect_timeout: float = 30.0,
+):
     """The results of items 0..n-1 of a study as one dataset, written to a netCDF file.
 
     ``map_chunks``
@@ -339,6 +374,7 @@ def map_chunks(fn: Callable, payload: Any, n: int, *, out: str | Path, key: str,
     ([0.0, 1.0, 4.0, 9.0], 3, 25)
     """
     import xarray as xr
+
     t0 = time.perf_counter()
     scheduler = check_scheduler(scheduler)
     if not (isinstance(n, (int, np.integer)) and n >= 1):
@@ -389,9 +425,14 @@ def map_chunks(fn: Callable, payload: Any, n: int, *, out: str | Path, key: str,
         client, cluster = _client(scheduler, workers, connect_timeout)
         try:
             from distributed import as_completed
+
             info["workers"] = len(client.scheduler_info().get("workers", {}))
-            futures = {client.submit(fn, payload, items, 1, retries=retries, pure=False,
-                                     key=f"flightdyn-{key}-{int(items[0])}"): items for items in jobs}
+            futures = {
+                client.submit(
+                    fn, payload, items, 1, retries=retries, pure=False, key=f"flightdyn-{key}-{int(items[0])}"
+                ): items
+                for items in jobs
+            }
             for fut in as_completed(futures):
                 store(futures[fut], fut.result())
         finally:
@@ -401,7 +442,7 @@ def map_chunks(fn: Callable, payload: Any, n: int, *, out: str | Path, key: str,
     parts = [_read(f) for f in _chunk_files(folder)]
     ds = xr.concat(parts, dim=dim, combine_attrs="override") if len(parts) > 1 else parts[0]
     said = [str(p.attrs["errors"]) for p in parts if p.attrs.get("errors")]
-    ds.attrs["errors"] = "; ".join(said)[:8000]      # what each chunk said about its failed items
+    ds.attrs["errors"] = "; ".join(said)[:8000]  # what each chunk said about its failed items
     _, first = np.unique(ds[dim].values, return_index=True)
     ds = ds.isel({dim: np.sort(first)}).sortby(dim)
     got = ds[dim].values

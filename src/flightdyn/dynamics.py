@@ -23,6 +23,7 @@ The equations are written once, as the compiled kernels of :mod:`flightdyn.engin
 whose models pack into the engine's arrays (every bundled model), or with the aerodynamic
 (and mass) model's own Python methods in the middle for a model written in Python.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -70,11 +71,11 @@ class Evaluation:
     """Everything the right-hand side computed at one instant (body axes, SI)."""
 
     xdot: np.ndarray
-    force: np.ndarray        # (..., 3) aero + thrust, N (no gravity)
-    moment: np.ndarray       # (..., 3) about the CG, N m
+    force: np.ndarray  # (..., 3) aero + thrust, N (no gravity)
+    moment: np.ndarray  # (..., 3) about the CG, N m
     aero_force: np.ndarray
     aero_moment: np.ndarray
-    thrust: np.ndarray       # (...,) N, total
+    thrust: np.ndarray  # (...,) N, total
     V: np.ndarray
     alpha: np.ndarray
     beta: np.ndarray
@@ -82,7 +83,7 @@ class Evaluation:
     qbar: np.ndarray
     mach: np.ndarray
     rho: np.ndarray
-    nz: np.ndarray           # load factor along -z body
+    nz: np.ndarray  # load factor along -z body
     ny: np.ndarray
     nx: np.ndarray
     coefficients: np.ndarray  # (..., 6) CX CY CZ Cl Cm Cn about the aero reference point
@@ -114,13 +115,14 @@ class OneMinusCosineGust:
         return r * np.asarray(self.direction, dtype=float)
 
 
-_PACKS: dict = {}      # (id(aircraft), id(env), t) -> (aircraft, env, Packed | None)
+_PACKS: dict = {}  # (id(aircraft), id(env), t) -> (aircraft, env, Packed | None)
 
 
 def packed_for(aircraft: Aircraft, env: "Environment", t: float = 0.0):
     """The aircraft packed for the compiled engine (cached), or None if a model is Python."""
     from .engine.pack import NotCompilable, pack_aircraft
     from .mass import PrescribedInertia
+
     cache = _PACKS
     timed = isinstance(aircraft.mass, PrescribedInertia)
     key = (id(aircraft), id(env), float(t) if timed else None)
@@ -149,15 +151,21 @@ def _batch_inputs(aircraft, shape, controls, config, config_rate):
     CF = np.zeros((N, len(gn)))
     CR = np.zeros((N, len(gn)))
     for j, n in enumerate(gn):
-        CF[:, j] = np.broadcast_to(np.asarray((config or {}).get(n, specs[n].default), dtype=float),
-                                   shape).reshape(N)
+        CF[:, j] = np.broadcast_to(np.asarray((config or {}).get(n, specs[n].default), dtype=float), shape).reshape(N)
         CR[:, j] = np.broadcast_to(np.asarray((config_rate or {}).get(n, 0.0), dtype=float), shape).reshape(N)
     return U, CF, CR
 
 
-def evaluate(t: float, x, controls: Mapping[str, object], aircraft: Aircraft,
-             env: Environment = Environment(), *, config: Mapping[str, object] | None = None,
-             config_rate: Mapping[str, object] | None = None) -> Evaluation:
+def evaluate(
+    t: float,
+    x,
+    controls: Mapping[str, object],
+    aircraft: Aircraft,
+    env: Environment = Environment(),
+    *,
+    config: Mapping[str, object] | None = None,
+    config_rate: Mapping[str, object] | None = None,
+) -> Evaluation:
     """Forces, moments and the state derivative at (t, x) with control values ``controls``.
 
     Batched: ``x`` of shape (..., 13) with control (and configuration) arrays broadcastable
@@ -166,6 +174,7 @@ def evaluate(t: float, x, controls: Mapping[str, object], aircraft: Aircraft,
     variable's default value, not moving.  Controls are used as given (not clipped).
     """
     from .engine import layout as L
+
     ac = aircraft
     x = np.asarray(x, dtype=float)
     shape = x.shape[:-1]
@@ -178,26 +187,45 @@ def evaluate(t: float, x, controls: Mapping[str, object], aircraft: Aircraft,
         unknown = [k for k in config if k not in packed.config_names]
         if unknown:
             from .errors import InputError
-            raise InputError(field="config", value=unknown[0],
-                             expected=f"a configuration variable of {ac.name} "
-                                      f"({', '.join(packed.config_names) or 'it declares none'})")
+
+            raise InputError(
+                field="config",
+                value=unknown[0],
+                expected=f"a configuration variable of {ac.name} "
+                f"({', '.join(packed.config_names) or 'it declares none'})",
+            )
     XD = np.empty((N, 13))
     OUT = np.empty((N, L.NOUT))
     if packed is not None:
         from .engine.core import evaluate_batch
+
         evaluate_batch(np.full(N, float(t)), X, U, CF, CR, packed.M, False, XD, OUT, np.empty_like(U))
     else:
         _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD, OUT)
 
     def f(k, n=None):
-        v = OUT[:, k] if n is None else OUT[:, k:k + n]
+        v = OUT[:, k] if n is None else OUT[:, k : k + n]
         return v.reshape(shape + (() if n is None else (n,)))
 
-    return Evaluation(xdot=XD.reshape(shape + (13,)), force=f(L.OUT_F, 3), moment=f(L.OUT_M, 3),
-                      aero_force=f(L.OUT_FA, 3), aero_moment=f(L.OUT_MA, 3), thrust=f(L.OUT_THRUST),
-                      V=f(L.OUT_V), alpha=f(L.OUT_ALPHA), beta=f(L.OUT_BETA), alpha_dot=f(L.OUT_ALPHA_DOT),
-                      qbar=f(L.OUT_QBAR), mach=f(L.OUT_MACH), rho=f(L.OUT_RHO), nz=f(L.OUT_NZ), ny=f(L.OUT_NY),
-                      nx=f(L.OUT_NX), coefficients=f(L.OUT_CO, 6))
+    return Evaluation(
+        xdot=XD.reshape(shape + (13,)),
+        force=f(L.OUT_F, 3),
+        moment=f(L.OUT_M, 3),
+        aero_force=f(L.OUT_FA, 3),
+        aero_moment=f(L.OUT_MA, 3),
+        thrust=f(L.OUT_THRUST),
+        V=f(L.OUT_V),
+        alpha=f(L.OUT_ALPHA),
+        beta=f(L.OUT_BETA),
+        alpha_dot=f(L.OUT_ALPHA_DOT),
+        qbar=f(L.OUT_QBAR),
+        mach=f(L.OUT_MACH),
+        rho=f(L.OUT_RHO),
+        nz=f(L.OUT_NZ),
+        ny=f(L.OUT_NY),
+        nx=f(L.OUT_NX),
+        coefficients=f(L.OUT_CO, 6),
+    )
 
 
 def _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD, OUT):
@@ -205,6 +233,7 @@ def _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD
     from .engine import layout as L
     from .engine.core import air_batch, assemble_batch
     from .engine.pack import NotCompilable, PackContext
+
     N = X.shape[0]
     pos = X[:, 0:3]
     WN = np.ascontiguousarray(np.broadcast_to(np.asarray(env.wind(t, pos), dtype=float), (N, 3)))
@@ -214,12 +243,14 @@ def _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD
         rate = getattr(env.gust, "rate", None)
         if rate is not None:
             DW = np.broadcast_to(np.asarray(rate(t), dtype=float), (N, 3))
-        else:   # d/dt wind(t, pos(t)) along the path (central difference)
+        else:  # d/dt wind(t, pos(t)) along the path (central difference)
             C = A[:, 9:18].reshape(N, 3, 3)
             vned = np.einsum("nji,nj->ni", C, X[:, 3:6])
             h = 1e-4
-            DW = (np.broadcast_to(np.asarray(env.gust(t + h, pos + h * vned), float), (N, 3))
-                  - np.broadcast_to(np.asarray(env.gust(t - h, pos - h * vned), float), (N, 3))) / (2 * h)
+            DW = (
+                np.broadcast_to(np.asarray(env.gust(t + h, pos + h * vned), float), (N, 3))
+                - np.broadcast_to(np.asarray(env.gust(t - h, pos - h * vned), float), (N, 3))
+            ) / (2 * h)
     else:
         DW = np.zeros((N, 3))
     if env.turbulence is not None and getattr(env.turbulence, "realised", False):
@@ -230,35 +261,62 @@ def _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD
     asound = np.ascontiguousarray(np.broadcast_to(np.asarray(env.speed_of_sound(h), dtype=float), (N,)))
     specs = getattr(ac, "configuration", {}) or {}
     cfg = {n: CF[:, j] for j, n in enumerate(specs)} if specs else dict(config or {})
-    flow = FlowState(V=A[:, 3], alpha=A[:, 4], beta=A[:, 5], p=X[:, 6], q=X[:, 7], r=X[:, 8], alpha_dot=0.0,
-                     beta_dot=0.0, mach=A[:, 3] / asound, rho=rho, config=cfg)
-    ctl = {k: np.broadcast_to(np.asarray(v, dtype=float), (N,)) if not isinstance(v, Mapping) else v
-           for k, v in controls.items()}
+    flow = FlowState(
+        V=A[:, 3],
+        alpha=A[:, 4],
+        beta=A[:, 5],
+        p=X[:, 6],
+        q=X[:, 7],
+        r=X[:, 8],
+        alpha_dot=0.0,
+        beta_dot=0.0,
+        mach=A[:, 3] / asound,
+        rho=rho,
+        config=cfg,
+    )
+    ctl = {
+        k: np.broadcast_to(np.asarray(v, dtype=float), (N,)) if not isinstance(v, Mapping) else v
+        for k, v in controls.items()
+    }
     co = np.zeros((N, L.NAERO_OUT))
     co[:, :6] = np.broadcast_to(ac.aero.coefficients(flow, ctl).as_array(), (N, 6))
     uses_ad = bool(aero_member(ac.aero, "uses_alpha_dot"))
     dco = np.zeros((N, L.NAERO_OUT))
     if uses_ad:
         from dataclasses import replace
-        dco[:, :6] = np.broadcast_to(ac.aero.coefficients(replace(flow, alpha_dot=1.0), ctl).as_array(), (N, 6)) \
-            - co[:, :6]
+
+        dco[:, :6] = (
+            np.broadcast_to(ac.aero.coefficients(replace(flow, alpha_dot=1.0), ctl).as_array(), (N, 6)) - co[:, :6]
+        )
     ctx = PackContext(control_names=tuple(ac.controls), config_names=tuple(specs), times=np.array([float(t)]))
     MS = np.empty((N, L.NMS))
     try:
         from .engine.models import mass_batch
+
         MF, MI = ac.mass.pack(ctx)
         TG, TI, TV = ctx.tables.arrays()
-        mass_batch(np.ascontiguousarray(MF, float), np.ascontiguousarray(MI, np.int64), TG, TI, TV,
-                   np.full(N, float(t)), CF, CR, MS)
+        mass_batch(
+            np.ascontiguousarray(MF, float),
+            np.ascontiguousarray(MI, np.int64),
+            TG,
+            TI,
+            TV,
+            np.full(N, float(t)),
+            CF,
+            CR,
+            MS,
+        )
     except (AttributeError, NotCompilable):
         from .mass import state_of
+
         ms = state_of(ac.mass, t, config, config_rate)
         MS[:] = np.r_[ms.mass, ms.cg, np.ravel(ms.inertia), np.ravel(ms.inertia_rate), np.ravel(ms.inertia_inv)]
     E = np.array([e.pack_row(ctx) for e in ac.propulsion], dtype=float).reshape(len(ac.propulsion), L.NE)
     r = ac.reference
     REF = np.array([r.area, r.span, r.chord, *r.point], dtype=float)
-    assemble_batch(X, A, co, dco, uses_ad, REF, MS, E, np.ascontiguousarray(U), rho, asound, DW,
-                   float(env.gravity), XD, OUT)
+    assemble_batch(
+        X, A, co, dco, uses_ad, REF, MS, E, np.ascontiguousarray(U), rho, asound, DW, float(env.gravity), XD, OUT
+    )
 
 
 def state_derivative(t: float, x, controls, aircraft: Aircraft, env: Environment = Environment(), **kw) -> np.ndarray:
@@ -266,10 +324,12 @@ def state_derivative(t: float, x, controls, aircraft: Aircraft, env: Environment
     return evaluate(t, x, controls, aircraft, env, **kw).xdot
 
 
-def initial_state(*, north=0.0, east=0.0, altitude=0.0, u=0.0, v=0.0, w=0.0, p=0.0, q=0.0, r=0.0,
-                  phi=0.0, theta=0.0, psi=0.0) -> np.ndarray:
+def initial_state(
+    *, north=0.0, east=0.0, altitude=0.0, u=0.0, v=0.0, w=0.0, p=0.0, q=0.0, r=0.0, phi=0.0, theta=0.0, psi=0.0
+) -> np.ndarray:
     """Assemble a state vector from readable quantities (Euler angles in rad)."""
     from .frames import euler_to_quat
+
     return np.concatenate([[north, east, -altitude, u, v, w, p, q, r], euler_to_quat(phi, theta, psi)])
 
 

@@ -1,4 +1,5 @@
 """Errors meant for people: each names where the problem is and what was expected."""
+
 from __future__ import annotations
 
 from typing import Any
@@ -15,8 +16,15 @@ class InputError(FlightdynError):
     *value* and what was *expected*, so the message reads as one clear sentence.
     """
 
-    def __init__(self, message: str | None = None, *, file: str | None = None,
-                 field: str | None = None, value: Any = None, expected: str | None = None):
+    def __init__(
+        self,
+        message: str | None = None,
+        *,
+        file: str | None = None,
+        field: str | None = None,
+        value: Any = None,
+        expected: str | None = None,
+    ):
         self.file, self.field, self.value, self.expected = file, field, value, expected
         if message is None:
             parts = []

@@ -10,6 +10,7 @@ eqs. 1.3-20 (DCM from Euler angles) and 1.8-16/1.8-19 (quaternions).
 
 Every function takes arrays with any leading batch shape.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -76,9 +77,9 @@ def dcm_to_euler(C) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     [0.1, 0.2, -3.0]
     """
     C = np.asarray(C, dtype=float)
-    ct = np.hypot(C[..., 0, 0], C[..., 0, 1])            # |cos(theta)|, accurate near +/-90 deg
+    ct = np.hypot(C[..., 0, 0], C[..., 0, 1])  # |cos(theta)|, accurate near +/-90 deg
     theta = np.arctan2(-C[..., 0, 2], ct)
-    lock = ct < 1e-8          # ~sqrt(eps): below it the locked form is the more accurate one
+    lock = ct < 1e-8  # ~sqrt(eps): below it the locked form is the more accurate one
     # at theta = +/-90 deg only phi -/+ psi is defined: report psi = 0 and put it all in phi
     sin_t = np.sign(-C[..., 0, 2])
     # theta = +90: C10 = sin(phi - psi), C11 = cos(phi - psi); theta = -90: C10 = -sin(phi + psi)
@@ -111,12 +112,15 @@ def euler_to_quat(phi, theta, psi) -> np.ndarray:
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(psi), np.sin(psi)
-    return np.stack([
-        cf * ct * cp + sf * st * sp,
-        sf * ct * cp - cf * st * sp,
-        cf * st * cp + sf * ct * sp,
-        cf * ct * sp - sf * st * cp,
-    ], axis=-1)
+    return np.stack(
+        [
+            cf * ct * cp + sf * st * sp,
+            sf * ct * cp - cf * st * sp,
+            cf * st * cp + sf * ct * sp,
+            cf * ct * sp - sf * st * cp,
+        ],
+        axis=-1,
+    )
 
 
 def quat_to_dcm(q) -> np.ndarray:
@@ -252,12 +256,15 @@ def quat_rate(q, p, r_q, r) -> np.ndarray:
     """
     q = np.asarray(q, dtype=float)
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    return 0.5 * np.stack([
-        -p * q1 - r_q * q2 - r * q3,
-        p * q0 + r * q2 - r_q * q3,
-        r_q * q0 - r * q1 + p * q3,
-        r * q0 + r_q * q1 - p * q2,
-    ], axis=-1)
+    return 0.5 * np.stack(
+        [
+            -p * q1 - r_q * q2 - r * q3,
+            p * q0 + r * q2 - r_q * q3,
+            r_q * q0 - r * q1 + p * q3,
+            r * q0 + r_q * q1 - p * q2,
+        ],
+        axis=-1,
+    )
 
 
 def euler_rates(phi, theta, p, q, r):

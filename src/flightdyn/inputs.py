@@ -13,6 +13,7 @@ File form (scenario ``inputs:``), one spec or a list of specs (summed) per contr
 
 ``absolute: true`` makes the signal the control value itself rather than an increment.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -219,8 +220,11 @@ class Multistep3211(_Shaped):
     def shape(self, tau):
         """The unit 3-2-1-1 of tau = (t - start) / duration."""
         k = 7.0 * tau
-        return np.select([(k >= 0) & (k < 3), (k >= 3) & (k < 5), (k >= 5) & (k < 6), (k >= 6) & (k < 7)],
-                         [1.0, -1.0, 1.0, -1.0], 0.0)
+        return np.select(
+            [(k >= 0) & (k < 3), (k >= 3) & (k < 5), (k >= 5) & (k < 6), (k >= 6) & (k < 7)],
+            [1.0, -1.0, 1.0, -1.0],
+            0.0,
+        )
 
 
 class Ramp(_Shaped):
@@ -362,11 +366,25 @@ def as_signal(obj) -> Signal:
     return Constant(float(obj))
 
 
-_TYPES = {"constant": Constant, "step": Step, "pulse": Pulse, "doublet": Doublet, "3211": Multistep3211,
-          "3-2-1-1": Multistep3211, "ramp": Ramp, "table": Table}
-_FIELDS = {Constant: ("value",), Step: ("start", "amplitude"), Pulse: ("start", "duration", "amplitude"),
-           Doublet: ("start", "duration", "amplitude"), Multistep3211: ("start", "duration", "amplitude"),
-           Ramp: ("start", "duration", "amplitude"), Table: ("time", "value")}
+_TYPES = {
+    "constant": Constant,
+    "step": Step,
+    "pulse": Pulse,
+    "doublet": Doublet,
+    "3211": Multistep3211,
+    "3-2-1-1": Multistep3211,
+    "ramp": Ramp,
+    "table": Table,
+}
+_FIELDS = {
+    Constant: ("value",),
+    Step: ("start", "amplitude"),
+    Pulse: ("start", "duration", "amplitude"),
+    Doublet: ("start", "duration", "amplitude"),
+    Multistep3211: ("start", "duration", "amplitude"),
+    Ramp: ("start", "duration", "amplitude"),
+    Table: ("time", "value"),
+}
 
 
 def signal_from_spec(spec: Any, *, control: str, file: str, throttle: bool = False) -> Signal:
@@ -406,12 +424,14 @@ def signal_from_spec(spec: Any, *, control: str, file: str, throttle: bool = Fal
     if isinstance(spec, list):
         if not spec:
             raise InputError(file=file, field=field, value=spec, expected="a non-empty list of input specs")
-        parts = tuple(signal_from_spec(s, control=f"{control}[{i}]", file=file, throttle=throttle)
-                      for i, s in enumerate(spec))
+        parts = tuple(
+            signal_from_spec(s, control=f"{control}[{i}]", file=file, throttle=throttle) for i, s in enumerate(spec)
+        )
         return parts[0] if len(parts) == 1 else Sum(parts)
     if not isinstance(spec, dict) or "type" not in spec:
-        raise InputError(file=file, field=field, value=spec,
-                         expected=f"a mapping with 'type' (one of {', '.join(_TYPES)})")
+        raise InputError(
+            file=file, field=field, value=spec, expected=f"a mapping with 'type' (one of {', '.join(_TYPES)})"
+        )
     kind = str(spec["type"])
     cls = _TYPES.get(kind)
     if cls is None:
@@ -419,22 +439,28 @@ def signal_from_spec(spec: Any, *, control: str, file: str, throttle: bool = Fal
     allowed = set(_FIELDS[cls]) | {"type", "absolute"}
     for key in spec:
         if key not in allowed:
-            raise InputError(file=file, field=f"{field}.{key}", value=spec[key],
-                             expected=f"a key of a '{kind}' input: {', '.join(sorted(allowed))}")
+            raise InputError(
+                file=file,
+                field=f"{field}.{key}",
+                value=spec[key],
+                expected=f"a key of a '{kind}' input: {', '.join(sorted(allowed))}",
+            )
     vdim = "dimensionless" if throttle else "angle"
 
     def value_of(v, dim, where):
         # a bare non-zero number for a time or an angle is ambiguous (seconds? degrees?)
         if dim != "dimensionless" and isinstance(v, (int, float)) and not isinstance(v, bool) and v != 0:
-            raise InputError(file=file, field=where, value=v,
-                             expected=f"{describe(dim)}, with its unit (a bare number is ambiguous)")
+            raise InputError(
+                file=file, field=where, value=v, expected=f"{describe(dim)}, with its unit (a bare number is ambiguous)"
+            )
         return to_si(v, dim, field=where, file=file)
 
     kwargs: dict[str, Any] = {"absolute": bool(spec.get("absolute", False))}
     for key in _FIELDS[cls]:
         if key not in spec:
-            raise InputError(f"{file}: field '{field}.{key}' is missing; a '{kind}' input needs "
-                             f"{', '.join(_FIELDS[cls])}")
+            raise InputError(
+                f"{file}: field '{field}.{key}' is missing; a '{kind}' input needs {', '.join(_FIELDS[cls])}"
+            )
         val = spec[key]
         dim = "time" if key in ("start", "duration", "time") else vdim
         if key in ("time", "value"):
@@ -445,14 +471,16 @@ def signal_from_spec(spec: Any, *, control: str, file: str, throttle: bool = Fal
             kwargs[key] = value_of(val, dim, f"{field}.{key}")
     if cls is Table:
         if len(kwargs["time"]) != len(kwargs["value"]) or np.any(np.diff(kwargs["time"]) <= 0):
-            raise InputError(file=file, field=field, value=spec,
-                             expected="'time' and 'value' of equal length with increasing times")
+            raise InputError(
+                file=file, field=field, value=spec, expected="'time' and 'value' of equal length with increasing times"
+            )
     if "duration" in kwargs and kwargs["duration"] <= 0:
         raise InputError(file=file, field=f"{field}.duration", value=spec["duration"], expected="a positive duration")
     return cls(**kwargs)
 
 
 # --------------------------------------------------------------------------- checks before a run
+
 
 def _parts(sig: Signal):
     if isinstance(sig, Sum):
@@ -481,8 +509,11 @@ def _breakpoints(sig: Signal) -> list[float]:
 
 def _start(sig: Signal) -> float | None:
     """When the signal begins (None for a constant or a Python function)."""
-    starts = [p.start if isinstance(p, (Step, _Shaped)) else p.time[0]
-              for p in _parts(sig) if isinstance(p, (Step, _Shaped, Table))]
+    starts = [
+        p.start if isinstance(p, (Step, _Shaped)) else p.time[0]
+        for p in _parts(sig)
+        if isinstance(p, (Step, _Shaped, Table))
+    ]
     return min(starts) if starts else None
 
 
@@ -551,23 +582,29 @@ def check_signals(signals: dict, base: dict, controls: dict, duration: float) ->
             worst = (i_lo, under[i_lo], "min", spec.min)
         if worst is not None:
             i, excess, side, limit = worst
-            out.append(f"input '{name}' reaches {_fmt(v[i], spec)} at t = {t[i]:.3g} s, "
-                       f"{_fmt(excess, spec)} beyond its limit ({side} {_fmt(limit, spec)}): the simulator "
-                       f"clips it at {_fmt(limit, spec)}, so the aircraft does not fly the input as written")
+            out.append(
+                f"input '{name}' reaches {_fmt(v[i], spec)} at t = {t[i]:.3g} s, "
+                f"{_fmt(excess, spec)} beyond its limit ({side} {_fmt(limit, spec)}): the simulator "
+                f"clips it at {_fmt(limit, spec)}, so the aircraft does not fly the input as written"
+            )
         t0 = _start(sig)
         if t0 is not None and t0 < 0.0:
-            out.append(f"input '{name}' starts at t = {t0:.3g} s, before the run begins at t = 0: what it does "
-                       f"before t = 0 is never flown (a pulse that ends before 0 is never seen, a step is "
-                       f"already on at the start); inputs act from t = 0 on")
-    for name, value in base.items():          # initial values given beyond the limits
+            out.append(
+                f"input '{name}' starts at t = {t0:.3g} s, before the run begins at t = 0: what it does "
+                f"before t = 0 is never flown (a pulse that ends before 0 is never seen, a step is "
+                f"already on at the start); inputs act from t = 0 on"
+            )
+    for name, value in base.items():  # initial values given beyond the limits
         spec = controls.get(name)
         if spec is None or name in signals:
             continue
         excess = max(float(value) - spec.max, spec.min - float(value))
         if excess > 1e-9 * max(1.0, spec.max - spec.min):
             side, limit = ("max", spec.max) if value > spec.max else ("min", spec.min)
-            out.append(f"control '{name}' starts at {_fmt(value, spec)}, {_fmt(excess, spec)} beyond its limit "
-                       f"({side} {_fmt(limit, spec)}): the simulator clips it at {_fmt(limit, spec)}")
+            out.append(
+                f"control '{name}' starts at {_fmt(value, spec)}, {_fmt(excess, spec)} beyond its limit "
+                f"({side} {_fmt(limit, spec)}): the simulator clips it at {_fmt(limit, spec)}"
+            )
     return out
 
 
@@ -596,4 +633,5 @@ def check_run(aircraft, x0, env, signals: dict, base: dict, duration: float) -> 
         The warnings.
     """
     from .aero.checks import mach_warnings
+
     return check_signals(signals, base, aircraft.controls, duration) + mach_warnings(aircraft, x0, env)

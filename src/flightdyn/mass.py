@@ -11,6 +11,7 @@ with the products of inertia Ixy = sum m x y etc. (Etkin & Reid, *Dynamics of Fl
 3rd ed., eq. 4.5,6).  A physically possible tensor is symmetric positive definite and its
 principal moments obey the triangle inequalities I1 + I2 >= I3.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -38,10 +39,10 @@ class MassState:
     """
 
     mass: float
-    cg: np.ndarray            # (3,) m, body axes, same origin as the reference point
-    inertia: np.ndarray       # (3, 3) kg m^2 about the CG, body axes
+    cg: np.ndarray  # (3,) m, body axes, same origin as the reference point
+    inertia: np.ndarray  # (3, 3) kg m^2 about the CG, body axes
     inertia_rate: np.ndarray  # (3, 3) kg m^2/s
-    inertia_inv: np.ndarray   # (3, 3)
+    inertia_inv: np.ndarray  # (3, 3)
 
 
 @runtime_checkable
@@ -203,8 +204,10 @@ def check_inertia(I: np.ndarray) -> str | None:
         return f"a positive definite tensor (its principal moments are {np.round(ev, 6).tolist()} kg m^2)"
     tol = 1e-9 * ev[-1]
     if ev[0] + ev[1] < ev[2] - tol:
-        return (f"principal moments obeying the triangle inequality I1 + I2 >= I3 "
-                f"(got {ev[0]:.6g} + {ev[1]:.6g} < {ev[2]:.6g} kg m^2)")
+        return (
+            f"principal moments obeying the triangle inequality I1 + I2 >= I3 "
+            f"(got {ev[0]:.6g} + {ev[1]:.6g} < {ev[2]:.6g} kg m^2)"
+        )
     return None
 
 
@@ -232,8 +235,9 @@ class ConstantMass(MassModelBase):
 
     def __init__(self, mass: float, cg, inertia):
         I = np.asarray(inertia, dtype=float)
-        self._state = MassState(float(mass), np.asarray(cg, dtype=float).reshape(3), I,
-                                np.zeros((3, 3)), np.linalg.inv(I))
+        self._state = MassState(
+            float(mass), np.asarray(cg, dtype=float).reshape(3), I, np.zeros((3, 3)), np.linalg.inv(I)
+        )
 
     def state(self, t: float, config=None, config_rate=None) -> MassState:
         """The mass state at an instant.
@@ -270,6 +274,7 @@ class ConstantMass(MassModelBase):
             The integer parameters (the model's type code first).
         """
         from .engine import layout as L
+
         s = self._state
         MI = np.zeros(L.NMI, dtype=np.int64)
         MI[L.MI_TYPE] = L.MASS_CONSTANT
@@ -306,8 +311,13 @@ class PrescribedInertia(MassModelBase):
 
     time_varying = True
 
-    def __init__(self, mass: float, cg, inertia: Callable[[float], np.ndarray],
-                 inertia_rate: Callable[[float], np.ndarray] | None = None):
+    def __init__(
+        self,
+        mass: float,
+        cg,
+        inertia: Callable[[float], np.ndarray],
+        inertia_rate: Callable[[float], np.ndarray] | None = None,
+    ):
         self.mass = float(mass)
         self.cg = np.asarray(cg, dtype=float).reshape(3)
         self._I = inertia
@@ -359,13 +369,17 @@ class PrescribedInertia(MassModelBase):
         I = np.asarray(inertia, dtype=float).reshape(t.size, 3, 3)
         if t.size < 2 or np.any(np.diff(t) <= 0) or not (np.all(np.isfinite(t)) and np.all(np.isfinite(I))):
             raise ValueError("need at least two strictly increasing finite times and finite inertias")
-        Id = np.gradient(I, t, axis=0) if inertia_rate is None else \
-            np.asarray(inertia_rate, dtype=float).reshape(t.size, 3, 3)
+        Id = (
+            np.gradient(I, t, axis=0)
+            if inertia_rate is None
+            else np.asarray(inertia_rate, dtype=float).reshape(t.size, 3, 3)
+        )
         from .engine.api import table_lookup
+
         vals = np.concatenate([I.reshape(t.size, 9), Id.reshape(t.size, 9)], axis=1)
 
         def at(tt, k):
-            return table_lookup([t], vals, np.array([[float(tt)]]))[0, 9 * k:9 * k + 9].reshape(3, 3)
+            return table_lookup([t], vals, np.array([[float(tt)]]))[0, 9 * k : 9 * k + 9].reshape(3, 3)
 
         obj = cls(mass, cg, lambda tt: at(tt, 0), lambda tt: at(tt, 1))
         obj._table = (t, vals)
@@ -408,6 +422,7 @@ class PrescribedInertia(MassModelBase):
         """
         from .engine import layout as L
         from .engine.pack import NotCompilable
+
         if self._table is not None:
             MI = np.zeros(L.NMI, dtype=np.int64)
             MI[L.MI_TYPE] = L.MASS_TIME_TABLE
@@ -416,8 +431,9 @@ class PrescribedInertia(MassModelBase):
         if ctx.times is None:
             raise NotCompilable("a prescribed I(t) needs the instants of the run to be sampled at")
         t = np.unique(np.asarray(ctx.times, dtype=float))
-        vals = np.array([np.r_[np.asarray(self._I(ti), float).ravel(), np.asarray(self._Idot(ti), float).ravel()]
-                         for ti in t])
+        vals = np.array(
+            [np.r_[np.asarray(self._I(ti), float).ravel(), np.asarray(self._Idot(ti), float).ravel()] for ti in t]
+        )
         MI = np.zeros(L.NMI, dtype=np.int64)
         MI[L.MI_TYPE] = L.MASS_TIME_TABLE
         MI[L.MI_TABLE] = ctx.tables.add([t], vals)
@@ -523,8 +539,16 @@ class ConfigurationMass(MassModelBase):
 
     time_varying = True
 
-    def __init__(self, fixed_mass: float, fixed_cg, fixed_inertia, masses: tuple[PointMass, ...],
-                 config_names: tuple[str, ...], cg_moves: bool = False, reference_config: dict | None = None):
+    def __init__(
+        self,
+        fixed_mass: float,
+        fixed_cg,
+        fixed_inertia,
+        masses: tuple[PointMass, ...],
+        config_names: tuple[str, ...],
+        cg_moves: bool = False,
+        reference_config: dict | None = None,
+    ):
         self.fixed_mass = float(fixed_mass)
         self.fixed_cg = np.asarray(fixed_cg, dtype=float).reshape(3)
         self.fixed_inertia = np.asarray(fixed_inertia, dtype=float).reshape(3, 3)
@@ -567,6 +591,7 @@ class ConfigurationMass(MassModelBase):
             The integer parameters (the model's type code first).
         """
         from .engine import layout as L
+
         MF = [self.fixed_mass, *self.fixed_cg, *self.fixed_inertia.ravel(), *self._cg_ref]
         for pm in self.masses:
             MF += [pm.mass, *pm.position, *np.asarray(pm.inertia, float).ravel(), len(pm.chain)]
@@ -598,5 +623,6 @@ class ConfigurationMass(MassModelBase):
             Mass, cg, inertia, inertia rate and the inverse inertia.
         """
         from .engine.api import mass_state
+
         m, cg, I, Id, Ii = mass_state(self, t, config, config_rate, self.config_names)
         return MassState(float(m), cg, I, Id, Ii)

@@ -11,6 +11,7 @@ optional ``correlation``, ``outcomes`` and ``events``.  The file form, the rando
 score intervals of probabilities, intervals of means, standard deviations and quantiles)
 are in docs/scale.md, "Monte Carlo".
 """
+
 from __future__ import annotations
 
 import copy
@@ -28,50 +29,134 @@ from .errors import FlightdynError, InputError
 #: keys of a dispersion file that are not parameter paths
 RESERVED = ("correlation", "outcomes", "events")
 #: scenario settings shared by every run of a study (one grid, one input, one design)
-SHARED = ("duration", "dt", "inputs", "config", "output_rate", "controllers", "integrator", "rtol", "atol",
-          "aircraft", "description")
+SHARED = (
+    "duration",
+    "dt",
+    "inputs",
+    "config",
+    "output_rate",
+    "controllers",
+    "integrator",
+    "rtol",
+    "atol",
+    "aircraft",
+    "description",
+)
 AIRCRAFT_SECTIONS = ("reference", "mass", "aerodynamics", "propulsion", "controls", "limits")
 SCENARIO_SECTIONS = ("initial", "wind", "stop")
 #: the statistics reported for every study (besides the stop reasons), by result variable
-DEFAULT_OUTCOMES = ("stop_time", "altitude_min", "altitude_final", "V_min", "V_max", "alpha_max", "nz_min",
-                    "nz_max", "start_speed")
+DEFAULT_OUTCOMES = (
+    "stop_time",
+    "altitude_min",
+    "altitude_final",
+    "V_min",
+    "V_max",
+    "alpha_max",
+    "nz_min",
+    "nz_max",
+    "start_speed",
+)
 CONFIDENCE = 0.95
 #: ... and for a mission study
 MISSION_DEFAULT_OUTCOMES = ("miss_distance", "closest_approach", "impact_time", "nz_max", "alpha_max")
 
 # dimension of a field ('*' matches a list index or any name)
 _DIMS = {
-    "reference.area": "area", "reference.span": "length", "reference.chord": "length",
+    "reference.area": "area",
+    "reference.span": "length",
+    "reference.chord": "length",
     "reference.point.*": "length",
-    "mass.mass": "mass", "mass.cg.*": "length", "mass.Ixx": "inertia", "mass.Iyy": "inertia",
-    "mass.Izz": "inertia", "mass.Ixy": "inertia", "mass.Ixz": "inertia", "mass.Iyz": "inertia",
-    "propulsion.*.max_thrust": "force", "propulsion.*.diameter": "length", "propulsion.*.rated_power": "power",
-    "propulsion.*.efficiency": "dimensionless", "propulsion.*.position.*": "length",
-    "propulsion.*.angle": "angle", "propulsion.*.toe": "angle",
-    "limits.nz_max": "dimensionless", "limits.nz_min": "dimensionless",
-    "initial.trim.speed": "speed", "initial.trim.altitude": "length", "initial.trim.gamma": "angle",
-    "initial.trim.bank": "angle", "initial.trim.sideslip": "angle", "initial.trim.heading": "angle",
-    "initial.state.north": "length", "initial.state.east": "length", "initial.state.altitude": "length",
-    "initial.state.u": "speed", "initial.state.v": "speed", "initial.state.w": "speed",
-    "initial.state.p": "angular_rate", "initial.state.q": "angular_rate", "initial.state.r": "angular_rate",
-    "initial.state.phi": "angle", "initial.state.theta": "angle", "initial.state.psi": "angle",
-    "wind.north": "speed", "wind.east": "speed", "wind.down": "speed",
-    "wind.gust.amplitude": "speed", "wind.gust.start": "time", "wind.gust.duration": "time",
-    "wind.gust.direction.*": "dimensionless", "wind.turbulence.wind_20ft": "speed",
-    "stop.altitude_min": "length", "stop.altitude_max": "length", "stop.nz_max": "dimensionless",
-    "stop.nz_min": "dimensionless", "stop.speed_max": "speed", "stop.rate_max": "angular_rate",
+    "mass.mass": "mass",
+    "mass.cg.*": "length",
+    "mass.Ixx": "inertia",
+    "mass.Iyy": "inertia",
+    "mass.Izz": "inertia",
+    "mass.Ixy": "inertia",
+    "mass.Ixz": "inertia",
+    "mass.Iyz": "inertia",
+    "propulsion.*.max_thrust": "force",
+    "propulsion.*.diameter": "length",
+    "propulsion.*.rated_power": "power",
+    "propulsion.*.efficiency": "dimensionless",
+    "propulsion.*.position.*": "length",
+    "propulsion.*.angle": "angle",
+    "propulsion.*.toe": "angle",
+    "limits.nz_max": "dimensionless",
+    "limits.nz_min": "dimensionless",
+    "initial.trim.speed": "speed",
+    "initial.trim.altitude": "length",
+    "initial.trim.gamma": "angle",
+    "initial.trim.bank": "angle",
+    "initial.trim.sideslip": "angle",
+    "initial.trim.heading": "angle",
+    "initial.state.north": "length",
+    "initial.state.east": "length",
+    "initial.state.altitude": "length",
+    "initial.state.u": "speed",
+    "initial.state.v": "speed",
+    "initial.state.w": "speed",
+    "initial.state.p": "angular_rate",
+    "initial.state.q": "angular_rate",
+    "initial.state.r": "angular_rate",
+    "initial.state.phi": "angle",
+    "initial.state.theta": "angle",
+    "initial.state.psi": "angle",
+    "wind.north": "speed",
+    "wind.east": "speed",
+    "wind.down": "speed",
+    "wind.gust.amplitude": "speed",
+    "wind.gust.start": "time",
+    "wind.gust.duration": "time",
+    "wind.gust.direction.*": "dimensionless",
+    "wind.turbulence.wind_20ft": "speed",
+    "stop.altitude_min": "length",
+    "stop.altitude_max": "length",
+    "stop.nz_max": "dimensionless",
+    "stop.nz_min": "dimensionless",
+    "stop.speed_max": "speed",
+    "stop.rate_max": "angular_rate",
 }
 # defaults of fields a file may leave out (the schema's)
-_DEFAULTS = {"mass.Ixy": 0.0, "mass.Ixz": 0.0, "mass.Iyz": 0.0, "wind.north": 0.0, "wind.east": 0.0,
-             "wind.down": 0.0, "initial.trim.heading": 0.0, "initial.state.north": 0.0, "initial.state.east": 0.0,
-             "initial.state.v": 0.0, "initial.state.w": 0.0, "initial.state.p": 0.0, "initial.state.q": 0.0,
-             "initial.state.r": 0.0, "initial.state.phi": 0.0, "initial.state.theta": 0.0,
-             "initial.state.psi": 0.0, "stop.altitude_min": 0.0, "stop.altitude_max": 32000.0,
-             "stop.speed_max": 300.0, "stop.rate_max": 50.0, "propulsion.*.efficiency": 0.8,
-             "propulsion.*.angle": 0.0, "propulsion.*.toe": 0.0}
-_SI = {"length": "m", "area": "m^2", "mass": "kg", "inertia": "kg*m^2", "force": "N", "power": "W",
-       "speed": "m/s", "angle": "rad", "angular_rate": "rad/s", "time": "s", "dimensionless": "1",
-       "per_angle": "1/rad"}
+_DEFAULTS = {
+    "mass.Ixy": 0.0,
+    "mass.Ixz": 0.0,
+    "mass.Iyz": 0.0,
+    "wind.north": 0.0,
+    "wind.east": 0.0,
+    "wind.down": 0.0,
+    "initial.trim.heading": 0.0,
+    "initial.state.north": 0.0,
+    "initial.state.east": 0.0,
+    "initial.state.v": 0.0,
+    "initial.state.w": 0.0,
+    "initial.state.p": 0.0,
+    "initial.state.q": 0.0,
+    "initial.state.r": 0.0,
+    "initial.state.phi": 0.0,
+    "initial.state.theta": 0.0,
+    "initial.state.psi": 0.0,
+    "stop.altitude_min": 0.0,
+    "stop.altitude_max": 32000.0,
+    "stop.speed_max": 300.0,
+    "stop.rate_max": 50.0,
+    "propulsion.*.efficiency": 0.8,
+    "propulsion.*.angle": 0.0,
+    "propulsion.*.toe": 0.0,
+}
+_SI = {
+    "length": "m",
+    "area": "m^2",
+    "mass": "kg",
+    "inertia": "kg*m^2",
+    "force": "N",
+    "power": "W",
+    "speed": "m/s",
+    "angle": "rad",
+    "angular_rate": "rad/s",
+    "time": "s",
+    "dimensionless": "1",
+    "per_angle": "1/rad",
+}
 _PERCENT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*%\s*$")
 
 
@@ -108,7 +193,7 @@ class Parameter:
     b: float
     nominal: float | None
     dimension: str
-    speed_kind: str = "TAS"         # a trim speed given as CAS or EAS keeps its kind
+    speed_kind: str = "TAS"  # a trim speed given as CAS or EAS keeps its kind
 
     @property
     def unit(self) -> str:
@@ -181,6 +266,7 @@ class Dispersions:
             Z = Z @ _factor(self.correlation).T
         out = np.empty((runs, k))
         from scipy.special import ndtr
+
         for j, p in enumerate(self.parameters):
             out[:, j] = p.a + p.b * Z[:, j] if p.kind == "normal" else p.a + (p.b - p.a) * ndtr(Z[:, j])
         return out
@@ -202,7 +288,7 @@ def turbulence_seeds(runs: int, seed: int) -> np.ndarray:
         (runs,) integer seeds.
     """
     rng = np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[1])
-    return rng.integers(0, 2 ** 31 - 1, size=runs)
+    return rng.integers(0, 2**31 - 1, size=runs)
 
 
 def _factor(C: np.ndarray) -> np.ndarray:
@@ -237,6 +323,7 @@ def _dimension_of(tokens: tuple, aero_model: str | None) -> str | None:
             return dim
     if tokens[0] == "aerodynamics" and len(tokens) == 2 and aero_model == "derivatives":
         from .io.schema.derivatives import dimension
+
         return dimension(str(tokens[1]))
     return None
 
@@ -261,6 +348,7 @@ def _candidates(aircraft_raw: dict, scenario_raw: dict | None) -> list[str]:
     aero = aircraft_raw.get("aerodynamics")
     if isinstance(aero, dict) and aero.get("model") == "derivatives":
         from .io.schema.derivatives import ALL_NAMES
+
         names |= {f"aerodynamics.{n}" for n in ALL_NAMES if n != "axes"}
     return sorted(names)
 
@@ -268,11 +356,14 @@ def _candidates(aircraft_raw: dict, scenario_raw: dict | None) -> list[str]:
 def _near(name: str, candidates: Sequence[str]) -> str:
     """'; did you mean 'mass.mass'?' for a path near ``name``, else where paths start."""
     import difflib
+
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
     if close:
         return f"; did you mean '{close[0]}'?"
-    return (f"; a path starts with a section of the aircraft file ({', '.join(AIRCRAFT_SECTIONS)}) or of the "
-            f"scenario ({', '.join(SCENARIO_SECTIONS)})")
+    return (
+        f"; a path starts with a section of the aircraft file ({', '.join(AIRCRAFT_SECTIONS)}) or of the "
+        f"scenario ({', '.join(SCENARIO_SECTIONS)})"
+    )
 
 
 def _lookup(raw: Any, tokens: tuple):
@@ -313,17 +404,23 @@ def _set(raw: dict, tokens: tuple, value) -> None:
 
 def _si(value, dimension: str, *, file: str, fld: str) -> float:
     from .units import to_si
+
     if isinstance(value, bool):
         raise InputError(file=file, field=fld, value=value, expected=f"a number: {_describe(dimension)}")
     if isinstance(value, (int, float)) and value != 0 and dimension not in ("dimensionless", "per_angle"):
-        raise InputError(file=file, field=fld, value=value,
-                         expected=f"{_describe(dimension)} with its unit (a bare number is ambiguous), or a "
-                                  f"percentage of the nominal value such as '5 %'")
+        raise InputError(
+            file=file,
+            field=fld,
+            value=value,
+            expected=f"{_describe(dimension)} with its unit (a bare number is ambiguous), or a "
+            f"percentage of the nominal value such as '5 %'",
+        )
     return to_si(value, dimension, field=fld, file=file)
 
 
 def _describe(dimension: str) -> str:
     from .units import describe
+
     return describe(dimension)
 
 
@@ -333,12 +430,20 @@ def _value(value, dimension: str, nominal: float | None, relative: str, *, file:
     if isinstance(value, str) and _PERCENT.match(value):
         pct = float(_PERCENT.match(value).group(1))
         if nominal is None:
-            raise InputError(file=file, field=fld, value=value,
-                             expected="a value with its unit: this field has no nominal value in the files for a "
-                                      "percentage to refer to")
+            raise InputError(
+                file=file,
+                field=fld,
+                value=value,
+                expected="a value with its unit: this field has no nominal value in the files for a "
+                "percentage to refer to",
+            )
         if nominal == 0:
-            raise InputError(file=file, field=fld, value=value,
-                             expected="a value with its unit: the nominal value is 0, a percentage of it is 0")
+            raise InputError(
+                file=file,
+                field=fld,
+                value=value,
+                expected="a value with its unit: the nominal value is 0, a percentage of it is 0",
+            )
         return abs(nominal) * pct / 100.0 if relative == "scale" else nominal * (1.0 + pct / 100.0)
     return _si(value, dimension, file=file, fld=fld)
 
@@ -346,15 +451,23 @@ def _value(value, dimension: str, nominal: float | None, relative: str, *, file:
 def _dispersion_path(source) -> Path:
     """A dispersion file, or a bundled one by name (``navion-dispersions``)."""
     from .examples import resolve
+
     path = resolve(source, kind="dispersion file")
     if not path.is_file():
-        raise InputError(file=str(path), field="dispersions", value=str(path),
-                         expected="an existing dispersion file (YAML)")
+        raise InputError(
+            file=str(path), field="dispersions", value=str(path), expected="an existing dispersion file (YAML)"
+        )
     return path
 
 
-def load_dispersions(source: str | Path | Mapping, *, aircraft_raw: dict, scenario_raw: dict | None = None,
-                     file: str | None = None, mission: bool = False) -> Dispersions:
+def load_dispersions(
+    source: str | Path | Mapping,
+    *,
+    aircraft_raw: dict,
+    scenario_raw: dict | None = None,
+    file: str | None = None,
+    mission: bool = False,
+) -> Dispersions:
     """Read and check a dispersion file against the aircraft file and the scenario (their nominal values).
 
     Parameters
@@ -392,6 +505,7 @@ def load_dispersions(source: str | Path | Mapping, *, aircraft_raw: dict, scenar
     (3, 1)
     """
     from .io.files import _suggest, read_yaml
+
     if isinstance(source, Mapping):
         raw = dict(source)
         file = file or "dispersions"
@@ -413,40 +527,65 @@ def load_dispersions(source: str | Path | Mapping, *, aircraft_raw: dict, scenar
             raise InputError(file=file, field=name, value=name, expected="a dotted path such as mass.mass")
         head = tokens[0]
         if head in SHARED:
-            raise InputError(f"{file}: field '{name}' cannot be dispersed: {head} is shared by every run of a "
-                             f"study (one time grid, one input signal, one controller design); disperse the "
-                             f"aircraft, the start, the wind or the stop criteria", file=file, field=name)
+            raise InputError(
+                f"{file}: field '{name}' cannot be dispersed: {head} is shared by every run of a "
+                f"study (one time grid, one input signal, one controller design); disperse the "
+                f"aircraft, the start, the wind or the stop criteria",
+                file=file,
+                field=name,
+            )
         if head in AIRCRAFT_SECTIONS:
             target, where = "aircraft", aircraft_raw
         elif head in SCENARIO_SECTIONS:
             target, where = "scenario", scenario_raw or {}
         else:
-            raise InputError(f"{file}: field '{name}' is not a path into the aircraft file or the scenario"
-                             f"{_near(name, _candidates(aircraft_raw, scenario_raw))}", file=file, field=name)
+            raise InputError(
+                f"{file}: field '{name}' is not a path into the aircraft file or the scenario"
+                f"{_near(name, _candidates(aircraft_raw, scenario_raw))}",
+                file=file,
+                field=name,
+            )
         if head == "wind" and len(tokens) > 1 and tokens[1] == "turbulence":
             if len(tokens) > 2 and tokens[2] == "seed":
-                raise InputError(f"{file}: field '{name}': the turbulence seeds come from the study's seed (each run "
-                                 f"flies its own record); give --seed instead", file=file, field=name)
+                raise InputError(
+                    f"{file}: field '{name}': the turbulence seeds come from the study's seed (each run "
+                    f"flies its own record); give --seed instead",
+                    file=file,
+                    field=name,
+                )
         found, nominal_raw = _lookup(where, tokens)
         dim = _dimension_of(tokens, aero_model)
         if found and isinstance(nominal_raw, (dict, list)):
             sub = [p for p in _known_paths(nominal_raw, tokens)][:4]
-            raise InputError(f"{file}: field '{name}' is a section, not a value; name one of its values"
-                             + (f" ({', '.join(sub)})" if sub else ""), file=file, field=name)
+            raise InputError(
+                f"{file}: field '{name}' is a section, not a value; name one of its values"
+                + (f" ({', '.join(sub)})" if sub else ""),
+                file=file,
+                field=name,
+            )
         if not found:
-            default = next((v for k, v in _DEFAULTS.items()
-                            if re.match("^" + re.escape(k).replace(r"\*", r"[^.]+") + "$", _pattern(tokens))), None)
+            default = next(
+                (
+                    v
+                    for k, v in _DEFAULTS.items()
+                    if re.match("^" + re.escape(k).replace(r"\*", r"[^.]+") + "$", _pattern(tokens))
+                ),
+                None,
+            )
             parent_ok = len(tokens) == 1 or _lookup(where, tokens[:-1])[0] or tokens[:-1] in (("wind",), ("stop",))
             if dim is None or not parent_ok:
                 what = "aircraft file" if target == "aircraft" else "scenario"
                 hint = _near(name, _candidates(aircraft_raw, scenario_raw))
                 if dim is not None and not parent_ok:
-                    hint = (f" (the {what} has no '{_pattern(tokens[:-1])}' section to disperse; add one with its "
-                            f"nominal values)")
+                    hint = (
+                        f" (the {what} has no '{_pattern(tokens[:-1])}' section to disperse; add one with its "
+                        f"nominal values)"
+                    )
                 raise InputError(f"{file}: field '{name}' is not a value of the {what}{hint}", file=file, field=name)
             nominal = default
-            if head == "aerodynamics" and aero_model == "derivatives":      # a derivative the file leaves at 0
+            if head == "aerodynamics" and aero_model == "derivatives":  # a derivative the file leaves at 0
                 from .io.schema.derivatives import OPTIONS
+
                 nominal = None if str(tokens[1]) in OPTIONS else 0.0
         else:
             nominal = None
@@ -457,59 +596,98 @@ def load_dispersions(source: str | Path | Mapping, *, aircraft_raw: dict, scenar
         speed_kind = "TAS"
         if _pattern(tokens) == "initial.trim.speed" and isinstance(nominal_raw, str):
             from .atmosphere import parse_airspeed
+
             nominal, speed_kind = parse_airspeed(nominal_raw, field=name, file=file, bare_is_si=True)
         if not isinstance(spec, Mapping) or len(spec) != 1 or next(iter(spec)) not in ("normal", "uniform"):
-            raise InputError(file=file, field=name, value=spec,
-                             expected="one distribution: {normal: {std: ..., mean: ...}} or "
-                                      "{uniform: {low: ..., high: ...}}")
+            raise InputError(
+                file=file,
+                field=name,
+                value=spec,
+                expected="one distribution: {normal: {std: ..., mean: ...}} or {uniform: {low: ..., high: ...}}",
+            )
         kind, body = next(iter(spec.items()))
         allowed = ("std", "mean") if kind == "normal" else ("low", "high")
         if not isinstance(body, Mapping):
-            raise InputError(file=file, field=f"{name}.{kind}", value=body,
-                             expected=f"a mapping of {' and '.join(allowed)}")
+            raise InputError(
+                file=file, field=f"{name}.{kind}", value=body, expected=f"a mapping of {' and '.join(allowed)}"
+            )
         for key in body:
             if key not in allowed:
-                raise InputError(f"{file}: field '{name}.{kind}.{key}' is not a parameter of a {kind} distribution"
-                                 f"{_suggest(str(key), allowed)} (its parameters: {', '.join(allowed)})",
-                                 file=file, field=f"{name}.{kind}.{key}")
+                raise InputError(
+                    f"{file}: field '{name}.{kind}.{key}' is not a parameter of a {kind} distribution"
+                    f"{_suggest(str(key), allowed)} (its parameters: {', '.join(allowed)})",
+                    file=file,
+                    field=f"{name}.{kind}.{key}",
+                )
         if kind == "normal":
             if "std" not in body:
-                raise InputError(file=file, field=f"{name}.normal.std", value=None,
-                                 expected="a standard deviation (with its unit, or a percentage such as '5 %')")
+                raise InputError(
+                    file=file,
+                    field=f"{name}.normal.std",
+                    value=None,
+                    expected="a standard deviation (with its unit, or a percentage such as '5 %')",
+                )
             std = _value(body["std"], dim, nominal, "scale", file=file, fld=f"{name}.normal.std")
             if not std >= 0:
-                raise InputError(file=file, field=f"{name}.normal.std", value=body["std"],
-                                 expected="a standard deviation >= 0")
+                raise InputError(
+                    file=file, field=f"{name}.normal.std", value=body["std"], expected="a standard deviation >= 0"
+                )
             if "mean" in body:
                 mean = _value(body["mean"], dim, nominal, "offset", file=file, fld=f"{name}.normal.mean")
             elif nominal is None:
-                raise InputError(file=file, field=f"{name}.normal.mean", value=None,
-                                 expected="a mean: the files give this field no nominal value to default to")
+                raise InputError(
+                    file=file,
+                    field=f"{name}.normal.mean",
+                    value=None,
+                    expected="a mean: the files give this field no nominal value to default to",
+                )
             else:
                 mean = nominal
             a, b = mean, std
         else:
             for key in ("low", "high"):
                 if key not in body:
-                    raise InputError(file=file, field=f"{name}.uniform.{key}", value=None,
-                                     expected=f"the {'lower' if key == 'low' else 'upper'} bound (with its unit, or "
-                                              f"a percentage of the nominal value such as '-10 %')")
+                    raise InputError(
+                        file=file,
+                        field=f"{name}.uniform.{key}",
+                        value=None,
+                        expected=f"the {'lower' if key == 'low' else 'upper'} bound (with its unit, or "
+                        f"a percentage of the nominal value such as '-10 %')",
+                    )
             a = _value(body["low"], dim, nominal, "offset", file=file, fld=f"{name}.uniform.low")
             b = _value(body["high"], dim, nominal, "offset", file=file, fld=f"{name}.uniform.high")
             pct = [_PERCENT.match(v) if isinstance(v, str) else None for v in (body["low"], body["high"])]
             if all(pct) and float(pct[0].group(1)) < float(pct[1].group(1)):
-                a, b = min(a, b), max(a, b)     # a negative nominal: -10 % .. +10 % is 1.1 .. 0.9 times it
+                a, b = min(a, b), max(a, b)  # a negative nominal: -10 % .. +10 % is 1.1 .. 0.9 times it
             if not a < b:
-                raise InputError(file=file, field=f"{name}.uniform", value=dict(body),
-                                 expected=f"low < high (here {a:.6g} >= {b:.6g} {_SI.get(dim, '')})")
+                raise InputError(
+                    file=file,
+                    field=f"{name}.uniform",
+                    value=dict(body),
+                    expected=f"low < high (here {a:.6g} >= {b:.6g} {_SI.get(dim, '')})",
+                )
         if any(p.name == name for p in params):
             raise InputError(file=file, field=name, value=name, expected="each path once")
-        params.append(Parameter(name, target, tokens, kind, float(a), float(b),
-                                None if nominal is None else float(nominal), dim, speed_kind))
+        params.append(
+            Parameter(
+                name,
+                target,
+                tokens,
+                kind,
+                float(a),
+                float(b),
+                None if nominal is None else float(nominal),
+                dim,
+                speed_kind,
+            )
+        )
     if not params:
-        raise InputError(file=file, field="dispersions", value=None,
-                         expected="at least one dispersed parameter (a dotted path such as mass.mass: "
-                                  "{normal: {std: 5 %}})")
+        raise InputError(
+            file=file,
+            field="dispersions",
+            value=None,
+            expected="at least one dispersed parameter (a dotted path such as mass.mass: {normal: {std: 5 %}})",
+        )
     C = _correlation(raw.get("correlation"), [p.name for p in params], file)
     outcomes = raw.get("outcomes") or ()
     if isinstance(outcomes, str) or not all(isinstance(o, str) for o in outcomes):
@@ -517,12 +695,20 @@ def load_dispersions(source: str | Path | Mapping, *, aircraft_raw: dict, scenar
     names = outcome_names(mission)
     for o in outcomes:
         if o not in names:
-            raise InputError(f"{file}: field 'outcomes': '{o}' is not a result of a run{_suggest(o, names)}",
-                             file=file, field="outcomes", value=o)
+            raise InputError(
+                f"{file}: field 'outcomes': '{o}' is not a result of a run{_suggest(o, names)}",
+                file=file,
+                field="outcomes",
+                value=o,
+            )
     events = raw.get("events") or {}
     if not isinstance(events, Mapping):
-        raise InputError(file=file, field="events", value=events,
-                         expected="a mapping name -> condition, e.g. {low_pass: 'altitude_min < 900 m'}")
+        raise InputError(
+            file=file,
+            field="events",
+            value=events,
+            expected="a mapping name -> condition, e.g. {low_pass: 'altitude_min < 900 m'}",
+        )
     parsed = {str(k): parse_event(v, file=file, fld=f"events.{k}", mission=mission) for k, v in events.items()}
     return Dispersions(params, C, file, tuple(outcomes), parsed, raw)
 
@@ -532,8 +718,21 @@ def _infer_dimension(value, *, file: str, fld: str) -> str:
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return "dimensionless"
     from .units import to_si
-    for dim in ("length", "area", "mass", "inertia", "force", "power", "speed", "angle", "angular_rate", "time",
-                "per_angle", "dimensionless"):
+
+    for dim in (
+        "length",
+        "area",
+        "mass",
+        "inertia",
+        "force",
+        "power",
+        "speed",
+        "angle",
+        "angular_rate",
+        "time",
+        "per_angle",
+        "dimensionless",
+    ):
         try:
             to_si(value, dim)
             return dim
@@ -544,14 +743,17 @@ def _infer_dimension(value, *, file: str, fld: str) -> str:
 
 def _nominal_si(value, dim: str, tokens: tuple, *, file: str, fld: str) -> float:
     from .units import to_si
+
     if _pattern(tokens) == "initial.trim.speed":
         from .atmosphere import parse_airspeed
+
         return parse_airspeed(value, field=fld, file=file, bare_is_si=True)[0]
     try:
         return to_si(value, dim)
     except InputError:
-        raise InputError(file=file, field=fld, value=value,
-                         expected=f"a nominal value that can be dispersed ({_describe(dim)})") from None
+        raise InputError(
+            file=file, field=fld, value=value, expected=f"a nominal value that can be dispersed ({_describe(dim)})"
+        ) from None
 
 
 def _correlation(spec, names: list[str], file: str) -> np.ndarray:
@@ -560,9 +762,14 @@ def _correlation(spec, names: list[str], file: str) -> np.ndarray:
     if spec is None:
         return C
     if not isinstance(spec, list):
-        raise InputError(file=file, field="correlation", value=spec,
-                         expected="a list of [path, path, coefficient] triples, e.g. [[mass.mass, mass.Iyy, 0.8]]")
+        raise InputError(
+            file=file,
+            field="correlation",
+            value=spec,
+            expected="a list of [path, path, coefficient] triples, e.g. [[mass.mass, mass.Iyy, 0.8]]",
+        )
     from .io.files import _suggest
+
     for i, item in enumerate(spec):
         fld = f"correlation[{i}]"
         if not (isinstance(item, list) and len(item) == 3 and all(isinstance(x, str) for x in item[:2])):
@@ -570,8 +777,13 @@ def _correlation(spec, names: list[str], file: str) -> np.ndarray:
         a, b, rho = item
         for p in (a, b):
             if p not in names:
-                raise InputError(f"{file}: field '{fld}': '{p}' is not a dispersed parameter{_suggest(p, names)} "
-                                 f"(dispersed: {', '.join(names)})", file=file, field=fld, value=p)
+                raise InputError(
+                    f"{file}: field '{fld}': '{p}' is not a dispersed parameter{_suggest(p, names)} "
+                    f"(dispersed: {', '.join(names)})",
+                    file=file,
+                    field=fld,
+                    value=p,
+                )
         if a == b:
             raise InputError(file=file, field=fld, value=item, expected="two different parameters")
         if isinstance(rho, bool) or not isinstance(rho, (int, float)) or not -1.0 <= rho <= 1.0:
@@ -582,15 +794,26 @@ def _correlation(spec, names: list[str], file: str) -> np.ndarray:
         C[ia, ib] = C[ib, ia] = float(rho)
     w = np.linalg.eigvalsh(C)
     if w.min() < -1e-10:
-        raise InputError(file=file, field="correlation", value=spec,
-                         expected=f"a consistent (positive semi-definite) correlation matrix: these coefficients "
-                                  f"cannot hold together (the matrix's smallest eigenvalue is {w.min():.3g})")
+        raise InputError(
+            file=file,
+            field="correlation",
+            value=spec,
+            expected=f"a consistent (positive semi-definite) correlation matrix: these coefficients "
+            f"cannot hold together (the matrix's smallest eigenvalue is {w.min():.3g})",
+        )
     return C
 
 
 # ----------------------------------------------------------------------------- outcomes
-_OWN_UNITS = {"stop_time": "s", "start_speed": "m/s", "start_altitude": "m", "miss_distance": "m",
-              "closest_approach": "m", "impact_time": "s", "outcome": "1"}
+_OWN_UNITS = {
+    "stop_time": "s",
+    "start_speed": "m/s",
+    "start_altitude": "m",
+    "miss_distance": "m",
+    "closest_approach": "m",
+    "impact_time": "s",
+    "outcome": "1",
+}
 
 
 def outcome_names(mission: bool = False) -> list[str]:
@@ -615,8 +838,11 @@ def outcome_names(mission: bool = False) -> list[str]:
     >>> outcome_names()[:5]
     ['stop_time', 'start_speed', 'start_altitude', 'altitude_min', 'altitude_max']
     """
-    own = ["stop_time", "outcome", "miss_distance", "closest_approach", "impact_time"] if mission else \
-        ["stop_time", "start_speed", "start_altitude"]
+    own = (
+        ["stop_time", "outcome", "miss_distance", "closest_approach", "impact_time"]
+        if mission
+        else ["stop_time", "start_speed", "start_altitude"]
+    )
     return own + [f"{c}_{s}" for c in CHANNELS for s in ("min", "max", "final")]
 
 
@@ -627,8 +853,16 @@ def outcome_unit(name: str) -> str:
     return CHANNEL_UNITS[name.rsplit("_", 1)[0]]
 
 
-_DIM_OF_UNIT = {"m": "length", "m/s": "speed", "rad": "angle", "rad/s": "angular_rate", "s": "time", "1": "dimensionless",
-                "Pa": "pressure", "N": "force"}
+_DIM_OF_UNIT = {
+    "m": "length",
+    "m/s": "speed",
+    "rad": "angle",
+    "rad/s": "angular_rate",
+    "s": "time",
+    "1": "dimensionless",
+    "Pa": "pressure",
+    "N": "force",
+}
 _EVENT = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(<=|>=|==|!=|<|>)\s*(.+?)\s*$")
 
 
@@ -663,22 +897,31 @@ def parse_event(text, *, file: str, fld: str, mission: bool = False) -> tuple:
     ('altitude_min', '<', 900.0)
     """
     from .io.files import _suggest
+
     m = _EVENT.match(str(text)) if isinstance(text, str) else None
     if m is None:
-        raise InputError(file=file, field=fld, value=text,
-                         expected="a condition NAME OP VALUE, e.g. 'altitude_min < 900 m' or "
-                                  "'stop_reason == ground_impact'")
+        raise InputError(
+            file=file,
+            field=fld,
+            value=text,
+            expected="a condition NAME OP VALUE, e.g. 'altitude_min < 900 m' or 'stop_reason == ground_impact'",
+        )
     name, op, rhs = m.groups()
     if name == "stop_reason":
         reasons = sorted(set(STOP_REASONS.values()))
         if op not in ("==", "!=") or rhs not in reasons:
-            raise InputError(file=file, field=fld, value=text,
-                             expected=f"stop_reason == or != one of {', '.join(reasons)}")
+            raise InputError(
+                file=file, field=fld, value=text, expected=f"stop_reason == or != one of {', '.join(reasons)}"
+            )
         return name, op, rhs
     names = outcome_names(mission)
     if name not in names:
-        raise InputError(f"{file}: field '{fld}': '{name}' is not a result of a run{_suggest(name, names)}",
-                         file=file, field=fld, value=text)
+        raise InputError(
+            f"{file}: field '{fld}': '{name}' is not a result of a run{_suggest(name, names)}",
+            file=file,
+            field=fld,
+            value=text,
+        )
     dim = _DIM_OF_UNIT[outcome_unit(name)]
     try:
         value = float(rhs) if dim == "dimensionless" else _si(rhs, dim, file=file, fld=fld)
@@ -709,8 +952,14 @@ def event_mask(ds, event: tuple) -> np.ndarray:
         hit = np.isin(code, [k for k, v in STOP_REASONS.items() if v == value])
         return (hit if op == "==" else ~hit) & ok
     x = ds[name].values
-    ops = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal, "==": np.equal,
-           "!=": np.not_equal}
+    ops = {
+        "<": np.less,
+        "<=": np.less_equal,
+        ">": np.greater,
+        ">=": np.greater_equal,
+        "==": np.equal,
+        "!=": np.not_equal,
+    }
     with np.errstate(invalid="ignore"):
         return ops[op](x, value) & ok
 
@@ -756,13 +1005,13 @@ class Study:
     scenario_raw: dict | None
     scenario_file: str | None
     scenario_path: str | None
-    shared: dict                      # keywords of simulate_batch shared by the runs
-    base: dict                        # the nominal member (start, env, stop)
+    shared: dict  # keywords of simulate_batch shared by the runs
+    base: dict  # the nominal member (start, env, stop)
     dispersions: Dispersions
     runs: int
     seed: int
-    values: np.ndarray                # (runs, k) SI
-    seeds: np.ndarray | None          # turbulence seeds, or None
+    values: np.ndarray  # (runs, k) SI
+    seeds: np.ndarray | None  # turbulence seeds, or None
     key: str
     summary_rate: float | None = None
 
@@ -780,6 +1029,7 @@ def _mass_only(nominal, raw: dict, file: str):
     """The aircraft with only its mass section rebuilt (as load_aircraft builds it)."""
     from .io.build import mass_model
     from .io.schema import MassSpec, validate
+
     return replace(nominal, mass=mass_model(validate(MassSpec, raw["mass"], file=file, field="mass")))
 
 
@@ -809,6 +1059,7 @@ def build_member(study: Study, i: int) -> dict:
         file), start, wind and stop criteria.
     """
     from .io.files import aircraft_from_mapping, scenario_from_mapping
+
     vals = study.values[i]
     params = study.dispersions.parameters
     ac = study.aircraft
@@ -818,12 +1069,17 @@ def build_member(study: Study, i: int) -> dict:
         for p, v in a_par:
             _set(raw, p.path, _written(p, v))
         from .mass import ConstantMass
-        if all(p.path[0] == "mass" for p, _ in a_par) and isinstance(ac.mass, ConstantMass) \
-                and not getattr(ac, "configuration", None):
+
+        if (
+            all(p.path[0] == "mass" for p, _ in a_par)
+            and isinstance(ac.mass, ConstantMass)
+            and not getattr(ac, "configuration", None)
+        ):
             ac = _mass_only(ac, raw, study.aircraft_file)
         else:
             import warnings
-            with warnings.catch_warnings():        # the nominal file's warnings were shown once
+
+            with warnings.catch_warnings():  # the nominal file's warnings were shown once
                 warnings.simplefilter("ignore", UserWarning)
                 ac = aircraft_from_mapping(raw, study.aircraft_file, Path(study.aircraft_path))
     member = dict(study.base)
@@ -831,11 +1087,12 @@ def build_member(study: Study, i: int) -> dict:
     s_par = [(p, v) for p, v in zip(params, vals) if p.target == "scenario"]
     if s_par:
         from .scenario import prepare_scenario
+
         raw = copy.deepcopy(study.scenario_raw or {})
         for p, v in s_par:
             _set(raw, p.path, _written(p, v))
-        for shared in ("controllers", "inputs", "config"):     # shared: the nominal's (controllers designed
-            raw.pop(shared, None)                              # once, on the nominal aircraft)
+        for shared in ("controllers", "inputs", "config"):  # shared: the nominal's (controllers designed
+            raw.pop(shared, None)  # once, on the nominal aircraft)
         spec, file = scenario_from_mapping(raw, study.scenario_file or "scenario", Path(study.scenario_path or "."))
         _, kw, _ = prepare_scenario((spec, file), aircraft=ac)
         member.update(_start_of(kw))
@@ -855,8 +1112,15 @@ def _start_of(kw: dict) -> dict:
     return out
 
 
-def prepare_study(aircraft: str | Path, dispersions: str | Path | Mapping, *, scenario: str | Path | None = None,
-                  runs: int = 100, seed: int = 0, duration: float | None = None) -> Study:
+def prepare_study(
+    aircraft: str | Path,
+    dispersions: str | Path | Mapping,
+    *,
+    scenario: str | Path | None = None,
+    runs: int = 100,
+    seed: int = 0,
+    duration: float | None = None,
+) -> Study:
     """A Monte Carlo study: an aircraft flying a scenario with the dispersions of a file.
 
     Parameters
@@ -895,6 +1159,7 @@ def prepare_study(aircraft: str | Path, dispersions: str | Path | Mapping, *, sc
     from .io.files import read_yaml, scenario_from_mapping
     from .scenario import prepare_scenario
     from .simulation import DEFAULT_DURATION
+
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
         raise InputError(file="argument", field="--runs", value=runs, expected="a whole number of runs, 1 or more")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -903,10 +1168,13 @@ def prepare_study(aircraft: str | Path, dispersions: str | Path | Mapping, *, sc
     afile = str(aircraft) if not Path(aircraft).exists() else str(apath)
     araw = read_yaml(apath, "an aircraft description (name, reference, mass, aerodynamics, ...)")
     if isinstance(araw, dict) and "morphing" in araw and "reference" not in araw:
-        raise InputError(f"{afile}: a morphing vehicle file: its aircraft is built from the vehicle (no aircraft file "
-                         f"fields to disperse); fly its missions' dispersions with flightdyn.montecarlo.mission_study",
-                         file=afile)
+        raise InputError(
+            f"{afile}: a morphing vehicle file: its aircraft is built from the vehicle (no aircraft file "
+            f"fields to disperse); fly its missions' dispersions with flightdyn.montecarlo.mission_study",
+            file=afile,
+        )
     from .io.files import aircraft_from_mapping
+
     nominal = aircraft_from_mapping(araw, afile, apath, name=aircraft)
     sraw = spath = sfile = None
     if scenario is not None:
@@ -915,14 +1183,25 @@ def prepare_study(aircraft: str | Path, dispersions: str | Path | Mapping, *, sc
         sraw = read_yaml(spath, "a scenario (initial, inputs, duration, dt, ...)")
         spec, sfile = scenario_from_mapping(sraw, sfile, spath)
         if spec.integrator != "rk4":
-            raise InputError(file=sfile, field="integrator", value=spec.integrator,
-                             expected="rk4 for a Monte Carlo (its runs fly in batches on the compiled engine)")
+            raise InputError(
+                file=sfile,
+                field="integrator",
+                value=spec.integrator,
+                expected="rk4 for a Monte Carlo (its runs fly in batches on the compiled engine)",
+            )
         _, kw, _ = prepare_scenario((spec, sfile), aircraft=nominal)
     else:
         from .dynamics import Environment
         from .simulation import StopCriteria
-        kw = {"duration": DEFAULT_DURATION, "dt": 0.01, "env": Environment(), "stop": StopCriteria(), "trim": {},
-              "inputs": {}}
+
+        kw = {
+            "duration": DEFAULT_DURATION,
+            "dt": 0.01,
+            "env": Environment(),
+            "stop": StopCriteria(),
+            "trim": {},
+            "inputs": {},
+        }
     disp = load_dispersions(dispersions, aircraft_raw=araw, scenario_raw=sraw)
     if duration is not None:
         if not (math.isfinite(duration) and duration > 0):
@@ -935,9 +1214,25 @@ def prepare_study(aircraft: str | Path, dispersions: str | Path | Mapping, *, sc
     seeds = turbulence_seeds(int(runs), int(seed)) if turb is not None else None
     from . import __version__
     from .distributed import study_key
+
     key = study_key("montecarlo", __version__, araw, sraw, disp.raw, int(runs), int(seed), shared.get("duration"))
-    return Study(nominal, araw, afile, str(apath), sraw, sfile, None if spath is None else str(spath), shared, base,
-                 disp, int(runs), int(seed), values, seeds, key)
+    return Study(
+        nominal,
+        araw,
+        afile,
+        str(apath),
+        sraw,
+        sfile,
+        None if spath is None else str(spath),
+        shared,
+        base,
+        disp,
+        int(runs),
+        int(seed),
+        values,
+        seeds,
+        key,
+    )
 
 
 def run_chunk(study: Study, items, threads: int | None = None):
@@ -962,6 +1257,7 @@ def run_chunk(study: Study, items, threads: int | None = None):
     import xarray as xr
 
     from .batch import simulate_batch
+
     items = np.asarray(items, dtype=np.int64)
     members, errors = [], {}
     for j, i in enumerate(items):
@@ -972,12 +1268,19 @@ def run_chunk(study: Study, items, threads: int | None = None):
             errors[j] = str(exc)
     ok = [m for m in members if m is not None]
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)     # per-run warnings: the nominal run's were shown
-        res = simulate_batch(study.aircraft, ok, summary_only=True, threads=threads, on_error="skip",
-                             **study.shared) if ok else None
+        warnings.simplefilter("ignore", UserWarning)  # per-run warnings: the nominal run's were shown
+        res = (
+            simulate_batch(study.aircraft, ok, summary_only=True, threads=threads, on_error="skip", **study.shared)
+            if ok
+            else None
+        )
     n = items.size
-    data: dict = {"stop_code": np.full(n, -1, np.int32), "stop_time": np.full(n, np.nan),
-                  "start_speed": np.full(n, np.nan), "start_altitude": np.full(n, np.nan)}
+    data: dict = {
+        "stop_code": np.full(n, -1, np.int32),
+        "stop_time": np.full(n, np.nan),
+        "start_speed": np.full(n, np.nan),
+        "start_altitude": np.full(n, np.nan),
+    }
     for c in CHANNELS:
         for s in ("min", "max", "final"):
             data[f"{c}_{s}"] = np.full(n, np.nan)
@@ -998,15 +1301,24 @@ def run_chunk(study: Study, items, threads: int | None = None):
                 data[f"{c}_max"][j] = res.summary_max[k, ci]
                 data[f"{c}_final"][j] = res.summary_final[k, ci]
         k += 1
-    ds = xr.Dataset({name: ("run", arr, {"units": outcome_unit(name) if name != "stop_code" else "1"})
-                     for name, arr in data.items()}, coords={"run": items.astype(np.int32)})
+    ds = xr.Dataset(
+        {
+            name: ("run", arr, {"units": outcome_unit(name) if name != "stop_code" else "1"})
+            for name, arr in data.items()
+        },
+        coords={"run": items.astype(np.int32)},
+    )
     for jp, p in enumerate(study.dispersions.parameters):
-        ds.coords[p.name] = ("run", study.values[items, jp], {"units": p.unit, "long_name": f"{p.name}: "
-                                                                                           f"{p.describe()}"})
+        ds.coords[p.name] = (
+            "run",
+            study.values[items, jp],
+            {"units": p.unit, "long_name": f"{p.name}: {p.describe()}"},
+        )
     if study.seeds is not None:
         ds.coords["turbulence_seed"] = ("run", study.seeds[items].astype(np.int32))
-    ds["stop_code"].attrs["long_name"] = "why the run stopped: " + ", ".join(f"{k} {v}" for k, v in
-                                                                            STOP_REASONS.items())
+    ds["stop_code"].attrs["long_name"] = "why the run stopped: " + ", ".join(
+        f"{k} {v}" for k, v in STOP_REASONS.items()
+    )
     ds.attrs["errors"] = "; ".join(f"run {int(items[j])}: {e}" for j, e in sorted(errors.items()))[:4000]
     return ds
 
@@ -1040,20 +1352,36 @@ class MonteCarloResult:
         """The study's statistics (:func:`statistics`) with the default outcomes, the file's
         outcomes and events and the parameters."""
         base = MISSION_DEFAULT_OUTCOMES if self.mission else DEFAULT_OUTCOMES
-        return statistics(self.dataset, outcomes=base + tuple(self.study.dispersions.outcomes),
-                          events=self.study.dispersions.events, parameters=self.study.dispersions.parameters)
+        return statistics(
+            self.dataset,
+            outcomes=base + tuple(self.study.dispersions.outcomes),
+            events=self.study.dispersions.events,
+            parameters=self.study.dispersions.parameters,
+        )
 
     def plot(self, folder: str | Path) -> list[Path]:
         """The study's plots (:func:`plot`) in ``folder``; the files written."""
-        base = ("miss_distance", "closest_approach", "nz_max") if self.mission else \
-            ("altitude_min", "nz_max", "V_min", "alpha_max")
-        return plot(self.dataset, folder, outcomes=tuple(self.study.dispersions.outcomes) or base,
-                    parameters=self.study.names)
+        base = (
+            ("miss_distance", "closest_approach", "nz_max")
+            if self.mission
+            else ("altitude_min", "nz_max", "V_min", "alpha_max")
+        )
+        return plot(
+            self.dataset, folder, outcomes=tuple(self.study.dispersions.outcomes) or base, parameters=self.study.names
+        )
 
 
-def run_montecarlo(study: Study, *, out: str | Path = "out", scheduler: str | None = None,
-                   workers: int | None = None, chunk: int | None = None, retries: int = 2,
-                   progress: Callable[[int, int], None] | None = None, keep_chunks: bool = False) -> MonteCarloResult:
+def run_montecarlo(
+    study: Study,
+    *,
+    out: str | Path = "out",
+    scheduler: str | None = None,
+    workers: int | None = None,
+    chunk: int | None = None,
+    retries: int = 2,
+    progress: Callable[[int, int], None] | None = None,
+    keep_chunks: bool = False,
+) -> MonteCarloResult:
     """Fly a study: chunks of runs in this process or on a Dask cluster.
 
     The chunks (:func:`flightdyn.distributed.map_chunks`) are gathered into
@@ -1097,16 +1425,34 @@ def run_montecarlo(study: Study, *, out: str | Path = "out", scheduler: str | No
     (8, 0, ['duration'])
     """
     from .distributed import map_chunks
+
     out = Path(out)
     file = out / "montecarlo.nc"
-    attrs = {"title": f"Monte Carlo: {study.aircraft.name}" + (f", {study.scenario_file}" if study.scenario_file
-                                                                 else ", level flight from the default start"),
-             "aircraft": study.aircraft_file, "scenario": study.scenario_file or "", "dispersions":
-             study.dispersions.file, "runs": study.runs, "seed": study.seed,
-             "parameters": ", ".join(f"{p.name}: {p.describe()}" for p in study.dispersions.parameters)}
-    ds, info = map_chunks(run_chunk, study, study.runs, out=file, key=study.key, dim="run", chunk=chunk,
-                          scheduler=scheduler, workers=workers, retries=retries, progress=progress, attrs=attrs,
-                          keep_chunks=keep_chunks)
+    attrs = {
+        "title": f"Monte Carlo: {study.aircraft.name}"
+        + (f", {study.scenario_file}" if study.scenario_file else ", level flight from the default start"),
+        "aircraft": study.aircraft_file,
+        "scenario": study.scenario_file or "",
+        "dispersions": study.dispersions.file,
+        "runs": study.runs,
+        "seed": study.seed,
+        "parameters": ", ".join(f"{p.name}: {p.describe()}" for p in study.dispersions.parameters),
+    }
+    ds, info = map_chunks(
+        run_chunk,
+        study,
+        study.runs,
+        out=file,
+        key=study.key,
+        dim="run",
+        chunk=chunk,
+        scheduler=scheduler,
+        workers=workers,
+        retries=retries,
+        progress=progress,
+        attrs=attrs,
+        keep_chunks=keep_chunks,
+    )
     return MonteCarloResult(ds, file, study, info)
 
 
@@ -1148,7 +1494,7 @@ class MissionStudy:
     mission: Any
     design: Any
     variant: str
-    environment_raw: dict           # the nominal wind section (north, east, down, gust, turbulence)
+    environment_raw: dict  # the nominal wind section (north, east, down, gust, turbulence)
     file: str
     dispersions: Dispersions
     runs: int
@@ -1167,6 +1513,7 @@ class MissionStudy:
         """Run i's environment (:class:`flightdyn.dynamics.Environment`), its turbulence seed its own."""
         from .io.files import scenario_from_mapping
         from .scenario import scenario_environment
+
         raw = {"wind": copy.deepcopy(self.environment_raw)}
         for p, v in zip(self.dispersions.parameters, self.values[i]):
             _set(raw, p.path, _written(p, v))
@@ -1189,18 +1536,34 @@ class MissionStudy:
 
         from .morphing.mission import _start_state, config_schedule, profile
         from .simulation import StopCriteria
+
         m, des = self.mission, self.design
         times, vals = profile(m, self.variant)
         start = des.starts[float(vals[0])]
         ctl = dc_replace(des.controller, start=start)
         blocks = ctl.blocks() if hasattr(ctl, "blocks") else (ctl.block(),)
-        return {"x0": _start_state(m, start), "controls": start.controls, "config": config_schedule(m, self.variant),
-                "controllers": blocks, "duration": m.duration, "dt": m.step, "output_rate": self.output_rate,
-                "stop": StopCriteria(altitude_min=0.0)}
+        return {
+            "x0": _start_state(m, start),
+            "controls": start.controls,
+            "config": config_schedule(m, self.variant),
+            "controllers": blocks,
+            "duration": m.duration,
+            "dt": m.step,
+            "output_rate": self.output_rate,
+            "stop": StopCriteria(altitude_min=0.0),
+        }
 
 
-def mission_study(mission: str | Path, dispersions: str | Path | Mapping, *, runs: int = 100, seed: int = 0,
-                  variant: str = "fast", vehicle: str | Path | None = None, design=None) -> MissionStudy:
+def mission_study(
+    mission: str | Path,
+    dispersions: str | Path | Mapping,
+    *,
+    runs: int = 100,
+    seed: int = 0,
+    variant: str = "fast",
+    vehicle: str | Path | None = None,
+    design=None,
+) -> MissionStudy:
     """A Monte Carlo of a window mission flown by the morphing MAV, with the environment dispersed.
 
     The dispersion file's ``environment:`` key is the nominal wind section (as a scenario's
@@ -1232,15 +1595,20 @@ def mission_study(mission: str | Path, dispersions: str | Path | Mapping, *, run
     from .io.files import _suggest, read_yaml
     from .morphing.mission import load_mission
     from .morphing.mission import design as make_design
+
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
         raise InputError(file="argument", field="--runs", value=runs, expected="a whole number of runs, 1 or more")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InputError(file="argument", field="--seed", value=seed, expected="a whole number >= 0")
     m = load_mission(str(mission))
     if variant not in m.schedules:
-        raise InputError(f"argument: field '--variant': '{variant}' is not a schedule of the {m.name} mission"
-                         f"{_suggest(variant, list(m.schedules))}", file="argument", field="--variant",
-                         value=variant)
+        raise InputError(
+            f"argument: field '--variant': '{variant}' is not a schedule of the {m.name} mission"
+            f"{_suggest(variant, list(m.schedules))}",
+            file="argument",
+            field="--variant",
+            value=variant,
+        )
     if isinstance(dispersions, Mapping):
         raw, file = dict(dispersions), "dispersions"
     else:
@@ -1248,28 +1616,38 @@ def mission_study(mission: str | Path, dispersions: str | Path | Mapping, *, run
         raw, file = read_yaml(path, "dispersions"), str(path)
     env_raw = raw.pop("environment", None) or {}
     if not isinstance(env_raw, Mapping):
-        raise InputError(file=file, field="environment", value=env_raw,
-                         expected="a wind section: north, east, down, gust, turbulence")
+        raise InputError(
+            file=file,
+            field="environment",
+            value=env_raw,
+            expected="a wind section: north, east, down, gust, turbulence",
+        )
     for key in raw:
         if key not in RESERVED and not str(key).startswith("wind."):
-            raise InputError(f"{file}: field '{key}' cannot be dispersed in a mission study: its runs share the "
-                             f"airplane, its start and its controllers; disperse the environment (wind.north, "
-                             f"wind.east, wind.down, wind.gust.amplitude, wind.gust.start, ...)", file=file, field=key)
+            raise InputError(
+                f"{file}: field '{key}' cannot be dispersed in a mission study: its runs share the "
+                f"airplane, its start and its controllers; disperse the environment (wind.north, "
+                f"wind.east, wind.down, wind.gust.amplitude, wind.gust.start, ...)",
+                file=file,
+                field=key,
+            )
     disp = load_dispersions(raw, aircraft_raw={}, scenario_raw={"wind": dict(env_raw)}, file=file, mission=True)
     from .io.files import scenario_from_mapping
-    spec, _ = scenario_from_mapping({"wind": dict(env_raw)}, file, Path(file).parent)    # checks the section
+
+    spec, _ = scenario_from_mapping({"wind": dict(env_raw)}, file, Path(file).parent)  # checks the section
     des = design if design is not None else make_design(m, v=None if vehicle is None else _vehicle(vehicle))
     values = disp.sample(int(runs), int(seed))
     seeds = turbulence_seeds(int(runs), int(seed)) if spec.wind.turbulence is not None else None
     from . import __version__
     from .distributed import study_key
-    key = study_key("mission", __version__, m.raw, str(vehicle), variant, dict(env_raw), disp.raw, int(runs),
-                    int(seed))
+
+    key = study_key("mission", __version__, m.raw, str(vehicle), variant, dict(env_raw), disp.raw, int(runs), int(seed))
     return MissionStudy(m, des, variant, dict(env_raw), file, disp, int(runs), int(seed), values, seeds, key)
 
 
 def _vehicle(name):
     from .morphing import load_vehicle
+
     return load_vehicle(name)
 
 
@@ -1297,6 +1675,7 @@ def run_mission_chunk(study: MissionStudy, items, threads: int | None = None):
 
     from .batch import simulate_batch
     from .morphing.mission import judge
+
     items = np.asarray(items, dtype=np.int64)
     shared = study.flight()
     members = [{"env": study.env(int(i))} for i in items]
@@ -1305,12 +1684,20 @@ def run_mission_chunk(study: MissionStudy, items, threads: int | None = None):
         res = simulate_batch(study.design.aircraft, members, inertia_rates=True, threads=threads, **shared)
     n = items.size
     code = {v: k for k, v in MISSION_OUTCOMES.items()}
-    data: dict = {"outcome": np.zeros(n, np.int32), "miss_distance": np.full(n, np.nan),
-                  "closest_approach": np.full(n, np.nan), "impact_time": np.full(n, np.nan),
-                  "stop_code": res.stop_code.astype(np.int32), "stop_time": res.stop_time}
+    data: dict = {
+        "outcome": np.zeros(n, np.int32),
+        "miss_distance": np.full(n, np.nan),
+        "closest_approach": np.full(n, np.nan),
+        "impact_time": np.full(n, np.nan),
+        "stop_code": res.stop_code.astype(np.int32),
+        "stop_time": res.stop_time,
+    }
     for ci, c in enumerate(CHANNELS):
-        data[f"{c}_min"], data[f"{c}_max"], data[f"{c}_final"] = (res.summary_min[:, ci], res.summary_max[:, ci],
-                                                                 res.summary_final[:, ci])
+        data[f"{c}_min"], data[f"{c}_max"], data[f"{c}_final"] = (
+            res.summary_min[:, ci],
+            res.summary_max[:, ci],
+            res.summary_final[:, ci],
+        )
     for j in range(n):
         t, xs, _ = res.histories[j]
         P = np.column_stack([xs[:, 0], xs[:, 1], -xs[:, 2]])
@@ -1319,22 +1706,40 @@ def run_mission_chunk(study: MissionStudy, items, threads: int | None = None):
         data["miss_distance"][j] = np.nan if o.miss_distance is None else o.miss_distance
         data["closest_approach"][j] = o.closest_approach
         data["impact_time"][j] = np.nan if o.time is None else o.time
-    units = {"outcome": "1", "miss_distance": "m", "closest_approach": "m", "impact_time": "s", "stop_code": "1",
-             "stop_time": "s"}
-    ds = xr.Dataset({k: ("run", v, {"units": units.get(k) or outcome_unit(k)}) for k, v in data.items()},
-                    coords={"run": items.astype(np.int32)})
+    units = {
+        "outcome": "1",
+        "miss_distance": "m",
+        "closest_approach": "m",
+        "impact_time": "s",
+        "stop_code": "1",
+        "stop_time": "s",
+    }
+    ds = xr.Dataset(
+        {k: ("run", v, {"units": units.get(k) or outcome_unit(k)}) for k, v in data.items()},
+        coords={"run": items.astype(np.int32)},
+    )
     ds["outcome"].attrs["long_name"] = "mission outcome: " + ", ".join(f"{k} {v}" for k, v in MISSION_OUTCOMES.items())
     for jp, p in enumerate(study.dispersions.parameters):
-        ds.coords[p.name] = ("run", study.values[items, jp], {"units": p.unit, "long_name": f"{p.name}: "
-                                                                                           f"{p.describe()}"})
+        ds.coords[p.name] = (
+            "run",
+            study.values[items, jp],
+            {"units": p.unit, "long_name": f"{p.name}: {p.describe()}"},
+        )
     if study.seeds is not None:
         ds.coords["turbulence_seed"] = ("run", study.seeds[items].astype(np.int32))
     return ds
 
 
-def run_mission_montecarlo(study: MissionStudy, *, out: str | Path = "out", scheduler: str | None = None,
-                           workers: int | None = None, chunk: int | None = None, retries: int = 2,
-                           progress: Callable[[int, int], None] | None = None) -> MonteCarloResult:
+def run_mission_montecarlo(
+    study: MissionStudy,
+    *,
+    out: str | Path = "out",
+    scheduler: str | None = None,
+    workers: int | None = None,
+    chunk: int | None = None,
+    retries: int = 2,
+    progress: Callable[[int, int], None] | None = None,
+) -> MonteCarloResult:
     """Fly a mission study (as :func:`run_montecarlo`), into ``OUT/montecarlo_MISSION.nc``.
 
     Parameters
@@ -1353,13 +1758,31 @@ def run_mission_montecarlo(study: MissionStudy, *, out: str | Path = "out", sche
     MonteCarloResult
     """
     from .distributed import map_chunks
+
     file = Path(out) / f"montecarlo_{study.mission.name}.nc"
-    attrs = {"title": f"Monte Carlo: the {study.mission.kind} mission ({study.mission.name}), {study.variant} schedule",
-             "mission": study.mission.file, "variant": study.variant, "dispersions": study.file,
-             "runs": study.runs, "seed": study.seed,
-             "parameters": ", ".join(f"{p.name}: {p.describe()}" for p in study.dispersions.parameters)}
-    ds, info = map_chunks(run_mission_chunk, study, study.runs, out=file, key=study.key, dim="run", chunk=chunk,
-                          scheduler=scheduler, workers=workers, retries=retries, progress=progress, attrs=attrs)
+    attrs = {
+        "title": f"Monte Carlo: the {study.mission.kind} mission ({study.mission.name}), {study.variant} schedule",
+        "mission": study.mission.file,
+        "variant": study.variant,
+        "dispersions": study.file,
+        "runs": study.runs,
+        "seed": study.seed,
+        "parameters": ", ".join(f"{p.name}: {p.describe()}" for p in study.dispersions.parameters),
+    }
+    ds, info = map_chunks(
+        run_mission_chunk,
+        study,
+        study.runs,
+        out=file,
+        key=study.key,
+        dim="run",
+        chunk=chunk,
+        scheduler=scheduler,
+        workers=workers,
+        retries=retries,
+        progress=progress,
+        attrs=attrs,
+    )
     return MonteCarloResult(ds, file, study, info)
 
 
@@ -1388,6 +1811,7 @@ def wilson(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float
     [0.0, 0.037]
     """
     from scipy.stats import norm
+
     if n <= 0:
         return (math.nan, math.nan)
     z = float(norm.ppf(0.5 + confidence / 2))
@@ -1421,6 +1845,7 @@ def mean_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float,
     [1.235, 3.765]
     """
     from scipy.stats import norm
+
     n = x.size
     if n < 2:
         return (math.nan, math.nan)
@@ -1445,6 +1870,7 @@ def std_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float, 
         (low, high); NaN for fewer than two values.
     """
     from scipy.stats import chi2
+
     n = x.size
     if n < 2:
         return (math.nan, math.nan)
@@ -1481,23 +1907,31 @@ def quantile_interval(x: np.ndarray, q: float, confidence: float = CONFIDENCE) -
     (40.0, 61.0)
     """
     from scipy.stats import binom
+
     n = x.size
     if n < 2:
         return (math.nan, math.nan)
     xs = np.sort(x)
     a = (1 - confidence) / 2
-    lo = int(binom.ppf(a, n, q))            # rank (1-based) l: P(B < l) <= a
-    hi = int(binom.ppf(1 - a, n, q)) + 1    # rank u: P(B >= u) <= a
+    lo = int(binom.ppf(a, n, q))  # rank (1-based) l: P(B < l) <= a
+    hi = int(binom.ppf(1 - a, n, q)) + 1  # rank u: P(B >= u) <= a
     return (float(xs[lo - 1]) if lo >= 1 else -math.inf, float(xs[hi - 1]) if hi <= n else math.inf)
 
 
 def _output(name: str, unit: str, value):
     from .results import output_value
+
     return output_value(name, value, unit)
 
 
-def statistics(ds, *, outcomes: Sequence[str] = DEFAULT_OUTCOMES, events: Mapping | None = None,
-               parameters: Sequence[Parameter] = (), confidence: float = CONFIDENCE) -> dict:
+def statistics(
+    ds,
+    *,
+    outcomes: Sequence[str] = DEFAULT_OUTCOMES,
+    events: Mapping | None = None,
+    parameters: Sequence[Parameter] = (),
+    confidence: float = CONFIDENCE,
+) -> dict:
     """Summary statistics of a study's dataset, JSON-ready by the unit rule (angles in degrees under ``*_deg``).
 
     Parameters
@@ -1537,7 +1971,7 @@ def statistics(ds, *, outcomes: Sequence[str] = DEFAULT_OUTCOMES, events: Mappin
             lo, hi = wilson(k, n, confidence)
             reasons[reason] = {"count": k, "probability": k / n, "interval": [lo, hi]}
     out["stop_reasons"] = reasons
-    if "outcome" in ds:        # a mission study: the outcomes' probabilities
+    if "outcome" in ds:  # a mission study: the outcomes' probabilities
         oc = ds["outcome"].values
         out["mission_outcomes"] = {}
         for c, label in MISSION_OUTCOMES.items():
@@ -1549,10 +1983,18 @@ def statistics(ds, *, outcomes: Sequence[str] = DEFAULT_OUTCOMES, events: Mappin
         mask = event_mask(ds, e)
         k = int(mask.sum())
         lo, hi = wilson(k, nf, confidence)
-        cond = (f"{e[0]} {e[1]} {e[2]}" if e[0] == "stop_reason" else
-                f"{e[0]} {e[1]} {e[2]:.6g}" + ("" if outcome_unit(e[0]) == "1" else f" {outcome_unit(e[0])}"))
-        ev[name] = {"condition": cond, "count": k, "of": nf,
-                    "probability": k / nf if nf else math.nan, "interval": [lo, hi]}
+        cond = (
+            f"{e[0]} {e[1]} {e[2]}"
+            if e[0] == "stop_reason"
+            else f"{e[0]} {e[1]} {e[2]:.6g}" + ("" if outcome_unit(e[0]) == "1" else f" {outcome_unit(e[0])}")
+        )
+        ev[name] = {
+            "condition": cond,
+            "count": k,
+            "of": nf,
+            "probability": k / nf if nf else math.nan,
+            "interval": [lo, hi],
+        }
     out["events"] = ev
     stats: dict = {}
     for name in dict.fromkeys(outcomes):
@@ -1566,17 +2008,26 @@ def statistics(ds, *, outcomes: Sequence[str] = DEFAULT_OUTCOMES, events: Mappin
 
         def conv(v):
             return _output(name, unit, v)[1]
+
         key, _, u = _output(name, unit, 0.0)
         m_lo, m_hi = mean_interval(x, confidence)
         s_lo, s_hi = std_interval(x, confidence)
-        entry = {"unit": u, "n": int(x.size), "mean": conv(float(np.mean(x))), "mean_interval": [conv(m_lo), conv(m_hi)],
-                 "std": conv(float(np.std(x, ddof=1))) if x.size > 1 else math.nan,
-                 "std_interval": [conv(s_lo), conv(s_hi)], "min": conv(float(np.min(x))),
-                 "max": conv(float(np.max(x)))}
+        entry = {
+            "unit": u,
+            "n": int(x.size),
+            "mean": conv(float(np.mean(x))),
+            "mean_interval": [conv(m_lo), conv(m_hi)],
+            "std": conv(float(np.std(x, ddof=1))) if x.size > 1 else math.nan,
+            "std_interval": [conv(s_lo), conv(s_hi)],
+            "min": conv(float(np.min(x))),
+            "max": conv(float(np.max(x))),
+        }
         for q in (0.05, 0.5, 0.95):
             lo, hi = quantile_interval(x, q, confidence)
-            entry[f"p{int(round(q * 100)):02d}"] = {"value": conv(float(np.quantile(x, q))), "interval": [conv(lo),
-                                                                                                        conv(hi)]}
+            entry[f"p{int(round(q * 100)):02d}"] = {
+                "value": conv(float(np.quantile(x, q))),
+                "interval": [conv(lo), conv(hi)],
+            }
         stats[key] = entry
     out["outcomes"] = stats
     par = {}
@@ -1589,10 +2040,15 @@ def statistics(ds, *, outcomes: Sequence[str] = DEFAULT_OUTCOMES, events: Mappin
         else:
             want_m, want_s = 0.5 * (p.a + p.b), (p.b - p.a) / math.sqrt(12.0)
         key, _, u = _output(p.name, p.unit, 0.0)
-        par[key] = {"unit": u, "distribution": p.describe(), "nominal": _output(p.name, p.unit, p.nominal)[1],
-                    "sample_mean": _output(p.name, p.unit, float(np.mean(x)))[1],
-                    "sample_std": _output(p.name, p.unit, float(np.std(x, ddof=1)) if x.size > 1 else math.nan)[1],
-                    "mean": _output(p.name, p.unit, want_m)[1], "std": _output(p.name, p.unit, want_s)[1]}
+        par[key] = {
+            "unit": u,
+            "distribution": p.describe(),
+            "nominal": _output(p.name, p.unit, p.nominal)[1],
+            "sample_mean": _output(p.name, p.unit, float(np.mean(x)))[1],
+            "sample_std": _output(p.name, p.unit, float(np.std(x, ddof=1)) if x.size > 1 else math.nan)[1],
+            "mean": _output(p.name, p.unit, want_m)[1],
+            "std": _output(p.name, p.unit, want_s)[1],
+        }
     out["parameters"] = par
     return out
 
@@ -1620,8 +2076,10 @@ def plot(ds, folder: str | Path, *, outcomes: Sequence[str], parameters: Sequenc
         ``montecarlo_histograms.png`` and ``montecarlo_scatter.png``.
     """
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     flew = ds["stop_code"].values >= 0
@@ -1648,7 +2106,7 @@ def plot(ds, folder: str | Path, *, outcomes: Sequence[str], parameters: Sequenc
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
         ax.grid(True, alpha=0.3)
-    for ax in axes.ravel()[len(outcomes):]:
+    for ax in axes.ravel()[len(outcomes) :]:
         ax.set_visible(False)
     axes.ravel()[0].legend(fontsize=7)
     fig.suptitle(f"{ds.attrs.get('title', 'Monte Carlo')}: {int(flew.sum())} runs", fontsize=9)
@@ -1658,8 +2116,9 @@ def plot(ds, folder: str | Path, *, outcomes: Sequence[str], parameters: Sequenc
     plt.close(fig)
     paths.append(p)
     if params:
-        fig, axes = plt.subplots(len(outcomes), len(params), figsize=(3.2 * len(params), 2.6 * len(outcomes)),
-                                 squeeze=False)
+        fig, axes = plt.subplots(
+            len(outcomes), len(params), figsize=(3.2 * len(params), 2.6 * len(outcomes)), squeeze=False
+        )
         for i, name in enumerate(outcomes):
             y, ylabel = values(name, outcome_unit(name))
             for j, par in enumerate(params):
@@ -1668,8 +2127,14 @@ def plot(ds, folder: str | Path, *, outcomes: Sequence[str], parameters: Sequenc
                 ax = axes[i, j]
                 ax.scatter(x[flew], y[flew], s=4, alpha=0.5)
                 if (~flew).any():
-                    ax.scatter(x[~flew], np.full(int((~flew).sum()), np.nanmin(y) if np.isfinite(y).any() else 0),
-                               s=8, marker="x", color="r", label="failed")
+                    ax.scatter(
+                        x[~flew],
+                        np.full(int((~flew).sum()), np.nanmin(y) if np.isfinite(y).any() else 0),
+                        s=8,
+                        marker="x",
+                        color="r",
+                        label="failed",
+                    )
                 if i == len(outcomes) - 1:
                     ax.set_xlabel(xlabel, fontsize=8)
                 if j == 0:
@@ -1684,6 +2149,21 @@ def plot(ds, folder: str | Path, *, outcomes: Sequence[str], parameters: Sequenc
     return paths
 
 
-__all__ = ["load_dispersions", "prepare_study", "run_montecarlo", "run_chunk", "statistics", "wilson",
-           "mean_interval", "std_interval", "quantile_interval", "plot", "Study", "Dispersions", "Parameter",
-           "MonteCarloResult", "outcome_names", "DEFAULT_OUTCOMES"]
+__all__ = [
+    "load_dispersions",
+    "prepare_study",
+    "run_montecarlo",
+    "run_chunk",
+    "statistics",
+    "wilson",
+    "mean_interval",
+    "std_interval",
+    "quantile_interval",
+    "plot",
+    "Study",
+    "Dispersions",
+    "Parameter",
+    "MonteCarloResult",
+    "outcome_names",
+    "DEFAULT_OUTCOMES",
+]

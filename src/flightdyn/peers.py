@@ -9,6 +9,7 @@ that environment is deleted the link dangles, optvl's next attempt to create it 
 when it points into another live environment, AVL runs with that environment's libraries.
 :func:`ensure_optvl_libs` points the link at this environment's libraries first.
 """
+
 from __future__ import annotations
 
 import importlib.util

@@ -3,6 +3,7 @@
 Every ``*_figure`` function builds and returns the figure (the tests read it back); the
 ``plot_*`` functions save it to a file and close it.  Angles are drawn in degrees.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -12,8 +13,10 @@ import numpy as np
 
 def _plt():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -30,8 +33,15 @@ SURFACES = ("elevator", "aileron", "rudder", "stabilizer", "flap", "elevon_left"
 #: line styles of the control surfaces: each its own colour, dash pattern and width, the
 #: first drawn widest, so that two surfaces at the same deflection (elevator and rudder both
 #: at -25 deg in a spin entry) stay visible one inside the other
-_STYLES = (("C0", "-", 2.8), ("C3", "--", 1.9), ("C2", "-.", 1.5), ("C4", ":", 1.5),
-           ("C1", (0, (5, 1, 1, 1, 1, 1)), 1.4), ("C5", (0, (1, 1)), 1.2), ("C6", (0, (8, 2)), 1.0))
+_STYLES = (
+    ("C0", "-", 2.8),
+    ("C3", "--", 1.9),
+    ("C2", "-.", 1.5),
+    ("C4", ":", 1.5),
+    ("C1", (0, (5, 1, 1, 1, 1, 1)), 1.4),
+    ("C5", (0, (1, 1)), 1.2),
+    ("C6", (0, (8, 2)), 1.0),
+)
 
 
 def control_style(index: int) -> dict:
@@ -43,8 +53,7 @@ def control_style(index: int) -> dict:
 def plot_controls(ax, t, history, names=None) -> list[str]:
     """Draw the control-surface deflections [deg] of ``history`` (SI: rad) on ``ax``, each in
     its own style (:func:`control_style`); returns the names drawn."""
-    names = [n for n in (names or SURFACES) if n in history.channels
-             and history.units.get(n, "rad") in ("rad", "deg")]
+    names = [n for n in (names or SURFACES) if n in history.channels and history.units.get(n, "rad") in ("rad", "deg")]
     for i, name in enumerate(names):
         y = np.asarray(history[name], dtype=float)
         ax.plot(t, y if history.units.get(name) == "deg" else np.degrees(y), label=name, **control_style(i))
@@ -98,11 +107,11 @@ def history_figure(history, title: str = ""):
                     continue
                 y = np.asarray(h[name]) * k
                 if name == "psi":
-                    y = np.degrees(np.unwrap(h[name]))     # no jumps at +/-180 deg
+                    y = np.degrees(np.unwrap(h[name]))  # no jumps at +/-180 deg
                 ax.plot(t, y, label=name)
             ax.ticklabel_format(axis="y", useOffset=False)
             lo, hi = ax.get_ylim()
-            if hi - lo < 1e-6:                          # a constant channel: do not magnify round-off
+            if hi - lo < 1e-6:  # a constant channel: do not magnify round-off
                 mid = 0.5 * (lo + hi)
                 ax.set_ylim(mid - 1.0, mid + 1.0)
         ax.set_ylabel(label, fontsize=9)
@@ -130,7 +139,7 @@ def history_figure(history, title: str = ""):
     ax.grid(True, alpha=0.3)
     fig.suptitle(title or "flightdyn simulation")
     fig.tight_layout()
-    fig._flightdyn_axes = axes          # panels by label, for the tests
+    fig._flightdyn_axes = axes  # panels by label, for the tests
     return fig
 
 
@@ -176,6 +185,7 @@ def _inset_near_origin(fig, ax, points: np.ndarray, draw) -> object | None:
         inside = np.sum((frac[:, 0] >= x0) & (frac[:, 0] <= x0 + 0.4) & (frac[:, 1] >= y0) & (frac[:, 1] <= y0 + 0.42))
         covers_origin = (x0 <= ox <= x0 + 0.4) and (y0 <= oy <= y0 + 0.42)
         return (inside + (1000 if covers_origin else 0), -abs(y0 + 0.21 - oy))
+
     where = min(corners, key=cost)
     ins = ax.inset_axes([where[0], where[1], 0.36, 0.38])
     draw(ins)
@@ -204,8 +214,16 @@ def poles_figure(analysis, title: str = ""):
             pts = [lam, lam.conjugate()] if m.oscillatory else [lam]
             lab = m.name if (legend and m.name not in seen) else None
             seen.add(m.name)
-            a.plot([p.real for p in pts], [p.imag for p in pts], "x", ms=9, mew=2,
-                   color=_MODE_COLORS.get(m.name, "0.3"), label=lab)
+            a.plot(
+                [p.real for p in pts],
+                [p.imag for p in pts],
+                "x",
+                ms=9,
+                mew=2,
+                color=_MODE_COLORS.get(m.name, "0.3"),
+                label=lab,
+            )
+
     draw(ax)
     ev = np.asarray(analysis.eigenvalues, dtype=complex)
     r = max(1e-3, float(np.max(np.abs(ev)))) * 1.1 if len(ev) else 1.0
@@ -233,9 +251,11 @@ def root_locus_figure(speeds, analyses, title: str = ""):
     highest, its direction shown by an arrow, and a zoomed inset on the modes near the origin."""
     plt = _plt()
     from matplotlib import cm, colors
+
     speeds = np.asarray(speeds, dtype=float)
-    norm = colors.Normalize(vmin=float(speeds.min()), vmax=float(speeds.max()) if speeds.max() > speeds.min()
-                            else float(speeds.min()) + 1.0)
+    norm = colors.Normalize(
+        vmin=float(speeds.min()), vmax=float(speeds.max()) if speeds.max() > speeds.min() else float(speeds.min()) + 1.0
+    )
     cmap = plt.get_cmap("viridis")
     fig, ax = plt.subplots(figsize=(8, 6))
     tracks: dict[str, list[complex]] = {}
@@ -251,14 +271,26 @@ def root_locus_figure(speeds, analyses, title: str = ""):
         for key, pts in tracks.items():
             color = _MODE_COLORS.get(key if key in _MODE_COLORS else key.rsplit(" ", 1)[0], "0.4")
             if len(pts) > 1:
-                a.plot([p.real for p in pts], [p.imag for p in pts], "-", color=color, lw=1.0, alpha=0.7,
-                       label=key if legend else None)
+                a.plot(
+                    [p.real for p in pts],
+                    [p.imag for p in pts],
+                    "-",
+                    color=color,
+                    lw=1.0,
+                    alpha=0.7,
+                    label=key if legend else None,
+                )
                 if legend:
-                    a.annotate("", xy=(pts[-1].real, pts[-1].imag), xytext=(pts[-2].real, pts[-2].imag),
-                               arrowprops={"arrowstyle": "->", "color": color})
+                    a.annotate(
+                        "",
+                        xy=(pts[-1].real, pts[-1].imag),
+                        xytext=(pts[-2].real, pts[-2].imag),
+                        arrowprops={"arrowstyle": "->", "color": color},
+                    )
         for V, ma in zip(speeds, analyses):
             ev = np.asarray(ma.eigenvalues, dtype=complex)
             a.scatter(ev.real, ev.imag, c=[cmap(norm(V))] * len(ev), marker="x", s=40, linewidths=1.5, zorder=3)
+
     draw(ax)
     every = np.concatenate([np.asarray(ma.eigenvalues, dtype=complex) for ma in analyses]) if analyses else np.array([])
     r = max(1e-3, float(np.max(np.abs(every)))) * 1.1 if every.size else 1.0

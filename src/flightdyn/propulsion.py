@@ -11,6 +11,7 @@ an engine-out case is ``throttle_2 = 0``, a differential setting ``throttle_2 = 
 trim solves for ``throttle`` and holds the engines' own throttles where they are given (a
 failed engine stays failed while the others trim the thrust).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -92,6 +93,7 @@ class ConstantThrust:
             Thrust [N].
         """
         from .engine.api import engine_thrust
+
         return engine_thrust(self, u_axial, rho, throttle)
 
     def pack_row(self, ctx) -> list[float]:
@@ -107,8 +109,18 @@ class ConstantThrust:
         list of float
         """
         from .engine import layout as L
-        return [L.ENG_CONSTANT, self.max_thrust, 0.0, 0.0, 0.0, *self.position, *self.direction,
-                ctx.control_index("throttle"), _own_throttle_index(self, ctx)]
+
+        return [
+            L.ENG_CONSTANT,
+            self.max_thrust,
+            0.0,
+            0.0,
+            0.0,
+            *self.position,
+            *self.direction,
+            ctx.control_index("throttle"),
+            _own_throttle_index(self, ctx),
+        ]
 
     def power(self, u_axial, rho, throttle):
         """The power of the engine at this condition [W] (thrust times the axial speed).
@@ -160,9 +172,13 @@ def momentum_induced_velocity(V, K):
     2.0
     """
     from .engine.models import induced_velocity
+
     Va, Ka = np.broadcast_arrays(np.asarray(V, dtype=float), np.asarray(K, dtype=float))
-    return np.vectorize(induced_velocity, otypes=[float])(Va, Ka) if Va.ndim else \
-        np.asarray(induced_velocity(float(Va), float(Ka)))
+    return (
+        np.vectorize(induced_velocity, otypes=[float])(Va, Ka)
+        if Va.ndim
+        else np.asarray(induced_velocity(float(Va), float(Ka)))
+    )
 
 
 @dataclass(frozen=True)
@@ -214,7 +230,7 @@ class MomentumPropeller:
     @property
     def disc_area(self) -> float:
         """The disc area A = pi d^2 / 4 [m^2]."""
-        return np.pi * self.diameter ** 2 / 4.0
+        return np.pi * self.diameter**2 / 4.0
 
     def induced_velocity(self, u_axial, rho, throttle):
         """The induced velocity v_i at the disc [m/s].
@@ -252,6 +268,7 @@ class MomentumPropeller:
             Thrust [N].
         """
         from .engine.api import engine_thrust
+
         return engine_thrust(self, u_axial, rho, throttle)
 
     def pack_row(self, ctx) -> list[float]:
@@ -267,8 +284,18 @@ class MomentumPropeller:
         list of float
         """
         from .engine import layout as L
-        return [L.ENG_MOMENTUM, 0.0, self.disc_area, self.rated_power, self.efficiency, *self.position,
-                *self.direction, ctx.control_index("throttle"), _own_throttle_index(self, ctx)]
+
+        return [
+            L.ENG_MOMENTUM,
+            0.0,
+            self.disc_area,
+            self.rated_power,
+            self.efficiency,
+            *self.position,
+            *self.direction,
+            ctx.control_index("throttle"),
+            _own_throttle_index(self, ctx),
+        ]
 
     def power(self, u_axial, rho, throttle):
         """The power of the engine at this condition [W] (the ideal power eta P_shaft).

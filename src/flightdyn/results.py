@@ -6,6 +6,7 @@ and angular rates, in deg/s under ``_deg_s`` (``alpha_deg``, ``elevator_deg``, `
 a fraction such as the throttle is a number 0..1 of unit ``"1"``.  CSV headers say
 ``name [unit]``.  Python objects and their attributes stay SI.
 """
+
 from __future__ import annotations
 
 import math
@@ -179,6 +180,7 @@ class TimeHistory:
         pandas.DataFrame
         """
         import pandas as pd
+
         df = pd.DataFrame({"t": self.t, **self.channels})
         return df.set_index("t")
 
@@ -202,17 +204,44 @@ class TimeHistory:
         names = ["t"] + list(self.channels)
         cols, heads = [self.t], ["t [s]"]
         for n in names[1:]:
-            _, v, u = output_value(n, self.channels[n], self.units.get(n, ""))   # degrees, deg/s
+            _, v, u = output_value(n, self.channels[n], self.units.get(n, ""))  # degrees, deg/s
             cols.append(v)
             heads.append(f"{n} [{u}]")
         np.savetxt(path, np.column_stack(cols), delimiter=",", header=",".join(heads), comments="", fmt="%.10g")
         return path
 
 
-_UNITS = {"north": "m", "east": "m", "altitude": "m", "u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s",
-          "q": "rad/s", "r": "rad/s", "phi": "rad", "theta": "rad", "psi": "rad", "V": "m/s", "alpha": "rad",
-          "beta": "rad", "nz": "1", "ny": "1", "qbar": "Pa", "mach": "1", "thrust": "N", "Fx": "N", "Fy": "N",
-          "Fz": "N", "L": "N*m", "M": "N*m", "N": "N*m", "alpha_dot": "rad/s", "CAS": "m/s", "EAS": "m/s"}
+_UNITS = {
+    "north": "m",
+    "east": "m",
+    "altitude": "m",
+    "u": "m/s",
+    "v": "m/s",
+    "w": "m/s",
+    "p": "rad/s",
+    "q": "rad/s",
+    "r": "rad/s",
+    "phi": "rad",
+    "theta": "rad",
+    "psi": "rad",
+    "V": "m/s",
+    "alpha": "rad",
+    "beta": "rad",
+    "nz": "1",
+    "ny": "1",
+    "qbar": "Pa",
+    "mach": "1",
+    "thrust": "N",
+    "Fx": "N",
+    "Fy": "N",
+    "Fz": "N",
+    "L": "N*m",
+    "M": "N*m",
+    "N": "N*m",
+    "alpha_dot": "rad/s",
+    "CAS": "m/s",
+    "EAS": "m/s",
+}
 
 
 def build_history(ac, env: Environment, ts, xs, controls: dict[str, np.ndarray], schedule=None) -> TimeHistory:
@@ -250,15 +279,35 @@ def build_history(ac, env: Environment, ts, xs, controls: dict[str, np.ndarray],
     phi, theta, psi = quat_to_euler(xs[:, 9:13])
     force, moment = np.asarray(ev["force"]), np.asarray(ev["moment"])
     ch = {
-        "north": xs[:, 0], "east": xs[:, 1], "altitude": -xs[:, 2],
-        "u": xs[:, 3], "v": xs[:, 4], "w": xs[:, 5], "p": xs[:, 6], "q": xs[:, 7], "r": xs[:, 8],
-        "phi": phi, "theta": theta, "psi": psi,
-        "V": ev["V"], "alpha": ev["alpha"], "beta": ev["beta"], "nz": ev["nz"], "ny": ev["ny"],
-        "qbar": ev["qbar"], "mach": ev["mach"], "thrust": ev["thrust"],
+        "north": xs[:, 0],
+        "east": xs[:, 1],
+        "altitude": -xs[:, 2],
+        "u": xs[:, 3],
+        "v": xs[:, 4],
+        "w": xs[:, 5],
+        "p": xs[:, 6],
+        "q": xs[:, 7],
+        "r": xs[:, 8],
+        "phi": phi,
+        "theta": theta,
+        "psi": psi,
+        "V": ev["V"],
+        "alpha": ev["alpha"],
+        "beta": ev["beta"],
+        "nz": ev["nz"],
+        "ny": ev["ny"],
+        "qbar": ev["qbar"],
+        "mach": ev["mach"],
+        "thrust": ev["thrust"],
         # the airspeed as an indicator shows it (ISA): calibrated and equivalent (atmosphere.py)
-        "CAS": calibrated_airspeed(ev["V"], -xs[:, 2]), "EAS": equivalent_airspeed(ev["V"], -xs[:, 2]),
-        "Fx": force[:, 0], "Fy": force[:, 1], "Fz": force[:, 2],
-        "L": moment[:, 0], "M": moment[:, 1], "N": moment[:, 2],
+        "CAS": calibrated_airspeed(ev["V"], -xs[:, 2]),
+        "EAS": equivalent_airspeed(ev["V"], -xs[:, 2]),
+        "Fx": force[:, 0],
+        "Fy": force[:, 1],
+        "Fz": force[:, 2],
+        "L": moment[:, 0],
+        "M": moment[:, 1],
+        "N": moment[:, 2],
     }
     units = dict(_UNITS)
     for name, vals in controls.items():
@@ -278,23 +327,37 @@ def _evaluate_along(ac, env, ts, xs, controls, cfg, crate) -> dict:
     from .dynamics import packed_for
     from .engine import layout as L
     from .mass import PrescribedInertia
+
     N = len(ts)
     packed = None
     if isinstance(ac.mass, PrescribedInertia):
         from .engine.pack import NotCompilable, pack_aircraft
+
         try:
             packed = pack_aircraft(ac, env, times=ts)
         except NotCompilable:
             packed = None
     else:
         packed = packed_for(ac, env)
-    if packed is None:     # a Python model: sample by sample at the right time
-        evs = [evaluate(t, x, {k: v[i] for k, v in controls.items()}, ac, env,
-                        config={k: v[i] for k, v in cfg.items()}, config_rate={k: v[i] for k, v in crate.items()})
-               for i, (t, x) in enumerate(zip(ts, xs))]
-        return {a: np.array([getattr(e, a) for e in evs]) for a in
-                ("force", "moment", "V", "alpha", "beta", "nz", "ny", "qbar", "mach", "thrust")}
+    if packed is None:  # a Python model: sample by sample at the right time
+        evs = [
+            evaluate(
+                t,
+                x,
+                {k: v[i] for k, v in controls.items()},
+                ac,
+                env,
+                config={k: v[i] for k, v in cfg.items()},
+                config_rate={k: v[i] for k, v in crate.items()},
+            )
+            for i, (t, x) in enumerate(zip(ts, xs))
+        ]
+        return {
+            a: np.array([getattr(e, a) for e in evs])
+            for a in ("force", "moment", "V", "alpha", "beta", "nz", "ny", "qbar", "mach", "thrust")
+        }
     from .engine.core import evaluate_batch
+
     U = np.zeros((N, len(packed.control_names)))
     for j, n in enumerate(packed.control_names):
         if n in controls:
@@ -307,9 +370,18 @@ def _evaluate_along(ac, env, ts, xs, controls, cfg, crate) -> dict:
         CR[:, j] = crate.get(n, 0.0)
     XD = np.empty((N, 13))
     OUT = np.empty((N, L.NOUT))
-    evaluate_batch(np.ascontiguousarray(ts), np.ascontiguousarray(xs), U, CF, CR, packed.M, False, XD, OUT,
-                   np.empty_like(U))
-    return {"force": OUT[:, L.OUT_F:L.OUT_F + 3], "moment": OUT[:, L.OUT_M:L.OUT_M + 3], "V": OUT[:, L.OUT_V],
-            "alpha": OUT[:, L.OUT_ALPHA], "beta": OUT[:, L.OUT_BETA], "nz": OUT[:, L.OUT_NZ],
-            "ny": OUT[:, L.OUT_NY], "qbar": OUT[:, L.OUT_QBAR], "mach": OUT[:, L.OUT_MACH],
-            "thrust": OUT[:, L.OUT_THRUST]}
+    evaluate_batch(
+        np.ascontiguousarray(ts), np.ascontiguousarray(xs), U, CF, CR, packed.M, False, XD, OUT, np.empty_like(U)
+    )
+    return {
+        "force": OUT[:, L.OUT_F : L.OUT_F + 3],
+        "moment": OUT[:, L.OUT_M : L.OUT_M + 3],
+        "V": OUT[:, L.OUT_V],
+        "alpha": OUT[:, L.OUT_ALPHA],
+        "beta": OUT[:, L.OUT_BETA],
+        "nz": OUT[:, L.OUT_NZ],
+        "ny": OUT[:, L.OUT_NY],
+        "qbar": OUT[:, L.OUT_QBAR],
+        "mach": OUT[:, L.OUT_MACH],
+        "thrust": OUT[:, L.OUT_THRUST],
+    }

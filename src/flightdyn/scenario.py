@@ -7,6 +7,7 @@ any keyword of :func:`~flightdyn.simulate` replacing what the file says.
 :func:`flight_setup` is what ``flightdyn simulate`` flies: a scenario, or an aircraft's
 default flight (:func:`default_flight`), with the warnings of loading it.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -40,21 +41,29 @@ def scenario_environment(sc, file: str | None = None):
     True
     """
     from .dynamics import Environment, OneMinusCosineGust
+
     g = sc.wind.gust
     extra = {}
     turbulence = getattr(sc.wind, "turbulence", None)
     if turbulence is not None:
         extra["turbulence"] = turbulence.build(file)
-    return Environment(wind_ned=(sc.wind.north, sc.wind.east, sc.wind.down),
-                       gust=OneMinusCosineGust(g.amplitude, g.start, g.duration, g.direction) if g else None, **extra)
+    return Environment(
+        wind_ned=(sc.wind.north, sc.wind.east, sc.wind.down),
+        gust=OneMinusCosineGust(g.amplitude, g.start, g.duration, g.direction) if g else None,
+        **extra,
+    )
 
 
 def _check_control(ac, name: str, field: str, file: str) -> None:
     if name not in ac.controls:
         from .io.files import _suggest
-        raise InputError(f"{file}: field '{field}' names no control of {ac.name}"
-                         f"{_suggest(name, list(ac.controls))} (its controls: {', '.join(ac.controls)})",
-                         file=file, field=field)
+
+        raise InputError(
+            f"{file}: field '{field}' names no control of {ac.name}"
+            f"{_suggest(name, list(ac.controls))} (its controls: {', '.join(ac.controls)})",
+            file=file,
+            field=field,
+        )
 
 
 def prepare_scenario(scenario: str | Path | tuple, aircraft: Any = None) -> tuple[Any, dict, str]:
@@ -95,53 +104,95 @@ def prepare_scenario(scenario: str | Path | tuple, aircraft: Any = None) -> tupl
     """
     from .io.files import load_aircraft, load_scenario
     from .simulation import DEFAULT_DURATION, StopCriteria
+
     sc, file = scenario if isinstance(scenario, tuple) else load_scenario(scenario)
     if aircraft is None or (isinstance(aircraft, str) and aircraft == "-"):
         if not sc.aircraft:
-            raise InputError(f"{file}: the scenario names no aircraft (an 'aircraft:' key such as "
-                             f"'aircraft: navion'); give one", file=file, field="aircraft")
+            raise InputError(
+                f"{file}: the scenario names no aircraft (an 'aircraft:' key such as 'aircraft: navion'); give one",
+                file=file,
+                field="aircraft",
+            )
         aircraft = sc.aircraft
     ac = aircraft if hasattr(aircraft, "controls") else load_aircraft(aircraft)
-    stop = StopCriteria(altitude_min=sc.stop.altitude_min, altitude_max=sc.stop.altitude_max,
-                        nz_min=sc.stop.nz_min, nz_max=sc.stop.nz_max, speed_max=sc.stop.speed_max,
-                        rate_max=sc.stop.rate_max)
+    stop = StopCriteria(
+        altitude_min=sc.stop.altitude_min,
+        altitude_max=sc.stop.altitude_max,
+        nz_min=sc.stop.nz_min,
+        nz_max=sc.stop.nz_max,
+        speed_max=sc.stop.speed_max,
+        rate_max=sc.stop.rate_max,
+    )
     from .inputs import signal_from_spec
+
     inputs = {}
     for name, spec in sc.inputs.items():
         _check_control(ac, name, f"inputs.{name}", file)
         inputs[name] = signal_from_spec(spec, control=name, file=file, throttle=ac.controls[name].unit == "1")
-    kw: dict = {"duration": DEFAULT_DURATION if sc.duration is None else sc.duration, "dt": sc.dt,
-                "integrator": sc.integrator, "env": scenario_environment(sc, file), "stop": stop, "inputs": inputs,
-                "rtol": sc.rtol, "atol": sc.atol}
+    kw: dict = {
+        "duration": DEFAULT_DURATION if sc.duration is None else sc.duration,
+        "dt": sc.dt,
+        "integrator": sc.integrator,
+        "env": scenario_environment(sc, file),
+        "stop": stop,
+        "inputs": inputs,
+        "rtol": sc.rtol,
+        "atol": sc.atol,
+    }
     if sc.initial.state is not None:
         from .dynamics import initial_state
         from .units import to_si
+
         s = sc.initial.state
-        kw["x0"] = initial_state(north=s.north, east=s.east, altitude=s.altitude, u=s.u, v=s.v, w=s.w,
-                                 p=s.p, q=s.q, r=s.r, phi=s.phi, theta=s.theta, psi=s.psi)
+        kw["x0"] = initial_state(
+            north=s.north,
+            east=s.east,
+            altitude=s.altitude,
+            u=s.u,
+            v=s.v,
+            w=s.w,
+            p=s.p,
+            q=s.q,
+            r=s.r,
+            phi=s.phi,
+            theta=s.theta,
+            psi=s.psi,
+        )
         ctrl = {}
         for k, v in s.controls.items():
             _check_control(ac, k, f"initial.state.controls.{k}", file)
-            ctrl[k] = to_si(v, "dimensionless" if ac.controls[k].unit == "1" else "angle",
-                            field=f"initial.state.controls.{k}", file=file)
+            ctrl[k] = to_si(
+                v,
+                "dimensionless" if ac.controls[k].unit == "1" else "angle",
+                field=f"initial.state.controls.{k}",
+                file=file,
+            )
         kw["controls"] = ctrl
     else:
         tr = sc.initial.trim
-        kw["trim"] = ({k: v for k, v in tr.model_dump().items() if v is not None and k != "controls"}
-                      if tr is not None else {})
-        if tr is not None and tr.controls:      # held in the trim: a flap, an engine out (throttle_2: 0)
+        kw["trim"] = (
+            {k: v for k, v in tr.model_dump().items() if v is not None and k != "controls"} if tr is not None else {}
+        )
+        if tr is not None and tr.controls:  # held in the trim: a flap, an engine out (throttle_2: 0)
             from .units import to_si
+
             held = {}
             for k, v in tr.controls.items():
                 _check_control(ac, k, f"initial.trim.controls.{k}", file)
-                held[k] = to_si(v, "dimensionless" if ac.controls[k].unit == "1" else "angle",
-                                field=f"initial.trim.controls.{k}", file=file)
+                held[k] = to_si(
+                    v,
+                    "dimensionless" if ac.controls[k].unit == "1" else "angle",
+                    field=f"initial.trim.controls.{k}",
+                    file=file,
+                )
             kw["controls"] = held
     if sc.controllers:
         from .controllers import from_spec
+
         kw["controllers"] = from_spec(sc.controllers, ac, file=file)
     if sc.config is not None:
         from .configuration import schedule_from_spec
+
         kw["config"] = schedule_from_spec(sc.config, ac.configuration, file=file)
     if sc.output_rate is not None:
         kw["output_rate"] = sc.output_rate
@@ -181,13 +232,14 @@ def apply_overrides(kw: dict, overrides: dict, file: str | None = None) -> dict:
     {'duration': 10.0, 'trim': {'speed': '60 m/s', 'altitude': 300.0}}
     """
     from .simulation import simulate
+
     known = [p for p in inspect.signature(simulate).parameters if p != "aircraft"]
     out = dict(kw)
     for key, value in overrides.items():
         if key not in known:
             from .io.files import _suggest
-            raise InputError(f"run_scenario: '{key}' is not an argument of simulate{_suggest(key, known)}",
-                             field=key)
+
+            raise InputError(f"run_scenario: '{key}' is not an argument of simulate{_suggest(key, known)}", field=key)
         if key == "trim" and value is not None:
             base = out.pop("trim", None) or {}
             if "x0" in out:
@@ -237,6 +289,7 @@ def run_scenario(scenario: str | Path, aircraft: Any = None, **overrides):
     ('duration', 2.0)
     """
     from .simulation import simulate
+
     ac, kw, file = prepare_scenario(scenario, aircraft)
     return simulate(ac, **apply_overrides(kw, overrides, file))
 
@@ -264,12 +317,13 @@ def is_scenario(name: str) -> bool:
     from .examples import resolve
     from .io.files import looks_like_scenario
     from .io.strict_yaml import load_yaml
+
     try:
         p = resolve(name, kind="file")
         if p.suffix not in (".yaml", ".yml"):
             return False
         return looks_like_scenario(load_yaml(p.read_text(encoding="utf-8"), str(p)))
-    except Exception:           # not a readable YAML file: load_aircraft says what is wrong
+    except Exception:  # not a readable YAML file: load_aircraft says what is wrong
         return False
 
 
@@ -299,11 +353,13 @@ def default_flight(aircraft) -> dict:
     ['dt', 'duration', 'inputs', 'integrator', 'trim']
     """
     from .simulation import DEFAULT_DURATION
+
     kw: dict = {"trim": {}, "duration": DEFAULT_DURATION, "dt": 0.01, "integrator": "rk4"}
     if "elevator" in aircraft.controls:
         import numpy as np
 
         from .inputs import Doublet
+
         kw["inputs"] = {"elevator": Doublet(start=5.0, duration=1.0, amplitude=float(np.radians(2.0)))}
     return kw
 
@@ -311,6 +367,7 @@ def default_flight(aircraft) -> dict:
 def _recording_warnings(fn, *args, **kwargs) -> tuple[Any, list[str]]:
     """``fn(*args, **kwargs)`` and the texts of the UserWarnings it raised, each once, in order."""
     import warnings
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)
         value = fn(*args, **kwargs)
@@ -355,14 +412,14 @@ def flight_setup(aircraft: Any = None, scenario: str | Path | None = None) -> tu
     ('Ryan Navion', 1000.0, [])
     """
     from .io.files import load_aircraft
+
     if scenario is None and isinstance(aircraft, str) and aircraft != "-" and is_scenario(aircraft):
-        scenario, aircraft = aircraft, None          # flightdyn simulate navion-hold
+        scenario, aircraft = aircraft, None  # flightdyn simulate navion-hold
     if scenario is not None:
         (ac, kw, file), said = _recording_warnings(prepare_scenario, scenario, aircraft)
         return ac, kw, file, said
     if aircraft is None or (isinstance(aircraft, str) and aircraft == "-"):
-        raise InputError("give an aircraft (a file or a bundled name such as navion), or a scenario",
-                         field="aircraft")
+        raise InputError("give an aircraft (a file or a bundled name such as navion), or a scenario", field="aircraft")
     if hasattr(aircraft, "controls"):
         ac, said = aircraft, []
     else:
@@ -391,8 +448,17 @@ def simulate_with_warnings(aircraft, arguments: dict, progress=None) -> tuple[An
         ground level...), each once, in order.
     """
     from .simulation import simulate
+
     return _recording_warnings(simulate, aircraft, progress=progress, **arguments)
 
 
-__all__ = ["run_scenario", "prepare_scenario", "apply_overrides", "scenario_environment", "is_scenario",
-           "default_flight", "flight_setup", "simulate_with_warnings"]
+__all__ = [
+    "run_scenario",
+    "prepare_scenario",
+    "apply_overrides",
+    "scenario_environment",
+    "is_scenario",
+    "default_flight",
+    "flight_setup",
+    "simulate_with_warnings",
+]

@@ -7,6 +7,7 @@ load factor outside the structural limits, non-finite or diverging state, leavin
 atmosphere model, and user events ``event(t, x, evaluation) -> str | None``.  The result
 says why and when the run stopped; nothing is returned as NaN.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -34,12 +35,19 @@ START_SPEED_FACTOR = 1.3
 #: the FAA's 14 CFR Part 107) fly at 100 m, below that rule's 400 ft (122 m) ceiling; others at 1000 m
 SMALL_UAS_MASS, SMALL_UAS_ALTITUDE, DEFAULT_ALTITUDE = 25.0, 100.0, 1000.0
 #: keys of a trim start and the dimension of each (numbers SI, texts with their units)
-TRIM_KEYS = {"speed": "speed", "altitude": "length", "gamma": "angle", "bank": "angle", "sideslip": "angle",
-             "heading": "angle"}
+TRIM_KEYS = {
+    "speed": "speed",
+    "altitude": "length",
+    "gamma": "angle",
+    "bank": "angle",
+    "sideslip": "angle",
+    "heading": "angle",
+}
 
 
-def default_start(aircraft: Aircraft, altitude: float | None = None, *, env: Environment = Environment(),
-                  config=None) -> dict:
+def default_start(
+    aircraft: Aircraft, altitude: float | None = None, *, env: Environment = Environment(), config=None
+) -> dict:
     """The start of a run that gives no speed or altitude.
 
     Altitude: 100 m for a small unmanned aircraft (under 25 kg, the small-UAS class of the
@@ -78,37 +86,59 @@ def default_start(aircraft: Aircraft, altitude: float | None = None, *, env: Env
     (1000.0, '1.3 x the stall speed 30')
     """
     from .analysis.trim import _stall_alpha, stall_speed
+
     if altitude is None:
         m = float(aircraft.mass.state(0.0).mass)
         altitude = SMALL_UAS_ALTITUDE if m < SMALL_UAS_MASS else DEFAULT_ALTITUDE
     rho = float(env.density(altitude))
     if _stall_alpha(aircraft, 50.0, rho, config) is not None:
         vs, clmax = stall_speed(aircraft, altitude, env=env, config=config)
-        return {"speed": START_SPEED_FACTOR * vs, "altitude": float(altitude),
-                "basis": f"{START_SPEED_FACTOR:g} x the stall speed {vs:.2f} m/s (CLmax {clmax:.3g}) at "
-                         f"{altitude:g} m"}
+        return {
+            "speed": START_SPEED_FACTOR * vs,
+            "altitude": float(altitude),
+            "basis": f"{START_SPEED_FACTOR:g} x the stall speed {vs:.2f} m/s (CLmax {clmax:.3g}) at {altitude:g} m",
+        }
     from .aero.base import FlowState
+
     a = np.radians(np.linspace(0.0, 20.0, 201))
-    flow = FlowState(V=np.full_like(a, 50.0), alpha=a, beta=np.zeros_like(a), rho=rho,
-                     config={k: np.full_like(a, v) for k, v in (config or {}).items()})
+    flow = FlowState(
+        V=np.full_like(a, 50.0),
+        alpha=a,
+        beta=np.zeros_like(a),
+        rho=rho,
+        config={k: np.full_like(a, v) for k, v in (config or {}).items()},
+    )
     co = aircraft.aero.coefficients(flow, aircraft.neutral_controls())
     CX, CZ = np.asarray(co.CX, float), np.asarray(co.CZ, float)
     CL, CD = CX * np.sin(a) - CZ * np.cos(a), -CX * np.cos(a) - CZ * np.sin(a)
     ok = (CL > 0) & (CD > 0)
     if not ok.any():
-        raise InputError(field="trim.speed", value=None,
-                         expected=f"a start speed for {aircraft.name}: its lift curve has no stall and no "
-                                  f"positive lift-to-drag ratio to choose one from")
+        raise InputError(
+            field="trim.speed",
+            value=None,
+            expected=f"a start speed for {aircraft.name}: its lift curve has no stall and no "
+            f"positive lift-to-drag ratio to choose one from",
+        )
     k = int(np.argmax(np.where(ok, CL / np.where(ok, CD, 1.0), -np.inf)))
     W = float(aircraft.mass.state(0.0).mass) * env.gravity
     V = float(np.sqrt(2 * W / (rho * aircraft.aero.reference.area * CL[k])))
-    return {"speed": V, "altitude": float(altitude),
-            "basis": f"the speed of the best lift-to-drag ratio ({CL[k] / CD[k]:.1f} at CL {CL[k]:.3g}; the "
-                     f"model has no stall) at {altitude:g} m"}
+    return {
+        "speed": V,
+        "altitude": float(altitude),
+        "basis": f"the speed of the best lift-to-drag ratio ({CL[k] / CD[k]:.1f} at CL {CL[k]:.3g}; the "
+        f"model has no stall) at {altitude:g} m",
+    }
 
 
-def trim_condition(aircraft: Aircraft, trim: Mapping, *, env: Environment = Environment(), config=None,
-                   file: str | None = None, field: str = "trim") -> dict:
+def trim_condition(
+    aircraft: Aircraft,
+    trim: Mapping,
+    *,
+    env: Environment = Environment(),
+    config=None,
+    file: str | None = None,
+    field: str = "trim",
+) -> dict:
     """A trim start as SI floats.
 
     Numbers are SI (m/s, m, rad); a text (``'176 ft/s'``, ``'5 deg'``) or a pint quantity
@@ -151,25 +181,33 @@ def trim_condition(aircraft: Aircraft, trim: Mapping, *, env: Environment = Envi
     """
     from .atmosphere import parse_airspeed, true_airspeed
     from .units import to_si
+
     kind = "TAS"
     if not isinstance(trim, Mapping):
-        raise InputError(file=file, field=field, value=trim,
-                         expected="a mapping such as {'speed': '176 ft/s', 'altitude': '1000 ft'}")
+        raise InputError(
+            file=file,
+            field=field,
+            value=trim,
+            expected="a mapping such as {'speed': '176 ft/s', 'altitude': '1000 ft'}",
+        )
     out: dict = {}
     for key, value in trim.items():
         if key not in TRIM_KEYS:
             from .io.files import _suggest
+
             where = f"{file}: " if file else ""
-            raise InputError(f"{where}field '{field}.{key}' is not a known key of a trim start"
-                             f"{_suggest(str(key), TRIM_KEYS)}",
-                             file=file, field=f"{field}.{key}")
+            raise InputError(
+                f"{where}field '{field}.{key}' is not a known key of a trim start{_suggest(str(key), TRIM_KEYS)}",
+                file=file,
+                field=f"{field}.{key}",
+            )
         if value is None:
             continue
-        if hasattr(value, "magnitude") and hasattr(value, "units"):      # a pint quantity
+        if hasattr(value, "magnitude") and hasattr(value, "units"):  # a pint quantity
             value = f"{value.magnitude} {value.units}"
         elif isinstance(value, (np.floating, np.integer)):
             value = float(value)
-        if key == "speed":      # '120 kt CAS', '61 m/s EAS': converted to TAS at the altitude below
+        if key == "speed":  # '120 kt CAS', '61 m/s EAS': converted to TAS at the altitude below
             out[key], kind = parse_airspeed(value, field=f"{field}.{key}", file=file, bare_is_si=True)
         else:
             out[key] = to_si(value, TRIM_KEYS[key], field=f"{field}.{key}", file=file)
@@ -179,7 +217,7 @@ def trim_condition(aircraft: Aircraft, trim: Mapping, *, env: Environment = Envi
         out.setdefault("speed", start["speed"])
         out["basis"] = start["basis"]
     if kind != "TAS" and "speed" in trim:
-        out[f"speed_{kind.lower()}"] = out["speed"]          # as given, calibrated or equivalent (ISA)
+        out[f"speed_{kind.lower()}"] = out["speed"]  # as given, calibrated or equivalent (ISA)
         out["speed"] = float(true_airspeed(out["speed"], out["altitude"], kind))
     if not out["speed"] > 0:
         raise InputError(file=file, field=f"{field}.speed", value=trim.get("speed"), expected="a positive airspeed")
@@ -219,10 +257,10 @@ class StopCriteria:
 
     altitude_min: float = 0.0
     altitude_max: float = 32000.0
-    nz_min: float | None = None       # None: the aircraft's structural limits
+    nz_min: float | None = None  # None: the aircraft's structural limits
     nz_max: float | None = None
     speed_max: float = 300.0
-    rate_max: float = 50.0            # rad/s, any body rate: divergence
+    rate_max: float = 50.0  # rad/s, any body rate: divergence
     events: tuple[Callable, ...] = ()
 
 
@@ -268,13 +306,13 @@ class SimulationResult:
     stop_time: float
     message: str
     aircraft: str = ""
-    initial_controls: dict = field(default_factory=dict)   # SI: rad for surfaces, fraction for throttle
-    initial_controls_units: dict = field(default_factory=dict)   # name -> 'rad' or '1'
-    controller_states: dict = field(default_factory=dict)   # name -> values at the recorded times
-    compiled: bool = True                                   # ran on the compiled engine
-    python_path_reason: str | None = None                   # why not, if it did not
-    start: dict = field(default_factory=dict)               # the trim start (SI) and how it was chosen
-    turbulence: object | None = None                        # the turbulence record flown (TurbulenceRecord)
+    initial_controls: dict = field(default_factory=dict)  # SI: rad for surfaces, fraction for throttle
+    initial_controls_units: dict = field(default_factory=dict)  # name -> 'rad' or '1'
+    controller_states: dict = field(default_factory=dict)  # name -> values at the recorded times
+    compiled: bool = True  # ran on the compiled engine
+    python_path_reason: str | None = None  # why not, if it did not
+    start: dict = field(default_factory=dict)  # the trim start (SI) and how it was chosen
+    turbulence: object | None = None  # the turbulence record flown (TurbulenceRecord)
 
     def summary(self) -> dict:
         """The run as JSON writes it (``summary.json``).
@@ -297,6 +335,7 @@ class SimulationResult:
         ('duration', 'deg', 'compiled')
         """
         from .results import output_value
+
         h = self.history
         final, units = {}, {}
         for k, v in h.channels.items():
@@ -312,10 +351,19 @@ class SimulationResult:
         for k, v in self.initial_controls.items():
             key, val, _ = output_value(k, float(v), self.initial_controls_units.get(k) or _control_unit(None, k))
             controls[key] = val
-        return {"aircraft": self.aircraft, "stop_reason": self.stop_reason, "stop_time": self.stop_time,
-                "message": self.message, "samples": len(h.t), "final": final, "units": units,
-                "extremes": extremes, "initial_controls": controls, "start": _start_dict(self.start),
-                "engine": "compiled" if self.compiled else f"python ({self.python_path_reason})"}
+        return {
+            "aircraft": self.aircraft,
+            "stop_reason": self.stop_reason,
+            "stop_time": self.stop_time,
+            "message": self.message,
+            "samples": len(h.t),
+            "final": final,
+            "units": units,
+            "extremes": extremes,
+            "initial_controls": controls,
+            "start": _start_dict(self.start),
+            "engine": "compiled" if self.compiled else f"python ({self.python_path_reason})",
+        }
 
     def to_dict(self) -> dict:
         """The same as :meth:`summary`."""
@@ -325,6 +373,7 @@ class SimulationResult:
 def _start_dict(start: dict) -> dict:
     """The start as JSON writes it: the trim condition by the unit rule, and its basis."""
     from .results import output_value
+
     units = {"speed": "m/s", "altitude": "m", "gamma": "rad", "bank": "rad", "sideslip": "rad", "heading": "rad"}
     out = {}
     for k, v in start.items():
@@ -371,8 +420,18 @@ def _check_stop(t, x, ev: Evaluation, ac: Aircraft, stop: StopCriteria) -> tuple
     return None
 
 
-def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Environment, stop: StopCriteria,
-                  controllers: Sequence = (), stacklevel: int = 2):
+def prepare_start(
+    aircraft: Aircraft,
+    *,
+    schedule,
+    trim,
+    x0,
+    controls,
+    env: Environment,
+    stop: StopCriteria,
+    controllers: Sequence = (),
+    stacklevel: int = 2,
+):
     """The checks and the start of a run, for :func:`simulate` and the batch (:func:`flightdyn.batch.simulate_batch`).
 
     Checks the configuration schedule against the aircraft's variables and its aerodynamic
@@ -410,6 +469,7 @@ def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Envi
     """
     import warnings
     from dataclasses import replace
+
     specs = getattr(aircraft, "configuration", {}) or {}
     if schedule is not None:
         schedule.check(specs)
@@ -419,14 +479,17 @@ def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Envi
     cfg0 = schedule.at(0.0)[0] if schedule is not None else None
     if controllers:
         from .controllers import validate
+
         controllers = tuple(controllers)
         validate(controllers, aircraft)
     if trim is not None and x0 is not None:
-        raise InputError(field="trim", value=dict(trim),
-                         expected="either a trim condition or an initial state x0, not both")
+        raise InputError(
+            field="trim", value=dict(trim), expected="either a trim condition or an initial state x0, not both"
+        )
     if x0 is None:
         from .analysis.trim import solved_controls
         from .analysis.trim import trim as do_trim
+
         trim = trim_condition(aircraft, {} if trim is None else trim, env=env, config=cfg0)
         extra = {k: trim[k] for k in ("gamma", "bank", "sideslip") if trim.get(k) is not None}
         held = {k: v for k, v in (controls or {}).items() if k not in solved_controls(aircraft)}
@@ -437,6 +500,7 @@ def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Envi
             # same air-relative flight on another heading: rotate the attitude about the
             # vertical and re-add the (earth-fixed) wind in the new body axes
             from .frames import euler_to_quat, quat_to_dcm, quat_to_euler
+
             wind = np.asarray(env.wind(0.0, x0[0:3]), dtype=float)
             v_air = x0[3:6] - quat_to_dcm(x0[9:13]) @ wind
             phi, th, psi = quat_to_euler(x0[9:13])
@@ -452,31 +516,53 @@ def prepare_start(aircraft: Aircraft, *, schedule, trim, x0, controls, env: Envi
     x0 = normalize_state(np.asarray(x0, dtype=float))
     h0 = -x0[2]
     if not (H_MIN <= h0 <= stop.altitude_max):
-        raise InputError(field="altitude", value=float(h0),
-                         expected=f"an initial altitude inside the atmosphere model, {H_MIN:g} m to "
-                                  f"{min(H_MAX, stop.altitude_max):g} m")
+        raise InputError(
+            field="altitude",
+            value=float(h0),
+            expected=f"an initial altitude inside the atmosphere model, {H_MIN:g} m to "
+            f"{min(H_MAX, stop.altitude_max):g} m",
+        )
     if h0 < stop.altitude_min:
-        raise InputError(field="altitude", value=float(h0),
-                         expected=f"an initial altitude at or above the ground level of the stop criteria "
-                                  f"({stop.altitude_min:g} m)")
+        raise InputError(
+            field="altitude",
+            value=float(h0),
+            expected=f"an initial altitude at or above the ground level of the stop criteria ({stop.altitude_min:g} m)",
+        )
     if h0 < stop.altitude_min + GROUND_MARGIN:
         # a flight at sea level over ground at sea level: legal, but any sink is a ground impact
         where = "at" if h0 == stop.altitude_min else f"{h0 - stop.altitude_min:.3g} m above"
-        warnings.warn(f"the flight starts {where} the ground level of the stop criteria "
-                      f"({stop.altitude_min:g} m): it stops as a ground impact once it sinks "
-                      f"{GROUND_MARGIN:g} m below that level (lower stop.altitude_min to fly lower)",
-                      UserWarning, stacklevel=stacklevel)
+        warnings.warn(
+            f"the flight starts {where} the ground level of the stop criteria "
+            f"({stop.altitude_min:g} m): it stops as a ground impact once it sinks "
+            f"{GROUND_MARGIN:g} m below that level (lower stop.altitude_min to fly lower)",
+            UserWarning,
+            stacklevel=stacklevel,
+        )
         stop = replace(stop, altitude_min=stop.altitude_min - GROUND_MARGIN)
     return cfg0, controllers, x0, base, start, stop
 
 
-def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: float = 0.01, x0=None,
-             trim: Mapping | None = None,
-             controls: Mapping[str, float] | None = None, inputs: Mapping[str, object] | None = None,
-             integrator: str = "rk4", env: Environment = Environment(), stop: StopCriteria = StopCriteria(),
-             rtol: float = 1e-8, atol: float = 1e-8, record_every: int = 1, output_rate: float | None = None,
-             config=None, controllers: Sequence = (), inertia_rates: bool = True,
-             progress: Callable[[float], None] | None = None) -> SimulationResult:
+def simulate(
+    aircraft: Aircraft,
+    *,
+    duration: float = DEFAULT_DURATION,
+    dt: float = 0.01,
+    x0=None,
+    trim: Mapping | None = None,
+    controls: Mapping[str, float] | None = None,
+    inputs: Mapping[str, object] | None = None,
+    integrator: str = "rk4",
+    env: Environment = Environment(),
+    stop: StopCriteria = StopCriteria(),
+    rtol: float = 1e-8,
+    atol: float = 1e-8,
+    record_every: int = 1,
+    output_rate: float | None = None,
+    config=None,
+    controllers: Sequence = (),
+    inertia_rates: bool = True,
+    progress: Callable[[float], None] | None = None,
+) -> SimulationResult:
     """Fly an aircraft for ``duration`` seconds on the 6-DOF equations of motion.
 
     Start from ``x0`` (13-state vector) with ``controls``, or from a trim
@@ -571,6 +657,7 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
     import warnings
 
     from .configuration import as_schedule
+
     if not (duration > 0 and 0 < dt <= duration):
         raise InputError(f"need duration > 0 and 0 < dt <= duration (got duration={duration} s, dt={dt} s)")
     if integrator not in ("rk4", "adaptive"):
@@ -578,14 +665,25 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
     specs = getattr(aircraft, "configuration", {}) or {}
     schedule = as_schedule(config, specs)
     cfg0, controllers, x0, base, start, stop = prepare_start(
-        aircraft, schedule=schedule, trim=trim, x0=x0, controls=controls, env=env, stop=stop,
-        controllers=controllers, stacklevel=3)
-    for name in (inputs or {}):
+        aircraft,
+        schedule=schedule,
+        trim=trim,
+        x0=x0,
+        controls=controls,
+        env=env,
+        stop=stop,
+        controllers=controllers,
+        stacklevel=3,
+    )
+    for name in inputs or {}:
         if name not in aircraft.controls:
-            raise InputError(field=f"inputs.{name}", value=name,
-                             expected=f"a control of {aircraft.name}: {', '.join(aircraft.controls)}")
+            raise InputError(
+                field=f"inputs.{name}",
+                value=name,
+                expected=f"a control of {aircraft.name}: {', '.join(aircraft.controls)}",
+            )
     signals = {n: as_signal(s) for n, s in (inputs or {}).items()}
-    for msg in check_run(aircraft, x0, env, signals, base, duration):   # clipped inputs, late starts, Mach
+    for msg in check_run(aircraft, x0, env, signals, base, duration):  # clipped inputs, late starts, Mach
         warnings.warn(msg, UserWarning, stacklevel=2)
     if output_rate is not None:
         if not (np.isfinite(output_rate) and output_rate > 0):
@@ -595,7 +693,8 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
     if integrator == "rk4":
         check_step(aircraft, x0, base, env, dt, cfg0)
     from .turbulence import realise_for_run
-    env = realise_for_run(env, x0, duration, dt)    # turbulence: a record on the run's grid, frozen at the start
+
+    env = realise_for_run(env, x0, duration, dt)  # turbulence: a record on the run's grid, frozen at the start
 
     def config_at(t):
         if schedule is None:
@@ -611,6 +710,7 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
         return aircraft.clip_controls(c)
 
     from .engine.pack import NotCompilable, pack_aircraft
+
     why_python = None
     if integrator != "rk4":
         why_python = "the adaptive integrator runs in Python"
@@ -621,22 +721,37 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
     packed = None
     if why_python is None:
         try:
-            packed = pack_aircraft(aircraft, env, times=np.arange(2 * n + 1) * (0.5 * dt),
-                                   config_schedule=schedule, controllers=controllers, x0=x0, controls0=base,
-                                   inertia_rates=inertia_rates)
+            packed = pack_aircraft(
+                aircraft,
+                env,
+                times=np.arange(2 * n + 1) * (0.5 * dt),
+                config_schedule=schedule,
+                controllers=controllers,
+                x0=x0,
+                controls0=base,
+                inertia_rates=inertia_rates,
+            )
         except NotCompilable as exc:
             why_python = str(exc)
     if packed is not None and controllers:
         check_closed_loop_step(packed, x0, base, dt, schedule)
     if packed is None and controllers:
-        raise InputError(field="controllers", value=len(controllers),
-                         expected=f"an aircraft and run on the compiled engine (here: {why_python})")
+        raise InputError(
+            field="controllers",
+            value=len(controllers),
+            expected=f"an aircraft and run on the compiled engine (here: {why_python})",
+        )
     if packed is None and n > 5000:
-        warnings.warn(f"this run takes the slow Python path ({why_python}): a few thousand steps/s instead of "
-                      f"hundreds of thousands; {n} steps to go", UserWarning, stacklevel=2)
+        warnings.warn(
+            f"this run takes the slow Python path ({why_python}): a few thousand steps/s instead of "
+            f"hundreds of thousands; {n} steps to go",
+            UserWarning,
+            stacklevel=2,
+        )
     ctrl_states: dict = {}
     if packed is not None:
         from .engine.run import run_rk4
+
         nz_max = stop.nz_max if stop.nz_max is not None else aircraft.limits.nz_max
         nz_min = stop.nz_min if stop.nz_min is not None else aircraft.limits.nz_min
         limits = [stop.altitude_min, nz_min, nz_max, stop.speed_max, stop.rate_max, stop.altitude_max]
@@ -650,11 +765,12 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
             t1, x1 = run.t_last, run.x_last
             if run.code:
                 from .engine.run import STOP_REASONS
+
                 c1, cr1 = config_at(t1)
                 ctrl = dict(zip(packed.control_names, run.u_last))
-                chk = _check_stop(t1, x1[:13], evaluate(t1, x1[:13], ctrl, aircraft, env, config=c1,
-                                                       config_rate=cr1), aircraft, stop) \
-                    or (STOP_REASONS[run.code], STOP_REASONS[run.code])
+                chk = _check_stop(
+                    t1, x1[:13], evaluate(t1, x1[:13], ctrl, aircraft, env, config=c1, config_rate=cr1), aircraft, stop
+                ) or (STOP_REASONS[run.code], STOP_REASONS[run.code])
                 t1, xl = _locate_ground(t1 - dt, run.x_prev[:13], t1, x1[:13], stop, chk)
                 x1 = np.r_[xl, x1[13:]]
                 reason, msg = chk[0], f"{chk[1]} at t = {t1:.3f} s"
@@ -666,25 +782,34 @@ def simulate(aircraft: Aircraft, *, duration: float = DEFAULT_DURATION, dt: floa
         if integrator == "rk4":
             ts, xs, reason, msg = _rk4(aircraft, env, x0, control_values, duration, dt, stop, progress, config_at)
         else:
-            ts, xs, reason, msg = _adaptive(aircraft, env, x0, control_values, duration, dt, stop, rtol, atol,
-                                            config_at)
+            ts, xs, reason, msg = _adaptive(
+                aircraft, env, x0, control_values, duration, dt, stop, rtol, atol, config_at
+            )
         if record_every > 1:
             keep = np.r_[np.arange(0, len(ts) - 1, record_every), len(ts) - 1]
             ts, xs = ts[keep], xs[keep]
         controls_hist = _control_history(aircraft, base, signals, ts, xs, control_values)
     hist = build_history(aircraft, env, ts, xs, controls_hist, schedule=schedule)
-    res = SimulationResult(history=hist, stop_reason=reason, stop_time=float(ts[-1]), message=msg,
-                           aircraft=aircraft.name, initial_controls=dict(base),
-                           initial_controls_units={k: _control_unit(aircraft.controls.get(k), k) for k in base},
-                           controller_states=ctrl_states, compiled=packed is not None,
-                           python_path_reason=why_python, start=start)
+    res = SimulationResult(
+        history=hist,
+        stop_reason=reason,
+        stop_time=float(ts[-1]),
+        message=msg,
+        aircraft=aircraft.name,
+        initial_controls=dict(base),
+        initial_controls_units={k: _control_unit(aircraft.controls.get(k), k) for k in base},
+        controller_states=ctrl_states,
+        compiled=packed is not None,
+        python_path_reason=why_python,
+        start=start,
+    )
     res.turbulence = env.turbulence
     return res
 
 
 def _rk4_amplification(z):
     """RK4's amplification factor R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 for the step z = dt lambda."""
-    return 1.0 + z + z * z / 2.0 + z ** 3 / 6.0 + z ** 4 / 24.0
+    return 1.0 + z + z * z / 2.0 + z**3 / 6.0 + z**4 / 24.0
 
 
 def rk4_step_limit(lam: complex) -> float:
@@ -748,10 +873,11 @@ def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
     import warnings
 
     from .analysis.linearize import linearize
+
     try:
         ss = linearize(aircraft, {"state": x0, "controls": controls, "config": config or {}}, env=env)
         lam = np.linalg.eigvals(ss.A)
-    except (FlightdynError, ValueError, np.linalg.LinAlgError):     # no linear model here: nothing to check
+    except (FlightdynError, ValueError, np.linalg.LinAlgError):  # no linear model here: nothing to check
         return
     stable = [complex(v) for v in lam if np.isfinite(v) and v.real < -1e-9]
     if not stable:
@@ -760,14 +886,20 @@ def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
     lim, worst = min(limits, key=lambda p: p[0])
     desc = f"{worst.real:.3g}{worst.imag:+.3g}j 1/s" if abs(worst.imag) > 1e-9 else f"{worst.real:.3g} 1/s"
     if dt > lim:
-        raise InputError(field="dt", value=dt,
-                         expected=f"a step inside RK4's stability limit, dt < {lim:.3g} s, for the fastest mode "
-                                  f"of the airplane at the start (eigenvalue {desc}); with this step the "
-                                  f"integration would diverge numerically")
+        raise InputError(
+            field="dt",
+            value=dt,
+            expected=f"a step inside RK4's stability limit, dt < {lim:.3g} s, for the fastest mode "
+            f"of the airplane at the start (eigenvalue {desc}); with this step the "
+            f"integration would diverge numerically",
+        )
     if dt > 0.5 * lim:
-        warnings.warn(f"dt = {dt:g} s is more than half of RK4's stability limit ({lim:.3g} s) for the mode "
-                      f"{desc}: that mode is poorly resolved; a step below {0.1 * lim:.2g} s is accurate",
-                      UserWarning, stacklevel=3)
+        warnings.warn(
+            f"dt = {dt:g} s is more than half of RK4's stability limit ({lim:.3g} s) for the mode "
+            f"{desc}: that mode is poorly resolved; a step below {0.1 * lim:.2g} s is accurate",
+            UserWarning,
+            stacklevel=3,
+        )
 
 
 def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
@@ -797,6 +929,7 @@ def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
     """
     from .engine import layout as L
     from .engine.core import evaluate_batch
+
     xa = np.r_[np.asarray(x0, float), packed.x_c0]
     n = xa.size
     h = 1e-6 * np.maximum(1.0, np.abs(xa))
@@ -814,8 +947,18 @@ def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
                 k = schedule.names.index(name)
                 cfg[:, j], rate[:, j] = v[0, k], r[0, k]
     XD = np.empty_like(X)
-    evaluate_batch(np.zeros(2 * n), np.ascontiguousarray(X), np.ascontiguousarray(U), cfg, rate, packed.M, True,
-                   XD, np.empty((2 * n, L.NOUT)), np.empty_like(U))
+    evaluate_batch(
+        np.zeros(2 * n),
+        np.ascontiguousarray(X),
+        np.ascontiguousarray(U),
+        cfg,
+        rate,
+        packed.M,
+        True,
+        XD,
+        np.empty((2 * n, L.NOUT)),
+        np.empty_like(U),
+    )
     J = ((XD[:n] - XD[n:]) / (2.0 * h)[:, None]).T
     if not np.all(np.isfinite(J)):
         return
@@ -825,10 +968,13 @@ def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
     lim, worst = min(((rk4_step_limit(v), v) for v in lam), key=lambda p: p[0])
     if dt > lim:
         desc = f"{worst.real:.3g}{worst.imag:+.3g}j 1/s" if abs(worst.imag) > 1e-9 else f"{worst.real:.3g} 1/s"
-        raise InputError(field="dt", value=dt,
-                         expected=f"a step inside RK4's stability limit for the closed loop, dt < {lim:.3g} s "
-                                  f"(its fastest mode with the controllers in has the eigenvalue {desc}); lower "
-                                  f"the gains or the step")
+        raise InputError(
+            field="dt",
+            value=dt,
+            expected=f"a step inside RK4's stability limit for the closed loop, dt < {lim:.3g} s "
+            f"(its fastest mode with the controllers in has the eigenvalue {desc}); lower "
+            f"the gains or the step",
+        )
 
 
 def steps_for(duration: float, dt: float) -> tuple[int, float]:
@@ -928,7 +1074,8 @@ def _locate_ground(t0, x0, t1, x1, stop, chk):
 
 def _adaptive(ac, env, x0, control_values, duration, dt, stop, rtol, atol, config_at):
     from scipy.integrate import solve_ivp
-    with np.errstate(invalid="ignore", over="ignore"):   # trial steps the solver rejects
+
+    with np.errstate(invalid="ignore", over="ignore"):  # trial steps the solver rejects
         return _adaptive_run(solve_ivp, ac, env, x0, control_values, duration, dt, stop, rtol, atol, config_at)
 
 
@@ -943,6 +1090,7 @@ def _adaptive_run(solve_ivp, ac, env, x0, control_values, duration, dt, stop, rt
 
     def ground(t, x):
         return -x[2] - stop.altitude_min
+
     ground.terminal, ground.direction = True, -1
 
     def load(t, x):
@@ -951,12 +1099,14 @@ def _adaptive_run(solve_ivp, ac, env, x0, control_values, duration, dt, stop, rt
         nz_min = stop.nz_min if stop.nz_min is not None else ac.limits.nz_min
         margins = [m for m in (nz_max - float(ev.nz), float(ev.nz) - nz_min) if np.isfinite(m)]
         return min(margins) if margins else 1.0
+
     load.terminal = True
 
     t_eval = np.arange(0.0, duration + 0.5 * dt, dt)
     t_eval = t_eval[t_eval <= duration]
-    sol = solve_ivp(rhs, (0.0, duration), x0, method="DOP853", t_eval=t_eval, rtol=rtol, atol=atol,
-                    events=[ground, load])
+    sol = solve_ivp(
+        rhs, (0.0, duration), x0, method="DOP853", t_eval=t_eval, rtol=rtol, atol=atol, events=[ground, load]
+    )
     ts, xs = sol.t, sol.y.T
     reason, msg = "duration", f"reached the end of the run ({duration:g} s)"
     if sol.status == 1:
@@ -972,9 +1122,20 @@ def _adaptive_run(solve_ivp, ac, env, x0, control_values, duration, dt, stop, rt
         raise FlightdynError(f"the adaptive integrator failed: {sol.message}")
     xs = normalize_state(xs)
     for i, (t, x) in enumerate(zip(ts, xs)):
-        chk = _check_stop(t, x, ev_at(t, x), ac,
-                          StopCriteria(altitude_min=-np.inf, altitude_max=stop.altitude_max, nz_min=-np.inf,
-                                       nz_max=np.inf, speed_max=stop.speed_max, rate_max=stop.rate_max))
+        chk = _check_stop(
+            t,
+            x,
+            ev_at(t, x),
+            ac,
+            StopCriteria(
+                altitude_min=-np.inf,
+                altitude_max=stop.altitude_max,
+                nz_min=-np.inf,
+                nz_max=np.inf,
+                speed_max=stop.speed_max,
+                rate_max=stop.rate_max,
+            ),
+        )
         if chk:
             return ts[: i + 1], xs[: i + 1], chk[0], f"{chk[1]} at t = {t:.3f} s"
     return ts, xs, reason, msg

@@ -6,6 +6,7 @@ MIL-F-8785C (*Flying Qualities of Piloted Airplanes*, 1980, sec. 3.7.2) on the r
 grid.  The spectra, the scale lengths and intensities, the forming filters and the
 assumptions are in docs/turbulence.md.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -16,8 +17,8 @@ import numpy as np
 
 from .errors import InputError
 
-FT = 0.3048                 # m
-KNOT = 1852.0 / 3600.0      # m/s
+FT = 0.3048  # m
+KNOT = 1852.0 / 3600.0  # m/s
 
 MODELS = ("dryden", "von-karman")
 #: intensity name -> (wind speed at 20 ft [m/s], probability of exceedance), MIL-F-8785C sec. 3.7.2.1 and 3.7.2.3
@@ -27,8 +28,20 @@ PROBABILITIES = (2e-1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 #: MIL-F-8785C fig. 7: altitudes [ft] and the turbulence intensity [ft/s] exceeded with each
 #: probability of PROBABILITIES (one row each); as digitised in JSBSim's FGWinds
 #: (J. S. Berndt and the JSBSim team)
-POE_ALTITUDES_FT = (500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0,
-                    75000.0, 80000.0)
+POE_ALTITUDES_FT = (
+    500.0,
+    1750.0,
+    3750.0,
+    7500.0,
+    15000.0,
+    25000.0,
+    35000.0,
+    45000.0,
+    55000.0,
+    65000.0,
+    75000.0,
+    80000.0,
+)
 POE_TABLE = (
     (3.2, 2.2, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     (4.2, 3.6, 3.3, 1.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
@@ -51,8 +64,11 @@ def _model_name(model: str) -> str:
         m = "von-karman"
     if m not in MODELS:
         close = difflib.get_close_matches(m, MODELS, n=1)
-        raise InputError(field="turbulence.model", value=model,
-                         expected="'dryden' or 'von-karman'" + (f" (did you mean '{close[0]}'?)" if close else ""))
+        raise InputError(
+            field="turbulence.model",
+            value=model,
+            expected="'dryden' or 'von-karman'" + (f" (did you mean '{close[0]}'?)" if close else ""),
+        )
     return m
 
 
@@ -91,10 +107,13 @@ def _probability_index(probability: float) -> int:
     for k, p in enumerate(PROBABILITIES):
         if abs(float(probability) - p) <= 1e-9 * p:
             return k
-    raise InputError(field="turbulence.probability", value=probability,
-                     expected="one of the probabilities of exceedance of MIL-F-8785C fig. 7: "
-                              + ", ".join(f"{p:g}" for p in PROBABILITIES)
-                              + " (light 1e-2, moderate 1e-3, severe 1e-5)")
+    raise InputError(
+        field="turbulence.probability",
+        value=probability,
+        expected="one of the probabilities of exceedance of MIL-F-8785C fig. 7: "
+        + ", ".join(f"{p:g}" for p in PROBABILITIES)
+        + " (light 1e-2, moderate 1e-3, severe 1e-5)",
+    )
 
 
 @dataclass(frozen=True)
@@ -132,8 +151,9 @@ class TurbulenceParameters:
         return tuple(L / self.speed for L in self.scale)
 
 
-def scales_and_intensities(model: str, altitude: float, *, wind_20ft: float | None = None,
-                           probability: float | None = None) -> tuple[tuple, tuple]:
+def scales_and_intensities(
+    model: str, altitude: float, *, wind_20ft: float | None = None, probability: float | None = None
+) -> tuple[tuple, tuple]:
     """The intensities and scale lengths of MIL-F-8785C at an altitude (docs/turbulence.md).
 
     Parameters
@@ -171,23 +191,29 @@ def scales_and_intensities(model: str, altitude: float, *, wind_20ft: float | No
 
     def low(hf):
         if wind_20ft is None:
-            raise InputError(field="turbulence.wind_20ft", value=None,
-                             expected=f"the wind speed at 20 ft (or an intensity: light, moderate, severe) for "
-                                      f"turbulence below {HIGH_ALTITUDE_FT:g} ft ({HIGH_ALTITUDE_FT * FT:.0f} m; "
-                                      f"here {altitude:.0f} m): the low-altitude model of MIL-F-8785C scales with it")
+            raise InputError(
+                field="turbulence.wind_20ft",
+                value=None,
+                expected=f"the wind speed at 20 ft (or an intensity: light, moderate, severe) for "
+                f"turbulence below {HIGH_ALTITUDE_FT:g} ft ({HIGH_ALTITUDE_FT * FT:.0f} m; "
+                f"here {altitude:.0f} m): the low-altitude model of MIL-F-8785C scales with it",
+            )
         s = 0.177 + 0.000823 * hf
-        Lw, Lu = hf, hf / s ** 1.2
+        Lw, Lu = hf, hf / s**1.2
         sw = 0.1 * wind_20ft
-        su = sw / s ** 0.4
+        su = sw / s**0.4
         return np.array([su, su, sw]), np.array([Lu, Lu, Lw]) * FT
 
     def high(hf):
         if probability is None:
-            raise InputError(field="turbulence.probability", value=None,
-                             expected=f"a probability of exceedance (or an intensity: light, moderate, severe) for "
-                                      f"turbulence above {LOW_ALTITUDE_FT:g} ft ({LOW_ALTITUDE_FT * FT:.0f} m; here "
-                                      f"{altitude:.0f} m): the medium/high-altitude intensity of MIL-F-8785C fig. 7 "
-                                      f"depends on it")
+            raise InputError(
+                field="turbulence.probability",
+                value=None,
+                expected=f"a probability of exceedance (or an intensity: light, moderate, severe) for "
+                f"turbulence above {LOW_ALTITUDE_FT:g} ft ({LOW_ALTITUDE_FT * FT:.0f} m; here "
+                f"{altitude:.0f} m): the medium/high-altitude intensity of MIL-F-8785C fig. 7 "
+                f"depends on it",
+            )
         s = high_altitude_intensity(hf * FT, probability)
         return np.full(3, s), np.full(3, HIGH_SCALE_FT[model] * FT)
 
@@ -299,8 +325,7 @@ def forming_filter(model: str, component: str, sigma: float, scale: float, speed
         return k * np.array([math.sqrt(3.0) * T, 1.0]), np.array([T * T, 2.0 * T, 1.0])
     if component == "u":
         return k * np.array([0.25 * T, 1.0]), np.array([0.1987 * T * T, 1.357 * T, 1.0])
-    return (k * np.array([0.3398 * T * T, 2.7478 * T, 1.0]),
-            np.array([0.1539 * T ** 3, 1.9754 * T * T, 2.9958 * T, 1.0]))
+    return (k * np.array([0.3398 * T * T, 2.7478 * T, 1.0]), np.array([0.1539 * T**3, 1.9754 * T * T, 2.9958 * T, 1.0]))
 
 
 def filter_spectrum(model: str, component: str, omega, sigma: float, scale: float, speed: float) -> np.ndarray:
@@ -341,6 +366,7 @@ def filter_spectrum(model: str, component: str, omega, sigma: float, scale: floa
 
 def _state_space(num, den):
     from scipy.signal import tf2ss
+
     A, B, C, D = tf2ss(num, den)
     return A, B, C, D
 
@@ -374,6 +400,7 @@ def filter_variance(model: str, component: str, sigma: float, scale: float, spee
     (1.0, 0.969)
     """
     from scipy.linalg import solve_continuous_lyapunov
+
     A, B, C, _ = _state_space(*forming_filter(model, component, sigma, scale, speed))
     P = solve_continuous_lyapunov(A, -NOISE_INTENSITY * (B @ B.T))
     return float((C @ P @ C.T)[0, 0])
@@ -384,8 +411,9 @@ def _psd_sqrt(S):
     return V * np.sqrt(np.clip(lam, 0.0, None))
 
 
-def sample_filter(model: str, component: str, sigma: float, scale: float, speed: float, dt: float, n: int,
-                  rng: np.random.Generator) -> np.ndarray:
+def sample_filter(
+    model: str, component: str, sigma: float, scale: float, speed: float, dt: float, n: int, rng: np.random.Generator
+) -> np.ndarray:
     """Samples of the stationary output of the forming filter.
 
     Exactly discretised, the first state from the stationary covariance
@@ -425,12 +453,13 @@ def sample_filter(model: str, component: str, sigma: float, scale: float, speed:
     """
     from scipy.linalg import expm, schur, solve_continuous_lyapunov
     from scipy.signal import lfilter
+
     if sigma == 0.0:
         return np.zeros(n)
     A, B, C, _ = _state_space(*forming_filter(model, component, sigma, scale, speed))
     m = A.shape[0]
     Qc = NOISE_INTENSITY * (B @ B.T)
-    VL = np.zeros((2 * m, 2 * m))          # Van Loan (1978): [[-A, Qc], [0, A^T]] dt
+    VL = np.zeros((2 * m, 2 * m))  # Van Loan (1978): [[-A, Qc], [0, A^T]] dt
     VL[:m, :m] = -A * dt
     VL[:m, m:] = Qc * dt
     VL[m:, m:] = A.T * dt
@@ -439,11 +468,11 @@ def sample_filter(model: str, component: str, sigma: float, scale: float, speed:
     Qd = Phi @ E[:m, m:]
     P = solve_continuous_lyapunov(A, -Qc)
     x0 = _psd_sqrt(P) @ rng.standard_normal(m)
-    w = rng.standard_normal((max(n - 1, 0), m)) @ _psd_sqrt(Qd).T       # w_k ~ N(0, Qd)
+    w = rng.standard_normal((max(n - 1, 0), m)) @ _psd_sqrt(Qd).T  # w_k ~ N(0, Qd)
     # x_{k+1} = Phi x_k + w_k, solved in the Schur basis of Phi (Phi = Z T Z^H, T upper
     # triangular) by first-order recursions, last coordinate first
     T, Z = schur(Phi.astype(complex), output="complex")
-    zw = w @ Z.conj()                    # rows: Z^H w_k
+    zw = w @ Z.conj()  # rows: Z^H w_k
     z = np.zeros((n, m), dtype=complex)
     z[0] = Z.conj().T @ x0
     for i in range(m - 1, -1, -1):
@@ -507,23 +536,31 @@ class Turbulence:
             key = str(self.intensity).strip().lower()
             if key not in INTENSITIES:
                 close = difflib.get_close_matches(key, list(INTENSITIES), n=1)
-                raise InputError(field="turbulence.intensity", value=self.intensity,
-                                 expected="light, moderate or severe" + (f" (did you mean '{close[0]}'?)" if close else ""))
+                raise InputError(
+                    field="turbulence.intensity",
+                    value=self.intensity,
+                    expected="light, moderate or severe" + (f" (did you mean '{close[0]}'?)" if close else ""),
+                )
             if self.probability is not None or self.wind_20ft is not None:
-                raise InputError(field="turbulence", value={"intensity": self.intensity,
-                                                            "probability": self.probability,
-                                                            "wind_20ft": self.wind_20ft},
-                                 expected="either an intensity (light, moderate, severe) or a probability of "
-                                          "exceedance and/or the wind speed at 20 ft, not both")
+                raise InputError(
+                    field="turbulence",
+                    value={"intensity": self.intensity, "probability": self.probability, "wind_20ft": self.wind_20ft},
+                    expected="either an intensity (light, moderate, severe) or a probability of "
+                    "exceedance and/or the wind speed at 20 ft, not both",
+                )
             object.__setattr__(self, "intensity", key)
         elif self.probability is None and self.wind_20ft is None:
-            raise InputError(field="turbulence", value={}, expected="an intensity (light, moderate, severe), or a "
-                                                                    "probability of exceedance and/or wind_20ft")
+            raise InputError(
+                field="turbulence",
+                value={},
+                expected="an intensity (light, moderate, severe), or a probability of exceedance and/or wind_20ft",
+            )
         if self.probability is not None:
             _probability_index(self.probability)
         if self.wind_20ft is not None and not (math.isfinite(self.wind_20ft) and self.wind_20ft >= 0.0):
-            raise InputError(field="turbulence.wind_20ft", value=self.wind_20ft,
-                             expected="a non-negative wind speed such as '30 kt'")
+            raise InputError(
+                field="turbulence.wind_20ft", value=self.wind_20ft, expected="a non-negative wind speed such as '30 kt'"
+            )
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
             raise InputError(field="turbulence.seed", value=self.seed, expected="a non-negative whole number")
 
@@ -557,8 +594,9 @@ class Turbulence:
         sig, L = scales_and_intensities(self.model, altitude, wind_20ft=w20, probability=prob)
         return TurbulenceParameters(self.model, sig, L, float(speed), float(altitude))
 
-    def realise(self, speed: float, altitude: float, duration: float, dt: float,
-                heading: float = 0.0) -> TurbulenceRecord:
+    def realise(
+        self, speed: float, altitude: float, duration: float, dt: float, heading: float = 0.0
+    ) -> TurbulenceRecord:
         """A record of this turbulence for a flight condition.
 
         Each component has its own random stream from ``seed``: a longer record starts with
@@ -589,14 +627,18 @@ class Turbulence:
         ((1002, 3), True)
         """
         if not (dt > 0 and duration > 0):
-            raise InputError(field="turbulence", value={"duration": duration, "dt": dt},
-                             expected="a positive duration and step")
+            raise InputError(
+                field="turbulence", value={"duration": duration, "dt": dt}, expected="a positive duration and step"
+            )
         p = self.parameters(speed, altitude)
         n = int(math.ceil(duration / dt - 1e-9)) + 2
         streams = np.random.SeedSequence(int(self.seed)).spawn(3)
-        comp = np.column_stack([sample_filter(self.model, c, p.sigma[k], p.scale[k], p.speed, dt, n,
-                                              np.random.default_rng(streams[k]))
-                                for k, c in enumerate(COMPONENTS)])
+        comp = np.column_stack(
+            [
+                sample_filter(self.model, c, p.sigma[k], p.scale[k], p.speed, dt, n, np.random.default_rng(streams[k]))
+                for k, c in enumerate(COMPONENTS)
+            ]
+        )
         return TurbulenceRecord(dt=float(dt), components=comp, heading=float(heading), parameters=p, spec=self)
 
 
@@ -666,6 +708,7 @@ class TurbulenceRecord:
     def _arrays(self):
         if "arrays" not in self._cache:
             from .engine.pack import TableStore
+
             ts = TableStore()
             tid = self.pack(ts)
             self._cache["arrays"] = (tid, *ts.arrays())
@@ -685,6 +728,7 @@ class TurbulenceRecord:
             (..., 3) each, NED [m/s] and [m/s^2]; linear in time, held outside the record.
         """
         from .engine.models import turbulence_batch
+
         tid, TG, TI, TV = self._arrays()
         ts = np.asarray(t, dtype=float)
         flat = np.ascontiguousarray(ts.reshape(-1))
@@ -730,20 +774,25 @@ def realise_for_run(env, x0, duration: float, dt: float):
     from dataclasses import replace
 
     from .frames import quat_to_dcm, quat_to_euler
+
     turb = getattr(env, "turbulence", None)
     if turb is None:
         return env
     if getattr(turb, "realised", False):
         if turb.end < duration - 1e-9:
-            raise InputError(field="turbulence", value=f"a record of {turb.end:g} s",
-                             expected=f"a record that covers the run ({duration:g} s)")
+            raise InputError(
+                field="turbulence",
+                value=f"a record of {turb.end:g} s",
+                expected=f"a record that covers the run ({duration:g} s)",
+            )
         return env
     x0 = np.asarray(x0, dtype=float)
     C = quat_to_dcm(x0[9:13])
     v_air_ned = C.T @ x0[3:6] - np.asarray(env.wind_ned, dtype=float)
     V = float(np.linalg.norm(v_air_ned))
     horiz = math.hypot(v_air_ned[0], v_air_ned[1])
-    heading = (math.atan2(v_air_ned[1], v_air_ned[0]) if horiz > 1e-6 * max(V, 1e-9)
-               else float(quat_to_euler(x0[9:13])[2]))
+    heading = (
+        math.atan2(v_air_ned[1], v_air_ned[0]) if horiz > 1e-6 * max(V, 1e-9) else float(quat_to_euler(x0[9:13])[2])
+    )
     rec = turb.realise(V, float(-x0[2]), duration, dt, heading)
     return replace(env, turbulence=rec)

@@ -3,6 +3,7 @@
 One pint registry for the package.  ``lb`` is read as pound-mass in a mass field and as
 pound-force in a force field (pint's ``lbf``), because that is what people type.
 """
+
 from __future__ import annotations
 
 import math
@@ -13,13 +14,14 @@ import pint
 
 from .errors import InputError
 
+
 def _registry() -> pint.UnitRegistry:
     """pint's registry, its parsed definitions cached on disk (pint's own cache, in the
     user cache folder: about 0.2 s less at every start); without a writable cache folder,
     the plain registry."""
     try:
         return pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
-    except Exception:   # no cache folder, an unreadable cache: parse the definitions again
+    except Exception:  # no cache folder, an unreadable cache: parse the definitions again
         return pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
 
 
@@ -55,8 +57,17 @@ def _si_unit(dimension: str):
 #: exponent the angle units must have in a value of this kind ("5 deg", "0.08 1/deg", "10 deg/s")
 _ANGULAR = ("angle", "per_angle", "angular_rate")
 _ANGLE_EXPONENT = {"angle": 1, "per_angle": -1, "angular_rate": 1}
-_ANGLE_UNIT_NAMES = {"radian", "degree", "arcminute", "arcsecond", "turn", "revolution", "gradian",
-                     "milliradian", "microradian"}
+_ANGLE_UNIT_NAMES = {
+    "radian",
+    "degree",
+    "arcminute",
+    "arcsecond",
+    "turn",
+    "revolution",
+    "gradian",
+    "milliradian",
+    "microradian",
+}
 _HUMAN = {"per_angle": "per-angle coefficient", "angular_rate": "angular rate", "dimensionless": "number"}
 
 
@@ -99,10 +110,22 @@ def describe(dimension: str) -> str:
     >>> describe("area")
     "an area such as '184 ft^2'"
     """
-    examples = {"length": "5.7 ft", "area": "184 ft^2", "mass": "2750 lb", "inertia": "1048 slug*ft^2",
-                "force": "500 lbf", "power": "285 hp", "speed": "176 ft/s", "angle": "5 deg", "time": "1 s", "frequency": "10 Hz",
-                "angular_rate": "10 deg/s", "density": "1.225 kg/m^3", "per_angle": "4.44 1/rad",
-                "acceleration": "9.81 m/s^2"}
+    examples = {
+        "length": "5.7 ft",
+        "area": "184 ft^2",
+        "mass": "2750 lb",
+        "inertia": "1048 slug*ft^2",
+        "force": "500 lbf",
+        "power": "285 hp",
+        "speed": "176 ft/s",
+        "angle": "5 deg",
+        "time": "1 s",
+        "frequency": "10 Hz",
+        "angular_rate": "10 deg/s",
+        "density": "1.225 kg/m^3",
+        "per_angle": "4.44 1/rad",
+        "acceleration": "9.81 m/s^2",
+    }
     name = _HUMAN.get(dimension, dimension.replace("_", " "))
     ex = examples.get(dimension)
     return article(name) + (f" such as '{ex}'" if ex else "")
@@ -112,8 +135,9 @@ def _angle_exponent(q) -> int:
     return int(sum(exp for name, exp in q.unit_items() if name in _ANGLE_UNIT_NAMES))
 
 
-def to_si(value: Any, dimension: str, *, field: str | None = None, file: str | None = None,
-          default_unit: str | None = None) -> float:
+def to_si(
+    value: Any, dimension: str, *, field: str | None = None, file: str | None = None, default_unit: str | None = None
+) -> float:
     """A number or a text with its unit, as an SI float.
 
     pint treats angles as dimensionless, so angle units are checked separately: an angle
@@ -155,7 +179,9 @@ def to_si(value: Any, dimension: str, *, field: str | None = None, file: str | N
     flightdyn.errors.InputError: ...
     """
     expected = "a finite value: " + describe(dimension)
-    bad_unit = InputError(file=file, field=field, value=value, expected=f"{describe(dimension)} (the unit has the wrong dimension)")
+    bad_unit = InputError(
+        file=file, field=field, value=value, expected=f"{describe(dimension)} (the unit has the wrong dimension)"
+    )
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(file=file, field=field, value=value, expected=expected)
     try:
@@ -167,8 +193,9 @@ def to_si(value: Any, dimension: str, *, field: str | None = None, file: str | N
                 raise InputError(file=file, field=field, value=value, expected=expected)
         else:
             number = float(value)
-            out = (float(ureg.Quantity(number, default_unit).to(_si_unit(dimension)).magnitude)
-                   if default_unit else number)
+            out = (
+                float(ureg.Quantity(number, default_unit).to(_si_unit(dimension)).magnitude) if default_unit else number
+            )
     except InputError:
         raise
     except pint.DimensionalityError:
@@ -215,6 +242,7 @@ def _is_plain_number(text: str) -> bool:
 
 def _lb_as_force(text: str) -> str:
     import re
+
     return re.sub(r"\blb\b", "lbf", text)
 
 
@@ -243,5 +271,10 @@ def parse_cli_quantity(text: str, dimension: str, name: str, default_unit: str |
     >>> round(parse_cli_quantity("176 ft/s", "speed", "--speed"), 4), parse_cli_quantity("50", "speed", "--speed")
     (53.6448, 50.0)
     """
-    return to_si(text if not _is_plain_number(text) else float(text), dimension,
-                 field=name, file="argument", default_unit=default_unit)
+    return to_si(
+        text if not _is_plain_number(text) else float(text),
+        dimension,
+        field=name,
+        file="argument",
+        default_unit=default_unit,
+    )

@@ -10,6 +10,7 @@ control deflections and, for morphing aircraft, the configuration, a model retur
 Every field is a numpy array (or float) with any leading batch shape; all of them broadcast
 together.  The simulator, trim and linearisation never know which model they run.
 """
+
 from __future__ import annotations
 
 import math

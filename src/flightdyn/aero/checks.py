@@ -17,6 +17,7 @@ Ranges of real airplanes: the data of Nelson, *Flight Stability and Automatic Co
 *Dynamics of Flight: Stability and Control*, 3rd ed., 1996.  The limits are deliberately
 wide: a warning means "almost certainly a typo, a unit or a sign", not "unusual".
 """
+
 from __future__ import annotations
 
 import math
@@ -33,15 +34,21 @@ VLM_MACH_LIMIT = 0.7
 #: above this Mach low-speed stability derivatives no longer describe the airplane
 DERIVATIVE_MACH_LIMIT = 0.5
 
-_BOOKS = ("Nelson, *Flight Stability and Automatic Control*, 2nd ed., 1998, Appendix B; "
-          "Etkin & Reid, *Dynamics of Flight*, 3rd ed., 1996")
-_LATTICE_BOOKS = ("Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., 2001; "
-                  "Drela & Youngren, *AVL 3.36 User Primer*")
+_BOOKS = (
+    "Nelson, *Flight Stability and Automatic Control*, 2nd ed., 1998, Appendix B; "
+    "Etkin & Reid, *Dynamics of Flight*, 3rd ed., 1996"
+)
+_LATTICE_BOOKS = "Katz & Plotkin, *Low-Speed Aerodynamics*, 2nd ed., 2001; Drela & Youngren, *AVL 3.36 User Primer*"
 
 
 #: the surface a control name stands for, as a pilot says it ("this aircraft has no flaps")
-_SURFACE_WORDS = {"flap": "flaps", "aileron": "ailerons", "elevator": "elevator", "rudder": "rudder",
-                  "stabilizer": "movable stabilizer"}
+_SURFACE_WORDS = {
+    "flap": "flaps",
+    "aileron": "ailerons",
+    "elevator": "elevator",
+    "rudder": "rudder",
+    "stabilizer": "movable stabilizer",
+}
 
 
 def missing_control_text(control: str) -> str:
@@ -55,15 +62,17 @@ def _derivative_models(aero, raw: Mapping | None, field: str = "aerodynamics") -
     the model itself, or the ``static`` model of a rotary model."""
     from .derivatives import DerivativeModel
     from .rotary import RotaryModel
+
     raw = dict(raw or {})
     if isinstance(aero, DerivativeModel):
         yield aero, raw, field
-    if isinstance(aero, RotaryModel):          # its static model is a DerivativeModel
+    if isinstance(aero, RotaryModel):  # its static model is a DerivativeModel
         yield aero.static, dict(raw.get("static") or {}), f"{field}.static"
 
 
 def _suffix_of(control: str) -> str | None:
     from .derivatives import CONTROL_SUFFIXES
+
     return next((s for s, c in CONTROL_SUFFIXES.items() if c == control), None)
 
 
@@ -73,6 +82,7 @@ def check_control_derivatives(aero, raw_aero: Mapping | None, declared: Mapping,
     the file are named; for ``model: vlm`` the lattice's control (from the AVL file, or the
     ``aerodynamics.controls`` map) is."""
     from .derivatives import CONTROL_COEFFS
+
     have = ", ".join(declared) if declared else "none: the file has no 'controls:' section"
     for model, raw, field in _derivative_models(aero, raw_aero):
         kind = raw.get("model", "derivatives")
@@ -82,27 +92,37 @@ def check_control_derivatives(aero, raw_aero: Mapping | None, declared: Mapping,
             if kind == "vlm":
                 explicit = isinstance(raw.get("controls"), dict)
                 where = f"{field}.controls.{control}" if explicit else f"{field}.geometry"
-                src = (f"the control map sends the lattice control '{raw['controls'][control]}' to '{control}'"
-                       if explicit else f"the lattice of {raw.get('geometry', 'the geometry')} has a control "
-                                        f"'{control}'")
+                src = (
+                    f"the control map sends the lattice control '{raw['controls'][control]}' to '{control}'"
+                    if explicit
+                    else f"the lattice of {raw.get('geometry', 'the geometry')} has a control '{control}'"
+                )
                 raise InputError(
                     f"{file}: field '{where}': {src}, but the aircraft declares no control '{control}' under "
                     f"'controls:' (declared: {have}); its derivatives would be dropped silently. Declare it "
                     f"(controls: {control}: {{min: -20 deg, max: 20 deg}}) or list only the controls to fly in "
                     f"{field}.controls (model-control: lattice-control)",
-                    file=file, field=where, value=control, expected="a control declared under 'controls:'")
+                    file=file,
+                    field=where,
+                    value=control,
+                    expected="a control declared under 'controls:'",
+                )
             suffix = _suffix_of(control)
-            names = [c + suffix for c in CONTROL_COEFFS if suffix and coeffs.get(c, 0.0) != 0.0
-                     and (c + suffix) in raw] or [c + (suffix or "") for c in coeffs if coeffs[c] != 0.0]
-            if not names:           # only zeros: nothing is lost
+            names = [
+                c + suffix for c in CONTROL_COEFFS if suffix and coeffs.get(c, 0.0) != 0.0 and (c + suffix) in raw
+            ] or [c + (suffix or "") for c in coeffs if coeffs[c] != 0.0]
+            if not names:  # only zeros: nothing is lost
                 continue
             raise InputError(
                 f"{file}: field '{field}.{names[0]}': {missing_control_text(control)}, but {names[0]} is a "
                 f"derivative of the {control}: the aircraft declares no control '{control}' (declared: {have}); "
                 f"{', '.join(names)} would be dropped silently. Declare it (controls: {control}: "
                 f"{{min: -20 deg, max: 20 deg}}) or remove {'these derivatives' if len(names) > 1 else 'it'}",
-                file=file, field=f"{field}.{names[0]}", value=raw.get(names[0], coeffs),
-                expected=f"a derivative of a declared control ('{control}' is missing under 'controls:')")
+                file=file,
+                field=f"{field}.{names[0]}",
+                value=raw.get(names[0], coeffs),
+                expected=f"a derivative of a declared control ('{control}' is missing under 'controls:')",
+            )
 
 
 def _as_written(raw: Mapping, name: str) -> str:
@@ -123,50 +143,70 @@ def derivative_warnings(aero, raw_aero: Mapping | None, file: str) -> list[str]:
         cla = float(d.CLa)
         top = CLA_MARGIN * 2.0 * math.pi
         if cla > top:
-            msg = (f"{where('CLa')} = {cla:.3g} per rad{_as_written(raw, 'CLa')} is far above the 2 pi = 6.28 per "
-                   f"rad of thin-airfoil theory (a wing of infinite span; real airplanes have about 3.5 to 6.5 "
-                   f"per rad; {_BOOKS})")
-            as_deg = cla * math.pi / 180.0       # the number as written, if the unit was 1/deg
+            msg = (
+                f"{where('CLa')} = {cla:.3g} per rad{_as_written(raw, 'CLa')} is far above the 2 pi = 6.28 per "
+                f"rad of thin-airfoil theory (a wing of infinite span; real airplanes have about 3.5 to 6.5 "
+                f"per rad; {_BOOKS})"
+            )
+            as_deg = cla * math.pi / 180.0  # the number as written, if the unit was 1/deg
             if 2.0 <= as_deg <= top:
-                msg += (f"; {as_deg:.3g} per degree is {cla:.3g} per rad: {as_deg:.3g} looks like a per-radian "
-                        f"value given a per-degree unit (a per-degree lift slope is about 0.06 to 0.11): write "
-                        f"'CLa: {as_deg:.3g}' (per rad) or 'CLa: {as_deg * math.pi / 180.0:.3g} 1/deg'")
+                msg += (
+                    f"; {as_deg:.3g} per degree is {cla:.3g} per rad: {as_deg:.3g} looks like a per-radian "
+                    f"value given a per-degree unit (a per-degree lift slope is about 0.06 to 0.11): write "
+                    f"'CLa: {as_deg:.3g}' (per rad) or 'CLa: {as_deg * math.pi / 180.0:.3g} 1/deg'"
+                )
             out.append(msg)
         elif 0.0 < cla < 1.0 and not lattice:
-            out.append(f"{where('CLa')} = {cla:.3g} per rad{_as_written(raw, 'CLa')} is far below the lift slope "
-                       f"of any airplane (about 3.5 to 6.5 per rad; {_BOOKS}); it looks like a per-degree value "
-                       f"written without its unit: {cla:.3g} per degree is {cla * 180.0 / math.pi:.3g} per rad "
-                       f"(write 'CLa: {cla:.3g} 1/deg')")
+            out.append(
+                f"{where('CLa')} = {cla:.3g} per rad{_as_written(raw, 'CLa')} is far below the lift slope "
+                f"of any airplane (about 3.5 to 6.5 per rad; {_BOOKS}); it looks like a per-degree value "
+                f"written without its unit: {cla:.3g} per degree is {cla * 180.0 / math.pi:.3g} per rad "
+                f"(write 'CLa: {cla:.3g} 1/deg')"
+            )
         elif cla <= 0.0:
             what = "zero (or not given)" if cla == 0.0 else "negative"
-            out.append(f"{where('CLa')} = {cla:.3g} per rad is {what}: lift does not rise with angle of attack, "
-                       f"so the airplane cannot trim by angle of attack and has no stall; real airplanes have "
-                       f"about +3.5 to +6.5 per rad ({_BOOKS})")
+            out.append(
+                f"{where('CLa')} = {cla:.3g} per rad is {what}: lift does not rise with angle of attack, "
+                f"so the airplane cannot trim by angle of attack and has no stall; real airplanes have "
+                f"about +3.5 to +6.5 per rad ({_BOOKS})"
+            )
         if d.Cma > 0.0:
-            out.append(f"{where('Cma')} = {d.Cma:+.3g} per rad{_as_written(raw, 'Cma')} is positive: the airplane "
-                       f"is statically unstable in pitch (neutral point ahead of the moment reference point) and "
-                       f"diverges in pitch without a controller; legal, but check the sign: real airplanes have "
-                       f"about -0.3 to -3 per rad ({_BOOKS})")
+            out.append(
+                f"{where('Cma')} = {d.Cma:+.3g} per rad{_as_written(raw, 'Cma')} is positive: the airplane "
+                f"is statically unstable in pitch (neutral point ahead of the moment reference point) and "
+                f"diverges in pitch without a controller; legal, but check the sign: real airplanes have "
+                f"about -0.3 to -3 per rad ({_BOOKS})"
+            )
         if d.Cmq > 0.0:
-            out.append(f"{where('Cmq')} = {d.Cmq:+.3g} per rad (per unit q c/2V) is positive: pitch damping of the "
-                       f"wrong sign (a pitch rate would grow instead of being damped by the tail); real airplanes "
-                       f"have about -3 to -40 per rad ({_BOOKS})")
+            out.append(
+                f"{where('Cmq')} = {d.Cmq:+.3g} per rad (per unit q c/2V) is positive: pitch damping of the "
+                f"wrong sign (a pitch rate would grow instead of being damped by the tail); real airplanes "
+                f"have about -3 to -40 per rad ({_BOOKS})"
+            )
         if d.Clp > 0.0:
-            out.append(f"{where('Clp')} = {d.Clp:+.3g} per rad (per unit p b/2V) is positive: roll damping of the "
-                       f"wrong sign (a roll rate would grow instead of being damped by the wing); real airplanes "
-                       f"have about -0.3 to -0.8 per rad ({_BOOKS})")
+            out.append(
+                f"{where('Clp')} = {d.Clp:+.3g} per rad (per unit p b/2V) is positive: roll damping of the "
+                f"wrong sign (a roll rate would grow instead of being damped by the wing); real airplanes "
+                f"have about -0.3 to -0.8 per rad ({_BOOKS})"
+            )
         if d.Cnb < 0.0:
-            out.append(f"{where('Cnb')} = {d.Cnb:+.3g} per rad{_as_written(raw, 'Cnb')} is negative: the airplane "
-                       f"is directionally unstable (no weathercock stability); real airplanes have about +0.05 to "
-                       f"+0.25 per rad ({_BOOKS})")
+            out.append(
+                f"{where('Cnb')} = {d.Cnb:+.3g} per rad{_as_written(raw, 'Cnb')} is negative: the airplane "
+                f"is directionally unstable (no weathercock stability); real airplanes have about +0.05 to "
+                f"+0.25 per rad ({_BOOKS})"
+            )
         flap = d.controls.get("flap", {})
         if flap.get("CL", 0.0) < 0.0:
-            out.append(f"{where('CLdf')} = {flap['CL']:+.3g} per rad{_as_written(raw, 'CLdf')} is negative: a flap "
-                       f"deflected trailing edge down (flightdyn's positive flap, docs/conventions.md) raises the "
-                       f"lift; check the sign")
+            out.append(
+                f"{where('CLdf')} = {flap['CL']:+.3g} per rad{_as_written(raw, 'CLdf')} is negative: a flap "
+                f"deflected trailing edge down (flightdyn's positive flap, docs/conventions.md) raises the "
+                f"lift; check the sign"
+            )
         if flap.get("CD", 0.0) < 0.0:
-            out.append(f"{where('CDdf')} = {flap['CD']:+.3g} per rad{_as_written(raw, 'CDdf')} is negative: a flap "
-                       f"deflected trailing edge down adds drag; check the sign")
+            out.append(
+                f"{where('CDdf')} = {flap['CD']:+.3g} per rad{_as_written(raw, 'CDdf')} is negative: a flap "
+                f"deflected trailing edge down adds drag; check the sign"
+            )
     return out
 
 
@@ -176,14 +216,18 @@ def vlm_flow_warnings(alpha: float, beta: float, mach: float, where: str = "vort
     for name, val in (("alpha", alpha), ("beta", beta)):
         deg = math.degrees(float(val))
         if abs(deg) > VLM_ANGLE_LIMIT_DEG:
-            out.append(f"{where}: {name} = {deg:.3g} deg is outside the range of a linear vortex lattice "
-                       f"(|{name}| up to about {VLM_ANGLE_LIMIT_DEG:g} deg): it assumes attached flow at small "
-                       f"angles, with no stall and no separation, so its forces here are not the airplane's "
-                       f"({_LATTICE_BOOKS})")
+            out.append(
+                f"{where}: {name} = {deg:.3g} deg is outside the range of a linear vortex lattice "
+                f"(|{name}| up to about {VLM_ANGLE_LIMIT_DEG:g} deg): it assumes attached flow at small "
+                f"angles, with no stall and no separation, so its forces here are not the airplane's "
+                f"({_LATTICE_BOOKS})"
+            )
     if mach > VLM_MACH_LIMIT:
-        out.append(f"{where}: Mach {mach:.3g} is beyond the range of the Prandtl-Glauert correction (up to about "
-                   f"Mach {VLM_MACH_LIMIT:g}): local supersonic flow and shocks, which a linear lattice cannot "
-                   f"represent, are likely; the results are not the airplane's ({_LATTICE_BOOKS})")
+        out.append(
+            f"{where}: Mach {mach:.3g} is beyond the range of the Prandtl-Glauert correction (up to about "
+            f"Mach {VLM_MACH_LIMIT:g}): local supersonic flow and shocks, which a linear lattice cannot "
+            f"represent, are likely; the results are not the airplane's ({_LATTICE_BOOKS})"
+        )
     return out
 
 
@@ -193,6 +237,7 @@ def mach_warnings(aircraft, x0, env) -> list[str]:
     import numpy as np
 
     from ..frames import quat_to_dcm
+
     x0 = np.asarray(x0, dtype=float)
     h = float(-x0[2])
     try:
@@ -204,10 +249,15 @@ def mach_warnings(aircraft, x0, env) -> list[str]:
         return []
     if not (math.isfinite(mach) and mach > DERIVATIVE_MACH_LIMIT):
         return []
-    pg = (f"the Prandtl-Glauert factor 1/sqrt(1 - M^2) alone is {1.0 / math.sqrt(1.0 - mach * mach):.2f} here"
-          if mach < 1.0 else "here the flow is supersonic (wave drag, a rearward aerodynamic centre)")
-    return [f"{aircraft.name} starts at Mach {mach:.2f} ({V:.0f} m/s at {h:.0f} m): its aerodynamic model has no "
-            f"compressibility; stability derivatives fitted at low speed hold to about Mach "
-            f"{DERIVATIVE_MACH_LIMIT:g}, beyond which the lift slope, the aerodynamic centre and the drag change "
-            f"with Mach; {pg}; the results at this speed are not the airplane's (Etkin & Reid, *Dynamics of "
-            f"Flight*, 3rd ed., 1996)"]
+    pg = (
+        f"the Prandtl-Glauert factor 1/sqrt(1 - M^2) alone is {1.0 / math.sqrt(1.0 - mach * mach):.2f} here"
+        if mach < 1.0
+        else "here the flow is supersonic (wave drag, a rearward aerodynamic centre)"
+    )
+    return [
+        f"{aircraft.name} starts at Mach {mach:.2f} ({V:.0f} m/s at {h:.0f} m): its aerodynamic model has no "
+        f"compressibility; stability derivatives fitted at low speed hold to about Mach "
+        f"{DERIVATIVE_MACH_LIMIT:g}, beyond which the lift slope, the aerodynamic centre and the drag change "
+        f"with Mach; {pg}; the results at this speed are not the airplane's (Etkin & Reid, *Dynamics of "
+        f"Flight*, 3rd ed., 1996)"
+    ]

@@ -16,6 +16,7 @@ are interpolated together, then the derivative model's equations
 are held; the simulator refuses a configuration schedule that leaves the grid.  The kernel is
 :func:`flightdyn.engine.models.aero_coeffs` (type AERO_CONFIG_TABLE).
 """
+
 from __future__ import annotations
 
 from typing import Mapping, Sequence
@@ -71,13 +72,14 @@ class ConfigTableModel(AeroModelBase):
 
     def pack(self, ctx):
         from ..engine import layout as L
+
         AI = np.zeros(L.NAI, dtype=np.int64)
         AI[L.AI_TYPE] = L.AERO_CONFIG_TABLE
         AI[L.AI_NC] = len(ctx.control_names)
         AI[L.AI_USES_AD] = int(self.uses_alpha_dot)
         # the table is over the aircraft's configuration vector: map our variables onto it
         idx = [ctx.config_index(n) for n in self.names]
-        if idx != list(range(len(ctx.config_names)))[:len(idx)] or len(idx) != len(ctx.config_names):
+        if idx != list(range(len(ctx.config_names)))[: len(idx)] or len(idx) != len(ctx.config_names):
             raise _order_error(self.names, ctx.config_names)
         AI[L.AI_TABLE_A] = ctx.tables.add(self.grids, self.node_parameters(ctx.control_names))
         AI[L.AI_TABLE_B] = -1
@@ -86,14 +88,18 @@ class ConfigTableModel(AeroModelBase):
 
     def coefficients(self, flow: FlowState, controls: Mapping[str, np.ndarray]) -> AeroCoefficients:
         from ..engine.api import aero_coefficients
+
         names = tuple(dict.fromkeys(list(self.control_names) + [k for k in (controls or {}) if not k.startswith("__")]))
         return aero_coefficients(self, flow, controls, names, self.names)[0]
 
 
 def _order_error(mine, theirs):
     from ..engine.pack import NotCompilable
-    return NotCompilable(f"a configuration table over {', '.join(mine)} needs the aircraft's configuration "
-                         f"variables to be exactly these, in this order (the aircraft has {', '.join(theirs)})")
+
+    return NotCompilable(
+        f"a configuration table over {', '.join(mine)} needs the aircraft's configuration "
+        f"variables to be exactly these, in this order (the aircraft has {', '.join(theirs)})"
+    )
 
 
 def _flatten(x):
@@ -102,5 +108,5 @@ def _flatten(x):
         return
     if isinstance(x, np.ndarray) and x.dtype != object:
         raise TypeError("models must be DerivativeModel objects")
-    for item in (x.reshape(-1) if isinstance(x, np.ndarray) else x):
+    for item in x.reshape(-1) if isinstance(x, np.ndarray) else x:
         yield from _flatten(item)

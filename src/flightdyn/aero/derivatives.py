@@ -7,6 +7,7 @@ Aircraft*, 2012, eq. 4.10).  :class:`StabilityDerivatives` holds the derivatives
 :class:`DerivativeModel` answers the aero-model protocol; the equations are in
 docs/derivative-model.md.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -18,22 +19,49 @@ from .base import AeroCoefficients, AeroModelBase, FlowState, Reference
 
 #: File suffix of a control derivative -> the control it belongs to (the Navion report / textbook
 #: names; ``df``, the flap, positive trailing edge down: CLdf, CDdf, Cmdf)
-CONTROL_SUFFIXES: dict[str, str] = {"de": "elevator", "da": "aileron", "dr": "rudder", "ih": "stabilizer",
-                                    "df": "flap"}
+CONTROL_SUFFIXES: dict[str, str] = {"de": "elevator", "da": "aileron", "dr": "rudder", "ih": "stabilizer", "df": "flap"}
 
 #: The coefficient each control derivative may act on
 CONTROL_COEFFS = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
 
 #: Every static/rate derivative name the model knows (controls come from CONTROL_SUFFIXES)
 DERIVATIVE_NAMES = (
-    "CL0", "CLa", "CLad", "CLq",
-    "CD0", "CDa", "k",
-    "Cm0", "Cma", "Cmad", "Cmq",
-    "CY0", "CYb", "CYp", "CYr",
-    "Cl0", "Clb", "Clp", "Clr",
-    "Cn0", "Cnb", "Cnp", "Cnr",
+    "CL0",
+    "CLa",
+    "CLad",
+    "CLq",
+    "CD0",
+    "CDa",
+    "k",
+    "Cm0",
+    "Cma",
+    "Cmad",
+    "Cmq",
+    "CY0",
+    "CYb",
+    "CYp",
+    "CYr",
+    "Cl0",
+    "Clb",
+    "Clp",
+    "Clr",
+    "Cn0",
+    "Cnb",
+    "Cnp",
+    "Cnr",
     # cross-coupling derivatives of an asymmetric airplane (AVL's names; zero when symmetric)
-    "CLb", "CLp", "CLr", "CYa", "CYq", "Cla", "Clq", "Cmb", "Cmp", "Cmr", "Cna", "Cnq",
+    "CLb",
+    "CLp",
+    "CLr",
+    "CYa",
+    "CYq",
+    "Cla",
+    "Clq",
+    "Cmb",
+    "Cmp",
+    "Cmr",
+    "Cna",
+    "Cnq",
 )
 
 
@@ -146,7 +174,7 @@ class StabilityDerivatives:
                 plain[name] = float(val)
                 continue
             for coeff in CONTROL_COEFFS:
-                suffix = name[len(coeff):]
+                suffix = name[len(coeff) :]
                 if name.startswith(coeff) and suffix in CONTROL_SUFFIXES:
                     controls.setdefault(CONTROL_SUFFIXES[suffix], {})[coeff] = float(val)
                     break
@@ -220,9 +248,11 @@ class DerivativeModel(AeroModelBase):
             the sharpness, CN90 and the axes flag.
         """
         d = self.d
-        return np.array([getattr(d, n) for n in DERIVATIVE_NAMES]
-                        + [self.a_stall_pos, self.a_stall_neg, d.stall_sharpness, d.CN90,
-                           0.0 if d.axes == "stability" else 1.0], dtype=float)
+        return np.array(
+            [getattr(d, n) for n in DERIVATIVE_NAMES]
+            + [self.a_stall_pos, self.a_stall_neg, d.stall_sharpness, d.CN90, 0.0 if d.axes == "stability" else 1.0],
+            dtype=float,
+        )
 
     def control_matrix(self, control_names) -> np.ndarray:
         """The control derivatives as a matrix.
@@ -239,8 +269,9 @@ class DerivativeModel(AeroModelBase):
             does not know.
         """
         d = self.d
-        return np.array([[d.controls.get(n, {}).get(c, 0.0) for c in CONTROL_COEFFS] for n in control_names],
-                        dtype=float).reshape(len(tuple(control_names)), 6)
+        return np.array(
+            [[d.controls.get(n, {}).get(c, 0.0) for c in CONTROL_COEFFS] for n in control_names], dtype=float
+        ).reshape(len(tuple(control_names)), 6)
 
     def pack(self, ctx):
         """The engine's flat arrays of this model (``engine/pack.py``).
@@ -258,6 +289,7 @@ class DerivativeModel(AeroModelBase):
             The integer slots (type code, number of controls, alpha-dot flag).
         """
         from ..engine import layout as L
+
         AI = np.zeros(L.NAI, dtype=np.int64)
         AI[L.AI_TYPE] = L.AERO_DERIVATIVE
         AI[L.AI_NC] = len(ctx.control_names)
@@ -267,8 +299,9 @@ class DerivativeModel(AeroModelBase):
 
     def _lift_drag(self, alpha):
         from ..engine.api import aero_coefficients
+
         flow = FlowState(V=1.0, alpha=np.asarray(alpha, dtype=float), beta=0.0)
-        self.__dict__.pop("_kernel_pack_cache", None)     # the blend centres may just have moved
+        self.__dict__.pop("_kernel_pack_cache", None)  # the blend centres may just have moved
         return aero_coefficients(self, flow, {}, ())[1]
 
     def _static_lift(self, alpha):
@@ -280,13 +313,17 @@ class DerivativeModel(AeroModelBase):
         (CLmax + CL_flat_plate)/2.  The peak grows with the centre: a scan brackets the root,
         bisection refines it to 1e-10 rad."""
         from ..errors import InputError
+
         d = self.d
         from ..engine import layout as L
         from ..engine.models import aero_batch
+
         lin_pos, lin_neg = self.a_stall_pos, self.a_stall_neg
         grid = np.linspace(0.0, 1.5, 6001)
-        flows = {s: np.ascontiguousarray(np.column_stack([np.ones_like(grid), s * grid, np.zeros((grid.size, 5))]))
-                 for s in (1.0, -1.0)}
+        flows = {
+            s: np.ascontiguousarray(np.column_stack([np.ones_like(grid), s * grid, np.zeros((grid.size, 5))]))
+            for s in (1.0, -1.0)
+        }
         D = self.parameter_vector()
         AI = np.zeros(L.NAI, dtype=np.int64)
         AI[L.AI_TABLE_A] = AI[L.AI_TABLE_B] = -1
@@ -294,7 +331,7 @@ class DerivativeModel(AeroModelBase):
         TG, TI, TV = np.zeros(1), np.zeros((0, L.NTI), dtype=np.int64), np.zeros(1)
         out = np.empty((grid.size, L.NAERO_OUT))
 
-        def peak_error(centre, sign):   # the lift kernel on the grid, this centre
+        def peak_error(centre, sign):  # the lift kernel on the grid, this centre
             D[L.A_STALL_POS if sign > 0 else L.A_STALL_NEG] = centre
             aero_batch(D, AI, TG, TI, TV, none, none, flows[sign], 1.0, 1.0, out)
             return float(sign * (np.max(out[:, 6]) if sign > 0 else np.min(out[:, 6]))) - d.CLmax
@@ -305,11 +342,14 @@ class DerivativeModel(AeroModelBase):
             k = next((i for i in range(1, len(cs)) if errs[i - 1] <= 0.0 < errs[i]), None)
             if k is None:
                 flat = 0.5 * d.CN90
-                raise InputError(field="aerodynamics.CLmax", value=d.CLmax,
-                                 expected=f"a maximum lift coefficient the lift curve can peak at: above "
-                                          f"the flat-plate lift of the stalled wing (CN90/2 = {flat:.3g}; lower "
-                                          f"CN90 for a smaller CLmax) and reached by the linear lift within about "
-                                          f"30 deg (CL0 {d.CL0:.3g}, CLa {d.CLa:.3g} per rad)")
+                raise InputError(
+                    field="aerodynamics.CLmax",
+                    value=d.CLmax,
+                    expected=f"a maximum lift coefficient the lift curve can peak at: above "
+                    f"the flat-plate lift of the stalled wing (CN90/2 = {flat:.3g}; lower "
+                    f"CN90 for a smaller CLmax) and reached by the linear lift within about "
+                    f"30 deg (CL0 {d.CL0:.3g}, CLa {d.CLa:.3g} per rad)",
+                )
             # regula falsi with the Illinois modification (Dowell & Jarratt, BIT 11, 1971)
             a, b, fa, fb = cs[k - 1], cs[k], errs[k - 1], errs[k]
             side = 0
@@ -351,10 +391,14 @@ class DerivativeModel(AeroModelBase):
             In [0, 1]: 0 attached, 1 fully stalled.
         """
         from ..engine.models import stall_blend
+
         D = self.parameter_vector()
         a = np.asarray(alpha, dtype=float)
-        return np.vectorize(lambda x: stall_blend(D, x), otypes=[float])(a) if a.ndim else \
-            np.asarray(stall_blend(D, float(a)))
+        return (
+            np.vectorize(lambda x: stall_blend(D, x), otypes=[float])(a)
+            if a.ndim
+            else np.asarray(stall_blend(D, float(a)))
+        )
 
     def coefficients(self, flow: FlowState, controls: Mapping[str, np.ndarray]) -> AeroCoefficients:
         """The body-axis coefficients of a flow state (the aero-model protocol).
@@ -371,6 +415,5 @@ class DerivativeModel(AeroModelBase):
         flightdyn.aero.base.AeroCoefficients
         """
         from ..engine.api import aero_coefficients
+
         return aero_coefficients(self, flow, controls, tuple(self.d.controls))[0]
-
-

@@ -3,6 +3,7 @@
 The section's schema (names, units, the hints for a misspelt name) is
 :mod:`flightdyn.io.schema.derivatives`; this module builds the model of a validated spec.
 """
+
 from __future__ import annotations
 
 from ..errors import InputError
@@ -45,5 +46,5 @@ def build(spec, ctx: BuildContext) -> DerivativeModel:
     derivs = StabilityDerivatives.from_flat(values, axes=spec.axes, **options)
     try:
         return DerivativeModel(derivs, ctx.reference, uses_alpha_dot=bool(derivs.CLad or derivs.Cmad))
-    except InputError as exc:      # the stall cannot be placed: name this file and its CLmax
+    except InputError as exc:  # the stall cannot be placed: name this file and its CLmax
         raise ctx.error("CLmax", spec.written("CLmax"), exc.expected or str(exc)) from None

@@ -12,6 +12,7 @@ Register with::
     @register_aero_model("rotary", schema=RotarySpec)
     def build(spec: RotarySpec, ctx: BuildContext) -> AeroModel: ...
 """
+
 from __future__ import annotations
 
 import importlib
@@ -28,9 +29,9 @@ from .base import AeroModel, Reference
 class BuildContext:
     """Where the aerodynamics block came from, for resolving paths and naming errors."""
 
-    file: str                # the aircraft file name, for messages
-    base_dir: Path           # relative paths (geometry files, tables) resolve against this
-    reference: Reference     # the aircraft's reference area/span/chord/point, SI
+    file: str  # the aircraft file name, for messages
+    base_dir: Path  # relative paths (geometry files, tables) resolve against this
+    reference: Reference  # the aircraft's reference area/span/chord/point, SI
     field: str = "aerodynamics"
 
     def at(self, subfield: str) -> "BuildContext":
@@ -41,8 +42,7 @@ class BuildContext:
         return InputError(file=self.file, field=f"{self.field}.{subfield}", value=value, expected=expected)
 
     def quantity(self, value: Any, dimension: str, subfield: str, default_unit: str | None = None) -> float:
-        return to_si(value, dimension, field=f"{self.field}.{subfield}", file=self.file,
-                     default_unit=default_unit)
+        return to_si(value, dimension, field=f"{self.field}.{subfield}", file=self.file, default_unit=default_unit)
 
     def path(self, value: Any, subfield: str) -> Path:
         if not isinstance(value, str) or not value:
@@ -70,11 +70,13 @@ _PROVIDERS = {
 def register_aero_model(name: str, schema: type | None = None) -> Callable[[Builder], Builder]:
     """Register the builder of ``aerodynamics: {model: name}`` (a decorator), with the
     schema of its section if it has one."""
+
     def deco(fn: Builder) -> Builder:
         _BUILDERS[name] = fn
         if schema is not None:
             _SCHEMAS[name] = schema
         return fn
+
     return deco
 
 
@@ -105,6 +107,7 @@ def build_aero_model(data: Any, ctx: BuildContext) -> AeroModel:
     """The aero model of an ``aerodynamics`` section: the file's mapping (validated here
     with its model's schema) or a spec already validated by it."""
     from pydantic import BaseModel
+
     if isinstance(data, BaseModel):
         return _BUILDERS[getattr(data, "model")](data, ctx)
     if not isinstance(data, dict):
@@ -117,5 +120,6 @@ def build_aero_model(data: Any, ctx: BuildContext) -> AeroModel:
     if schema is None:
         return _BUILDERS[name]({k: v for k, v in data.items() if k != "model"}, ctx)
     from ..io.schema import validate
+
     spec = validate(schema, data, file=ctx.file, field=ctx.field, context={"base_dir": ctx.base_dir})
     return _BUILDERS[name](spec, ctx)

@@ -7,6 +7,7 @@ model, whose rates perpendicular to V, sideslip and controls act as increments
 answers the aero-model protocol; ``load_aircraft("model-a", tail=3)`` builds the tables of
 another spin_geometry tail.  The file form and the equations are in docs/rotary-model.md.
 """
+
 from __future__ import annotations
 
 import csv
@@ -49,8 +50,8 @@ class RotaryTable:
     0.1
     """
 
-    alpha: np.ndarray      # rad, increasing
-    omega: np.ndarray      # increasing
+    alpha: np.ndarray  # rad, increasing
+    omega: np.ndarray  # increasing
     values: dict
     source: str = ""
 
@@ -67,6 +68,7 @@ class RotaryTable:
     def __call__(self, alpha, omega) -> dict:
         """Bilinear interpolation in (alpha, omega), held at the edges (the engine's table kernel)."""
         from ..engine.api import table_lookup
+
         a, w = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(omega, float))
         o = table_lookup([self.alpha, self.omega], self.grid_values(), np.stack([a, w], axis=-1))
         return {c: o[..., k] for k, c in enumerate(_ORDER)}
@@ -91,11 +93,16 @@ class RotaryTable:
         RotaryTable
         """
         from .spin.buildup import spin_tables
+
         t = spin_tables(ap, tail, alpha_deg=alpha_deg, omega=omega, configs=("BWHV",))
         co = t.configurations["BWHV"]
         vals = {"CX": -co["CA"], "CY": co["CY"], "CZ": -co["CN"], "Cl": co["Cl"], "Cm": co["Cm"], "Cn": co["Cn"]}
-        return cls(np.radians(np.asarray(alpha_deg, float)), np.asarray(omega, float), vals,
-                   source=f"TM-4009 strip theory, {ap.name} tail {tail}, BWHV")
+        return cls(
+            np.radians(np.asarray(alpha_deg, float)),
+            np.asarray(omega, float),
+            vals,
+            source=f"TM-4009 strip theory, {ap.name} tail {tail}, BWHV",
+        )
 
     @classmethod
     def from_csv(cls, path: Path, file: str = "") -> "RotaryTable":
@@ -119,12 +126,17 @@ class RotaryTable:
             For missing columns, non-numeric cells or an incomplete grid.
         """
         from ..errors import InputError
+
         with path.open(encoding="utf-8") as fh:
             rows = list(csv.DictReader(ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")))
         need = ("alpha_deg", "omega") + _ORDER
         if not rows or any(c not in rows[0] for c in need):
-            raise InputError(file=str(path), field="header", value=list(rows[0]) if rows else None,
-                             expected=f"columns {', '.join(need)}")
+            raise InputError(
+                file=str(path),
+                field="header",
+                value=list(rows[0]) if rows else None,
+                expected=f"columns {', '.join(need)}",
+            )
         try:
             arr = np.array([[float(r[c]) for c in need] for r in rows])
         except ValueError:
@@ -132,8 +144,12 @@ class RotaryTable:
         A = np.unique(arr[:, 0])
         W = np.unique(arr[:, 1])
         if A.size < 2 or W.size < 2 or arr.shape[0] != A.size * W.size:
-            raise InputError(file=str(path), field="alpha_deg/omega", value=f"{arr.shape[0]} rows",
-                             expected=f"a full grid ({A.size} alphas x {W.size} omegas = {A.size * W.size} rows)")
+            raise InputError(
+                file=str(path),
+                field="alpha_deg/omega",
+                value=f"{arr.shape[0]} rows",
+                expected=f"a full grid ({A.size} alphas x {W.size} omegas = {A.size * W.size} rows)",
+            )
         vals = {c: np.zeros((A.size, W.size)) for c in _ORDER}
         ia = np.searchsorted(A, arr[:, 0])
         iw = np.searchsorted(W, arr[:, 1])
@@ -189,18 +205,32 @@ class RotaryModel(AeroModelBase):
 
     uses_alpha_dot = False
 
-    def __init__(self, table: RotaryTable, static, reference: Reference, alpha_start: float, alpha_full: float,
-                 rudder_fraction: tuple | None = None, spin_airplane=None, tail: int | None = None):
+    def __init__(
+        self,
+        table: RotaryTable,
+        static,
+        reference: Reference,
+        alpha_start: float,
+        alpha_full: float,
+        rudder_fraction: tuple | None = None,
+        spin_airplane=None,
+        tail: int | None = None,
+    ):
         from .derivatives import DerivativeModel
+
         if not isinstance(static, DerivativeModel):
-            raise TypeError("the static model of a rotary model is a stability-derivative model "
-                            f"(got {type(static).__name__})")
+            raise TypeError(
+                f"the static model of a rotary model is a stability-derivative model (got {type(static).__name__})"
+            )
         self.table = table
         self.static = static
         self.reference = reference
         self.alpha_start, self.alpha_full = float(alpha_start), float(alpha_full)
-        self.rudder_fraction = None if rudder_fraction is None else \
-            (np.asarray(rudder_fraction[0], float), np.asarray(rudder_fraction[1], float))
+        self.rudder_fraction = (
+            None
+            if rudder_fraction is None
+            else (np.asarray(rudder_fraction[0], float), np.asarray(rudder_fraction[1], float))
+        )
         self.spin_airplane = spin_airplane
         self.tail = tail
 
@@ -247,6 +277,7 @@ class RotaryModel(AeroModelBase):
     def control_power_code(self, name: str) -> int:
         """The kernel's code of a control's separated-flow factor (:meth:`control_power`)."""
         from ..engine import layout as L
+
         if name == "rudder" and self.rudder_fraction is not None:
             return L.CP_RUDDER
         if name in ("elevator", "aileron", "stabilizer"):
@@ -270,6 +301,7 @@ class RotaryModel(AeroModelBase):
             the rudder (with ``rudder_fraction``), 1 otherwise.
         """
         from ..engine import layout as L
+
         a = np.asarray(alpha, float)
         code = self.control_power_code(name)
         if code == L.CP_RUDDER:
@@ -293,6 +325,7 @@ class RotaryModel(AeroModelBase):
             The integer slots, the tables and each control's power code.
         """
         from ..engine import layout as L
+
         AF_s, _ = self.static.pack(ctx)
         AI = np.zeros(L.NAI + len(ctx.control_names), dtype=np.int64)
         AI[L.AI_TYPE] = L.AERO_ROTARY
@@ -320,6 +353,7 @@ class RotaryModel(AeroModelBase):
         flightdyn.aero.base.AeroCoefficients
         """
         from ..engine.api import aero_coefficients
+
         controls = {k: v for k, v in (controls or {}).items() if not k.startswith("__")}
         names = tuple(dict.fromkeys(list(self.static.d.controls) + list(controls)))
         return aero_coefficients(self, replace(flow, alpha_dot=0.0), controls, names)[0]
@@ -355,19 +389,29 @@ def build(spec: RotarySpec, ctx: BuildContext) -> RotaryModel:
         table = RotaryTable.from_csv(spec.table, ctx.file)
     else:
         from .spin.geometry import spin_airplane_from_dict
-        assert spec.spin_geometry is not None           # the schema asks for it without a table
+
+        assert spec.spin_geometry is not None  # the schema asks for it without a table
         ref = ctx.reference
-        ap = spin_airplane_from_dict(spec.spin_geometry, file=ctx.file, base=ctx.base_dir,
-                                     reference=(ref.area, ref.span, ref.chord))
+        ap = spin_airplane_from_dict(
+            spec.spin_geometry, file=ctx.file, base=ctx.base_dir, reference=(ref.area, ref.span, ref.chord)
+        )
         tail = min(ap.tails) if spec.tail is None else spec.tail
         ap.tail(tail)
         table = RotaryTable.from_strip_theory(ap, tail, spec.alpha_grid, spec.omega_grid)
         if spec.rudder_shielding:
             from .spin.vtail import shielded_area
+
             tc = ap.tail(tail)
             ag_f = np.radians(np.arange(0.0, 180.01, 0.5))
-            fr_tab = 1.0 - shielded_area(ap, tc, ag_f) / ap.fin.area      # tabulated once (0.5 deg)
+            fr_tab = 1.0 - shielded_area(ap, tc, ag_f) / ap.fin.area  # tabulated once (0.5 deg)
             frac = (ag_f, fr_tab)
-    return RotaryModel(table, static, ctx.reference, spec.blend.alpha_start, spec.blend.alpha_full,
-                       rudder_fraction=frac, spin_airplane=ap, tail=tail)
-
+    return RotaryModel(
+        table,
+        static,
+        ctx.reference,
+        spec.blend.alpha_start,
+        spec.blend.alpha_full,
+        rudder_fraction=frac,
+        spin_airplane=ap,
+        tail=tail,
+    )

@@ -30,6 +30,7 @@ turbines", NASA CP-2230, 1982):
 with cd_max = 1.11 + 0.018 AR (AR <= 50).  :func:`flat_plate` is the thin-plate limit
 cn = cn90 sin(a), ca = 0, xcp moving from 0.25 at small angles to 0.5 at 90 deg.
 """
+
 from __future__ import annotations
 
 import csv
@@ -81,17 +82,28 @@ class SectionPolar:
         for nm in ("cn", "ca", "xcp"):
             v = np.asarray(getattr(self, nm), dtype=float)
             if v.shape != a.shape:
-                raise InputError(file=self.name, field=nm, value=f"{v.size} values",
-                                 expected=f"as many values as alpha_deg ({a.size})")
+                raise InputError(
+                    file=self.name,
+                    field=nm,
+                    value=f"{v.size} values",
+                    expected=f"as many values as alpha_deg ({a.size})",
+                )
             if not np.all(np.isfinite(v)):
                 raise InputError(file=self.name, field=nm, value="non-finite entry", expected="finite numbers")
         if a.ndim != 1 or a.size < 3 or np.any(np.diff(a) <= 0):
-            raise InputError(file=self.name, field="alpha_deg", value=a.tolist()[:6],
-                             expected="at least 3 strictly increasing angles in degrees")
+            raise InputError(
+                file=self.name,
+                field="alpha_deg",
+                value=a.tolist()[:6],
+                expected="at least 3 strictly increasing angles in degrees",
+            )
         if a[0] > -180.0 + 1e-9 or a[-1] < 180.0 - 1e-9:
-            raise InputError(file=self.name, field="alpha_deg", value=f"{a[0]} ... {a[-1]}",
-                             expected="a table covering -180 ... 180 deg (extrapolate with "
-                                      "viterna_corrigan or flat_plate first)")
+            raise InputError(
+                file=self.name,
+                field="alpha_deg",
+                value=f"{a[0]} ... {a[-1]}",
+                expected="a table covering -180 ... 180 deg (extrapolate with viterna_corrigan or flat_plate first)",
+            )
 
     # -- construction -------------------------------------------------------------------
     @classmethod
@@ -109,15 +121,17 @@ class SectionPolar:
         need = ("alpha_deg", "cn", "ca", "xcp")
         missing = [c for c in need if c not in (reader.fieldnames or [])]
         if missing:
-            raise InputError(file=str(path), field="header", value=reader.fieldnames,
-                             expected=f"columns {', '.join(need)}")
+            raise InputError(
+                file=str(path), field="header", value=reader.fieldnames, expected=f"columns {', '.join(need)}"
+            )
         for i, r in enumerate(reader, start=2):
             try:
                 rows.append([float(r[c]) for c in need])
             except (TypeError, ValueError):
                 bad = next(c for c in need if not _isfloat(r.get(c)))
-                raise InputError(file=str(path), field=f"row {i}.{bad}", value=r.get(bad),
-                                 expected="a number") from None
+                raise InputError(
+                    file=str(path), field=f"row {i}.{bad}", value=r.get(bad), expected="a number"
+                ) from None
         arr = np.array(rows, dtype=float)
         meta = {}
         for c in comments:
@@ -125,15 +139,17 @@ class SectionPolar:
                 k, v = c.split("=", 1)
                 meta[k.strip()] = float(v.split()[0])
         meta.update(kw)
-        return cls(arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3], name=str(path),
-                   source="\n".join(comments), **meta)
+        return cls(arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3], name=str(path), source="\n".join(comments), **meta)
 
     # -- evaluation ---------------------------------------------------------------------
     def evaluate(self, alpha):
         """(cn, ca, xcp) at chord angle(s) ``alpha`` [rad], any shape."""
         a = _wrap_deg(np.degrees(alpha))
-        return (np.interp(a, self.alpha_deg, self.cn), np.interp(a, self.alpha_deg, self.ca),
-                np.interp(a, self.alpha_deg, self.xcp))
+        return (
+            np.interp(a, self.alpha_deg, self.cn),
+            np.interp(a, self.alpha_deg, self.ca),
+            np.interp(a, self.alpha_deg, self.xcp),
+        )
 
     @property
     def alpha_stall(self) -> float:
@@ -159,9 +175,14 @@ class SectionPolar:
         return (a > self.alpha_stall) & (a < np.pi - self.alpha_stall_reversed)
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "alpha_deg": np.asarray(self.alpha_deg).tolist(),
-                "cn": np.asarray(self.cn).tolist(), "ca": np.asarray(self.ca).tolist(),
-                "xcp": np.asarray(self.xcp).tolist(), "alpha_stall_deg": float(np.degrees(self.alpha_stall))}
+        return {
+            "name": self.name,
+            "alpha_deg": np.asarray(self.alpha_deg).tolist(),
+            "cn": np.asarray(self.cn).tolist(),
+            "ca": np.asarray(self.ca).tolist(),
+            "xcp": np.asarray(self.xcp).tolist(),
+            "alpha_stall_deg": float(np.degrees(self.alpha_stall)),
+        }
 
 
 def _isfloat(x) -> bool:

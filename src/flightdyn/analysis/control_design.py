@@ -7,6 +7,7 @@ the :class:`LQRDesign` it returns flies as a controller block
 (:meth:`LQRDesign.controller_spec`).  The problem, the weights and the checks are in
 docs/analysis.md, "Designing a controller (LQR)".
 """
+
 from __future__ import annotations
 
 import math
@@ -20,15 +21,14 @@ from .linearize import UNITS, StateSpace
 
 #: Default largest acceptable deviation per unit (SI) for Bryson's rule: 1 m/s of speed,
 #: 5 deg of angle, 5 deg/s of rate, 5 m of position, 0.1 of throttle.
-DEFAULT_MAX: dict[str, float] = {"m/s": 1.0, "rad": math.radians(5.0), "rad/s": math.radians(5.0), "m": 5.0,
-                                 "1": 0.1}
+DEFAULT_MAX: dict[str, float] = {"m/s": 1.0, "rad": math.radians(5.0), "rad/s": math.radians(5.0), "m": 5.0, "1": 0.1}
 #: Default limit of an integrator state: the measure's limit held for this long (s).
 DEFAULT_INTEGRAL_TIME = 5.0
 #: Prefix of the name of an integrator state: the integral of ``altitude`` is ``integral_altitude``.
 INTEGRAL_PREFIX = "integral_"
 
-_STAB_TOL = 1e-9          # relative rank tolerance of the controllability staircase
-_MARGINAL = 1e-9          # Re(lambda) >= -_MARGINAL * max(1, ||A||) counts as not stable
+_STAB_TOL = 1e-9  # relative rank tolerance of the controllability staircase
+_MARGINAL = 1e-9  # Re(lambda) >= -_MARGINAL * max(1, ||A||) counts as not stable
 
 
 def unit(name: str) -> str:
@@ -90,15 +90,16 @@ def bryson(max_acceptable: Mapping[str, float]) -> dict[str, float]:
         except (TypeError, ValueError):
             x = float("nan")
         if not (math.isfinite(x) and x > 0):
-            raise InputError(field=f"max_acceptable.{k}", value=v,
-                             expected="a finite positive largest acceptable value (SI)")
+            raise InputError(
+                field=f"max_acceptable.{k}", value=v, expected="a finite positive largest acceptable value (SI)"
+            )
         out[str(k)] = (1.0 / x) ** 2
     return out
 
 
 def _default_weight(name: str, integrators: Sequence[str]) -> float:
-    if name.startswith(INTEGRAL_PREFIX) and name[len(INTEGRAL_PREFIX):] in integrators:
-        mx = DEFAULT_MAX.get(unit(name[len(INTEGRAL_PREFIX):]), 1.0) * DEFAULT_INTEGRAL_TIME
+    if name.startswith(INTEGRAL_PREFIX) and name[len(INTEGRAL_PREFIX) :] in integrators:
+        mx = DEFAULT_MAX.get(unit(name[len(INTEGRAL_PREFIX) :]), 1.0) * DEFAULT_INTEGRAL_TIME
     else:
         mx = DEFAULT_MAX.get(unit(name), 1.0)
     return (1.0 / mx) ** 2
@@ -152,12 +153,12 @@ class LQRDesign:
     @property
     def K_x(self) -> np.ndarray:
         """The state-feedback part of ``K`` (n_inputs x n_states)."""
-        return self.K[:, :len(self.states)]
+        return self.K[:, : len(self.states)]
 
     @property
     def K_i(self) -> np.ndarray:
         """The integrator part of ``K`` (n_inputs x n_integrators)."""
-        return self.K[:, len(self.states):]
+        return self.K[:, len(self.states) :]
 
     def control(self, x, xi=()) -> np.ndarray:
         """The control law ``u = u0 - K_x (x - x0) - K_i xi``.
@@ -189,9 +190,13 @@ class LQRDesign:
             it stands for is ``u = u0 - K_x (x - x0) - K_i xi``, ``xi_dot = setpoint - measure``
             about the trim the design was made at.
         """
-        return {"type": "state_feedback", "states": list(self.states), "controls": list(self.inputs),
-                "K": self.K.tolist(),
-                "integrators": [{"measure": m, "setpoint": float(s)} for m, s in zip(self.integrators, self.setpoints)]}
+        return {
+            "type": "state_feedback",
+            "states": list(self.states),
+            "controls": list(self.inputs),
+            "K": self.K.tolist(),
+            "integrators": [{"measure": m, "setpoint": float(s)} for m, s in zip(self.integrators, self.setpoints)],
+        }
 
     def to_dict(self) -> dict[str, Any]:
         """The design as JSON writes it (lists and floats; eigenvalues as ``[re, im]``).
@@ -203,15 +208,22 @@ class LQRDesign:
             ``Q``, ``R``, ``closed_loop_eigenvalues``, ``x0``, ``u0``, ``units``, ``law``,
             ``controller``.
         """
-        return {"states": list(self.states), "inputs": list(self.inputs),
-                "integrators": [{"measure": m, "setpoint": float(s)} for m, s in zip(self.integrators, self.setpoints)],
-                "augmented_states": list(self.augmented_states),
-                "K": self.K.tolist(), "P": self.P.tolist(), "Q": self.Q.tolist(), "R": self.R.tolist(),
-                "closed_loop_eigenvalues": [[float(e.real), float(e.imag)] for e in self.closed_loop_eigenvalues],
-                "x0": dict(zip(self.states, self.x0.tolist())), "u0": dict(zip(self.inputs, self.u0.tolist())),
-                "units": {n: unit(n) for n in (*self.states, *self.inputs)},
-                "law": "u = u0 - K [x - x0; xi], xi_dot = setpoint - measure",
-                "controller": self.controller_spec()}
+        return {
+            "states": list(self.states),
+            "inputs": list(self.inputs),
+            "integrators": [{"measure": m, "setpoint": float(s)} for m, s in zip(self.integrators, self.setpoints)],
+            "augmented_states": list(self.augmented_states),
+            "K": self.K.tolist(),
+            "P": self.P.tolist(),
+            "Q": self.Q.tolist(),
+            "R": self.R.tolist(),
+            "closed_loop_eigenvalues": [[float(e.real), float(e.imag)] for e in self.closed_loop_eigenvalues],
+            "x0": dict(zip(self.states, self.x0.tolist())),
+            "u0": dict(zip(self.inputs, self.u0.tolist())),
+            "units": {n: unit(n) for n in (*self.states, *self.inputs)},
+            "law": "u = u0 - K [x - x0; xi], xi_dot = setpoint - measure",
+            "controller": self.controller_spec(),
+        }
 
 
 # -- argument checks -----------------------------------------------------------------------
@@ -242,12 +254,15 @@ def _integrators(spec, states: tuple[str, ...], x0: np.ndarray, all_states: Sequ
             raise InputError(field=where, value=item, expected="a mapping with 'measure' (and optionally 'setpoint')")
         extra = sorted(set(item) - {"measure", "setpoint"})
         if extra:
-            raise InputError(field=f"{where}.{extra[0]}", value=item[extra[0]], expected="only 'measure' and 'setpoint'")
+            raise InputError(
+                field=f"{where}.{extra[0]}", value=item[extra[0]], expected="only 'measure' and 'setpoint'"
+            )
         m = item["measure"]
         if m not in states:
             hint = " (it is a state of the model: add it to states=)" if m in all_states else ""
-            raise InputError(field=f"{where}.measure", value=m,
-                             expected=f"a state of the design: one of {', '.join(states)}{hint}")
+            raise InputError(
+                field=f"{where}.measure", value=m, expected=f"a state of the design: one of {', '.join(states)}{hint}"
+            )
         if m in measures:
             raise InputError(field=f"{where}.measure", value=m, expected="each measure integrated once")
         sp = item.get("setpoint")
@@ -281,9 +296,12 @@ def _weights(W, names: tuple[str, ...], field: str, definite: bool, defaults) ->
                 x = float("nan")
             ok = math.isfinite(x) and (x > 0 if definite else x >= 0)
             if not ok:
-                raise InputError(field=f"{field}.{nm}", value=v,
-                                 expected=f"a finite {'positive' if definite else 'non-negative'} weight "
-                                          f"(Bryson's rule: 1 / max_acceptable^2)")
+                raise InputError(
+                    field=f"{field}.{nm}",
+                    value=v,
+                    expected=f"a finite {'positive' if definite else 'non-negative'} weight "
+                    f"(Bryson's rule: 1 / max_acceptable^2)",
+                )
             M[i, i] = x
         return M
     try:
@@ -291,8 +309,7 @@ def _weights(W, names: tuple[str, ...], field: str, definite: bool, defaults) ->
     except (TypeError, ValueError):
         raise InputError(field=field, value=W, expected=f"a mapping name -> weight or a {n}x{n} matrix") from None
     if M.shape != (n, n):
-        raise InputError(field=field, value=f"shape {M.shape}",
-                         expected=f"a {n}x{n} matrix over {', '.join(names)}")
+        raise InputError(field=field, value=f"shape {M.shape}", expected=f"a {n}x{n} matrix over {', '.join(names)}")
     if not np.all(np.isfinite(M)):
         raise InputError(field=field, value=M.tolist(), expected="finite weights")
     scale = max(np.abs(M).max(), 1e-300)
@@ -301,8 +318,9 @@ def _weights(W, names: tuple[str, ...], field: str, definite: bool, defaults) ->
     M = 0.5 * (M + M.T)
     lo = float(np.linalg.eigvalsh(M).min())
     if (lo <= 1e-12 * scale) if definite else (lo < -1e-10 * scale):
-        raise InputError(field=field, value=M.tolist(),
-                         expected=f"a symmetric {kind} matrix (smallest eigenvalue {lo:.3g})")
+        raise InputError(
+            field=field, value=M.tolist(), expected=f"a symmetric {kind} matrix (smallest eigenvalue {lo:.3g})"
+        )
     return M
 
 
@@ -324,7 +342,7 @@ def _uncontrollable_unstable(A: np.ndarray, B: np.ndarray, names: Sequence[str])
     while 0 < V.shape[1] < n:
         W = A @ V
         W -= V @ (V.T @ W)
-        W -= V @ (V.T @ W)                       # re-orthogonalise
+        W -= V @ (V.T @ W)  # re-orthogonalise
         Uw, sw, _ = np.linalg.svd(W, full_matrices=False)
         k = int(np.sum(sw > tol))
         if k == 0:
@@ -332,7 +350,7 @@ def _uncontrollable_unstable(A: np.ndarray, B: np.ndarray, names: Sequence[str])
         V = np.linalg.qr(np.hstack([V, Uw[:, :k]]))[0]
     if V.shape[1] >= n:
         return []
-    Vu = np.linalg.svd(V, full_matrices=True)[0][:, V.shape[1]:] if V.shape[1] else np.eye(n)
+    Vu = np.linalg.svd(V, full_matrices=True)[0][:, V.shape[1] :] if V.shape[1] else np.eye(n)
     Au = Vu.T @ A @ Vu
     lam, vec = np.linalg.eig(Au)
     marg = _MARGINAL * max(1.0, np.linalg.norm(A, 2))
@@ -348,8 +366,15 @@ def _fmt(lam: complex) -> str:
 
 
 # -- the design ----------------------------------------------------------------------------
-def lqr(ss: StateSpace, Q=None, R=None, *, states: Sequence[str] | None = None,
-        inputs: Sequence[str] | None = None, integrators=None) -> LQRDesign:
+def lqr(
+    ss: StateSpace,
+    Q=None,
+    R=None,
+    *,
+    states: Sequence[str] | None = None,
+    inputs: Sequence[str] | None = None,
+    integrators=None,
+) -> LQRDesign:
     """Linear-quadratic state-feedback gain on a subsystem of ``ss``, optionally with integral action.
 
     Parameters
@@ -450,19 +475,25 @@ def lqr(ss: StateSpace, Q=None, R=None, *, states: Sequence[str] | None = None,
     if bad:
         lam, where = bad[0]
         more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
-        raise InputError(field="states", value=list(states),
-                         expected=f"a stabilisable design: the mode at {_fmt(lam)} 1/s in {where} cannot be "
-                                  f"moved by {', '.join(inputs)}{more}; drop those states or add an input that "
-                                  f"drives them")
+        raise InputError(
+            field="states",
+            value=list(states),
+            expected=f"a stabilisable design: the mode at {_fmt(lam)} 1/s in {where} cannot be "
+            f"moved by {', '.join(inputs)}{more}; drop those states or add an input that "
+            f"drives them",
+        )
 
     import control
 
     try:
         K, P, _ = control.lqr(A, B, Qm, Rm)
     except (np.linalg.LinAlgError, ValueError, ArithmeticError, control.ControlArgument) as exc:
-        raise InputError(field="Q", value=np.diag(Qm).tolist(),
-                         expected=f"weights giving a stabilising Riccati solution ({exc}); a marginal or "
-                                  f"unstable mode needs a weight on its states") from None
+        raise InputError(
+            field="Q",
+            value=np.diag(Qm).tolist(),
+            expected=f"weights giving a stabilising Riccati solution ({exc}); a marginal or "
+            f"unstable mode needs a weight on its states",
+        ) from None
     K, P = np.asarray(K, float), np.asarray(P, float)
     eig = np.linalg.eigvals(A - B @ K)
     eig = eig[np.lexsort((eig.imag, eig.real))]
@@ -471,11 +502,23 @@ def lqr(ss: StateSpace, Q=None, R=None, *, states: Sequence[str] | None = None,
         i = int(np.argmax(eig.real))
         w, v = np.linalg.eig(A - B @ K)
         j = int(np.argmin(np.abs(w - eig[i])))
-        raise InputError(field="Q", value=dict(zip(aug, np.diag(Qm).tolist())),
-                         expected=f"a weight on the mode at {_fmt(eig[i])} 1/s in {_describe(v[:, j], aug)} "
-                                  f"(not seen by Q, so the closed loop leaves it marginal)")
-    arrays = dict(K=K, P=P, Q=Qm, R=Rm, A=A, B=B, x0=np.array(sub.x0, float), u0=np.array(sub.u0, float),
-                  closed_loop_eigenvalues=eig.copy())
+        raise InputError(
+            field="Q",
+            value=dict(zip(aug, np.diag(Qm).tolist())),
+            expected=f"a weight on the mode at {_fmt(eig[i])} 1/s in {_describe(v[:, j], aug)} "
+            f"(not seen by Q, so the closed loop leaves it marginal)",
+        )
+    arrays = dict(
+        K=K,
+        P=P,
+        Q=Qm,
+        R=Rm,
+        A=A,
+        B=B,
+        x0=np.array(sub.x0, float),
+        u0=np.array(sub.u0, float),
+        closed_loop_eigenvalues=eig.copy(),
+    )
     for a in arrays.values():
         a.setflags(write=False)
     return LQRDesign(states=states, inputs=inputs, integrators=measures, setpoints=setpoints, **arrays)

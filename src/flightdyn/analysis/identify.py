@@ -8,6 +8,7 @@ constant of a real mode (:func:`first_order`); and least-squares fits that use e
 and reports them beside the eigenvalues (docs/analysis.md, "Identification from time
 responses").
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -41,8 +42,8 @@ class Identified:
     """
 
     method: str
-    sigma: float                 # real part of the eigenvalue [1/s]
-    wd: float                    # damped frequency [rad/s] (0 for a real mode)
+    sigma: float  # real part of the eigenvalue [1/s]
+    wd: float  # damped frequency [rad/s] (0 for a real mode)
     channel: str = ""
     window: tuple[float, float] = (0.0, 0.0)
     rms_residual: float = float("nan")
@@ -76,10 +77,18 @@ class Identified:
     def to_dict(self) -> dict:
         """The identification as JSON writes it (``method``, ``channel``, ``eigenvalue``, ``wn``,
         ``zeta``, ``period``, ``time_constant``, ``window``, ``rms_residual``, ``details``)."""
-        return {"method": self.method, "channel": self.channel, "eigenvalue": [self.sigma, self.wd],
-                "wn": self.wn, "zeta": self.zeta, "period": self.period, "time_constant": self.time_constant,
-                "window": list(self.window), "rms_residual": self.rms_residual,
-                "details": {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.details.items()}}
+        return {
+            "method": self.method,
+            "channel": self.channel,
+            "eigenvalue": [self.sigma, self.wd],
+            "wn": self.wn,
+            "zeta": self.zeta,
+            "period": self.period,
+            "time_constant": self.time_constant,
+            "window": list(self.window),
+            "rms_residual": self.rms_residual,
+            "details": {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.details.items()},
+        }
 
 
 def _window(t, y, t0, t1):
@@ -150,8 +159,16 @@ def extrema(t, y, y_ref: float = 0.0, min_fraction: float = 1e-3):
     return tp, yp
 
 
-def log_decrement(t, y, *, t0: float | None = None, t1: float | None = None, y_ss: float | None = None,
-                  n_extrema: int = 4, channel: str = "") -> Identified:
+def log_decrement(
+    t,
+    y,
+    *,
+    t0: float | None = None,
+    t1: float | None = None,
+    y_ss: float | None = None,
+    n_extrema: int = 4,
+    channel: str = "",
+) -> Identified:
     """The Navion report, eqs. 34-36, on a free response: the half-cycle logarithmic decrement.
 
     zeta = ln Mp / sqrt(ln^2 Mp + pi^2) (eq. 34), wn = pi / (Tp sqrt(1 - zeta^2)) (eq. 35),
@@ -199,26 +216,42 @@ def log_decrement(t, y, *, t0: float | None = None, t1: float | None = None, y_s
     """
     t, y = _window(t, y, t0, t1)
     if y_ss is None:
-        y_ss = float(np.mean(y[-max(len(y) // 5, 2):]))
+        y_ss = float(np.mean(y[-max(len(y) // 5, 2) :]))
     tp, yp = extrema(t, y, y_ss)
     tp, yp = tp[:n_extrema], yp[:n_extrema]
     if len(tp) < 2:
-        raise InputError(field="response", value=f"{len(tp)} extremum", expected="an oscillation with at least two "
-                                                                                  "successive extrema in the window")
+        raise InputError(
+            field="response",
+            value=f"{len(tp)} extremum",
+            expected="an oscillation with at least two successive extrema in the window",
+        )
     Mp = np.abs(yp[:-1] / yp[1:])
     Tp = np.diff(tp)
     lnM = float(np.mean(np.log(Mp)))
     Tpm = float(np.mean(Tp))
-    zeta = lnM / np.sqrt(lnM ** 2 + np.pi ** 2)                     # eq. 34
-    wn = np.pi / (Tpm * np.sqrt(1 - zeta ** 2))                     # eq. 35
-    wd = np.pi / Tpm                                                # eq. 36
-    return Identified("log decrement (the Navion report, eqs. 34-36)", sigma=float(-zeta * wn), wd=float(wd), channel=channel,
-                      window=(float(t[0]), float(t[-1])),
-                      details={"peak_times": tp, "peak_values": yp, "Mp": Mp, "Tp": Tp, "y_ss": y_ss})
+    zeta = lnM / np.sqrt(lnM**2 + np.pi**2)  # eq. 34
+    wn = np.pi / (Tpm * np.sqrt(1 - zeta**2))  # eq. 35
+    wd = np.pi / Tpm  # eq. 36
+    return Identified(
+        "log decrement (the Navion report, eqs. 34-36)",
+        sigma=float(-zeta * wn),
+        wd=float(wd),
+        channel=channel,
+        window=(float(t[0]), float(t[-1])),
+        details={"peak_times": tp, "peak_values": yp, "Mp": Mp, "Tp": Tp, "y_ss": y_ss},
+    )
 
 
-def step_overshoot(t, y, *, t_step: float, y0: float | None = None, y_ss: float | None = None,
-                   t1: float | None = None, channel: str = "") -> Identified:
+def step_overshoot(
+    t,
+    y,
+    *,
+    t_step: float,
+    y0: float | None = None,
+    y_ss: float | None = None,
+    t1: float | None = None,
+    channel: str = "",
+) -> Identified:
     """The second-order step-response relations (Ogata sec. 5-3; the Navion report, eq. 37).
 
     For a step response the report's symbols mean the overshoot
@@ -263,7 +296,7 @@ def step_overshoot(t, y, *, t_step: float, y0: float | None = None, y_ss: float 
     """
     t, y = _window(t, y, t_step, t1)
     y0 = float(y[0]) if y0 is None else y0
-    y_ss = float(np.mean(y[-max(len(y) // 5, 2):])) if y_ss is None else y_ss
+    y_ss = float(np.mean(y[-max(len(y) // 5, 2) :])) if y_ss is None else y_ss
     dy = y_ss - y0
     if dy == 0:
         raise InputError(field="response", value="no steady change", expected="a step response with a final change")
@@ -271,17 +304,24 @@ def step_overshoot(t, y, *, t_step: float, y0: float | None = None, y_ss: float 
     Mp = float((y[k] - y_ss) / dy)
     if Mp <= 0:
         raise InputError(field="response", value=f"overshoot {Mp:.3g}", expected="an underdamped step response")
-    zeta = -np.log(Mp) / np.sqrt(np.pi ** 2 + np.log(Mp) ** 2)
+    zeta = -np.log(Mp) / np.sqrt(np.pi**2 + np.log(Mp) ** 2)
     Tp = float(t[k] - t_step)
     wd = np.pi / Tp
-    wn = wd / np.sqrt(1 - zeta ** 2)
-    return Identified("step overshoot (the Navion report, eq. 37)", sigma=float(-zeta * wn), wd=float(wd), channel=channel,
-                      window=(float(t[0]), float(t[-1])), details={"Mp": Mp, "Tp": Tp, "y_ss": y_ss})
+    wn = wd / np.sqrt(1 - zeta**2)
+    return Identified(
+        "step overshoot (the Navion report, eq. 37)",
+        sigma=float(-zeta * wn),
+        wd=float(wd),
+        channel=channel,
+        window=(float(t[0]), float(t[-1])),
+        details={"Mp": Mp, "Tp": Tp, "y_ss": y_ss},
+    )
 
 
 def _vp_fit(t, y, basis, p0, bounds):
     """Variable projection: minimise over nonlinear p the residual of the best linear
     combination of basis(t, p) columns."""
+
     def res(p):
         Phi = basis(t, p)
         c, *_ = np.linalg.lstsq(Phi, y, rcond=None)
@@ -293,8 +333,16 @@ def _vp_fit(t, y, basis, p0, bounds):
     return sol.x, c, float(np.sqrt(np.mean((Phi @ c - y) ** 2)))
 
 
-def fit_damped_sinusoid(t, y, *, t0: float | None = None, t1: float | None = None, guess: complex | None = None,
-                        trend: bool = True, channel: str = "") -> Identified:
+def fit_damped_sinusoid(
+    t,
+    y,
+    *,
+    t0: float | None = None,
+    t1: float | None = None,
+    guess: complex | None = None,
+    trend: bool = True,
+    channel: str = "",
+) -> Identified:
     """Least-squares fit of y = c [+ d (t - t0)] + A e^(sigma (t-t0)) cos(wd (t-t0) + phi) over a window.
 
     By variable projection: the model is linear in c, d, A cos phi, A sin phi for fixed
@@ -351,13 +399,20 @@ def fit_damped_sinusoid(t, y, *, t0: float | None = None, t1: float | None = Non
     wd0 = max(abs(guess.imag), 1e-3)
     p, c, rms = _vp_fit(tt, y, basis, [min(guess.real, 1.0), wd0], ([-50.0, 0.2 * wd0], [5.0, 5.0 * wd0]))
     amp = float(np.hypot(c[-2], c[-1]))
-    return Identified("least-squares damped sinusoid", sigma=float(p[0]), wd=float(p[1]), channel=channel,
-                      window=(float(t[0]), float(t[-1])), rms_residual=rms,
-                      details={"amplitude": amp, "offset": float(c[0]), "trend": float(c[1]) if trend else 0.0})
+    return Identified(
+        "least-squares damped sinusoid",
+        sigma=float(p[0]),
+        wd=float(p[1]),
+        channel=channel,
+        window=(float(t[0]), float(t[-1])),
+        rms_residual=rms,
+        details={"amplitude": amp, "offset": float(c[0]), "trend": float(c[1]) if trend else 0.0},
+    )
 
 
-def fit_modes(t, y, guesses, *, t0: float | None = None, t1: float | None = None, trend: bool = False,
-              channel: str = "") -> list[Identified]:
+def fit_modes(
+    t, y, guesses, *, t0: float | None = None, t1: float | None = None, trend: bool = False, channel: str = ""
+) -> list[Identified]:
     """Least-squares fit of y = c [+ d t] + a sum of modes, one per initial guess.
 
     A real guess adds B e^(lambda t), a complex one A e^(sigma t) cos(wd t + phi).  Used where
@@ -422,15 +477,30 @@ def fit_modes(t, y, guesses, *, t0: float | None = None, t1: float | None = None
     p, c, rms = _vp_fit(tt, y, basis, p0, (lo, hi))
     out, k = [], 0
     for osc in layout:
-        out.append(Identified("least-squares sum of modes", sigma=float(p[k]), wd=float(p[k + 1]) if osc else 0.0,
-                              channel=channel, window=(float(t[0]), float(t[-1])), rms_residual=rms))
+        out.append(
+            Identified(
+                "least-squares sum of modes",
+                sigma=float(p[k]),
+                wd=float(p[k + 1]) if osc else 0.0,
+                channel=channel,
+                window=(float(t[0]), float(t[-1])),
+                rms_residual=rms,
+            )
+        )
         k += 2 if osc else 1
     return out
 
 
-
-def first_order(t, y, *, t0: float | None = None, t1: float | None = None, guess: float = -1.0,
-                trend: bool = False, channel: str = "") -> Identified:
+def first_order(
+    t,
+    y,
+    *,
+    t0: float | None = None,
+    t1: float | None = None,
+    guess: float = -1.0,
+    trend: bool = False,
+    channel: str = "",
+) -> Identified:
     """A real mode: least-squares fit of y = c + B e^(lambda (t - t0)) [+ d (t - t0)].
 
     Parameters
@@ -473,8 +543,15 @@ def first_order(t, y, *, t0: float | None = None, t1: float | None = None, guess
     frac = (y - y[0]) / (y_end - y[0]) if y_end != y[0] else np.zeros_like(y)
     k = int(np.argmax(frac >= 1 - np.exp(-1.0)))
     t63 = float(tt[k]) if frac[k] >= 1 - np.exp(-1.0) else float("nan")
-    return Identified("least-squares exponential", sigma=float(p[0]), wd=0.0, channel=channel,
-                      window=(float(t[0]), float(t[-1])), rms_residual=rms, details={"t63": t63})
+    return Identified(
+        "least-squares exponential",
+        sigma=float(p[0]),
+        wd=0.0,
+        channel=channel,
+        window=(float(t[0]), float(t[-1])),
+        rms_residual=rms,
+        details={"t63": t63},
+    )
 
 
 # -- experiments on the nonlinear model --------------------------------------------------------
@@ -522,8 +599,9 @@ EXPERIMENTS = (
 SHORT_EXPERIMENTS = EXPERIMENTS[:5]
 
 
-def identify_modes(aircraft, trim_result, analysis=None, *, experiments=EXPERIMENTS, dt: float = 0.01,
-                   env=None) -> list[dict]:
+def identify_modes(
+    aircraft, trim_result, analysis=None, *, experiments=EXPERIMENTS, dt: float = 0.01, env=None
+) -> list[dict]:
     """Identify the modes from simulated responses of the nonlinear model.
 
     Each experiment is flown from ``trim_result`` and its mode identified -- oscillatory: log
@@ -576,10 +654,17 @@ def identify_modes(aircraft, trim_result, analysis=None, *, experiments=EXPERIME
             raise InputError(field="experiment.kind", value=ex.kind, expected="'doublet' or 'pulse'")
         sig = (Doublet if ex.kind == "doublet" else Pulse)(ex.start, ex.duration, ex.amplitude)
         t_end = ex.start + ex.duration + ex.window[1]
-        res = simulate(aircraft, duration=t_end, dt=dt, x0=trim_result.state, controls=dict(trim_result.controls),
-                       inputs={ex.control: sig}, env=env,
-                       # a sea-level trim may sink a little below 0 m: the ISA holds to -1000 m
-                       stop=StopCriteria(altitude_min=min(0.0, trim_result.altitude - 500.0)))
+        res = simulate(
+            aircraft,
+            duration=t_end,
+            dt=dt,
+            x0=trim_result.state,
+            controls=dict(trim_result.controls),
+            inputs={ex.control: sig},
+            env=env,
+            # a sea-level trim may sink a little below 0 m: the ISA holds to -1000 m
+            stop=StopCriteria(altitude_min=min(0.0, trim_result.altitude - 500.0)),
+        )
         t, y = res.history.t, res.history[ex.channel]
         a, b = ex.start + ex.duration + ex.window[0], t_end
         ref = analysis.get(ex.mode) if analysis is not None else None
@@ -590,30 +675,44 @@ def identify_modes(aircraft, trim_result, analysis=None, *, experiments=EXPERIME
             if ex.mode == "roll":
                 dr = analysis.get("Dutch roll") if analysis is not None else None
                 g_dr = dr.eigenvalue if dr is not None else complex(-0.5, 2.0)
-                results.append(fit_modes(t, y, [g if ref is not None else -5.0, g_dr], t0=a, t1=b,
-                                         channel=ex.channel)[0])
+                results.append(
+                    fit_modes(t, y, [g if ref is not None else -5.0, g_dr], t0=a, t1=b, channel=ex.channel)[0]
+                )
         else:
             try:
                 results.append(log_decrement(t, y, t0=a, t1=b, channel=ex.channel))
             except InputError as exc:
                 results.append(exc)
             first = results[0] if isinstance(results[0], Identified) else None
-            results.append(fit_damped_sinusoid(t, y, t0=a, t1=b, channel=ex.channel,
-                                               guess=first.eigenvalue if first is not None else None))
+            results.append(
+                fit_damped_sinusoid(
+                    t, y, t0=a, t1=b, channel=ex.channel, guess=first.eigenvalue if first is not None else None
+                )
+            )
         for r in results:
-            rec = {"mode": ex.mode, "input": f"{ex.control} {ex.kind}", "channel": ex.channel,
-                   "stop_reason": res.stop_reason}
+            rec = {
+                "mode": ex.mode,
+                "input": f"{ex.control} {ex.kind}",
+                "channel": ex.channel,
+                "stop_reason": res.stop_reason,
+            }
             if isinstance(r, Exception):
                 rec.update(method="log decrement (the Navion report, eqs. 34-36)", error=str(r))
                 out.append(rec)
                 continue
             rec.update(r.to_dict())
             if ref is not None:
-                rec["reference"] = {"eigenvalue": [ref.eigenvalue.real, ref.eigenvalue.imag], "wn": ref.wn,
-                                    "zeta": ref.zeta}
+                rec["reference"] = {
+                    "eigenvalue": [ref.eigenvalue.real, ref.eigenvalue.imag],
+                    "wn": ref.wn,
+                    "zeta": ref.zeta,
+                }
                 if r.wd > 0:
-                    rec["diff_percent"] = {"wn": 100 * (r.wn / ref.wn - 1), "zeta": 100 * (r.zeta / ref.zeta - 1),
-                                           "eigenvalue": 100 * abs(r.eigenvalue - ref.eigenvalue) / abs(ref.eigenvalue)}
+                    rec["diff_percent"] = {
+                        "wn": 100 * (r.wn / ref.wn - 1),
+                        "zeta": 100 * (r.zeta / ref.zeta - 1),
+                        "eigenvalue": 100 * abs(r.eigenvalue - ref.eigenvalue) / abs(ref.eigenvalue),
+                    }
                 else:
                     rec["diff_percent"] = {"eigenvalue": 100 * (r.sigma / ref.eigenvalue.real - 1)}
             out.append(rec)

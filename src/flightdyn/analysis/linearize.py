@@ -7,6 +7,7 @@ those coordinates, one batched call of the engine; a time-varying mass model is 
 at a frozen instant (Grant's thesis, eqs. 2-62 to 2-66).  The method, the step sizes and
 the coupling measures are in docs/analysis.md, "Linearisation".
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -28,9 +29,27 @@ LONGITUDINAL = ("u", "V", "w", "alpha", "q", "theta", "north", "altitude")
 LATERAL = ("v", "beta", "p", "r", "phi", "psi", "east")
 LONGITUDINAL_INPUTS = ("elevator", "stabilizer", "elevon_sym", "throttle", "flap")
 EXTRA_OUTPUTS = ("V", "alpha", "beta", "nx", "ny", "nz", "gamma")
-UNITS = {"u": "m/s", "v": "m/s", "w": "m/s", "V": "m/s", "alpha": "rad", "beta": "rad", "q": "rad/s",
-         "p": "rad/s", "r": "rad/s", "theta": "rad", "phi": "rad", "psi": "rad", "north": "m", "east": "m",
-         "altitude": "m", "nx": "1", "ny": "1", "nz": "1", "gamma": "rad"}
+UNITS = {
+    "u": "m/s",
+    "v": "m/s",
+    "w": "m/s",
+    "V": "m/s",
+    "alpha": "rad",
+    "beta": "rad",
+    "q": "rad/s",
+    "p": "rad/s",
+    "r": "rad/s",
+    "theta": "rad",
+    "phi": "rad",
+    "psi": "rad",
+    "north": "m",
+    "east": "m",
+    "altitude": "m",
+    "nx": "1",
+    "ny": "1",
+    "nz": "1",
+    "gamma": "rad",
+}
 DEFAULT_STEP = 1e-5
 
 
@@ -177,8 +196,12 @@ class StateSpace:
         def blk(M, r, c, n):
             return float(np.linalg.norm(M[np.ix_(r, c)]) / n) if r and c else 0.0
 
-        out = {"A_lon_lat": blk(self.A, L, X, nA), "A_lat_lon": blk(self.A, X, L, nA),
-               "B_lon_lat": blk(self.B, L, Xi, nB), "B_lat_lon": blk(self.B, X, Li, nB)}
+        out = {
+            "A_lon_lat": blk(self.A, L, X, nA),
+            "A_lat_lon": blk(self.A, X, L, nA),
+            "B_lon_lat": blk(self.B, L, Xi, nB),
+            "B_lat_lon": blk(self.B, X, Li, nB),
+        }
         out["norm"] = max(out.values())
         return out
 
@@ -214,10 +237,23 @@ class StateSpace:
                 raise InputError(field="input", value=i, expected=f"one of {', '.join(self.inputs)}")
         ui = [self.inputs.index(i) for i in inputs]
         n = len(si)
-        return StateSpace(A=self.A[np.ix_(si, si)], B=self.B[np.ix_(si, ui)], C=np.eye(n),
-                          D=np.zeros((n, len(ui))), states=tuple(states), inputs=inputs, outputs=tuple(states),
-                          x0=self.x0[si], u0=self.u0[ui], t=self.t, time_varying=self.time_varying,
-                          step=self.step, condition=self.condition, speed=self.speed, meta=dict(self.meta))
+        return StateSpace(
+            A=self.A[np.ix_(si, si)],
+            B=self.B[np.ix_(si, ui)],
+            C=np.eye(n),
+            D=np.zeros((n, len(ui))),
+            states=tuple(states),
+            inputs=inputs,
+            outputs=tuple(states),
+            x0=self.x0[si],
+            u0=self.u0[ui],
+            t=self.t,
+            time_varying=self.time_varying,
+            step=self.step,
+            condition=self.condition,
+            speed=self.speed,
+            meta=dict(self.meta),
+        )
 
     def longitudinal(self) -> "StateSpace":
         """The longitudinal subsystem (:attr:`longitudinal_states`, :attr:`longitudinal_inputs`)."""
@@ -226,7 +262,6 @@ class StateSpace:
     def lateral(self) -> "StateSpace":
         """The lateral-directional subsystem (:attr:`lateral_states`, :attr:`lateral_inputs`)."""
         return self.subsystem(self.lateral_states, self.lateral_inputs)
-
 
     def select(self, name: str) -> "StateSpace":
         """A subsystem by name.
@@ -250,7 +285,9 @@ class StateSpace:
         if name in ("longitudinal", "lateral"):
             return getattr(self, name)()
         from ..errors import InputError
+
         raise InputError(field="subsystem", value=name, expected="full, longitudinal or lateral")
+
     def to_dict(self) -> dict:
         """The model as JSON writes it (SI, ``flightdyn linearize --json``).
 
@@ -261,15 +298,28 @@ class StateSpace:
             ``x0``, ``u0``, ``coupling``, ``decoupled``, ``t``, ``time_varying``, ``step``,
             ``condition``, ``method``.
         """
-        return {"states": list(self.states), "inputs": list(self.inputs), "outputs": list(self.outputs),
-                "units": {n: UNITS.get(n, "1" if n == "throttle" else "rad/s" if n.endswith("_rate") else "rad")
-                          for n in
-                          (*self.states, *self.inputs, *self.outputs)},
-                "A": self.A.tolist(), "B": self.B.tolist(), "C": self.C.tolist(), "D": self.D.tolist(),
-                "x0": dict(zip(self.states, self.x0.tolist())), "u0": dict(zip(self.inputs, self.u0.tolist())),
-                "coupling": self.coupling(), "decoupled": self.decoupled, "t": self.t,
-                "time_varying": self.time_varying, "step": self.step, "condition": self.condition,
-                "method": "central differences, h_j = step * max(1, |z_j|)"}
+        return {
+            "states": list(self.states),
+            "inputs": list(self.inputs),
+            "outputs": list(self.outputs),
+            "units": {
+                n: UNITS.get(n, "1" if n == "throttle" else "rad/s" if n.endswith("_rate") else "rad")
+                for n in (*self.states, *self.inputs, *self.outputs)
+            },
+            "A": self.A.tolist(),
+            "B": self.B.tolist(),
+            "C": self.C.tolist(),
+            "D": self.D.tolist(),
+            "x0": dict(zip(self.states, self.x0.tolist())),
+            "u0": dict(zip(self.inputs, self.u0.tolist())),
+            "coupling": self.coupling(),
+            "decoupled": self.decoupled,
+            "t": self.t,
+            "time_varying": self.time_varying,
+            "step": self.step,
+            "condition": self.condition,
+            "method": "central differences, h_j = step * max(1, |z_j|)",
+        }
 
     # -- bridge to python-control --------------------------------------------------------
     def to_control(self):
@@ -303,8 +353,15 @@ class StateSpace:
         """
         import control
 
-        return control.ss(self.A, self.B, self.C, self.D, states=list(self.states), inputs=list(self.inputs),
-                          outputs=list(self.outputs))
+        return control.ss(
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            states=list(self.states),
+            inputs=list(self.inputs),
+            outputs=list(self.outputs),
+        )
 
     @classmethod
     def from_control(cls, sys, x0=None, u0=None, **fields) -> "StateSpace":
@@ -343,8 +400,11 @@ class StateSpace:
         import control
 
         if not isinstance(sys, control.StateSpace):
-            raise InputError(field="sys", value=type(sys).__name__,
-                             expected="a control.StateSpace (convert a transfer function with control.ss)")
+            raise InputError(
+                field="sys",
+                value=type(sys).__name__,
+                expected="a control.StateSpace (convert a transfer function with control.ss)",
+            )
         if control.isdtime(sys, strict=True):
             raise InputError(field="sys.dt", value=sys.dt, expected="a continuous-time system (dt = 0)")
         A = np.array(sys.A, dtype=float, ndmin=2)
@@ -356,12 +416,25 @@ class StateSpace:
         def point(v, size, name):
             v = np.zeros(size) if v is None else np.array(v, dtype=float).reshape(-1)
             if v.shape != (size,) or not np.all(np.isfinite(v)):
-                raise InputError(field=name, value=v.tolist(), expected=f"{size} finite values (SI), one per "
-                                                                        f"{'state' if name == 'x0' else 'input'}")
+                raise InputError(
+                    field=name,
+                    value=v.tolist(),
+                    expected=f"{size} finite values (SI), one per {'state' if name == 'x0' else 'input'}",
+                )
             return v
 
-        return cls(A=A, B=B, C=C, D=D, states=tuple(sys.state_labels), inputs=tuple(sys.input_labels),
-                   outputs=tuple(sys.output_labels), x0=point(x0, n, "x0"), u0=point(u0, m, "u0"), **fields)
+        return cls(
+            A=A,
+            B=B,
+            C=C,
+            D=D,
+            states=tuple(sys.state_labels),
+            inputs=tuple(sys.input_labels),
+            outputs=tuple(sys.output_labels),
+            x0=point(x0, n, "x0"),
+            u0=point(u0, m, "u0"),
+            **fields,
+        )
 
 
 # -- the map between reduced and engine states ---------------------------------------------
@@ -374,7 +447,7 @@ def _to_engine(Z: np.ndarray, names: Sequence[str], fixed: dict, env: Environmen
     quat = euler_to_quat(phi, theta, psi)
     north, east, alt = get("north"), get("east"), get("altitude")
     pos = np.stack([north, east, -alt], axis=-1)
-    if "w" in g or "v" in g:                      # velocity='body': inertial u, v, w
+    if "w" in g or "v" in g:  # velocity='body': inertial u, v, w
         vel = np.stack([get("u"), get("v"), get("w")], axis=-1)
     else:
         # flow angles are air-relative: build the air velocity, then add the wind
@@ -383,7 +456,7 @@ def _to_engine(Z: np.ndarray, names: Sequence[str], fixed: dict, env: Environmen
         cb = np.cos(beta)
         if "V" in g:
             V = get("V")
-        else:                                     # velocity='angles': inertial forward u
+        else:  # velocity='angles': inertial forward u
             V = (get("u") - wind[:, 0]) / (np.cos(alpha) * cb)
         va = np.stack([V * np.cos(alpha) * cb, V * np.sin(beta), V * np.sin(alpha) * cb], axis=-1)
         vel = va + wind
@@ -393,9 +466,13 @@ def _to_engine(Z: np.ndarray, names: Sequence[str], fixed: dict, env: Environmen
 
 def _wind_body(quat, pos, env: Environment, t: float) -> np.ndarray:
     from ..frames import quat_to_dcm
+
     C = quat_to_dcm(quat)
-    wn = np.array([env.wind(t, p) for p in pos]) if env.gust is not None else \
-        np.broadcast_to(np.asarray(env.wind_ned, float), pos.shape)
+    wn = (
+        np.array([env.wind(t, p) for p in pos])
+        if env.gust is not None
+        else np.broadcast_to(np.asarray(env.wind_ned, float), pos.shape)
+    )
     return np.einsum("...ij,...j->...i", C, wn)
 
 
@@ -404,9 +481,23 @@ def _from_engine(x: np.ndarray, names: Sequence[str], env: Environment, t: float
     phi, theta, psi = quat_to_euler(x[:, 9:13])
     va = x[:, 3:6] - _wind_body(x[:, 9:13], x[:, 0:3], env, t)
     V = np.linalg.norm(va, axis=1)
-    vals = {"north": x[:, 0], "east": x[:, 1], "altitude": -x[:, 2], "u": x[:, 3], "v": x[:, 4], "w": x[:, 5],
-            "p": x[:, 6], "q": x[:, 7], "r": x[:, 8], "phi": phi, "theta": theta, "psi": psi,
-            "V": V, "alpha": np.arctan2(va[:, 2], va[:, 0]), "beta": np.arcsin(np.clip(va[:, 1] / V, -1, 1))}
+    vals = {
+        "north": x[:, 0],
+        "east": x[:, 1],
+        "altitude": -x[:, 2],
+        "u": x[:, 3],
+        "v": x[:, 4],
+        "w": x[:, 5],
+        "p": x[:, 6],
+        "q": x[:, 7],
+        "r": x[:, 8],
+        "phi": phi,
+        "theta": theta,
+        "psi": psi,
+        "V": V,
+        "alpha": np.arctan2(va[:, 2], va[:, 0]),
+        "beta": np.arcsin(np.clip(va[:, 1] / V, -1, 1)),
+    }
     return np.stack([vals[n] for n in names], axis=-1)
 
 
@@ -429,21 +520,52 @@ def _rates(x: np.ndarray, ev, names: Sequence[str], env: Environment, t: float) 
     Vd = np.einsum("ij,ij->i", va, vad) / V
     alphad = (ua * vad[:, 2] - wa * vad[:, 0]) / (ua * ua + wa * wa)
     betad = (vad[:, 1] * V - vv * Vd) / (V * np.sqrt(ua * ua + wa * wa))
-    d = {"north": xd[:, 0], "east": xd[:, 1], "altitude": -xd[:, 2], "u": xd[:, 3], "v": xd[:, 4],
-         "w": xd[:, 5], "p": xd[:, 6], "q": xd[:, 7], "r": xd[:, 8], "phi": phid, "theta": thetad,
-         "psi": psid, "V": Vd, "alpha": alphad, "beta": betad}
+    d = {
+        "north": xd[:, 0],
+        "east": xd[:, 1],
+        "altitude": -xd[:, 2],
+        "u": xd[:, 3],
+        "v": xd[:, 4],
+        "w": xd[:, 5],
+        "p": xd[:, 6],
+        "q": xd[:, 7],
+        "r": xd[:, 8],
+        "phi": phid,
+        "theta": thetad,
+        "psi": psid,
+        "V": Vd,
+        "alpha": alphad,
+        "beta": betad,
+    }
     vi = x[:, 3:6]
     Vi = np.linalg.norm(vi, axis=1)
     gamma = np.arcsin(np.clip(-xd[:, 2] / np.where(Vi > 0, Vi, 1.0), -1, 1))
-    out = {"V": V, "alpha": np.arctan2(wa, ua), "beta": np.arcsin(np.clip(vv / V, -1, 1)),
-           "nx": ev.nx, "ny": ev.ny, "nz": ev.nz, "gamma": gamma}
+    out = {
+        "V": V,
+        "alpha": np.arctan2(wa, ua),
+        "beta": np.arcsin(np.clip(vv / V, -1, 1)),
+        "nx": ev.nx,
+        "ny": ev.ny,
+        "nz": ev.nz,
+        "gamma": gamma,
+    }
     return np.stack([d[n] for n in names], axis=-1), out
 
 
-def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: bool = False, heading: bool = True,
-              inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None,
-              t: float = 0.0, env: Environment | None = None, step: float = DEFAULT_STEP,
-              morphing: Sequence[str] = ()) -> StateSpace:
+def linearize(
+    aircraft: Aircraft,
+    trim,
+    *,
+    velocity: str = "body",
+    position: bool = False,
+    heading: bool = True,
+    inputs: Sequence[str] | None = None,
+    outputs: Sequence[str] | None = None,
+    t: float = 0.0,
+    env: Environment | None = None,
+    step: float = DEFAULT_STEP,
+    morphing: Sequence[str] = (),
+) -> StateSpace:
     """Linearise an aircraft about a trim (docs/analysis.md, "Linearisation").
 
     A = df/dz, B = df/du, C = dy/dz, D = dy/du by central differences with steps
@@ -535,26 +657,36 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
     morphing = tuple(morphing)
     for k in morphing:
         if k not in config0:
-            raise InputError(field="morphing", value=k, expected=f"a configuration variable of the trim "
-                                                                f"({', '.join(config0) or 'none: trim with config='})")
+            raise InputError(
+                field="morphing",
+                value=k,
+                expected=f"a configuration variable of the trim ({', '.join(config0) or 'none: trim with config='})",
+            )
     names = names + morphing
     inputs = tuple(aircraft.controls if inputs is None else inputs)
     for i in inputs:
         if i not in aircraft.controls and i not in config0:
-            raise InputError(field="inputs", value=i, expected=f"a control of {aircraft.name} "
-                                                                f"({', '.join(aircraft.controls)}) or a "
-                                                                f"configuration variable of the trim "
-                                                                f"({', '.join(config0) or 'none'})")
+            raise InputError(
+                field="inputs",
+                value=i,
+                expected=f"a control of {aircraft.name} "
+                f"({', '.join(aircraft.controls)}) or a "
+                f"configuration variable of the trim "
+                f"({', '.join(config0) or 'none'})",
+            )
     if set(inputs) & set(morphing):
-        raise InputError(field="inputs", value=sorted(set(inputs) & set(morphing)),
-                         expected="configuration variables either as inputs or as morphing states, not both")
+        raise InputError(
+            field="inputs",
+            value=sorted(set(inputs) & set(morphing)),
+            expected="configuration variables either as inputs or as morphing states, not both",
+        )
     outputs = tuple(names if outputs is None else outputs)
     for o in outputs:
         if o not in names and o not in EXTRA_OUTPUTS:
-            raise InputError(field="outputs", value=o, expected=f"a state ({', '.join(names)}) or one of "
-                                                                f"{', '.join(EXTRA_OUTPUTS)}")
-    all_names = ("north", "east", "altitude", "u", "v", "w", "p", "q", "r", "phi", "theta", "psi",
-                 "V", "alpha", "beta")
+            raise InputError(
+                field="outputs", value=o, expected=f"a state ({', '.join(names)}) or one of {', '.join(EXTRA_OUTPUTS)}"
+            )
+    all_names = ("north", "east", "altitude", "u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "V", "alpha", "beta")
     fixed = dict(zip(all_names, _from_engine(x_trim[None, :], all_names, env, t)[0]))
     fixed.update({k: float(config0[k]) for k in morphing})
     z0 = np.array([fixed[n] for n in names])
@@ -565,8 +697,8 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
     # batch: row 0 the trim, then +/- each state, then +/- each input
     N = 1 + 2 * n + 2 * m
     Z = np.repeat(z0[None, :], N, axis=0)
-    Z[1:1 + n] += np.diag(hz)
-    Z[1 + n:1 + 2 * n] -= np.diag(hz)
+    Z[1 : 1 + n] += np.diag(hz)
+    Z[1 + n : 1 + 2 * n] -= np.diag(hz)
     U = np.repeat(u0[None, :], N, axis=0)
     o = 1 + 2 * n
     # an input at a limit (throttle 0, a surface at its stop) gets a one-sided difference
@@ -576,8 +708,8 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
     up = np.where(u0 + hu > hi_u, 0.0, hu)
     dn = np.where(u0 - hu < lo_u, 0.0, hu)
     if m:
-        U[o:o + m] += np.diag(up)
-        U[o + m:o + 2 * m] -= np.diag(dn)
+        U[o : o + m] += np.diag(up)
+        U[o + m : o + 2 * m] -= np.diag(dn)
     X = _to_engine(Z[:, :n_phys], names[:n_phys], fixed, env, t)
     controls = {c: np.full(N, float(v)) for c, v in ctrl0.items()}
     config = {k: np.full(N, float(v)) for k, v in config0.items()}
@@ -590,18 +722,19 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
         config[name] = Z[:, n_phys + k]
     ev = evaluate(t, X, controls, aircraft, env, config=config or None)
     F, flow = _rates(X, ev, names[:n_phys], env, t)
-    if morphing:                                  # d(config)/dt = its rate input (analytic)
+    if morphing:  # d(config)/dt = its rate input (analytic)
         F = np.concatenate([F, np.zeros((N, len(morphing)))], axis=1)
     Y = np.stack([Z[:, names.index(o)] if o in names else flow[o] for o in outputs], axis=-1)
-    A = ((F[1:1 + n] - F[1 + n:1 + 2 * n]) / (2 * hz)[:, None]).T
-    B = ((F[o:o + m] - F[o + m:o + 2 * m]) / (up + dn)[:, None]).T if m else np.zeros((n, 0))
-    C = ((Y[1:1 + n] - Y[1 + n:1 + 2 * n]) / (2 * hz)[:, None]).T
-    D = ((Y[o:o + m] - Y[o + m:o + 2 * m]) / (up + dn)[:, None]).T if m else np.zeros((len(outputs), 0))
+    A = ((F[1 : 1 + n] - F[1 + n : 1 + 2 * n]) / (2 * hz)[:, None]).T
+    B = ((F[o : o + m] - F[o + m : o + 2 * m]) / (up + dn)[:, None]).T if m else np.zeros((n, 0))
+    C = ((Y[1 : 1 + n] - Y[1 + n : 1 + 2 * n]) / (2 * hz)[:, None]).T
+    D = ((Y[o : o + m] - Y[o + m : o + 2 * m]) / (up + dn)[:, None]).T if m else np.zeros((len(outputs), 0))
     mass = aircraft.mass
     if morphing:
         Bm = np.zeros((n, len(morphing)))
         Dm = np.zeros((len(outputs), len(morphing)))
         from ..mass import mass_member, state_of
+
         sensitivity = mass_member(mass, "inertia_sensitivity")
         ms = state_of(mass, t, config0)
         w0 = x_trim[6:9]
@@ -615,18 +748,35 @@ def linearize(aircraft: Aircraft, trim, *, velocity: str = "body", position: boo
                 # the engine's mass model sees the configuration rate (I_dot = dI/dmu mu_dot):
                 # the same term by a central difference in the rate
                 hr = 1e-3
-                xd = [evaluate(t, x_trim, ctrl0, aircraft, env, config=config0, config_rate={name: sgn * hr}).xdot
-                      for sgn in (1.0, -1.0)]
+                xd = [
+                    evaluate(t, x_trim, ctrl0, aircraft, env, config=config0, config_rate={name: sgn * hr}).xdot
+                    for sgn in (1.0, -1.0)
+                ]
                 Bm[rows, k] = (xd[0][6:9] - xd[1][6:9]) / (2 * hr)
         B = np.concatenate([B, Bm], axis=1)
         D = np.concatenate([D, Dm], axis=1)
         inputs = inputs + tuple(f"{k}_rate" for k in morphing)
         u0 = np.concatenate([u0, np.zeros(len(morphing))])
     from ..mass import mass_member
+
     tv = bool(mass_member(mass, "time_varying"))
-    return StateSpace(A=A, B=B, C=C, D=D, states=names, inputs=inputs, outputs=outputs, x0=z0, u0=u0, t=float(t),
-                      time_varying=tv, step=step, condition=condition, speed=speed,
-                      meta={"trim_residual": F[0].tolist(), "aircraft": aircraft.name})
+    return StateSpace(
+        A=A,
+        B=B,
+        C=C,
+        D=D,
+        states=names,
+        inputs=inputs,
+        outputs=outputs,
+        x0=z0,
+        u0=u0,
+        t=float(t),
+        time_varying=tv,
+        step=step,
+        condition=condition,
+        speed=speed,
+        meta={"trim_residual": F[0].tolist(), "aircraft": aircraft.name},
+    )
 
 
 def inertia_rate_terms(aircraft: Aircraft, omega0=(0.0, 0.0, 0.0), t: float = 0.0) -> np.ndarray:
@@ -661,4 +811,5 @@ def inertia_rate_terms(aircraft: Aircraft, omega0=(0.0, 0.0, 0.0), t: float = 0.
 
     def skew(a):
         return np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+
     return -ms.inertia_inv @ (ms.inertia_rate + skew(w0) @ ms.inertia - skew(ms.inertia @ w0))

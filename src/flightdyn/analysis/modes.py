@@ -10,6 +10,7 @@ models, named on the decoupled blocks and carried to the coupled model by contin
 (Grant's thesis, sec. 3.3.2.2).  The definitions and the naming rules are in
 docs/analysis.md, "Modes".
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -67,7 +68,7 @@ class Mode:
     time_constant: float
     time_to_half: float | None
     time_to_double: float | None
-    shape: dict[str, tuple[float, float]]      # state -> (magnitude, phase_deg)
+    shape: dict[str, tuple[float, float]]  # state -> (magnitude, phase_deg)
     longitudinal_fraction: float
     oscillatory: bool
     stable: bool
@@ -84,12 +85,21 @@ class Mode:
         ``period``, ``time_constant``, ``time_to_half``, ``time_to_double``, ``shape``
         (state -> magnitude, phase_deg), ``kind``, ``stable``, ``longitudinal_fraction``,
         ``coupled``."""
-        return {"name": self.name, "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
-                "wn": self.wn, "zeta": self.zeta, "period": self.period, "time_constant": self.time_constant,
-                "time_to_half": self.time_to_half, "time_to_double": self.time_to_double,
-                "shape": {k: {"magnitude": float(v[0]), "phase_deg": float(v[1])} for k, v in self.shape.items()},
-                "kind": self.kind, "stable": self.stable, "longitudinal_fraction": self.longitudinal_fraction,
-                "coupled": self.coupled}
+        return {
+            "name": self.name,
+            "eigenvalue": [float(self.eigenvalue.real), float(self.eigenvalue.imag)],
+            "wn": self.wn,
+            "zeta": self.zeta,
+            "period": self.period,
+            "time_constant": self.time_constant,
+            "time_to_half": self.time_to_half,
+            "time_to_double": self.time_to_double,
+            "shape": {k: {"magnitude": float(v[0]), "phase_deg": float(v[1])} for k, v in self.shape.items()},
+            "kind": self.kind,
+            "stable": self.stable,
+            "longitudinal_fraction": self.longitudinal_fraction,
+            "coupled": self.coupled,
+        }
 
 
 @dataclass(frozen=True)
@@ -138,10 +148,14 @@ class ModalAnalysis:
     def to_dict(self) -> dict:
         """The analysis as JSON writes it: ``modes`` (:meth:`Mode.to_dict`), ``unstable_poles``,
         ``oscillatory_poles``, ``stable``, ``states``, ``eigenvalues`` [[re, im], ...]."""
-        return {"modes": [m.to_dict() for m in self.modes], "unstable_poles": self.unstable_poles,
-                "oscillatory_poles": self.oscillatory_poles, "stable": self.stable,
-                "states": list(self.states),
-                "eigenvalues": [[float(e.real), float(e.imag)] for e in self.eigenvalues]}
+        return {
+            "modes": [m.to_dict() for m in self.modes],
+            "unstable_poles": self.unstable_poles,
+            "oscillatory_poles": self.oscillatory_poles,
+            "stable": self.stable,
+            "states": list(self.states),
+            "eigenvalues": [[float(e.real), float(e.imag)] for e in self.eigenvalues],
+        }
 
 
 def modal_parameters(lam: complex) -> dict:
@@ -170,10 +184,14 @@ def modal_parameters(lam: complex) -> dict:
     n, w = lam.real, abs(lam.imag)
     wn = abs(lam)
     zeta = -n / wn if wn > 0 else 0.0
-    return {"wn": wn, "zeta": zeta, "period": (2 * np.pi / w) if w > 0 else None,
-            "time_constant": (-1.0 / n) if n != 0 else float("inf"),
-            "time_to_half": (np.log(2) / -n) if n < 0 else None,
-            "time_to_double": (np.log(2) / n) if n > 0 else None}
+    return {
+        "wn": wn,
+        "zeta": zeta,
+        "period": (2 * np.pi / w) if w > 0 else None,
+        "time_constant": (-1.0 / n) if n != 0 else float("inf"),
+        "time_to_half": (np.log(2) / -n) if n < 0 else None,
+        "time_to_double": (np.log(2) / n) if n > 0 else None,
+    }
 
 
 def _scaled(vec: np.ndarray, states, lam: complex, speed: float) -> np.ndarray:
@@ -193,8 +211,7 @@ def _shape(vec: np.ndarray, states) -> tuple[np.ndarray, dict]:
     v = vec / np.linalg.norm(vec)
     k = int(np.argmax(np.abs(v)))
     v = v * (abs(v[k]) / v[k])
-    return v, {n: (float(abs(c)), float(np.degrees(np.angle(c))) if abs(c) > 1e-12 else 0.0)
-               for n, c in zip(states, v)}
+    return v, {n: (float(abs(c)), float(np.degrees(np.angle(c))) if abs(c) > 1e-12 else 0.0) for n, c in zip(states, v)}
 
 
 def _classify(A: np.ndarray, states, speed: float, tol: float, plane: str | None = None) -> tuple:
@@ -206,7 +223,7 @@ def _classify(A: np.ndarray, states, speed: float, tol: float, plane: str | None
     cand = []
     for i, l in enumerate(lam):
         if l.imag < -tol:
-            continue                       # one of each conjugate pair
+            continue  # one of each conjugate pair
         osc = l.imag > tol
         s = _scaled(vecs[:, i], states, l, speed)
         e = s * s
@@ -225,15 +242,17 @@ def _classify(A: np.ndarray, states, speed: float, tol: float, plane: str | None
             v = np.abs(vecs[:, c["i"]])
             k = states[int(np.argmax(v))]
             other = [j for j, n in enumerate(states) if n not in LONGITUDINAL and n not in LATERAL]
-            if other and np.max(v[other]) > 1e-6 * np.max(v):        # a configuration integrator
+            if other and np.max(v[other]) > 1e-6 * np.max(v):  # a configuration integrator
                 k = states[other[int(np.argmax(v[other]))]]
             c["name"] = {"psi": "heading", "altitude": "altitude", "north": "position", "east": "position"}.get(
-                k, f"neutral ({k})")
+                k, f"neutral ({k})"
+            )
     lon_osc = sorted([c for c in cand if c["osc"] and c["flon"] >= 0.5], key=lambda c: abs(c["lam"]))
     lat_osc = [c for c in cand if c["osc"] and c["flon"] < 0.5]
     lon_real = [c for c in cand if not c["osc"] and not c["neutral"] and c["flon"] >= 0.5]
-    lat_real = sorted([c for c in cand if not c["osc"] and not c["neutral"] and c["flon"] < 0.5],
-                      key=lambda c: abs(c["lam"]))
+    lat_real = sorted(
+        [c for c in cand if not c["osc"] and not c["neutral"] and c["flon"] < 0.5], key=lambda c: abs(c["lam"])
+    )
     if len(lon_osc) >= 2:
         lon_osc[0]["name"], lon_osc[-1]["name"] = "phugoid", "short period"
         for c in lon_osc[1:-1]:
@@ -247,8 +266,10 @@ def _classify(A: np.ndarray, states, speed: float, tol: float, plane: str | None
             c["name"] = "Dutch roll" if c is dr else "roll-spiral oscillation"
     for c in lon_real:
         phugoid_rate = min((abs(o["lam"]) for o in lon_osc), default=np.inf)
-        if "altitude" in states and (comp(c, ("altitude",)) > max(comp(c, SPEED_STATES), comp(c, AOA_STATES))
-                                     or abs(c["lam"]) < 0.1 * phugoid_rate):
+        if "altitude" in states and (
+            comp(c, ("altitude",)) > max(comp(c, SPEED_STATES), comp(c, AOA_STATES))
+            or abs(c["lam"]) < 0.1 * phugoid_rate
+        ):
             # the slow real root that the density gradient adds when altitude is a state
             # (Stengel, Flight Dynamics, 2004, sec. 5.4: the "height mode")
             c["name"] = "height mode"
@@ -264,7 +285,7 @@ def _classify(A: np.ndarray, states, speed: float, tol: float, plane: str | None
     for c in cand:
         names[c["i"]] = c["name"]
         flon[c["i"]] = c["flon"]
-        if c["osc"]:                       # its conjugate
+        if c["osc"]:  # its conjugate
             j = int(np.argmin(np.abs(lam - np.conj(c["lam"])) + (np.arange(len(lam)) == c["i"]) * 1e300))
             names[j], flon[j] = c["name"], c["flon"]
     return lam, vecs, names, flon
@@ -273,6 +294,7 @@ def _classify(A: np.ndarray, states, speed: float, tol: float, plane: str | None
 def _assign(prev: np.ndarray, new: np.ndarray) -> np.ndarray:
     """perm such that new[perm[k]] continues prev[k] (minimum total distance)."""
     from scipy.optimize import linear_sum_assignment
+
     cost = np.abs(prev[:, None] - new[None, :])
     r, c = linear_sum_assignment(cost)
     perm = np.empty(len(prev), dtype=int)
@@ -286,7 +308,7 @@ def _continuation_names(A, states, speed, tol, steps: int = 40):
     s = 0..1, matching eigenvalues step by step (minimum-distance assignment)."""
     L = [i for i, n in enumerate(states) if n in LONGITUDINAL]
     X = [i for i, n in enumerate(states) if n in LATERAL]
-    O = [i for i in range(len(states)) if i not in L and i not in X]      # e.g. morphing states
+    O = [i for i in range(len(states)) if i not in L and i not in X]  # e.g. morphing states
     lamL, _, nL, _ = _classify(A[np.ix_(L, L)], [states[i] for i in L], speed, tol, "lon")
     lamX, _, nX, _ = _classify(A[np.ix_(X, X)], [states[i] for i in X], speed, tol, "lat")
     lamO, _, nO, _ = _classify(A[np.ix_(O, O)], [states[i] for i in O], speed, tol) if O else ([], None, [], None)
@@ -304,7 +326,7 @@ def _continuation_names(A, states, speed, tol, steps: int = 40):
     n_neutral_blocks = len(lamL) + len(lamX) + len(lamO) - len(keep)
     dA = A - A0
     if np.max(np.abs(dA), initial=0.0) <= 1e-12 * max(np.max(np.abs(A), initial=0.0), 1e-300):
-        steps = 1                                # decoupled: the blocks are the model
+        steps = 1  # decoupled: the blocks are the model
     for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
         new = np.linalg.eigvals(A0 + s * dA)
         new = new[np.argsort(np.abs(new))[n_neutral_blocks:]] if n_neutral_blocks else new
@@ -364,9 +386,9 @@ def modes(ss: StateSpace, *, neutral_tol: float = 1e-7) -> ModalAnalysis:
     if has_both:
         # name by continuation from the decoupled planes (exact when already decoupled)
         track, tnames = _continuation_names(A, states, speed, tol)
-        live = [i for i, l in enumerate(lam) if abs(l) >= tol]       # neutral roots keep their names
+        live = [i for i, l in enumerate(lam) if abs(l) >= tol]  # neutral roots keep their names
         if len(live) == len(track):
-            perm = _assign(track, lam[live])         # lam[live[perm[k]]] continues track[k]
+            perm = _assign(track, lam[live])  # lam[live[perm[k]]] continues track[k]
             for k, j in enumerate(perm):
                 names[live[j]] = tnames[k]
         for i, l in enumerate(lam):
@@ -383,19 +405,36 @@ def modes(ss: StateSpace, *, neutral_tol: float = 1e-7) -> ModalAnalysis:
         osc = l.imag > tol
         neutral = abs(l) < tol
         lv = complex(l.real, l.imag if osc else 0.0)
-        par = modal_parameters(lv) if not neutral else dict(wn=0.0, zeta=0.0, period=None,
-                                                            time_constant=float("inf"), time_to_half=None,
-                                                            time_to_double=None)
+        par = (
+            modal_parameters(lv)
+            if not neutral
+            else dict(wn=0.0, zeta=0.0, period=None, time_constant=float("inf"), time_to_half=None, time_to_double=None)
+        )
         v, shape = _shape(vecs[:, i], states)
-        out.append(Mode(name=names[i] or "unnamed", eigenvalue=complex(0.0, 0.0) if neutral else lv, shape=shape,
-                        longitudinal_fraction=float(flon[i]), oscillatory=osc,
-                        stable=True if neutral else lv.real < tol, coupled=0.1 < flon[i] < 0.9, vector=v, **par))
+        out.append(
+            Mode(
+                name=names[i] or "unnamed",
+                eigenvalue=complex(0.0, 0.0) if neutral else lv,
+                shape=shape,
+                longitudinal_fraction=float(flon[i]),
+                oscillatory=osc,
+                stable=True if neutral else lv.real < tol,
+                coupled=0.1 < flon[i] < 0.9,
+                vector=v,
+                **par,
+            )
+        )
     # fastest first, neutral last
     out.sort(key=lambda m: (m.wn == 0.0, -m.wn))
     unstable = int(np.sum(lam.real > tol))
     oscill = int(np.sum(np.abs(lam.imag) > tol))
-    return ModalAnalysis(modes=tuple(out), eigenvalues=lam[np.argsort(-np.abs(lam))], states=states,
-                         unstable_poles=unstable, oscillatory_poles=oscill)
+    return ModalAnalysis(
+        modes=tuple(out),
+        eigenvalues=lam[np.argsort(-np.abs(lam))],
+        states=states,
+        unstable_poles=unstable,
+        oscillatory_poles=oscill,
+    )
 
 
 def _speed_from(ss: StateSpace) -> float:
@@ -419,11 +458,21 @@ def plot_poles(analysis: ModalAnalysis, path, title: str = "") -> None:
     title : str, optional
     """
     from ..plots import plot_poles as _plot
+
     _plot(analysis, path, title)
 
 
-def analyze(aircraft, speed: float, altitude: float, *, velocity: str = "body", position: bool = False,
-            heading: bool = True, subsystem: str = "full", **trim_kwargs):
+def analyze(
+    aircraft,
+    speed: float,
+    altitude: float,
+    *,
+    velocity: str = "body",
+    position: bool = False,
+    heading: bool = True,
+    subsystem: str = "full",
+    **trim_kwargs,
+):
     """Trim, linearise and find the modes in one call.
 
     Parameters

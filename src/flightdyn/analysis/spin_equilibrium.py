@@ -1,4 +1,5 @@
 """The spin analyses under one name: re-exports of :mod:`flightdyn.analysis.spin` (docs/spin.md)."""
+
 from ..atmosphere import G0
 from .spin.controls import CONTROL_SETS
 from .spin.controls import spin_controls
@@ -41,12 +42,44 @@ from .spin.survey import SpinModeSurvey
 from .spin.survey import survey_spin_modes
 
 __all__ = [
-    "CONTROL_SETS", "G0", "HELICAL_GEOMETRY", "HELIX_MATCH_ALPHA_DEG", "HELIX_MATCH_OMEGA", "SPIN_STATES",
-    "STABILITY_TOL", "HelicalSpin", "LinearSpinStability", "MassData", "SpinEntryResult", "SpinEquilibrium",
-    "SpinModeSurvey", "SpinModes", "constant_density_environment", "equilibrium_with_linear_stability",
-    "find_helical_spins", "find_spin_modes", "find_spin_modes_model", "helical_spin_equations", "helical_state",
-    "helical_with_linear_stability", "linear_spin_stability", "mass_data", "model_residuals", "observed_modes",
-    "recovery_inputs", "refine_with_sideslip", "residuals", "sideslip_residuals", "sideslip_residuals_grid",
-    "simulate_spin_entry", "solve_helical_spin", "spin_controls", "spin_setting", "spin_state",
-    "stationarity_residual", "survey_spin_modes", "wings_level_state", "with_linear_stability",
+    "CONTROL_SETS",
+    "G0",
+    "HELICAL_GEOMETRY",
+    "HELIX_MATCH_ALPHA_DEG",
+    "HELIX_MATCH_OMEGA",
+    "SPIN_STATES",
+    "STABILITY_TOL",
+    "HelicalSpin",
+    "LinearSpinStability",
+    "MassData",
+    "SpinEntryResult",
+    "SpinEquilibrium",
+    "SpinModeSurvey",
+    "SpinModes",
+    "constant_density_environment",
+    "equilibrium_with_linear_stability",
+    "find_helical_spins",
+    "find_spin_modes",
+    "find_spin_modes_model",
+    "helical_spin_equations",
+    "helical_state",
+    "helical_with_linear_stability",
+    "linear_spin_stability",
+    "mass_data",
+    "model_residuals",
+    "observed_modes",
+    "recovery_inputs",
+    "refine_with_sideslip",
+    "residuals",
+    "sideslip_residuals",
+    "sideslip_residuals_grid",
+    "simulate_spin_entry",
+    "solve_helical_spin",
+    "spin_controls",
+    "spin_setting",
+    "spin_state",
+    "stationarity_residual",
+    "survey_spin_modes",
+    "wings_level_state",
+    "with_linear_stability",
 ]

@@ -11,6 +11,7 @@ is needed), only slower; ``tests/test_cli_startup.py`` fails until it is listed.
 Errors of type :class:`~flightdyn.errors.FlightdynError` are shown as one clear line and
 exit with code 2 (a traceback only with ``--debug``).
 """
+
 from __future__ import annotations
 
 import importlib
@@ -25,32 +26,63 @@ from ..errors import FlightdynError
 #: command name -> (module of this package that defines it, the first paragraph of its
 #: docstring: the one-line help of ``flightdyn --help``), in the order ``--help`` lists them.
 COMMANDS: dict[str, tuple[str, str]] = {
-    "trim": ("trim", "Trim an aircraft: level, climb, coordinated turn, steady sideslip, constant thrust, "
-                     "or the largest trimmable sideslip.  A trim that cannot exist exits with code 2 and "
-                     "names the violated constraint and the nearest achievable value."),
-    "linearize": ("linearize", "Linearise the nonlinear 6-DOF model about a trim (central differences): "
-                               "prints the state and input names, A and B, and the longitudinal/lateral "
-                               "coupling norm."),
-    "modes": ("modes", "Dynamic modes about a trim: eigenvalues, natural frequency, damping, period, time "
-                       "constant, time to half (or double) amplitude and mode shapes, named short period, "
-                       "phugoid, roll, spiral and Dutch roll; counts of unstable and oscillatory poles."),
+    "trim": (
+        "trim",
+        "Trim an aircraft: level, climb, coordinated turn, steady sideslip, constant thrust, "
+        "or the largest trimmable sideslip.  A trim that cannot exist exits with code 2 and "
+        "names the violated constraint and the nearest achievable value.",
+    ),
+    "linearize": (
+        "linearize",
+        "Linearise the nonlinear 6-DOF model about a trim (central differences): "
+        "prints the state and input names, A and B, and the longitudinal/lateral "
+        "coupling norm.",
+    ),
+    "modes": (
+        "modes",
+        "Dynamic modes about a trim: eigenvalues, natural frequency, damping, period, time "
+        "constant, time to half (or double) amplitude and mode shapes, named short period, "
+        "phugoid, roll, spiral and Dutch roll; counts of unstable and oscillatory poles.",
+    ),
     "examples": ("simulate", "List the bundled example aircraft, geometries and scenarios (usable by name)."),
     "simulate": ("simulate", "Fly an aircraft in the nonlinear 6-DOF simulator."),
-    "spin": ("spin", "Rotary (spin) coefficients by TM-4009 strip theory: components and build-ups, "
-                     "Tables II-VI layout."),
-    "spin-modes": ("spin", "Steady spin equilibria: pitch and yaw moments balance inertia, weight balances "
-                           "the aerodynamic force."),
+    "spin": (
+        "spin",
+        "Rotary (spin) coefficients by TM-4009 strip theory: components and build-ups, Tables II-VI layout.",
+    ),
+    "spin-modes": (
+        "spin",
+        "Steady spin equilibria: pitch and yaw moments balance inertia, weight balances the aerodynamic force.",
+    ),
     "vlm": ("vlm", "Vortex-lattice solution AVL-style: forces in stability axes, derivatives per radian."),
-    "geometry": ("geometry", "Geometry of a morphing vehicle at a sweep configuration: reference span, chord and area, planform, AVL file."),
-    "mass": ("mass", "Mass properties of a morphing vehicle at a sweep configuration: mass, cg, inertia tensor and its rate."),
-    "sweep": ("sweep", "Maps over the configuration space of a morphing vehicle: derivatives, trim and pole counts per sweep point."),
-    "drag-curves": ("drag_curves", "Drag-velocity curves of a morphing family: required thrust per airspeed and configuration, and the trim speed at a constant thrust."),
+    "geometry": (
+        "geometry",
+        "Geometry of a morphing vehicle at a sweep configuration: reference span, chord and area, planform, AVL file.",
+    ),
+    "mass": (
+        "mass",
+        "Mass properties of a morphing vehicle at a sweep configuration: mass, cg, inertia tensor and its rate.",
+    ),
+    "sweep": (
+        "sweep",
+        "Maps over the configuration space of a morphing vehicle: derivatives, trim and pole counts per sweep point.",
+    ),
+    "drag-curves": (
+        "drag_curves",
+        "Drag-velocity curves of a morphing family: required thrust per airspeed and configuration, and the trim speed at a constant thrust.",
+    ),
     "export": ("export", "Write an aircraft for another flight-dynamics program: a JSBSim aircraft folder."),
     "fly": ("fly", "Fly an aircraft in real time: a live panel in the terminal, FlightGear to watch it."),
-    "mission": ("mission", "Fly a window mission of the morphing MAV: the dive (sweep back to dive 10 m, back to "
-                           "nominal for the window) or the coordinated turn (equal-but-opposite asymmetric sweep, "
-                           "270 deg), with the controllers designed on the package's linear models."),
-    "montecarlo": ("montecarlo", "Monte Carlo study: dispersed aircraft, start, wind and stop criteria, seeded runs in batches on a Dask cluster, statistics with confidence intervals."),
+    "mission": (
+        "mission",
+        "Fly a window mission of the morphing MAV: the dive (sweep back to dive 10 m, back to "
+        "nominal for the window) or the coordinated turn (equal-but-opposite asymmetric sweep, "
+        "270 deg), with the controllers designed on the package's linear models.",
+    ),
+    "montecarlo": (
+        "montecarlo",
+        "Monte Carlo study: dispersed aircraft, start, wind and stop criteria, seeded runs in batches on a Dask cluster, statistics with confidence intervals.",
+    ),
 }
 
 
@@ -59,12 +91,14 @@ def _flags_without_type() -> None:
     shows no type: typer's rich help would print ``<bool>`` beside each (typer 0.2x), which
     reads as if a value were expected.  One rule for every command, set once here."""
     from typer.core import TyperOption
+
     shown = getattr(TyperOption, "display_type_rich", None)
     if shown is None or getattr(shown, "_flightdyn", False):
         return
 
     def display_type_rich(self, ctx):
         return None if getattr(self, "is_flag", False) else shown(self, ctx)
+
     display_type_rich._flightdyn = True
     TyperOption.display_type_rich = display_type_rich
 
@@ -82,6 +116,7 @@ def _help_without_emoji() -> None:
         @staticmethod
         def replace(text: str) -> str:
             return text
+
     ru.Emoji = _Plain
 
 
@@ -99,7 +134,7 @@ class LazyGroup(TyperGroup):
 
     def __init__(self, *, commands=None, **attrs):
         listed: dict = {name: _Listed(name=name, help=text) for name, (_, text) in COMMANDS.items()}
-        listed.update(commands or {})   # commands of modules imported already
+        listed.update(commands or {})  # commands of modules imported already
         super().__init__(commands=listed, **attrs)
         self._listing = False
         self._searched = False
@@ -110,6 +145,7 @@ class LazyGroup(TyperGroup):
             return
         self._searched = True
         import pkgutil
+
         known = {mod for mod, _ in COMMANDS.values()}
         for mod in pkgutil.iter_modules(__path__):
             if not mod.name.startswith("_") and mod.name not in known:
@@ -128,13 +164,14 @@ class LazyGroup(TyperGroup):
             importlib.import_module(f"{__name__}.{COMMANDS[cmd_name][0]}")
             cmd = _registered(cmd_name).get(cmd_name)
             if cmd is None:
-                raise RuntimeError(f"{__name__}.{COMMANDS[cmd_name][0]} defines no command "
-                                   f"{cmd_name!r}: fix flightdyn.cli.COMMANDS")
+                raise RuntimeError(
+                    f"{__name__}.{COMMANDS[cmd_name][0]} defines no command {cmd_name!r}: fix flightdyn.cli.COMMANDS"
+                )
             self.commands[cmd_name] = cmd
         return cmd
 
     def format_help(self, ctx, formatter) -> None:
-        self._listing = True       # the command list needs names and one-line helps only
+        self._listing = True  # the command list needs names and one-line helps only
         try:
             return super().format_help(ctx, formatter)
         finally:
@@ -144,14 +181,14 @@ class LazyGroup(TyperGroup):
 app = typer.Typer(
     name="flightdyn",
     help="Flight dynamics of light airplanes and small morphing UAVs: simulate, trim, "
-         "find modes, vortex-lattice and spin aerodynamics.\n\n"
-         "AIRCRAFT is a YAML file or the name of a bundled example (see `flightdyn examples`). "
-         "Numbers accept units: --speed '176 ft/s', --altitude '5000 ft'.",
+    "find modes, vortex-lattice and spin aerodynamics.\n\n"
+    "AIRCRAFT is a YAML file or the name of a bundled example (see `flightdyn examples`). "
+    "Numbers accept units: --speed '176 ft/s', --altitude '5000 ft'.",
     cls=LazyGroup,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-    rich_markup_mode="markdown",   # reflows the docstring paragraphs of every command
+    rich_markup_mode="markdown",  # reflows the docstring paragraphs of every command
 )
 
 _state = {"debug": False}
@@ -160,14 +197,18 @@ _state = {"debug": False}
 def _version(value: bool) -> None:
     if value:
         from .. import __version__
+
         typer.echo(f"flightdyn {__version__}")
         raise typer.Exit()
 
 
 @app.callback()
-def _root(debug: bool = typer.Option(False, "--debug", help="Show full tracebacks on errors."),
-          version: bool = typer.Option(False, "--version", help="Print the version and exit.", is_eager=True,
-                                       callback=_version)):
+def _root(
+    debug: bool = typer.Option(False, "--debug", help="Show full tracebacks on errors."),
+    version: bool = typer.Option(
+        False, "--version", help="Print the version and exit.", is_eager=True, callback=_version
+    ),
+):
     _state["debug"] = debug
 
 
@@ -178,14 +219,16 @@ def _registered(only: str | None = None, skip=()) -> dict:
     for info in app.registered_commands:
         name = info.name or get_command_name(info.callback.__name__)
         if (only is None or name == only) and name not in skip:
-            out[name] = get_command_from_info(info, pretty_exceptions_short=app.pretty_exceptions_short,
-                                              rich_markup_mode=app.rich_markup_mode)
+            out[name] = get_command_from_info(
+                info, pretty_exceptions_short=app.pretty_exceptions_short, rich_markup_mode=app.rich_markup_mode
+            )
     return out
 
 
 def _load_commands() -> None:
     """Import every command module (start-up does not: commands are imported on use)."""
     import pkgutil
+
     for mod in pkgutil.iter_modules(__path__):
         if not mod.name.startswith("_"):
             importlib.import_module(f"{__name__}.{mod.name}")
@@ -203,6 +246,7 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in args
     if not debug:
         import warnings
+
         # commands print the warnings they know about in their own output (geometry warnings
         # and the like); the library's Python warnings would only repeat them with a path
         warnings.filterwarnings("ignore", category=UserWarning, module=r"flightdyn\.")
@@ -221,15 +265,14 @@ def main(argv: list[str] | None = None) -> int:
     except (typer.Abort, KeyboardInterrupt):
         typer.secho("aborted", err=True)
         return 130
-    except OSError as exc:     # unwritable --out, a missing folder for a plot file...
+    except OSError as exc:  # unwritable --out, a missing folder for a plot file...
         if debug:
             raise
         where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
         typer.secho(f"error: {exc.strerror or exc}{where}", err=True, fg="red")
         return 2
     except MemoryError:
-        typer.secho("error: not enough memory for this request (fewer panels, strips or points?)",
-                    err=True, fg="red")
+        typer.secho("error: not enough memory for this request (fewer panels, strips or points?)", err=True, fg="red")
         return 2
     except Exception as exc:
         if _is_usage_error(exc):
@@ -237,8 +280,9 @@ def main(argv: list[str] | None = None) -> int:
             return int(exc.exit_code)
         if debug:
             raise
-        typer.secho(f"internal error: {type(exc).__name__}: {exc} (run with --debug for a traceback)",
-                    err=True, fg="red")
+        typer.secho(
+            f"internal error: {type(exc).__name__}: {exc} (run with --debug for a traceback)", err=True, fg="red"
+        )
         return 1
     return 0
 
@@ -248,10 +292,11 @@ def run() -> None:
     interpreter's teardown, which unloads numba's compiled kernels one by one (0.1-0.4 s of a
     fresh process; the command has written everything it writes by then)."""
     import os
+
     code = main()
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
-        except (OSError, ValueError):      # a closed pipe: nothing more to say
+        except (OSError, ValueError):  # a closed pipe: nothing more to say
             pass
     os._exit(code)

@@ -1,4 +1,5 @@
 """Helpers shared by the CLI commands: JSON output, quantity and value-list parsing, output folders."""
+
 from __future__ import annotations
 
 import json
@@ -17,6 +18,7 @@ def quantity(text: str | None, dimension: str, name: str, default_unit: str | No
     if text is None:
         return None
     from ..units import parse_cli_quantity
+
     return parse_cli_quantity(str(text), dimension, name, default_unit)
 
 
@@ -36,25 +38,31 @@ def quantity_list(text: str, dimension: str, name: str, default_unit: str | None
     import re
 
     from ..errors import InputError
+
     item = re.compile(rf"^\s*({_NUMBER})(?:\s*:\s*({_NUMBER})\s*:\s*({_NUMBER}))?\s*(.*?)\s*$")
     tokens = [t for t in str(text).replace(";", ",").split(",") if t.strip()]
     if not tokens:
-        raise InputError(file="argument", field=name, value=text,
-                         expected="at least one value (a list such as 0,2,4 or a range A:B:STEP such as 0:10:2)")
+        raise InputError(
+            file="argument",
+            field=name,
+            value=text,
+            expected="at least one value (a list such as 0,2,4 or a range A:B:STEP such as 0:10:2)",
+        )
     parsed = [item.match(t) for t in tokens]
     last = parsed[-1]
     inherited = last.group(4) if last is not None and last.group(4) else default_unit
     out: list[float] = []
     for tok, m in zip(tokens, parsed):
-        if m is None:          # not a number (or range) with a unit: the unit parser says why
+        if m is None:  # not a number (or range) with a unit: the unit parser says why
             out.append(quantity(tok.strip(), dimension, name, default_unit))
             continue
         unit = m.group(4) or inherited
 
         def si(number: str) -> float:
             return quantity(f"{number} {unit}" if unit else number, dimension, name)
+
         if m.group(2) is None:
-            if m.group(4):     # the item as written, so a wrong unit is named as typed
+            if m.group(4):  # the item as written, so a wrong unit is named as typed
                 out.append(quantity(tok.strip(), dimension, name))
             else:
                 out.append(si(m.group(1)))
@@ -62,19 +70,26 @@ def quantity_list(text: str, dimension: str, name: str, default_unit: str | None
         a, b = float(m.group(1)), float(m.group(2))
         step = float(m.group(3))
         if step == 0.0 or (b - a) * step < 0.0:
-            raise InputError(file="argument", field=name, value=tok.strip(),
-                             expected=f"a range A:B:STEP whose STEP is non-zero and goes from A towards B "
-                                      f"(e.g. {m.group(1)}:{m.group(2)}:{abs(step) or 1:g} or "
-                                      f"{m.group(2)}:{m.group(1)}:-{abs(step) or 1:g})")
+            raise InputError(
+                file="argument",
+                field=name,
+                value=tok.strip(),
+                expected=f"a range A:B:STEP whose STEP is non-zero and goes from A towards B "
+                f"(e.g. {m.group(1)}:{m.group(2)}:{abs(step) or 1:g} or "
+                f"{m.group(2)}:{m.group(1)}:-{abs(step) or 1:g})",
+            )
         n = int(math.floor((b - a) / step + 1e-9)) + 1
         if len(out) + n > MAX_POINTS:
-            raise InputError(file="argument", field=name, value=tok.strip(),
-                             expected=f"at most {MAX_POINTS} values in all (this range alone has {n}; "
-                                      f"a larger STEP?)")
+            raise InputError(
+                file="argument",
+                field=name,
+                value=tok.strip(),
+                expected=f"at most {MAX_POINTS} values in all (this range alone has {n}; a larger STEP?)",
+            )
         lo, hi, d = si(m.group(1)), si(m.group(2)), si(m.group(3)) - si("0")
         pts = [lo + k * d for k in range(n)]
         if abs(pts[-1] - hi) <= 1e-9 * max(abs(d), abs(hi)):
-            pts[-1] = hi                      # B itself, not B plus round-off
+            pts[-1] = hi  # B itself, not B plus round-off
         out.extend(pts)
     if len(out) > MAX_POINTS:
         raise InputError(file="argument", field=name, value=text, expected=f"at most {MAX_POINTS} values")
@@ -88,23 +103,40 @@ def output_folder(path: str | Path, option: str = "--out") -> Path:
     import os
 
     from ..errors import InputError
+
     p = Path(path)
     if p.exists() and not p.is_dir():
-        raise InputError(file="argument", field=option, value=str(p),
-                         expected="a folder to write into (this is an existing file; the folder is created "
-                                  "with its parents when missing)")
+        raise InputError(
+            file="argument",
+            field=option,
+            value=str(p),
+            expected="a folder to write into (this is an existing file; the folder is created "
+            "with its parents when missing)",
+        )
     blocker = next((a for a in p.absolute().parents if a.exists() and not a.is_dir()), None)
     if blocker is not None:
-        raise InputError(file="argument", field=option, value=str(p),
-                         expected=f"a folder that can be created ({blocker} is a file, not a folder)")
+        raise InputError(
+            file="argument",
+            field=option,
+            value=str(p),
+            expected=f"a folder that can be created ({blocker} is a file, not a folder)",
+        )
     try:
         p.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(file="argument", field=option, value=str(p),
-                         expected=f"a folder that can be created ({exc.strerror or exc})") from None
+        raise InputError(
+            file="argument",
+            field=option,
+            value=str(p),
+            expected=f"a folder that can be created ({exc.strerror or exc})",
+        ) from None
     if not os.access(p, os.W_OK | os.X_OK):
-        raise InputError(file="argument", field=option, value=str(p),
-                         expected="a folder this user may write into (no write permission)")
+        raise InputError(
+            file="argument",
+            field=option,
+            value=str(p),
+            expected="a folder this user may write into (no write permission)",
+        )
     return p
 
 
@@ -112,10 +144,15 @@ def output_file(path: str | Path, option: str) -> Path:
     """A file a command writes (``--plot FILE``): its folder made by :func:`output_folder`,
     an :class:`InputError` when the path is an existing folder."""
     from ..errors import InputError
+
     p = Path(path)
     if p.is_dir():
-        raise InputError(file="argument", field=option, value=str(p),
-                         expected="a file name (this is a folder), e.g. " + str(p / "plot.png"))
+        raise InputError(
+            file="argument",
+            field=option,
+            value=str(p),
+            expected="a file name (this is a folder), e.g. " + str(p / "plot.png"),
+        )
     output_folder(p.parent if str(p.parent) else ".", option)
     return p
 
@@ -123,6 +160,7 @@ def output_file(path: str | Path, option: str) -> Path:
 def _jsonable(obj: Any):
     """:func:`flightdyn.results.jsonable` (imported when first used: the CLI starts faster)."""
     from ..results import jsonable
+
     return jsonable(obj)
 
 
@@ -136,6 +174,7 @@ def console():
     that matrices and tables are never cut to '...'."""
     import sys
     from rich.console import Console
+
     return Console() if sys.stdout.isatty() else Console(width=250)
 
 
@@ -146,6 +185,7 @@ class recorded_warnings:
 
     def __enter__(self) -> list[str]:
         import warnings
+
         self._ctx = warnings.catch_warnings(record=True)
         self._caught = self._ctx.__enter__()
         warnings.simplefilter("always", UserWarning)
@@ -169,6 +209,7 @@ def load_aircraft_warned(name, into: list[str] | None = None):
     """``load_aircraft`` whose warnings (implausible derivatives...) are printed as
     ``warning:`` lines, or appended to ``into`` for the command to report."""
     from ..io.files import load_aircraft
+
     with recorded_warnings() as said:
         ac = load_aircraft(name)
     if into is None:

@@ -1,4 +1,5 @@
 """``flightdyn export jsbsim``: write an aircraft for another flight-dynamics program."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -17,9 +18,17 @@ def export(
     format: str = typer.Argument(..., help="Format to write: jsbsim."),
     aircraft: str = typer.Argument(..., help="Aircraft file or bundled example name (a stability-derivative model)."),
     out: Path = typer.Option(Path("out"), "--out", "-o", help="Folder to write into (the aircraft goes to OUT/NAME/)."),
-    speed: Optional[str] = typer.Option(None, "--speed", help="Trim airspeed of the initial-conditions file, e.g. '176 ft/s' [m/s] (default 1.3 x the stall speed)."),
-    altitude: Optional[str] = typer.Option(None, "--altitude", help="Trim altitude of the initial-conditions file, e.g. '5000 ft' [m] (default 1000 m)."),
-    gear: Optional[Path] = typer.Option(None, "--gear", help="Landing-gear file for the ground reactions (default: an estimated tricycle gear)."),
+    speed: Optional[str] = typer.Option(
+        None,
+        "--speed",
+        help="Trim airspeed of the initial-conditions file, e.g. '176 ft/s' [m/s] (default 1.3 x the stall speed).",
+    ),
+    altitude: Optional[str] = typer.Option(
+        None, "--altitude", help="Trim altitude of the initial-conditions file, e.g. '5000 ft' [m] (default 1000 m)."
+    ),
+    gear: Optional[Path] = typer.Option(
+        None, "--gear", help="Landing-gear file for the ground reactions (default: an estimated tricycle gear)."
+    ),
     json_out: bool = typer.Option(False, "--json", help="Print name, path and reset as JSON."),
 ):
     """Write an aircraft for another flight-dynamics program: a JSBSim aircraft folder.
@@ -35,13 +44,19 @@ def export(
     from ..io.jsbsim import export_jsbsim
     from ..realtime.gear import load_gear
     from ._common import load_aircraft_warned
+
     if format not in FORMATS:
         raise InputError(file="argument", field="FORMAT", value=format, expected=f"one of {', '.join(FORMATS)}")
     ac = load_aircraft_warned(aircraft)
     folder = output_folder(out)
     g = load_gear(gear) if gear is not None else None
-    info = export_jsbsim(ac, folder, speed=quantity(speed, "speed", "--speed"),
-                         altitude=quantity(altitude, "length", "--altitude"), gear=g)
+    info = export_jsbsim(
+        ac,
+        folder,
+        speed=quantity(speed, "speed", "--speed"),
+        altitude=quantity(altitude, "length", "--altitude"),
+        gear=g,
+    )
     if json_out:
         echo_json({"name": info["name"], "path": info["path"], "reset": info["reset"]})
         return

@@ -1,6 +1,7 @@
 """``flightdyn montecarlo AIRCRAFT --dispersions FILE --runs N [--scenario FILE | --mission
 dive] [--seed S] [--scheduler ADDR]``: a Monte Carlo study on a local Dask cluster, any cluster
 or this process (docs/scale.md)."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -14,20 +15,57 @@ from ._common import console, echo_json, output_folder, print_warnings, quantity
 
 @app.command()
 def montecarlo(
-    aircraft: str = typer.Argument(..., help="Aircraft file (YAML) or bundled example whose fields the dispersions name (with --mission: the morphing vehicle, morphing-mav)."),
-    dispersions: Path = typer.Option(..., "--dispersions", "-d", help="Dispersion file (YAML): dotted paths (mass.mass, aerodynamics.Cma, initial.trim.speed, wind.east) to {normal: {std, mean}} or {uniform: {low, high}}, with units or %; optional correlation:, outcomes:, events:."),
+    aircraft: str = typer.Argument(
+        ...,
+        help="Aircraft file (YAML) or bundled example whose fields the dispersions name (with --mission: the morphing vehicle, morphing-mav).",
+    ),
+    dispersions: Path = typer.Option(
+        ...,
+        "--dispersions",
+        "-d",
+        help="Dispersion file (YAML): dotted paths (mass.mass, aerodynamics.Cma, initial.trim.speed, wind.east) to {normal: {std, mean}} or {uniform: {low, high}}, with units or %; optional correlation:, outcomes:, events:.",
+    ),
     runs: int = typer.Option(..., "--runs", "-n", help="Number of runs."),
-    scenario: Optional[str] = typer.Option(None, "--scenario", "-s", help="Scenario file or bundled scenario the runs fly (its start, inputs, wind, stop criteria, controllers); default: 60 s level flight from the aircraft's default start."),
-    mission: Optional[str] = typer.Option(None, "--mission", "-m", help="Instead of a scenario: a window mission of the morphing MAV (dive, turn or a mission file); the dispersions then name its environment (wind.east, wind.gust.amplitude, ...; the file's environment: key is the nominal wind section)."),
-    variant: str = typer.Option("fast", "--variant", help="With --mission: the schedule flown (fast, slow, continuous, swept, straight)."),
+    scenario: Optional[str] = typer.Option(
+        None,
+        "--scenario",
+        "-s",
+        help="Scenario file or bundled scenario the runs fly (its start, inputs, wind, stop criteria, controllers); default: 60 s level flight from the aircraft's default start.",
+    ),
+    mission: Optional[str] = typer.Option(
+        None,
+        "--mission",
+        "-m",
+        help="Instead of a scenario: a window mission of the morphing MAV (dive, turn or a mission file); the dispersions then name its environment (wind.east, wind.gust.amplitude, ...; the file's environment: key is the nominal wind section).",
+    ),
+    variant: str = typer.Option(
+        "fast", "--variant", help="With --mission: the schedule flown (fast, slow, continuous, swept, straight)."
+    ),
     seed: int = typer.Option(0, "--seed", help="Seed of the random draws (the same seed gives the same study)."),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="'local' (a Dask cluster over this machine's cores), 'serial' (this process) or a running Dask scheduler's address tcp://HOST:PORT; default: local, or serial for a study of one chunk."),
-    workers: Optional[int] = typer.Option(None, "--workers", help="Worker processes of the local cluster (default: one per core)."),
+    scheduler: Optional[str] = typer.Option(
+        None,
+        "--scheduler",
+        help="'local' (a Dask cluster over this machine's cores), 'serial' (this process) or a running Dask scheduler's address tcp://HOST:PORT; default: local, or serial for a study of one chunk.",
+    ),
+    workers: Optional[int] = typer.Option(
+        None, "--workers", help="Worker processes of the local cluster (default: one per core)."
+    ),
     duration: Optional[str] = typer.Option(None, "--duration", help="Run length [s] instead of the scenario's."),
-    chunk: Optional[int] = typer.Option(None, "--chunk", help="Runs per task and per stored chunk (default: about a sixteenth of the study, 10 to 500)."),
+    chunk: Optional[int] = typer.Option(
+        None, "--chunk", help="Runs per task and per stored chunk (default: about a sixteenth of the study, 10 to 500)."
+    ),
     json_out: bool = typer.Option(False, "--json", help="Print runs, seed, statistics and the output file as JSON."),
-    plot: bool = typer.Option(False, "--plot", help="Also write histograms of the outcomes and scatter plots against the parameters (PNG) into --out."),
-    out: Path = typer.Option(Path("out"), "--out", "-o", help="Folder for montecarlo.nc (a second run into the same folder resumes) and the plots."),
+    plot: bool = typer.Option(
+        False,
+        "--plot",
+        help="Also write histograms of the outcomes and scatter plots against the parameters (PNG) into --out.",
+    ),
+    out: Path = typer.Option(
+        Path("out"),
+        "--out",
+        "-o",
+        help="Folder for montecarlo.nc (a second run into the same folder resumes) and the plots.",
+    ),
 ):
     """Monte Carlo study: dispersed aircraft, start, wind and stop criteria, seeded runs in batches on a Dask cluster, statistics with confidence intervals.
 
@@ -44,15 +82,19 @@ def montecarlo(
     from ..errors import InputError
     from ..montecarlo import mission_study, prepare_study, run_mission_montecarlo, run_montecarlo
     from ..distributed import check_scheduler
+
     check_scheduler(scheduler)
     if workers is not None and workers < 1:
         raise InputError(file="argument", field="--workers", value=workers, expected="1 or more worker processes")
     if chunk is not None and chunk < 1:
         raise InputError(file="argument", field="--chunk", value=chunk, expected="1 or more runs per chunk")
     if mission is not None and (scenario is not None or duration is not None):
-        raise InputError(file="argument", field="--scenario" if scenario is not None else "--duration",
-                         value=scenario or duration, expected="no value with --mission (the mission file sets the "
-                                                             "start, the schedule and the duration)")
+        raise InputError(
+            file="argument",
+            field="--scenario" if scenario is not None else "--duration",
+            value=scenario or duration,
+            expected="no value with --mission (the mission file sets the start, the schedule and the duration)",
+        )
     folder = output_folder(out)
     T = quantity(duration, "time", "--duration", "s")
     with recorded_warnings() as said:
@@ -65,33 +107,70 @@ def montecarlo(
     run = run_mission_montecarlo if mission is not None else run_montecarlo
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
     err = Console(stderr=True)
-    with Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), console=err,
-                  transient=True, disable=not sys.stderr.isatty()) as bar:
+    with Progress(
+        TextColumn("runs"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+        disable=not sys.stderr.isatty(),
+    ) as bar:
         task = bar.add_task("runs", total=runs)
-        res = run(study, out=folder, scheduler=scheduler, workers=workers, chunk=chunk,
-                  progress=lambda k, n: bar.update(task, completed=k))
+        res = run(
+            study,
+            out=folder,
+            scheduler=scheduler,
+            workers=workers,
+            chunk=chunk,
+            progress=lambda k, n: bar.update(task, completed=k),
+        )
     stats = res.statistics()
     files = [res.file]
     if plot:
         files += res.plot(folder)
     info = res.info
-    how = ("read from the finished file" if info["computed"] == 0 else
-           f"{info['computed']} computed ({info['scheduler']}, {info['workers']} worker"
-           f"{'s' if info['workers'] != 1 else ''})" + (f", {info['reused']} resumed" if info["reused"] else ""))
+    how = (
+        "read from the finished file"
+        if info["computed"] == 0
+        else f"{info['computed']} computed ({info['scheduler']}, {info['workers']} worker"
+        f"{'s' if info['workers'] != 1 else ''})" + (f", {info['reused']} resumed" if info["reused"] else "")
+    )
     typer.echo(f"{runs} runs: {how} in {info['seconds']:.1f} s", err=True)
     if stats["failed"]:
-        typer.secho(f"warning: {stats['failed']} of {runs} runs could not be flown (first: "
-                    f"{stats['failed_runs']['first']}); the statistics are over the others", err=True, fg="yellow")
+        typer.secho(
+            f"warning: {stats['failed']} of {runs} runs could not be flown (first: "
+            f"{stats['failed_runs']['first']}); the statistics are over the others",
+            err=True,
+            fg="yellow",
+        )
     if json_out:
-        echo_json({"runs": runs, "seed": seed, "aircraft": aircraft, "scenario": scenario, "mission": mission,
-                   "dispersions": str(dispersions), "statistics": stats, "file": str(res.file),
-                   "files": [str(f) for f in files], "computed": info["computed"], "resumed": info["reused"]})
+        echo_json(
+            {
+                "runs": runs,
+                "seed": seed,
+                "aircraft": aircraft,
+                "scenario": scenario,
+                "mission": mission,
+                "dispersions": str(dispersions),
+                "statistics": stats,
+                "file": str(res.file),
+                "files": [str(f) for f in files],
+                "computed": info["computed"],
+                "resumed": info["reused"],
+            }
+        )
         return
     from rich.table import Table
+
     con = console()
-    what = (f"the {study.mission.kind} mission ({study.mission.name}, {variant} schedule)" if mission is not None else
-            study.aircraft.name + (f", {scenario}" if scenario else ""))
+    what = (
+        f"the {study.mission.kind} mission ({study.mission.name}, {variant} schedule)"
+        if mission is not None
+        else study.aircraft.name + (f", {scenario}" if scenario else "")
+    )
     con.print(f"{what}: {runs} runs, seed {seed}")
     tab = Table(title="dispersed parameters (SI)")
     for col in ("parameter", "distribution", "sample mean", "sample std"):
@@ -105,14 +184,26 @@ def montecarlo(
     for col in ("event", "count", "probability", "interval"):
         tab.add_column(col, justify="left" if col == "event" else "right")
     for name, e in stats.get("mission_outcomes", {}).items():
-        tab.add_row(f"mission: {name}", str(e["count"]), f"{e['probability']:.4f}",
-                    f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}")
+        tab.add_row(
+            f"mission: {name}",
+            str(e["count"]),
+            f"{e['probability']:.4f}",
+            f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}",
+        )
     for name, e in stats["stop_reasons"].items():
-        tab.add_row(f"stop: {name}", str(e["count"]), f"{e['probability']:.4f}",
-                    f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}")
+        tab.add_row(
+            f"stop: {name}",
+            str(e["count"]),
+            f"{e['probability']:.4f}",
+            f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}",
+        )
     for name, e in stats["events"].items():
-        tab.add_row(f"{name}: {e['condition']}", str(e["count"]), f"{e['probability']:.4f}",
-                    f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}")
+        tab.add_row(
+            f"{name}: {e['condition']}",
+            str(e["count"]),
+            f"{e['probability']:.4f}",
+            f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}",
+        )
     con.print(tab)
     tab = Table(title="outcomes (95 % intervals)")
     for col in ("outcome", "unit", "mean", "mean interval", "std", "5 %", "50 %", "95 %"):
@@ -121,9 +212,16 @@ def montecarlo(
         if not e.get("n"):
             tab.add_row(name, e["unit"], "-", "-", "-", "-", "-", "-")
             continue
-        tab.add_row(name, e["unit"], f"{e['mean']:.6g}", f"{e['mean_interval'][0]:.6g} .. {e['mean_interval'][1]:.6g}",
-                    f"{e['std']:.4g}", f"{e['p05']['value']:.6g}", f"{e['p50']['value']:.6g}",
-                    f"{e['p95']['value']:.6g}")
+        tab.add_row(
+            name,
+            e["unit"],
+            f"{e['mean']:.6g}",
+            f"{e['mean_interval'][0]:.6g} .. {e['mean_interval'][1]:.6g}",
+            f"{e['std']:.4g}",
+            f"{e['p05']['value']:.6g}",
+            f"{e['p50']['value']:.6g}",
+            f"{e['p95']['value']:.6g}",
+        )
     con.print(tab)
     for f in files:
         con.print(f"wrote {f}")

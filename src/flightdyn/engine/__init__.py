@@ -13,6 +13,7 @@ in a sub-folder named after the package version and a hash of the kernel sources
 changed kernel never loads a stale cache and the cache does not grow run after run (folders
 of other versions unused for 30 days are removed); a read-only installation runs as well.  ``NUMBA_CACHE_DIR``, when set, wins.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -48,6 +49,7 @@ def user_cache_root() -> Path:
 def cache_dir() -> Path:
     """The folder the compiled kernels are cached in (created on first use)."""
     from .. import __version__
+
     return user_cache_root() / f"kernels-{__version__}-{_kernel_hash()}"
 
 
@@ -55,21 +57,25 @@ def _setup_cache() -> None:
     if os.environ.get("NUMBA_CACHE_DIR"):
         return
     import numba
+
     target = cache_dir()
     try:
         target.mkdir(parents=True, exist_ok=True)
         probe = target / ".write-test"
         probe.write_text("ok")
         probe.unlink()
-        os.utime(target)        # the folder's time says when a process last used it
+        os.utime(target)  # the folder's time says when a process last used it
         # kernels of other versions or sources unused for 30 days are stale: remove them (best
         # effort; a second installation in use keeps its own folder)
         import time
+
         for old in target.parent.glob("kernels-*"):
             if old != target and old.is_dir() and time.time() - old.stat().st_mtime > 30 * 86400:
                 shutil.rmtree(old, ignore_errors=True)
     except OSError:
-        target = Path(tempfile.gettempdir()) / f"flightdyn-{os.getuid() if hasattr(os, 'getuid') else 'user'}" / target.name
+        target = (
+            Path(tempfile.gettempdir()) / f"flightdyn-{os.getuid() if hasattr(os, 'getuid') else 'user'}" / target.name
+        )
         target.mkdir(parents=True, exist_ok=True)
     numba.config.CACHE_DIR = str(target)  # type: ignore[attr-defined]  # set at run time by numba's config
 

@@ -20,6 +20,7 @@ the single run's to the last bit.  The open-loop controls are the member's base 
 maximum and last value over the recorded points, the final point included), evaluated at
 each recorded point as the history would evaluate it.
 """
+
 from __future__ import annotations
 
 import math
@@ -31,12 +32,45 @@ from . import layout as L
 from .core import NW, config_at, dcm, rhs, rk4, scratch
 
 #: the channels of a member's summary, in the order of the summary arrays
-CHANNELS = ("altitude", "north", "east", "V", "alpha", "beta", "nz", "ny", "p", "q", "r", "phi", "theta",
-            "psi", "qbar", "mach", "thrust")
+CHANNELS = (
+    "altitude",
+    "north",
+    "east",
+    "V",
+    "alpha",
+    "beta",
+    "nz",
+    "ny",
+    "p",
+    "q",
+    "r",
+    "phi",
+    "theta",
+    "psi",
+    "qbar",
+    "mach",
+    "thrust",
+)
 #: their units (SI; the unit rule of docs/conventions.md converts angles on output)
-CHANNEL_UNITS = {"altitude": "m", "north": "m", "east": "m", "V": "m/s", "alpha": "rad", "beta": "rad",
-                 "nz": "1", "ny": "1", "p": "rad/s", "q": "rad/s", "r": "rad/s", "phi": "rad", "theta": "rad",
-                 "psi": "rad", "qbar": "Pa", "mach": "1", "thrust": "N"}
+CHANNEL_UNITS = {
+    "altitude": "m",
+    "north": "m",
+    "east": "m",
+    "V": "m/s",
+    "alpha": "rad",
+    "beta": "rad",
+    "nz": "1",
+    "ny": "1",
+    "p": "rad/s",
+    "q": "rad/s",
+    "r": "rad/s",
+    "phi": "rad",
+    "theta": "rad",
+    "psi": "rad",
+    "qbar": "Pa",
+    "mach": "1",
+    "thrust": "N",
+}
 NCH = len(CHANNELS)
 #: the model-tuple slots, in the order of ``Packed.M``
 SLOTS = ("AF", "AI", "MF", "MI", "E", "ENV", "G", "TG", "TI", "TV", "CI", "KI", "KF", "KL", "UMIN", "UMAX", "REF")
@@ -44,7 +78,7 @@ SLOTS = ("AF", "AI", "MF", "MI", "E", "ENV", "G", "TG", "TI", "TV", "CI", "KI", 
 
 @njit(cache=True, inline="always")
 def _k(A, i):
-    return i if A.shape[0] > 1 else i - i       # (i - i: the index's own integer type)
+    return i if A.shape[0] > 1 else i - i  # (i - i: the index's own integer type)
 
 
 @njit(cache=True)
@@ -57,7 +91,7 @@ def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
     ct = math.hypot(c00, c01)
     theta = math.atan2(-c02, ct)
-    if ct < 1e-8:           # gimbal lock: as frames.dcm_to_euler, psi = 0
+    if ct < 1e-8:  # gimbal lock: as frames.dcm_to_euler, psi = 0
         st = 1.0 if -c02 > 0 else (-1.0 if -c02 < 0 else 0.0)
         phi = math.atan2(st * c10, c11)
         psi = 0.0
@@ -84,8 +118,9 @@ def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
 
 
 @njit(cache=True)
-def _record(i, rec, t, x, u, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch, SMIN, SMAX, SEND, TEND, XEND,
-            UEND):
+def _record(
+    i, rec, t, x, u, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch, SMIN, SMAX, SEND, TEND, XEND, UEND
+):
     TEND[i] = t
     for j in range(x.shape[0]):
         XEND[i, j] = x[j]
@@ -108,12 +143,68 @@ def _record(i, rec, t, x, u, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd,
 
 
 @njit(cache=True)
-def _member(i, X0, BASE, SIG, MODE, dt, n, chunk, every, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL,
-            UMIN, UMAX, REF, LIMITS, hist, TS, XS, US, NREC, CODE, STEPS, TEND, XEND, UEND, SMIN, SMAX, SEND):
+def _member(
+    i,
+    X0,
+    BASE,
+    SIG,
+    MODE,
+    dt,
+    n,
+    chunk,
+    every,
+    AF,
+    AI,
+    MF,
+    MI,
+    E,
+    ENV,
+    G,
+    TG,
+    TI,
+    TV,
+    CI,
+    KI,
+    KF,
+    KL,
+    UMIN,
+    UMAX,
+    REF,
+    LIMITS,
+    hist,
+    TS,
+    XS,
+    US,
+    NREC,
+    CODE,
+    STEPS,
+    TEND,
+    XEND,
+    UEND,
+    SMIN,
+    SMAX,
+    SEND,
+):
     """Fly member i (see :func:`rk4_batch`)."""
-    M = (AF[_k(AF, i)], AI[_k(AI, i)], MF[_k(MF, i)], MI[_k(MI, i)], E[_k(E, i)], ENV[_k(ENV, i)], G[_k(G, i)],
-         TG[_k(TG, i)], TI[_k(TI, i)], TV[_k(TV, i)], CI[_k(CI, i)], KI[_k(KI, i)], KF[_k(KF, i)],
-         KL[_k(KL, i)], UMIN[_k(UMIN, i)], UMAX[_k(UMAX, i)], REF[_k(REF, i)])
+    M = (
+        AF[_k(AF, i)],
+        AI[_k(AI, i)],
+        MF[_k(MF, i)],
+        MI[_k(MI, i)],
+        E[_k(E, i)],
+        ENV[_k(ENV, i)],
+        G[_k(G, i)],
+        TG[_k(TG, i)],
+        TI[_k(TI, i)],
+        TV[_k(TV, i)],
+        CI[_k(CI, i)],
+        KI[_k(KI, i)],
+        KF[_k(KF, i)],
+        KL[_k(KL, i)],
+        UMIN[_k(UMIN, i)],
+        UMAX[_k(UMAX, i)],
+        REF[_k(REF, i)],
+    )
     nx = X0.shape[1]
     nu = BASE.shape[1]
     ncfg = M[10][L.CFG_N]
@@ -160,13 +251,61 @@ def _member(i, X0, BASE, SIG, MODE, dt, n, chunk, every, AF, AI, MF, MI, E, ENV,
                         U[a, s, j] = SIG[start + a, s, j]
         steps, nrec, code = rk4(x, U, t0, dt, k, M, lim, every, xs, us, ts, XL, UL, OL, U0)
         if first:
-            _record(i, rec, 0.0, x, U0, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch, SMIN, SMAX, SEND,
-                    TEND, XEND, UEND)
+            _record(
+                i,
+                rec,
+                0.0,
+                x,
+                U0,
+                hist,
+                TS,
+                XS,
+                US,
+                M,
+                W,
+                S,
+                cfg,
+                crate,
+                out,
+                ua,
+                xd,
+                ch,
+                SMIN,
+                SMAX,
+                SEND,
+                TEND,
+                XEND,
+                UEND,
+            )
             rec += 1
             first = False
         for r in range(nrec):
-            _record(i, rec, ts[r], xs[r], us[r], hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch,
-                    SMIN, SMAX, SEND, TEND, XEND, UEND)
+            _record(
+                i,
+                rec,
+                ts[r],
+                xs[r],
+                us[r],
+                hist,
+                TS,
+                XS,
+                US,
+                M,
+                W,
+                S,
+                cfg,
+                crate,
+                out,
+                ua,
+                xd,
+                ch,
+                SMIN,
+                SMAX,
+                SEND,
+                TEND,
+                XEND,
+                UEND,
+            )
             t_rec = ts[r]
             rec += 1
         start += steps
@@ -197,8 +336,32 @@ def _member(i, X0, BASE, SIG, MODE, dt, n, chunk, every, AF, AI, MF, MI, E, ENV,
                 for j in range(9, 13):
                     x[j] /= nq
         u1 = UL[1].copy()
-        _record(i, rec, t1, x, u1, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch, SMIN, SMAX, SEND,
-                TEND, XEND, UEND)
+        _record(
+            i,
+            rec,
+            t1,
+            x,
+            u1,
+            hist,
+            TS,
+            XS,
+            US,
+            M,
+            W,
+            S,
+            cfg,
+            crate,
+            out,
+            ua,
+            xd,
+            ch,
+            SMIN,
+            SMAX,
+            SEND,
+            TEND,
+            XEND,
+            UEND,
+        )
         rec += 1
     NREC[i] = rec
     CODE[i] = code
@@ -206,8 +369,47 @@ def _member(i, X0, BASE, SIG, MODE, dt, n, chunk, every, AF, AI, MF, MI, E, ENV,
 
 
 @njit(cache=True, parallel=True)
-def rk4_batch(X0, BASE, SIG, MODE, dt, n, chunk, every, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL,
-              UMIN, UMAX, REF, LIMITS, hist, TS, XS, US, NREC, CODE, STEPS, TEND, XEND, UEND, SMIN, SMAX, SEND):
+def rk4_batch(
+    X0,
+    BASE,
+    SIG,
+    MODE,
+    dt,
+    n,
+    chunk,
+    every,
+    AF,
+    AI,
+    MF,
+    MI,
+    E,
+    ENV,
+    G,
+    TG,
+    TI,
+    TV,
+    CI,
+    KI,
+    KF,
+    KL,
+    UMIN,
+    UMAX,
+    REF,
+    LIMITS,
+    hist,
+    TS,
+    XS,
+    US,
+    NREC,
+    CODE,
+    STEPS,
+    TEND,
+    XEND,
+    UEND,
+    SMIN,
+    SMAX,
+    SEND,
+):
     """Fly N members, in parallel over the cores.
 
     X0 (N, nx) initial states; BASE (N, nu) the members' base controls; SIG (n, 3, nu) the
@@ -219,8 +421,48 @@ def rk4_batch(X0, BASE, SIG, MODE, dt, n, chunk, every, AF, AI, MF, MI, E, ENV, 
     channels' minimum, maximum and final value (N, NCH).  The threads are numba's
     (``numba.set_num_threads``; one thread inside a worker process of a cluster)."""
     for i in prange(X0.shape[0]):
-        _member(i, X0, BASE, SIG, MODE, dt, n, chunk, every, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL,
-                UMIN, UMAX, REF, LIMITS, hist, TS, XS, US, NREC, CODE, STEPS, TEND, XEND, UEND, SMIN, SMAX, SEND)
+        _member(
+            i,
+            X0,
+            BASE,
+            SIG,
+            MODE,
+            dt,
+            n,
+            chunk,
+            every,
+            AF,
+            AI,
+            MF,
+            MI,
+            E,
+            ENV,
+            G,
+            TG,
+            TI,
+            TV,
+            CI,
+            KI,
+            KF,
+            KL,
+            UMIN,
+            UMAX,
+            REF,
+            LIMITS,
+            hist,
+            TS,
+            XS,
+            US,
+            NREC,
+            CODE,
+            STEPS,
+            TEND,
+            XEND,
+            UEND,
+            SMIN,
+            SMAX,
+            SEND,
+        )
 
 
 def structure(M: tuple) -> tuple:
@@ -239,11 +481,11 @@ def stack(models: list[tuple]) -> tuple[list[np.ndarray], int]:
         first = arrays[0]
         if all(a is first or (a.shape == first.shape and np.array_equal(a, first)) for a in arrays[1:]):
             s = np.ascontiguousarray(first[None])
-        elif k in (7, 9):           # the table stores: padded at the end to the longest
+        elif k in (7, 9):  # the table stores: padded at the end to the longest
             n = max(a.shape[0] for a in arrays)
             s = np.zeros((len(arrays), n))
             for j, a in enumerate(arrays):
-                s[j, :a.shape[0]] = a
+                s[j, : a.shape[0]] = a
         else:
             s = np.ascontiguousarray(np.stack(arrays))
         out.append(s)

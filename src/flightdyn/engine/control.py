@@ -7,6 +7,7 @@ the trim value and the open-loop inputs is clipped at the control limits, and th
 controller states' derivatives are returned with the plant's.  The Python classes and the
 file format are in :mod:`flightdyn.controllers`.
 """
+
 from __future__ import annotations
 
 import math
@@ -36,14 +37,38 @@ def bus_base(t, x, A, rho, asound, config, bus):
     theta_d = Q * cp - R * sp
     psi_d = (Q * sp + R * cp) / ct
     u, v, w = x[3], x[4], x[5]
-    vn = c00 * u + A[12] * v + A[15] * w       # NED velocity, C^T v
+    vn = c00 * u + A[12] * v + A[15] * w  # NED velocity, C^T v
     ve = c01 * u + A[13] * v + A[16] * w
     vd = c02 * u + c12 * v + c22 * w
     vg = math.sqrt(vn * vn + ve * ve + vd * vd)
     V = A[3]
-    vals = (t, x[0], x[1], -x[2], u, v, w, P, Q, R, phi, theta, psi, V, A[4], A[5], 0.5 * rho * V * V,
-            V / asound, -vd, phi_d, theta_d, psi_d, vn, ve,
-            math.asin(min(1.0, max(-1.0, -vd / vg))) if vg > 1e-9 else 0.0)
+    vals = (
+        t,
+        x[0],
+        x[1],
+        -x[2],
+        u,
+        v,
+        w,
+        P,
+        Q,
+        R,
+        phi,
+        theta,
+        psi,
+        V,
+        A[4],
+        A[5],
+        0.5 * rho * V * V,
+        V / asound,
+        -vd,
+        phi_d,
+        theta_d,
+        psi_d,
+        vn,
+        ve,
+        math.asin(min(1.0, max(-1.0, -vd / vg))) if vg > 1e-9 else 0.0,
+    )
     for k in range(L.NBUS_BASE):
         bus[k] = vals[k]
     for k in range(config.shape[0]):
@@ -88,9 +113,9 @@ def controllers(KI, KF, KL, TG, TI, TV, x, xo, W, bo, so, u, umin, umax, xd):
     for b in range(nb):
         if KI[b, L.KI_TYPE] == L.CTL_FILTER:
             W[bo + KI[b, L.KI_B]] = x[xo + KI[b, L.KI_STATE]]
-    g = W[so:so + 64]
-    ao = so + 64            # W[ao + j]: the controllers' sum on control j
-    sa = so + 64 + nu       # W[sa + j]: +1 saturated high, -1 low
+    g = W[so : so + 64]
+    ao = so + 64  # W[ao + j]: the controllers' sum on control j
+    sa = so + 64 + nu  # W[sa + j]: +1 saturated high, -1 low
     for j in range(nu):
         W[ao + j] = 0.0
         W[sa + j] = 0.0
@@ -143,7 +168,7 @@ def controllers(KI, KF, KL, TG, TI, TV, x, xo, W, bo, so, u, umin, umax, xd):
                 W[ao + j] = KF[ko + 2] - u[j]
             elif v < KF[ko + 1]:
                 W[ao + j] = KF[ko + 1] - u[j]
-    for j in range(nu):    # sat: +1 saturated high, -1 low
+    for j in range(nu):  # sat: +1 saturated high, -1 low
         v = u[j] + W[ao + j]
         if v >= umax[j]:
             v = umax[j]

@@ -20,6 +20,7 @@ Model tuple ``M`` (built by :mod:`flightdyn.engine.pack`): AF, AI (aero), MF, MI
 (engines), ENV, G (wind, gusts), TG, TI, TV (tables), CI (configuration), KI, KF, KL
 (controllers), UMIN, UMAX (control limits), REF (S, b, c, reference point).
 """
+
 from __future__ import annotations
 
 import math
@@ -32,7 +33,7 @@ from . import layout as L
 from .control import bus_base, controllers
 from .models import aero_coeffs, engine_thrust, isa, mass_state, schedule, wind
 
-NAIR = 18   # air-data vector: u v w (air-relative), V, alpha, beta, wind body (3), DCM (9)
+NAIR = 18  # air-data vector: u v w (air-relative), V, alpha, beta, wind body (3), DCM (9)
 # workspace slots of one right-hand-side evaluation
 _W_MS, _W_WIND, _W_DWIND, _W_CO, _W_DCO, _W_AIR, _W_BUS = 0, 31, 34, 37, 45, 53, 71
 NBUS_MAX = 256
@@ -74,8 +75,26 @@ def air_data(x, wn, A):
     wzb = c20 * wn[0] + c21 * wn[1] + c22 * wn[2]
     u, v, w = x[3] - wxb, x[4] - wyb, x[5] - wzb
     V = math.sqrt(u * u + v * v + w * w)
-    vals = (u, v, w, V, math.atan2(w, u), math.asin(min(1.0, max(-1.0, v / (V if V > 1e-9 else 1e-9)))),
-            wxb, wyb, wzb, c00, c01, c02, c10, c11, c12, c20, c21, c22)
+    vals = (
+        u,
+        v,
+        w,
+        V,
+        math.atan2(w, u),
+        math.asin(min(1.0, max(-1.0, v / (V if V > 1e-9 else 1e-9)))),
+        wxb,
+        wyb,
+        wzb,
+        c00,
+        c01,
+        c02,
+        c10,
+        c11,
+        c12,
+        c20,
+        c21,
+        c22,
+    )
     for k in range(NAIR):
         A[k] = vals[k]
 
@@ -100,7 +119,7 @@ def assemble(x, A, co, dco, uses_ad, REF, ms, E, u_ctl, rho, asound, dwn, g, xd,
         d0, d1, d2 = E[k, 8], E[k, 9], E[k, 10]
         j = int(E[k, L.ENG_THROTTLE])
         th = u_ctl[j] if j >= 0 else 0.0
-        jk = int(E[k, L.ENG_OWN_THROTTLE])      # a multi-engine airplane: this engine's share
+        jk = int(E[k, L.ENG_OWN_THROTTLE])  # a multi-engine airplane: this engine's share
         if jk >= 0:
             th *= u_ctl[jk]
         T = engine_thrust(E[k], u * d0 + v * d1 + w * d2, rho, th)
@@ -161,9 +180,9 @@ def assemble(x, A, co, dco, uses_ad, REF, ms, E, u_ctl, rho, asound, dwn, g, xd,
     xd[10] = 0.5 * (P * q0 + R * q2 - Q * q3)
     xd[11] = 0.5 * (Q * q0 - R * q1 + P * q3)
     xd[12] = 0.5 * (R * q0 + Q * q1 - P * q2)
-    if not uses_ad:   # report the implied alpha-dot
+    if not uses_ad:  # report the implied alpha-dot
         ad = (u * (wd + P * wyb - Q * wxb - dwz) - w * (ud + Q * wzb - R * wyb - dwx)) / V2
-    W = m * G0        # load factor in standard g, defined even with gravity off
+    W = m * G0  # load factor in standard g, defined even with gravity off
     out[L.OUT_V] = V
     out[L.OUT_ALPHA] = A[4]
     out[L.OUT_BETA] = A[5]
@@ -184,13 +203,11 @@ def assemble(x, A, co, dco, uses_ad, REF, ms, E, u_ctl, rho, asound, dwn, g, xd,
     out[L.OUT_UAIR], out[L.OUT_UAIR + 1], out[L.OUT_UAIR + 2] = u, v, w
 
 
-
 @njit(cache=True)
 def scratch():
     """The scratch arrays of one right-hand-side evaluation: mass state, wind and its rate,
     coefficients and their alpha-dot part, air data."""
-    return (np.zeros(L.NMS), np.zeros(3), np.zeros(3), np.zeros(L.NAERO_OUT), np.zeros(L.NAERO_OUT),
-            np.zeros(NAIR))
+    return (np.zeros(L.NMS), np.zeros(3), np.zeros(3), np.zeros(L.NAERO_OUT), np.zeros(L.NAERO_OUT), np.zeros(NAIR))
 
 
 @njit(cache=True)
@@ -234,7 +251,7 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     for j in range(nu):
         u[j] = u_ol[j]
     if closed_loop and KI.shape[0] > 0:
-        bus = W[_W_BUS:_W_BUS + CI[L.CFG_NBUS]]
+        bus = W[_W_BUS : _W_BUS + CI[L.CFG_NBUS]]
         bus_base(t, x, A, rho, asound, cfg, bus)
         controllers(KI, KF, KL, TG, TI, TV, x, 13, W, _W_BUS, _W_SCR, u, UMIN, UMAX, xd)
     elif closed_loop:
@@ -243,8 +260,7 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     V, alpha, beta = A[3], A[4], A[5]
     span, chord = REF[1], REF[2]
     # the coefficients at zero alpha-dot and their alpha-dot slope, solved for in assemble
-    aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 0.0, span, chord, co, dco,
-                W, _W_AERO)
+    aero_coeffs(AF, AI, TG, TI, TV, u, cfg, V, alpha, beta, x[6], x[7], x[8], 0.0, span, chord, co, dco, W, _W_AERO)
     uses_ad = AI[L.AI_USES_AD] != 0
     assemble(x, A, co, dco, uses_ad, REF, ms, E, u, rho, asound, dwn, ENV[L.ENV_G], xd, out)
 
@@ -305,7 +321,7 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     k4 = np.zeros(nx)
     xt = np.zeros(nx)
     x = x0.copy()
-    ua = np.zeros(nu)      # the stage controls
+    ua = np.zeros(nu)  # the stage controls
     ub = np.zeros(nu)
     uc = np.zeros(nu)
     for j in range(nu):
@@ -400,8 +416,7 @@ def air_batch(X, WN, OUT):
 def assemble_batch(X, A, CO, DCO, uses_ad, REF, MS, E, U, RHO, ASOUND, DWN, g, XD, OUT):
     """:func:`assemble` over N points, for aerodynamic models written in Python."""
     for i in range(X.shape[0]):
-        assemble(X[i], A[i], CO[i], DCO[i], uses_ad, REF, MS[i], E, U[i], RHO[i], ASOUND[i], DWN[i], g,
-                 XD[i], OUT[i])
+        assemble(X[i], A[i], CO[i], DCO[i], uses_ad, REF, MS[i], E, U[i], RHO[i], ASOUND[i], DWN[i], g, XD[i], OUT[i])
 
 
 @njit(cache=True)
@@ -410,9 +425,9 @@ def bus_batch(ts, X, U, CFG, M, NBUS, BUS):
     W = np.zeros(NW)
     KI = M[11]
     for i in range(X.shape[0]):
-        A = W[_W_AIR:_W_AIR + NAIR]
-        wn = W[_W_WIND:_W_WIND + 3]
-        dwn = W[_W_DWIND:_W_DWIND + 3]
+        A = W[_W_AIR : _W_AIR + NAIR]
+        wn = W[_W_WIND : _W_WIND + 3]
+        dwn = W[_W_DWIND : _W_DWIND + 3]
         wind(M[5], M[6], M[7], M[8], M[9], ts[i], wn, dwn)
         air_data(X[i], wn, A)
         Tk, pk, rho, asound = isa(-X[i, 2])

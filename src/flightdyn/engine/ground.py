@@ -21,6 +21,7 @@ same way but stops the run: the airplane struck the ground.
 Ground inputs ``GU``: steering angle [rad, positive turns right], left and right brake
 (0..1).  ``GE``: ground altitude [m], friction speed v_eps [m/s].
 """
+
 from __future__ import annotations
 
 import math
@@ -35,7 +36,17 @@ from .core import NW, _stop_code, config_at, dcm, rhs, scratch
 # [N s/m], rolling friction, side friction, braking friction, steerable (1/0), brake group
 # (0 none, 1 left, 2 right, 3 both), kind (0 wheel, 1 structure), maximum compression [m]
 GP_POS, GP_K, GP_C, GP_MU_ROLL, GP_MU_SIDE, GP_MU_BRAKE, GP_STEER, GP_BRAKE, GP_KIND, GP_MAX = (
-    0, 3, 4, 5, 6, 7, 8, 9, 10, 11)
+    0,
+    3,
+    4,
+    5,
+    6,
+    7,
+    8,
+    9,
+    10,
+    11,
+)
 NGP = 12
 WHEEL, STRUCTURE = 0, 1
 GU_STEER, GU_BRAKE_L, GU_BRAKE_R = 0, 1, 2
@@ -94,7 +105,7 @@ def ground_forces(x, GP, GU, GE, ms, F, Mo, GS):
         cs, ss = math.cos(s), math.sin(s)
         en, ee = c00 * cs + c10 * ss, c01 * cs + c11 * ss
         nrm = math.sqrt(en * en + ee * ee)
-        if nrm < 1e-9:       # the wheel points straight down: no rolling direction
+        if nrm < 1e-9:  # the wheel points straight down: no rolling direction
             en, ee = 1.0, 0.0
         else:
             en, ee = en / nrm, ee / nrm

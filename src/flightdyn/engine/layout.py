@@ -4,21 +4,45 @@ Every model of an aircraft is packed into flat float64/int64 arrays (its paramet
 evaluated by one arithmetic-only kernel (:mod:`flightdyn.engine.kernels`); this module
 names the slots so that no kernel or packer uses a bare number.  Nothing here imports numba.
 """
+
 from __future__ import annotations
 
 # ---- stability-derivative parameter vector (aero/derivatives.py, DERIVATIVE_NAMES order first)
-(CL0, CLA, CLAD, CLQ, CD0, CDA, K, CM0, CMA, CMAD, CMQ,
- CY0, CYB, CYP, CYR, CROLL0, CLLB, CLLP, CLLR, CN0, CNB, CNP, CNR) = range(23)   # CLL*: rolling moment
+(
+    CL0,
+    CLA,
+    CLAD,
+    CLQ,
+    CD0,
+    CDA,
+    K,
+    CM0,
+    CMA,
+    CMAD,
+    CMQ,
+    CY0,
+    CYB,
+    CYP,
+    CYR,
+    CROLL0,
+    CLLB,
+    CLLP,
+    CLLR,
+    CN0,
+    CNB,
+    CNP,
+    CNR,
+) = range(23)  # CLL*: rolling moment
 # the cross-coupling derivatives of an asymmetric airplane (AVL's full stability matrix)
 (CLIFTB, CLIFTP, CLIFTR, CYA, CYQ, CLLA, CLLQ, CMB, CMP, CMR, CNA, CNQ) = range(23, 35)
-A_STALL_POS = 35     # blend centre, positive stall [rad] (inf: no stall)
-A_STALL_NEG = 36     # blend centre, negative stall [rad]
-STALL_SHARP = 37     # blend sharpness [1/rad]
-CN90 = 38            # flat-plate normal-force coefficient at 90 deg
-AXES = 39            # 0: stability axes, 1: body axes
-ND = 40              # length of the derivative vector
-NCO = 6              # coefficients per control: CL CD CY Cl Cm Cn
-NAERO_OUT = 8        # CX CY CZ Cl Cm Cn (body axes), CL, CD (lift and drag)
+A_STALL_POS = 35  # blend centre, positive stall [rad] (inf: no stall)
+A_STALL_NEG = 36  # blend centre, negative stall [rad]
+STALL_SHARP = 37  # blend sharpness [1/rad]
+CN90 = 38  # flat-plate normal-force coefficient at 90 deg
+AXES = 39  # 0: stability axes, 1: body axes
+ND = 40  # length of the derivative vector
+NCO = 6  # coefficients per control: CL CD CY Cl Cm Cn
+NAERO_OUT = 8  # CX CY CZ Cl Cm Cn (body axes), CL, CD (lift and drag)
 
 # ---- aero model type codes (AI[0]) and int-parameter slots
 AERO_DERIVATIVE, AERO_ROTARY, AERO_CONFIG_TABLE = 0, 1, 2
@@ -66,30 +90,81 @@ CFG_TABLE, CFG_SMOOTH, CFG_N, CFG_NBUS, CFG_IDOT = 0, 1, 2, 3, 4
 NCI = 5
 
 # ---- engine outputs (one row per evaluated state)
-(OUT_V, OUT_ALPHA, OUT_BETA, OUT_NZ, OUT_NY, OUT_NX, OUT_QBAR, OUT_MACH, OUT_THRUST, OUT_ALPHA_DOT,
- OUT_RHO) = range(11)
-OUT_F = 11          # total force without gravity (3), body axes
-OUT_M = 14          # total moment about the cg (3)
-OUT_FA = 17         # aerodynamic force (3)
-OUT_MA = 20         # aerodynamic moment about the cg (3)
-OUT_CO = 23         # CX CY CZ Cl Cm Cn about the aero reference point (6)
-OUT_UAIR = 29       # air-relative u, v, w (3)
+(OUT_V, OUT_ALPHA, OUT_BETA, OUT_NZ, OUT_NY, OUT_NX, OUT_QBAR, OUT_MACH, OUT_THRUST, OUT_ALPHA_DOT, OUT_RHO) = range(11)
+OUT_F = 11  # total force without gravity (3), body axes
+OUT_M = 14  # total moment about the cg (3)
+OUT_FA = 17  # aerodynamic force (3)
+OUT_MA = 20  # aerodynamic moment about the cg (3)
+OUT_CO = 23  # CX CY CZ Cl Cm Cn about the aero reference point (6)
+OUT_UAIR = 29  # air-relative u, v, w (3)
 NOUT = 32
 
 # ---- the measurement bus controllers read (state-only quantities: no algebraic loops)
-BUS_NAMES = ("t", "north", "east", "altitude", "u", "v", "w", "p", "q", "r", "phi", "theta", "psi",
-             "V", "alpha", "beta", "qbar", "mach", "h_dot", "phi_dot", "theta_dot", "psi_dot",
-             "north_dot", "east_dot", "gamma")
+BUS_NAMES = (
+    "t",
+    "north",
+    "east",
+    "altitude",
+    "u",
+    "v",
+    "w",
+    "p",
+    "q",
+    "r",
+    "phi",
+    "theta",
+    "psi",
+    "V",
+    "alpha",
+    "beta",
+    "qbar",
+    "mach",
+    "h_dot",
+    "phi_dot",
+    "theta_dot",
+    "psi_dot",
+    "north_dot",
+    "east_dot",
+    "gamma",
+)
 BUS = {n: i for i, n in enumerate(BUS_NAMES)}
 NBUS_BASE = len(BUS_NAMES)
-BUS_UNITS = {"t": "s", "north": "m", "east": "m", "altitude": "m", "u": "m/s", "v": "m/s", "w": "m/s",
-             "p": "rad/s", "q": "rad/s", "r": "rad/s", "phi": "rad", "theta": "rad", "psi": "rad",
-             "V": "m/s", "alpha": "rad", "beta": "rad", "qbar": "Pa", "mach": "1", "h_dot": "m/s",
-             "phi_dot": "rad/s", "theta_dot": "rad/s", "psi_dot": "rad/s", "north_dot": "m/s",
-             "east_dot": "m/s", "gamma": "rad"}
+BUS_UNITS = {
+    "t": "s",
+    "north": "m",
+    "east": "m",
+    "altitude": "m",
+    "u": "m/s",
+    "v": "m/s",
+    "w": "m/s",
+    "p": "rad/s",
+    "q": "rad/s",
+    "r": "rad/s",
+    "phi": "rad",
+    "theta": "rad",
+    "psi": "rad",
+    "V": "m/s",
+    "alpha": "rad",
+    "beta": "rad",
+    "qbar": "Pa",
+    "mach": "1",
+    "h_dot": "m/s",
+    "phi_dot": "rad/s",
+    "theta_dot": "rad/s",
+    "psi_dot": "rad/s",
+    "north_dot": "m/s",
+    "east_dot": "m/s",
+    "gamma": "rad",
+}
 #: exact kinematic rate of a bus signal (for a PID's derivative term without a filter)
-BUS_RATE = {"altitude": "h_dot", "phi": "phi_dot", "theta": "theta_dot", "psi": "psi_dot",
-            "north": "north_dot", "east": "east_dot"}
+BUS_RATE = {
+    "altitude": "h_dot",
+    "phi": "phi_dot",
+    "theta": "theta_dot",
+    "psi": "psi_dot",
+    "north": "north_dot",
+    "east": "east_dot",
+}
 
 # ---- controller blocks: KI rows and their slots
 CTL_FILTER, CTL_PID, CTL_STATE_FEEDBACK, CTL_LINEAR = 1, 2, 3, 4

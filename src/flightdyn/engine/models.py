@@ -7,6 +7,7 @@ same kernel for its own numpy-facing methods, so every equation exists once.
 Sources are cited where each equation is used; the model classes' docstrings give the
 complete description.
 """
+
 from __future__ import annotations
 
 import math
@@ -212,13 +213,13 @@ def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, c
     Cn per control), ``deltas`` the control values in the same order."""
     ca, sa = math.cos(alpha), math.sin(alpha)
     stab = D[L.AXES] == 0.0
-    if stab:   # body rates into stability axes (Stevens, Lewis & Johnson, 3rd ed., sec. 2.3)
+    if stab:  # body rates into stability axes (Stevens, Lewis & Johnson, 3rd ed., sec. 2.3)
         ps, rs = P * ca + R * sa, R * ca - P * sa
     else:
         ps, rs = P, R
     inv2V = 1.0 / (2.0 * max(V, 1e-6))
     ph, rh, qh = ps * span * inv2V, rs * span * inv2V, Q * chord * inv2V
-    ad_hat = chord * inv2V          # d(alpha-dot c / 2V) / d(alpha-dot)
+    ad_hat = chord * inv2V  # d(alpha-dot c / 2V) / d(alpha-dot)
     adh = alpha_dot * ad_hat
     dCL = 0.0
     dCD = 0.0
@@ -239,21 +240,33 @@ def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, c
     sigma = stall_blend(D, alpha)
     CN = D[L.CN90] * sa
     CL_att = D[L.CL0] + D[L.CLA] * alpha + dCL
-    CL = (1.0 - sigma) * (CL_att + D[L.CLAD] * adh + D[L.CLQ] * qh
-                          + D[L.CLIFTB] * beta + D[L.CLIFTP] * ph + D[L.CLIFTR] * rh) + sigma * CN * ca
+    CL = (1.0 - sigma) * (
+        CL_att + D[L.CLAD] * adh + D[L.CLQ] * qh + D[L.CLIFTB] * beta + D[L.CLIFTP] * ph + D[L.CLIFTR] * rh
+    ) + sigma * CN * ca
     # the polar squares the static lift CL_att (no rate or alpha-dot lift): the model stays
     # affine in alpha-dot, which the exact alpha-dot solution needs (module docstring of
     # aero/derivatives.py); drag never pulls forward: the linear CDa term is a local fit
-    CD = max((1.0 - sigma) * (D[L.CD0] + D[L.CDA] * alpha + D[L.K] * CL_att * CL_att)
-             + sigma * (D[L.CD0] + CN * sa) + dCD * (1.0 - sigma), 0.0)
+    CD = max(
+        (1.0 - sigma) * (D[L.CD0] + D[L.CDA] * alpha + D[L.K] * CL_att * CL_att)
+        + sigma * (D[L.CD0] + CN * sa)
+        + dCD * (1.0 - sigma),
+        0.0,
+    )
     # lateral-directional, with the coupling terms of an asymmetric airplane (alpha and q)
     CY = D[L.CY0] + D[L.CYB] * beta + D[L.CYP] * ph + D[L.CYR] * rh + D[L.CYA] * alpha + D[L.CYQ] * qh + dCY
-    Cls = (D[L.CROLL0] + D[L.CLLB] * beta + D[L.CLLP] * ph + D[L.CLLR] * rh + D[L.CLLA] * alpha
-           + D[L.CLLQ] * qh + dCl)
+    Cls = D[L.CROLL0] + D[L.CLLB] * beta + D[L.CLLP] * ph + D[L.CLLR] * rh + D[L.CLLA] * alpha + D[L.CLLQ] * qh + dCl
     Cns = D[L.CN0] + D[L.CNB] * beta + D[L.CNP] * ph + D[L.CNR] * rh + D[L.CNA] * alpha + D[L.CNQ] * qh + dCn
     # static stability term: Cma alpha attached, Cma sin(alpha) stalled (periodic through 180 deg)
-    Cm = (D[L.CM0] + D[L.CMA] * ((1.0 - sigma) * alpha + sigma * sa) + D[L.CMAD] * adh + D[L.CMQ] * qh
-          + D[L.CMB] * beta + D[L.CMP] * ph + D[L.CMR] * rh + dCm)
+    Cm = (
+        D[L.CM0]
+        + D[L.CMA] * ((1.0 - sigma) * alpha + sigma * sa)
+        + D[L.CMAD] * adh
+        + D[L.CMQ] * qh
+        + D[L.CMB] * beta
+        + D[L.CMP] * ph
+        + D[L.CMR] * rh
+        + dCm
+    )
     # lift and drag in body axes; stability-axis moments rotated back
     out[0] = -CD * ca + CL * sa
     out[1] = CY
@@ -289,12 +302,12 @@ def rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, cho
     """Static model blended with rotary-balance data (aero/rotary.py docstring; Bihrle &
     Barnhart, AIAA-80-1564):  C = (1 - w) C_s + w [C_rot(alpha, omega) + C_s(perp) - C_s(alpha, 0)]."""
     nc = AI[L.AI_NC]
-    D = AF[0:L.ND]
-    Dc = AF[L.ND:L.ND + L.NCO * nc]
+    D = AF[0 : L.ND]
+    Dc = AF[L.ND : L.ND + L.NCO * nc]
     a0, a1 = AF[L.ND + L.NCO * nc], AF[L.ND + L.NCO * nc + 1]
     s = min(1.0, max(0.0, (alpha - a0) / (a1 - a0)))
     w = 0.5 - 0.5 * math.cos(math.pi * s)
-    tmp = np.empty(L.NAERO_OUT + 6)     # coefficients, then the unused alpha-dot slope
+    tmp = np.empty(L.NAERO_OUT + 6)  # coefficients, then the unused alpha-dot slope
     full = np.zeros(6)
     _rotary_static(D, Dc, deltas, V, alpha, beta, P, Q, R, span, chord, tmp, full, 1.0)
     if w == 0.0:
@@ -339,8 +352,9 @@ def rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, cho
 
 
 @njit(cache=True, inline="always")
-def aero_coeffs(AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope,
-                work, w0):
+def aero_coeffs(
+    AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope, work, w0
+):
     """Dispatch on the aero model type (AI[0]); body-axis coefficients into out[0:6], their
     derivatives with respect to alpha-dot into slope[0:6] (zero for a model without it).
 
@@ -350,16 +364,30 @@ def aero_coeffs(AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alp
     kind = AI[L.AI_TYPE]
     nc = AI[L.AI_NC]
     if kind == L.AERO_DERIVATIVE:
-        derivative_coeffs(AF[0:L.ND], AF[L.ND:L.ND + L.NCO * nc], deltas, V, alpha, beta, P, Q, R,
-                          alpha_dot, span, chord, out, slope)
+        derivative_coeffs(
+            AF[0 : L.ND],
+            AF[L.ND : L.ND + L.NCO * nc],
+            deltas,
+            V,
+            alpha,
+            beta,
+            P,
+            Q,
+            R,
+            alpha_dot,
+            span,
+            chord,
+            out,
+            slope,
+        )
     elif kind == L.AERO_ROTARY:
         rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, chord, out)
         for k in range(6):
             slope[k] = 0.0
-    else:   # derivative sets over the configuration space, interpolated multilinearly
+    else:  # derivative sets over the configuration space, interpolated multilinearly
         n = config.shape[0]
         o = w0 + 1 + n
-        p = work[o:o + L.ND + L.NCO * nc]
+        p = work[o : o + L.ND + L.NCO * nc]
         same = work[w0] == 1.0
         if same:
             for k in range(n):
@@ -371,8 +399,7 @@ def aero_coeffs(AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alp
             work[w0] = 1.0
             for k in range(n):
                 work[w0 + 1 + k] = config[k]
-        derivative_coeffs(p[0:L.ND], p[L.ND:], deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out,
-                          slope)
+        derivative_coeffs(p[0 : L.ND], p[L.ND :], deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope)
 
 
 @njit(cache=True, inline="always")
@@ -390,8 +417,28 @@ def aero_batch(AF, AI, TG, TI, TV, deltas, config, flow, span, chord, out):
     work = np.zeros(aero_work_size(config.shape[1], deltas.shape[1]))
     for i in range(flow.shape[0]):
         f = flow[i]
-        aero_coeffs(AF, AI, TG, TI, TV, deltas[i], config[i], f[0], f[1], f[2], f[3], f[4], f[5], f[6],
-                    span, chord, o, slope, work, 0)
+        aero_coeffs(
+            AF,
+            AI,
+            TG,
+            TI,
+            TV,
+            deltas[i],
+            config[i],
+            f[0],
+            f[1],
+            f[2],
+            f[3],
+            f[4],
+            f[5],
+            f[6],
+            span,
+            chord,
+            o,
+            slope,
+            work,
+            0,
+        )
         for k in range(L.NAERO_OUT):
             out[i, k] = o[k]
 
@@ -403,7 +450,7 @@ def induced_velocity(V, K):
     Newton step (propulsion.py docstring; McCormick, *Aerodynamics, Aeronautics and Flight
     Mechanics*, 2nd ed., sec. 6.2)."""
     half_q = V * V * V / 27.0 + 0.5 * K
-    disc = half_q * half_q - V ** 6 / 729.0
+    disc = half_q * half_q - V**6 / 729.0
     A = max((half_q + math.sqrt(max(disc, 0.0))) ** (1.0 / 3.0), 1e-300)
     v = V / 3.0 + A + V * V / (9.0 * A) - V
     f = v * (V + v) ** 2 - K
@@ -503,7 +550,7 @@ def point_mass_state(MF, MI, config, config_rate, out):
     oP, oV, oQ, oW = 0, 3 * nmov, 6 * nmov, 15 * nmov
     oR = 18 * nmov
     oK, oN, oJ, oI, oD = oR + 9, oR + 18, oR + 27, oR + 36, oR + 45
-    Rm = wk[oR:oR + 9]
+    Rm = wk[oR : oR + 9]
     o = L.PM_FIXED + 3
     for k in range(nmov):
         m = MF[o]
@@ -540,8 +587,9 @@ def point_mass_state(MF, MI, config, config_rate, out):
             W0, W1, W2 = n0, n1, n2
             for r in range(3):
                 for c in range(3):
-                    wk[oN + 3 * r + c] = (Rm[3 * r] * wk[oK + c] + Rm[3 * r + 1] * wk[oK + 3 + c]
-                                          + Rm[3 * r + 2] * wk[oK + 6 + c])
+                    wk[oN + 3 * r + c] = (
+                        Rm[3 * r] * wk[oK + c] + Rm[3 * r + 1] * wk[oK + 3 + c] + Rm[3 * r + 2] * wk[oK + 6 + c]
+                    )
             for q in range(9):
                 wk[oK + q] = wk[oN + q]
             so += L.PM_STAGE
@@ -564,9 +612,9 @@ def point_mass_state(MF, MI, config, config_rate, out):
     else:
         cx, cy, cz = MF[L.PM_FIXED], MF[L.PM_FIXED + 1], MF[L.PM_FIXED + 2]
         cvx, cvy, cvz = 0.0, 0.0, 0.0
-    I = wk[oI:oI + 9]
-    Id = wk[oD:oD + 9]
-    J = wk[oJ:oJ + 9]
+    I = wk[oI : oI + 9]
+    Id = wk[oD : oD + 9]
+    J = wk[oJ : oJ + 9]
     for q in range(9):
         I[q] = MF[4 + q]
         Id[q] = 0.0
@@ -574,8 +622,17 @@ def point_mass_state(MF, MI, config, config_rate, out):
     o = L.PM_FIXED + 3
     for k in range(nmov):
         m = MF[o]
-        _add_point(I, Id, m, wk[oP + 3 * k] - cx, wk[oP + 3 * k + 1] - cy, wk[oP + 3 * k + 2] - cz,
-                   wk[oV + 3 * k] - cvx, wk[oV + 3 * k + 1] - cvy, wk[oV + 3 * k + 2] - cvz)
+        _add_point(
+            I,
+            Id,
+            m,
+            wk[oP + 3 * k] - cx,
+            wk[oP + 3 * k + 1] - cy,
+            wk[oP + 3 * k + 2] - cz,
+            wk[oV + 3 * k] - cvx,
+            wk[oV + 3 * k + 1] - cvy,
+            wk[oV + 3 * k + 2] - cvz,
+        )
         # own inertia rotated with the segment, Q I Q^T, and its rate [W]x J - J [W]x
         qo = oQ + 9 * k
         for r in range(3):
@@ -609,7 +666,7 @@ def point_mass_state(MF, MI, config, config_rate, out):
 def mass_state(MF, MI, TG, TI, TV, t, config, config_rate, out):
     """Dispatch on the mass model type (MI[0]) into the mass-state vector (layout.MS_*)."""
     kind = MI[L.MI_TYPE]
-    if kind == L.MASS_CONSTANT:      # MF: m, cg(3), I(9), Iinv(9)
+    if kind == L.MASS_CONSTANT:  # MF: m, cg(3), I(9), Iinv(9)
         out[L.MS_M] = MF[0]
         for q in range(3):
             out[L.MS_CG + q] = MF[1 + q]

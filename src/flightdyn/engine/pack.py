@@ -6,6 +6,7 @@ Each model packs itself: aero models answer ``pack(ctx) -> (AF, AI)``, mass mode
 ``pack(ctx, bus)``.  A model that cannot run compiled (an aero model written in Python, say)
 has no ``pack`` or raises :class:`NotCompilable`, and the caller takes the Python path.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -75,8 +76,10 @@ class PackContext:
 
     def config_index(self, name: str) -> int:
         if name not in self.config_names:
-            raise NotCompilable(f"configuration variable {name!r} is not declared by the aircraft "
-                                f"(declared: {', '.join(self.config_names) or 'none'})")
+            raise NotCompilable(
+                f"configuration variable {name!r} is not declared by the aircraft "
+                f"(declared: {', '.join(self.config_names) or 'none'})"
+            )
         return self.config_names.index(name)
 
 
@@ -90,7 +93,7 @@ class Packed:
     bus_names: tuple[str, ...]
     n_controller_states: int
     controller_state_names: tuple[str, ...]
-    x_c0: np.ndarray            # initial controller states
+    x_c0: np.ndarray  # initial controller states
 
     @property
     def n_states(self) -> int:
@@ -100,6 +103,7 @@ class Packed:
 def _pack_env(env, tables: TableStore) -> tuple[np.ndarray, np.ndarray]:
     from .. import atmosphere
     from ..dynamics import OneMinusCosineGust
+
     if env.density is not atmosphere.density or env.speed_of_sound is not atmosphere.speed_of_sound:
         raise NotCompilable("a user-defined atmosphere (Environment.density) runs in Python")
     gusts = env.gust
@@ -120,9 +124,18 @@ def _pack_env(env, tables: TableStore) -> tuple[np.ndarray, np.ndarray]:
     return ENV, G
 
 
-def pack_aircraft(aircraft, env, *, times=None, config_schedule=None, controllers: Sequence = (),
-                  t0: float = 0.0, x0=None, controls0: Mapping[str, float] | None = None,
-                  inertia_rates: bool = True) -> Packed:
+def pack_aircraft(
+    aircraft,
+    env,
+    *,
+    times=None,
+    config_schedule=None,
+    controllers: Sequence = (),
+    t0: float = 0.0,
+    x0=None,
+    controls0: Mapping[str, float] | None = None,
+    inertia_rates: bool = True,
+) -> Packed:
     """The model tuple for ``aircraft`` in ``env``; raises :class:`NotCompilable`.
 
     ``times``: instants a mass model given as functions of time is sampled at (the RK4 stage
@@ -172,22 +185,51 @@ def pack_aircraft(aircraft, env, *, times=None, config_schedule=None, controller
     state_names: list[str] = []
 
     def model(TG, TI, TV, CI, KI, KF, KL):
-        return (np.ascontiguousarray(AF, dtype=float), np.ascontiguousarray(AI, dtype=np.int64),
-                np.ascontiguousarray(MF, dtype=float), np.ascontiguousarray(MI, dtype=np.int64),
-                np.ascontiguousarray(E), ENV, np.ascontiguousarray(G), TG, TI, TV, CI, KI, KF, KL,
-                UMIN, UMAX, REF)
+        return (
+            np.ascontiguousarray(AF, dtype=float),
+            np.ascontiguousarray(AI, dtype=np.int64),
+            np.ascontiguousarray(MF, dtype=float),
+            np.ascontiguousarray(MI, dtype=np.int64),
+            np.ascontiguousarray(E),
+            ENV,
+            np.ascontiguousarray(G),
+            TG,
+            TI,
+            TV,
+            CI,
+            KI,
+            KF,
+            KL,
+            UMIN,
+            UMAX,
+            REF,
+        )
 
     if controllers:
         from ..controllers import pack_controllers
+
         if x0 is None:
             raise ValueError("controllers need the initial state x0 for their reference values")
         KI, KF, KL, bus_names, xc0, state_names, CI = pack_controllers(
-            controllers, ctx, bus_names, CI, lambda TG, TI, TV, CI_: model(TG, TI, TV, CI_, KI, KF, KL),
-            t0=t0, x0=np.asarray(x0, float), controls0=dict(controls0 or {}))
+            controllers,
+            ctx,
+            bus_names,
+            CI,
+            lambda TG, TI, TV, CI_: model(TG, TI, TV, CI_, KI, KF, KL),
+            t0=t0,
+            x0=np.asarray(x0, float),
+            controls0=dict(controls0 or {}),
+        )
     TG, TI, TV = ctx.tables.arrays()
-    return Packed(M=model(TG, TI, TV, CI, KI, KF, KL), control_names=cnames, config_names=cfg_names,
-                  bus_names=tuple(bus_names), n_controller_states=len(xc0),
-                  controller_state_names=tuple(state_names), x_c0=np.asarray(xc0, float))
+    return Packed(
+        M=model(TG, TI, TV, CI, KI, KF, KL),
+        control_names=cnames,
+        config_names=cfg_names,
+        bus_names=tuple(bus_names),
+        n_controller_states=len(xc0),
+        controller_state_names=tuple(state_names),
+        x_c0=np.asarray(xc0, float),
+    )
 
 
 def compilable(aircraft, env) -> str | None:

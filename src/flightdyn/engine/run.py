@@ -1,5 +1,6 @@
 """Drive the compiled RK4 loop: open-loop inputs sampled per chunk, progress, recording at
 the output rate, and the stop code of the kernel."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -8,8 +9,15 @@ import numpy as np
 
 from . import layout as L
 
-STOP_REASONS = {1: "ground_impact", 2: "load_factor", 3: "load_factor", 4: "diverged", 5: "diverged",
-                6: "non_finite", 7: "altitude_max"}
+STOP_REASONS = {
+    1: "ground_impact",
+    2: "load_factor",
+    3: "load_factor",
+    4: "diverged",
+    5: "diverged",
+    6: "non_finite",
+    7: "altitude_max",
+}
 
 
 @dataclass
@@ -45,6 +53,7 @@ def open_loop(control_names, base, signals, grid) -> np.ndarray:
 def run_rk4(packed, x0, base, signals, n, dt, limits, every=1, progress=None, chunk=20000) -> Run:
     """Integrate n RK4 steps of dt from x0 (13 + controller states) at t = 0."""
     from .core import rk4
+
     every = max(1, int(every))
     chunk = max(every, (chunk // every) * every)
     names = packed.control_names
@@ -77,9 +86,9 @@ def run_rk4(packed, x0, base, signals, n, dt, limits, every=1, progress=None, ch
             US[0] = U0
             rec = 1
             first = False
-        TS[rec:rec + nrec] = ts[:nrec]
-        XS[rec:rec + nrec] = xs[:nrec]
-        US[rec:rec + nrec] = us[:nrec]
+        TS[rec : rec + nrec] = ts[:nrec]
+        XS[rec : rec + nrec] = xs[:nrec]
+        US[rec : rec + nrec] = us[:nrec]
         rec += nrec
         start += steps
         x = XL[1].copy()
@@ -87,5 +96,14 @@ def run_rk4(packed, x0, base, signals, n, dt, limits, every=1, progress=None, ch
             progress(start / n)
         if code:
             break
-    return Run(t=TS[:rec], x=XS[:rec], u=US[:rec], code=int(code), steps=start, x_prev=XL[0].copy(),
-               x_last=XL[1].copy(), u_last=UL[1].copy(), t_last=start * dt)
+    return Run(
+        t=TS[:rec],
+        x=XS[:rec],
+        u=US[:rec],
+        code=int(code),
+        steps=start,
+        x_prev=XL[0].copy(),
+        x_last=XL[1].copy(),
+        u_last=UL[1].copy(),
+        t_last=start * dt,
+    )

@@ -3,6 +3,7 @@
 ``navion-textbook`` is ``navion_textbook.yaml`` in this folder; any YAML or AVL file here
 is an example.  The first comment line of a YAML file (``# description``) is its summary.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -39,5 +40,7 @@ def resolve(name_or_path: str | Path, *, kind: str = "file") -> Path:
     key = str(name_or_path).replace("_", "-")
     if key in examples:
         return examples[key][0]
-    raise InputError(f"{name_or_path}: no such {kind} and no bundled example of that name "
-                     f"(examples: {', '.join(examples) or 'none'})")
+    raise InputError(
+        f"{name_or_path}: no such {kind} and no bundled example of that name "
+        f"(examples: {', '.join(examples) or 'none'})"
+    )

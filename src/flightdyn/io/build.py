@@ -3,6 +3,7 @@
 turbulence of a scenario).  The aerodynamic models build themselves (their builders are
 registered in :mod:`flightdyn.aero.registry`).  Nothing here reads a file.
 """
+
 from __future__ import annotations
 
 import warnings
@@ -72,8 +73,10 @@ def controls(spec: AircraftSpec, engines: tuple) -> tuple[dict[str, ControlSpec]
         The engines; of two or more, engine k with ``throttle_control = 'throttle_k'``: it
         runs at ``throttle`` x ``throttle_k``.
     """
-    out = {name: ControlSpec(name=name, min=c.min, max=c.max, unit=c.unit, description=c.description)
-           for name, c in spec.controls.items()}
+    out = {
+        name: ControlSpec(name=name, min=c.min, max=c.max, unit=c.unit, description=c.description)
+        for name, c in spec.controls.items()
+    }
     if engines and "throttle" not in out:
         out["throttle"] = ControlSpec("throttle", 0.0, 1.0, unit="1")
     n = len(engines) if len(engines) > 1 else 0
@@ -82,9 +85,18 @@ def controls(spec: AircraftSpec, engines: tuple) -> tuple[dict[str, ControlSpec]
     for k in range(1, n + 1):
         name = f"throttle_{k}"
         own = out.get(name)
-        out[name] = (ControlSpec(name, 0.0, 1.0, unit="1", neutral=1.0,
-                                 description=f"engine {k}: its share of the throttle (1 running, 0 off)")
-                     if own is None else replace(own, neutral=1.0))
+        out[name] = (
+            ControlSpec(
+                name,
+                0.0,
+                1.0,
+                unit="1",
+                neutral=1.0,
+                description=f"engine {k}: its share of the throttle (1 running, 0 off)",
+            )
+            if own is None
+            else replace(own, neutral=1.0)
+        )
     return out, tuple(replace(e, throttle_control=f"throttle_{k + 1}") for k, e in enumerate(engines))
 
 
@@ -125,6 +137,7 @@ def aircraft(spec: AircraftSpec, raw: dict, file: str, path: Path) -> Aircraft:
     """
     from ..aero.checks import check_control_derivatives, derivative_warnings
     from ..aero.registry import BuildContext, build_aero_model
+
     path = Path(path)
     ref = reference(spec.reference)
     aero = build_aero_model(spec.aerodynamics, BuildContext(file=file, base_dir=path.parent, reference=ref))
@@ -136,16 +149,27 @@ def aircraft(spec: AircraftSpec, raw: dict, file: str, path: Path) -> Aircraft:
     check_control_derivatives(aero, raw_aero, ctl, file)
     for msg in derivative_warnings(aero, raw_aero, file):
         warnings.warn(msg, UserWarning, stacklevel=3)
-    return Aircraft(name=spec.name, reference=ref, mass=mass_model(spec.mass), aero=aero, propulsion=engines,
-                    controls=ctl, limits=limits(spec.limits), description=spec.description, source=str(path))
+    return Aircraft(
+        name=spec.name,
+        reference=ref,
+        mass=mass_model(spec.mass),
+        aero=aero,
+        propulsion=engines,
+        controls=ctl,
+        limits=limits(spec.limits),
+        description=spec.description,
+        source=str(path),
+    )
 
 
 def turbulence(spec: TurbulenceSpec, file: str | None = None, field: str = "wind.turbulence") -> Any:
     """The :class:`flightdyn.turbulence.Turbulence` a ``wind.turbulence`` section describes;
     an :class:`~flightdyn.errors.InputError` of the combination names ``file`` and ``field``."""
     from ..turbulence import Turbulence
+
     try:
-        return Turbulence(spec.model, intensity=spec.intensity, probability=spec.probability,
-                          wind_20ft=spec.wind_20ft, seed=spec.seed)
+        return Turbulence(
+            spec.model, intensity=spec.intensity, probability=spec.probability, wind_20ft=spec.wind_20ft, seed=spec.seed
+        )
     except InputError as exc:
         raise InputError(file=file, field=field, value=exc.value, expected=exc.expected) from None

@@ -7,6 +7,7 @@ file raises :class:`~flightdyn.errors.InputError` naming the file, the field pat
 value and what was expected.  See ``docs/aircraft-files.md`` and the bundled examples
 (``flightdyn examples``).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -22,8 +23,16 @@ from .schema import AircraftSpec, ScenarioSpec, aircraft_aliases, validate
 from .schema.errors import suggest as _suggest  # noqa: F401  (other modules import it from here)
 from .strict_yaml import load_yaml
 
-__all__ = ["SCENARIO_KEYS", "ScenarioSpec", "aircraft_from_mapping", "load_aircraft", "load_scenario",
-           "looks_like_scenario", "read_yaml", "scenario_from_mapping"]
+__all__ = [
+    "SCENARIO_KEYS",
+    "ScenarioSpec",
+    "aircraft_from_mapping",
+    "load_aircraft",
+    "load_scenario",
+    "looks_like_scenario",
+    "read_yaml",
+    "scenario_from_mapping",
+]
 
 
 def read_yaml(path: Path, what: str) -> dict:
@@ -35,7 +44,7 @@ def read_yaml(path: Path, what: str) -> dict:
     if not text.strip():
         raise InputError(f"{path}: the file is empty; expected {what} in YAML")
     try:
-        data = load_yaml(text, str(path))     # a key written twice is an error, not "the last wins"
+        data = load_yaml(text, str(path))  # a key written twice is an error, not "the last wins"
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
@@ -88,9 +97,13 @@ def load_aircraft(name_or_path: str | Path, *, tail: int | None = None) -> Aircr
         return aircraft_from_mapping(raw, file, path, name=name_or_path)
     aero = raw.get("aerodynamics") if isinstance(raw, dict) else None
     if not (isinstance(aero, dict) and aero.get("model") == "rotary" and "spin_geometry" in aero):
-        raise InputError(file=file, field="aerodynamics.tail", value=tail,
-                         expected="rotary aerodynamics built from a spin geometry (aerodynamics: {model: rotary, "
-                                  "spin_geometry: ...}) to build with another tail")
+        raise InputError(
+            file=file,
+            field="aerodynamics.tail",
+            value=tail,
+            expected="rotary aerodynamics built from a spin geometry (aerodynamics: {model: rotary, "
+            "spin_geometry: ...}) to build with another tail",
+        )
     ac = aircraft_from_mapping(dict(raw, aerodynamics=dict(aero, tail=int(tail))), file, path, name=name_or_path)
     return dataclasses.replace(ac, name=f"{ac.name} (tail {int(tail)})")
 
@@ -119,19 +132,25 @@ def aircraft_from_mapping(raw: dict, file: str, path: Path, name: str | Path | N
     path = Path(path)
     name_or_path = file if name is None else name
     if isinstance(raw, dict) and "morphing" in raw and "reference" not in raw:
-        from ..morphing.aircraft import from_mapping   # a morphing vehicle: docs/morphing.md
+        from ..morphing.aircraft import from_mapping  # a morphing vehicle: docs/morphing.md
+
         return from_mapping(raw, file, path)
     if looks_like_scenario(raw):
-        raise InputError(f"{file}: this is a scenario file, not an aircraft; run it with "
-                         f"'flightdyn simulate {name_or_path}' (or flightdyn.run_scenario in Python)")
+        raise InputError(
+            f"{file}: this is a scenario file, not an aircraft; run it with "
+            f"'flightdyn simulate {name_or_path}' (or flightdyn.run_scenario in Python)"
+        )
     if "reference" not in raw and set(raw) & {"surfaces", "surface", "Sref"}:
-        raise InputError(f"{file}: this is a geometry file, not an aircraft; use 'flightdyn vlm {name_or_path}', "
-                         f"or an aircraft file with aerodynamics: {{model: vlm, geometry: ...}}")
+        raise InputError(
+            f"{file}: this is a geometry file, not an aircraft; use 'flightdyn vlm {name_or_path}', "
+            f"or an aircraft file with aerodynamics: {{model: vlm, geometry: ...}}"
+        )
     spec = validate(AircraftSpec, raw, file=file, context={"base_dir": path.parent}, aliases=aircraft_aliases(raw))
     return build.aircraft(spec, raw, file, path)
 
 
 # --------------------------------------------------------------------------- scenarios
+
 
 def load_scenario(name_or_path: str | Path) -> tuple[ScenarioSpec, str]:
     """Read and check a scenario file (or a bundled scenario by name, e.g. ``'navion-hold'``).

@@ -7,6 +7,7 @@ controls and the landing gear, each as flightdyn computes it; :class:`X` and its
 build JSBSim's function expressions.  What is written and how it is checked against JSBSim
 is in docs/realtime.md, "The JSBSim export".
 """
+
 from __future__ import annotations
 
 import math
@@ -23,7 +24,7 @@ IN = 0.0254
 LBF = 4.4482216152605
 LB = 0.45359237
 SLUG_FT2 = LB * 9.80665 / FT * FT * FT
-RHO0 = 1.225            # ISA sea-level density [kg/m^3], flightdyn's propeller lapse (propulsion.py)
+RHO0 = 1.225  # ISA sea-level density [kg/m^3], flightdyn's propeller lapse (propulsion.py)
 SLUG_FT3 = 515.3788184  # kg/m^3 per slug/ft^3
 
 # ---------------------------------------------------------------------------- expressions
@@ -195,8 +196,17 @@ def _control_prop(name: str, spec) -> str:
     return f"fcs/fd/{name}" + ("" if spec.unit == "1" else "-rad")
 
 
-def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, speed: float | None = None,
-                  altitude: float | None = None, gear=None, planet: str = "earth", trim_result=None) -> dict:
+def export_jsbsim(
+    aircraft,
+    folder: str | Path,
+    *,
+    name: str | None = None,
+    speed: float | None = None,
+    altitude: float | None = None,
+    gear=None,
+    planet: str = "earth",
+    trim_result=None,
+) -> dict:
     """Write an aircraft (a derivatives model, constant mass) as a JSBSim aircraft under ``folder/NAME/``.
 
     ``NAME.xml`` and ``reset00.xml`` at the level trim (docs/realtime.md, "The JSBSim
@@ -259,14 +269,22 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
     from ..mass import mass_member
     from ..propulsion import ConstantThrust, MomentumPropeller
     from ..realtime.gear import estimate_gear
+
     if not isinstance(aircraft.aero, DerivativeModel):
-        raise InputError(file=aircraft.source or aircraft.name, field="aerodynamics.model",
-                         value=type(aircraft.aero).__name__,
-                         expected="a stability-derivative model (model: derivatives): the JSBSim export writes "
-                                  "its equations as JSBSim functions")
+        raise InputError(
+            file=aircraft.source or aircraft.name,
+            field="aerodynamics.model",
+            value=type(aircraft.aero).__name__,
+            expected="a stability-derivative model (model: derivatives): the JSBSim export writes "
+            "its equations as JSBSim functions",
+        )
     if mass_member(aircraft.mass, "time_varying") or getattr(aircraft, "configuration", None):
-        raise InputError(file=aircraft.source or aircraft.name, field="mass", value=type(aircraft.mass).__name__,
-                         expected="a constant mass model (a time-varying or morphing mass has no JSBSim form here)")
+        raise InputError(
+            file=aircraft.source or aircraft.name,
+            field="mass",
+            value=type(aircraft.mass).__name__,
+            expected="a constant mass model (a time-varying or morphing mass has no JSBSim form here)",
+        )
     if planet not in ("earth", "flat"):
         raise ValueError("planet: 'earth' or 'flat'")
     name = name or jsbsim_name(aircraft)
@@ -275,8 +293,8 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
     names = tuple(aircraft.controls)
     ctx = PackContext(control_names=names)
     AF, _ = aircraft.aero.pack(ctx)
-    D = AF[:L.ND]
-    Dc = AF[L.ND:].reshape(len(names), L.NCO)
+    D = AF[: L.ND]
+    Dc = AF[L.ND :].reshape(len(names), L.NCO)
     ref = aircraft.reference
     ms = aircraft.mass.state(0.0)
     m, cg, I = float(ms.mass), np.asarray(ms.cg, float), np.asarray(ms.inertia, float)
@@ -285,6 +303,7 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
     if trim_result is None:
         from ..analysis.trim import trim as do_trim
         from ..simulation import trim_condition
+
         tc = trim_condition(aircraft, {k: v for k, v in (("speed", speed), ("altitude", altitude)) if v is not None})
         trim_result = do_trim(aircraft, tc["speed"], tc["altitude"])
     tr = trim_result
@@ -292,8 +311,12 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
     base.update(tr.controls)
 
     root = ET.Element("fdm_config", name=name, version="2.0", release="ALPHA")
-    root.append(ET.Comment(f" {aircraft.name}: exported by flightdyn from {aircraft.source or 'a model'} "
-                           f"(the stability-derivative model written as JSBSim functions) "))
+    root.append(
+        ET.Comment(
+            f" {aircraft.name}: exported by flightdyn from {aircraft.source or 'a model'} "
+            f"(the stability-derivative model written as JSBSim functions) "
+        )
+    )
     hdr = _sub(root, "fileheader")
     _sub(hdr, "author", "flightdyn export")
     _sub(hdr, "description", f"{aircraft.name}, flightdyn's derivative model in JSBSim")
@@ -304,13 +327,19 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
         _sub(pl, "rotation_rate", "0.0", unit="RAD/SEC")
         _sub(pl, "GM", _num(9.80665 * 1.0e18), unit="M3/SEC2")
     met = _sub(root, "metrics")
-    _sub(met, "wingarea", _num(ref.area / FT ** 2), unit="FT2")
+    _sub(met, "wingarea", _num(ref.area / FT**2), unit="FT2")
     _sub(met, "wingspan", _num(ref.span / FT), unit="FT")
     _sub(met, "chord", _num(ref.chord / FT), unit="FT")
     _location(met, "AERORP", ref.point)
     mb = _sub(root, "mass_balance", negated_crossproduct_inertia="false")
-    for tag, v in (("ixx", I[0, 0]), ("iyy", I[1, 1]), ("izz", I[2, 2]), ("ixy", I[0, 1]), ("ixz", -I[0, 2]),
-                   ("iyz", I[1, 2])):
+    for tag, v in (
+        ("ixx", I[0, 0]),
+        ("iyy", I[1, 1]),
+        ("izz", I[2, 2]),
+        ("ixy", I[0, 1]),
+        ("ixz", -I[0, 2]),
+        ("iyz", I[1, 2]),
+    ):
         _sub(mb, tag, _num(v / SLUG_FT2 + 0.0), unit="SLUG*FT2")
     _sub(mb, "emptywt", _num(m / LB), unit="LBS")
     _location(mb, "CG", cg)
@@ -319,7 +348,9 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
     gear = gear or estimate_gear(aircraft)
     gr = _sub(root, "ground_reactions")
     for c in gear.contacts:
-        ct = _sub(gr, "contact", type="BOGEY" if c.kind == "wheel" else "STRUCTURE", name=c.name.upper().replace(" ", "_"))
+        ct = _sub(
+            gr, "contact", type="BOGEY" if c.kind == "wheel" else "STRUCTURE", name=c.name.upper().replace(" ", "_")
+        )
         _location(ct, None, c.position)
         _sub(ct, "static_friction", _num(c.side))
         _sub(ct, "dynamic_friction", _num(c.side))
@@ -332,10 +363,12 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
 
     # flight controls: fcs/fd/NAME-rad = cmd + the pilot's normalised command on the range
     fcs = _sub(root, "flight_control", name="flightdyn")
-    pilot = {"elevator": (1.0, ("fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm")),
-             "aileron": (-1.0, ("fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm")),
-             "rudder": (-1.0, ("fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm")),
-             "flap": (1.0, ("fcs/flap-cmd-norm",))}
+    pilot = {
+        "elevator": (1.0, ("fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm")),
+        "aileron": (-1.0, ("fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm")),
+        "rudder": (-1.0, ("fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm")),
+        "flap": (1.0, ("fcs/flap-cmd-norm",)),
+    }
     ch = _sub(fcs, "channel", name="controls")
     for n in names:
         spec = aircraft.controls[n]
@@ -377,11 +410,16 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
             desc = f"constant thrust {e.max_thrust:.6g} N x throttle"
         elif isinstance(e, MomentumPropeller):
             T = _momentum_thrust(e, th, d)
-            desc = ("momentum-theory propeller (the Navion report, eqs. 32-33): T = 2 rho A v (V + v), "
-                    "v (V + v)^2 = eta P throttle / (2 rho0 A), Cardano plus one Newton step")
+            desc = (
+                "momentum-theory propeller (the Navion report, eqs. 32-33): T = 2 rho A v (V + v), "
+                "v (V + v)^2 = eta P throttle / (2 rho0 A), Cardano plus one Newton step"
+            )
         else:
-            raise InputError(field=f"propulsion[{k}]", value=type(e).__name__,
-                             expected="a constant thrust or a momentum-theory propeller")
+            raise InputError(
+                field=f"propulsion[{k}]",
+                value=type(e).__name__,
+                expected="a constant thrust or a momentum-theory propeller",
+            )
         f = _sub(ext, "force", name=f"engine-{k + 1}", frame="BODY")
         _function(f, f"propulsion/fd/thrust-{k + 1}-lbf", T, desc)
         _location(f, None, e.position)
@@ -397,9 +435,15 @@ def export_jsbsim(aircraft, folder: str | Path, *, name: str | None = None, spee
     path.write_text('<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n", encoding="utf-8")
     reset = out / "reset00.xml"
     reset.write_text(_reset(tr), encoding="utf-8")
-    return {"name": name, "path": str(path), "reset": str(reset),
-            "trim": {"speed": float(tr.speed) if hasattr(tr, "speed") else None,
-                     "controls": {k: float(v) for k, v in base.items()}}}
+    return {
+        "name": name,
+        "path": str(path),
+        "reset": str(reset),
+        "trim": {
+            "speed": float(tr.speed) if hasattr(tr, "speed") else None,
+            "controls": {k: float(v) for k, v in base.items()},
+        },
+    }
 
 
 class _TableExpr(X):
@@ -424,8 +468,18 @@ def _momentum_thrust(e, th, d) -> X:
     A = e.disc_area
     Kc = e.efficiency * e.rated_power / (2.0 * RHO0 * A)
     K = mul(Kc, fn("max", th, 0.0))
-    V = fn("max", mul(FT, add(mul(d[0], P("velocities/u-aero-fps")), mul(d[1], P("velocities/v-aero-fps")),
-                              mul(d[2], P("velocities/w-aero-fps")))), 0.0)
+    V = fn(
+        "max",
+        mul(
+            FT,
+            add(
+                mul(d[0], P("velocities/u-aero-fps")),
+                mul(d[1], P("velocities/v-aero-fps")),
+                mul(d[2], P("velocities/w-aero-fps")),
+            ),
+        ),
+        0.0,
+    )
     V2, V3 = mul(V, V), mul(V, V, V)
     half_q = add(mul(1.0 / 27.0, V3), mul(0.5, K))
     disc = fn("max", add(mul(half_q, half_q), mul(-1.0 / 729.0, V3, V3)), 0.0)
@@ -441,6 +495,7 @@ def _momentum_thrust(e, th, d) -> X:
 
 def _aero_functions(aero, D, Dc, names, aircraft):
     from ..engine import layout as L
+
     stab = D[L.AXES] == 0.0
     a, b = P("aero/alpha-rad"), P("aero/beta-rad")
     ca, sa = P("aero/fd/cos-alpha"), P("aero/fd/sin-alpha")
@@ -448,10 +503,18 @@ def _aero_functions(aero, D, Dc, names, aircraft):
     _function(aero, "aero/fd/sin-alpha", fn("sin", a))
     p, q, r = P("velocities/p-aero-rad_sec"), P("velocities/q-aero-rad_sec"), P("velocities/r-aero-rad_sec")
     if stab:
-        _function(aero, "aero/fd/p-hat", mul(P("aero/bi2vel"), add(mul(p, ca), mul(r, sa))),
-                  "stability-axis roll rate p b/2V, p_s = p cos(a) + r sin(a)")
-        _function(aero, "aero/fd/r-hat", mul(P("aero/bi2vel"), add(mul(r, ca), mul(-1.0, p, sa))),
-                  "stability-axis yaw rate r b/2V, r_s = r cos(a) - p sin(a)")
+        _function(
+            aero,
+            "aero/fd/p-hat",
+            mul(P("aero/bi2vel"), add(mul(p, ca), mul(r, sa))),
+            "stability-axis roll rate p b/2V, p_s = p cos(a) + r sin(a)",
+        )
+        _function(
+            aero,
+            "aero/fd/r-hat",
+            mul(P("aero/bi2vel"), add(mul(r, ca), mul(-1.0, p, sa))),
+            "stability-axis yaw rate r b/2V, r_s = r cos(a) - p sin(a)",
+        )
     else:
         _function(aero, "aero/fd/p-hat", mul(P("aero/bi2vel"), p), "p b/2V")
         _function(aero, "aero/fd/r-hat", mul(P("aero/bi2vel"), r), "r b/2V")
@@ -461,8 +524,12 @@ def _aero_functions(aero, D, Dc, names, aircraft):
     # control increments
     deltas = [P(_control_prop(n, aircraft.controls[n])) for n in names]
     for k, co in enumerate(("CL", "CD", "CY", "Cl", "Cm", "Cn")):
-        _function(aero, f"aero/fd/d{co}", lin(0.0, [(Dc[j, k], deltas[j]) for j in range(len(names))]),
-                  f"{co} of the controls")
+        _function(
+            aero,
+            f"aero/fd/d{co}",
+            lin(0.0, [(Dc[j, k], deltas[j]) for j in range(len(names))]),
+            f"{co} of the controls",
+        )
     dCL, dCD, dCY, dCl, dCm, dCn = (P(f"aero/fd/d{c}") for c in ("CL", "CD", "CY", "Cl", "Cm", "Cn"))
     if math.isfinite(D[L.A_STALL_POS]):
         M = D[L.STALL_SHARP]
@@ -474,8 +541,12 @@ def _aero_functions(aero, D, Dc, names, aircraft):
         _function(aero, "aero/fd/stall-up", up, f"1/(1 + exp(-{M:g} (a - a+)))")
         _function(aero, "aero/fd/stall-dn", dn, f"1/(1 + exp({M:g} (a - a-)))")
         su, sd = P("aero/fd/stall-up"), P("aero/fd/stall-dn")
-        _function(aero, "aero/fd/sigma", add(su, sd, mul(-1.0, su, sd)),
-                  "stall blend sigma = up + dn - up dn (Beard & McLain, Small Unmanned Aircraft, eq. 4.10)")
+        _function(
+            aero,
+            "aero/fd/sigma",
+            add(su, sd, mul(-1.0, su, sd)),
+            "stall blend sigma = up + dn - up dn (Beard & McLain, Small Unmanned Aircraft, eq. 4.10)",
+        )
     else:
         _function(aero, "aero/fd/sigma", _x(0.0), "no stall")
     sg = P("aero/fd/sigma")
@@ -486,20 +557,68 @@ def _aero_functions(aero, D, Dc, names, aircraft):
     CN = P("aero/fd/CN-flat-plate")
     _function(aero, "aero/fd/CL-att", add(lin(D[L.CL0], [(D[L.CLA], a)]), dCL), "CL0 + CLa alpha + controls")
     CLatt = P("aero/fd/CL-att")
-    _function(aero, "aero/fd/CL", add(mul(om, add(CLatt, lin(0.0, [(D[L.CLAD], adh), (D[L.CLQ], qh), (D[L.CLIFTB], b),
-                                                                   (D[L.CLIFTP], ph), (D[L.CLIFTR], rh)]))),
-                                      mul(sg, CN, ca)))
-    _function(aero, "aero/fd/CD", fn("max", add(mul(om, lin(D[L.CD0], [(D[L.CDA], a), (D[L.K], mul(CLatt, CLatt))])),
-                                                mul(sg, add(D[L.CD0], mul(CN, sa))), mul(dCD, om)), 0.0))
-    _function(aero, "aero/fd/CY", add(lin(D[L.CY0], [(D[L.CYB], b), (D[L.CYP], ph), (D[L.CYR], rh), (D[L.CYA], a),
-                                                     (D[L.CYQ], qh)]), dCY))
-    _function(aero, "aero/fd/Cl-s", add(lin(D[L.CROLL0], [(D[L.CLLB], b), (D[L.CLLP], ph), (D[L.CLLR], rh),
-                                                          (D[L.CLLA], a), (D[L.CLLQ], qh)]), dCl))
-    _function(aero, "aero/fd/Cn-s", add(lin(D[L.CN0], [(D[L.CNB], b), (D[L.CNP], ph), (D[L.CNR], rh), (D[L.CNA], a),
-                                                       (D[L.CNQ], qh)]), dCn))
-    _function(aero, "aero/fd/Cm", add(lin(D[L.CM0], [(D[L.CMA], add(mul(om, a), mul(sg, sa))), (D[L.CMAD], adh),
-                                                     (D[L.CMQ], qh), (D[L.CMB], b), (D[L.CMP], ph), (D[L.CMR], rh)]),
-                                      dCm))
+    _function(
+        aero,
+        "aero/fd/CL",
+        add(
+            mul(
+                om,
+                add(
+                    CLatt,
+                    lin(
+                        0.0, [(D[L.CLAD], adh), (D[L.CLQ], qh), (D[L.CLIFTB], b), (D[L.CLIFTP], ph), (D[L.CLIFTR], rh)]
+                    ),
+                ),
+            ),
+            mul(sg, CN, ca),
+        ),
+    )
+    _function(
+        aero,
+        "aero/fd/CD",
+        fn(
+            "max",
+            add(
+                mul(om, lin(D[L.CD0], [(D[L.CDA], a), (D[L.K], mul(CLatt, CLatt))])),
+                mul(sg, add(D[L.CD0], mul(CN, sa))),
+                mul(dCD, om),
+            ),
+            0.0,
+        ),
+    )
+    _function(
+        aero,
+        "aero/fd/CY",
+        add(lin(D[L.CY0], [(D[L.CYB], b), (D[L.CYP], ph), (D[L.CYR], rh), (D[L.CYA], a), (D[L.CYQ], qh)]), dCY),
+    )
+    _function(
+        aero,
+        "aero/fd/Cl-s",
+        add(lin(D[L.CROLL0], [(D[L.CLLB], b), (D[L.CLLP], ph), (D[L.CLLR], rh), (D[L.CLLA], a), (D[L.CLLQ], qh)]), dCl),
+    )
+    _function(
+        aero,
+        "aero/fd/Cn-s",
+        add(lin(D[L.CN0], [(D[L.CNB], b), (D[L.CNP], ph), (D[L.CNR], rh), (D[L.CNA], a), (D[L.CNQ], qh)]), dCn),
+    )
+    _function(
+        aero,
+        "aero/fd/Cm",
+        add(
+            lin(
+                D[L.CM0],
+                [
+                    (D[L.CMA], add(mul(om, a), mul(sg, sa))),
+                    (D[L.CMAD], adh),
+                    (D[L.CMQ], qh),
+                    (D[L.CMB], b),
+                    (D[L.CMP], ph),
+                    (D[L.CMR], rh),
+                ],
+            ),
+            dCm,
+        ),
+    )
     CL, CD, CY, Cls, Cns, Cm = (P(f"aero/fd/{c}") for c in ("CL", "CD", "CY", "Cl-s", "Cn-s", "Cm"))
     qS = mul(P("aero/qbar-psf"), P("metrics/Sw-sqft"))
     if stab:
@@ -507,12 +626,14 @@ def _aero_functions(aero, D, Dc, names, aircraft):
         Cn = add(mul(Cls, sa), mul(Cns, ca))
     else:
         Cl, Cn = Cls, Cns
-    axes = {"X": (mul(qS, add(mul(CL, sa), mul(-1.0, CD, ca))), "qbar S CX, CX = -CD cos(a) + CL sin(a)"),
-            "Y": (mul(qS, CY), "qbar S CY"),
-            "Z": (mul(qS, -1.0, add(mul(CD, sa), mul(CL, ca))), "qbar S CZ, CZ = -CD sin(a) - CL cos(a)"),
-            "ROLL": (mul(qS, P("metrics/bw-ft"), Cl), "qbar S b Cl (body axes)"),
-            "PITCH": (mul(qS, P("metrics/cbarw-ft"), Cm), "qbar S c Cm"),
-            "YAW": (mul(qS, P("metrics/bw-ft"), Cn), "qbar S b Cn (body axes)")}
+    axes = {
+        "X": (mul(qS, add(mul(CL, sa), mul(-1.0, CD, ca))), "qbar S CX, CX = -CD cos(a) + CL sin(a)"),
+        "Y": (mul(qS, CY), "qbar S CY"),
+        "Z": (mul(qS, -1.0, add(mul(CD, sa), mul(CL, ca))), "qbar S CZ, CZ = -CD sin(a) - CL cos(a)"),
+        "ROLL": (mul(qS, P("metrics/bw-ft"), Cl), "qbar S b Cl (body axes)"),
+        "PITCH": (mul(qS, P("metrics/cbarw-ft"), Cm), "qbar S c Cm"),
+        "YAW": (mul(qS, P("metrics/bw-ft"), Cn), "qbar S b Cn (body axes)"),
+    }
     for ax, (expr, desc) in axes.items():
         el = _sub(aero, "axis", name=ax)
         _function(el, f"aero/fd/force-or-moment-{ax.lower()}", expr, desc)
@@ -521,12 +642,23 @@ def _aero_functions(aero, D, Dc, names, aircraft):
 def _reset(tr) -> str:
     """JSBSim's initial-conditions file at the trim state (a level trim: no body rates)."""
     from ..frames import quat_to_euler
+
     x = tr.state
     phi, th, psi = (math.degrees(float(v)) for v in quat_to_euler(x[9:13]))
-    rows = [("ubody", x[3] / FT, "FT/SEC"), ("vbody", x[4] / FT, "FT/SEC"), ("wbody", x[5] / FT, "FT/SEC"),
-            ("phi", phi, "DEG"), ("theta", th, "DEG"), ("psi", psi, "DEG"),
-            ("altitude", -x[2] / FT, "FT"), ("latitude", 0.0, "DEG"), ("longitude", 0.0, "DEG")]
+    rows = [
+        ("ubody", x[3] / FT, "FT/SEC"),
+        ("vbody", x[4] / FT, "FT/SEC"),
+        ("wbody", x[5] / FT, "FT/SEC"),
+        ("phi", phi, "DEG"),
+        ("theta", th, "DEG"),
+        ("psi", psi, "DEG"),
+        ("altitude", -x[2] / FT, "FT"),
+        ("latitude", 0.0, "DEG"),
+        ("longitude", 0.0, "DEG"),
+    ]
     body = "\n".join(f'  <{t} unit="{u}"> {_num(v + 0.0)} </{t}>' for t, v, u in rows)
-    return ('<?xml version="1.0"?>\n<!-- the trim flightdyn solved (level flight); the controls are the '
-            'defaults of fcs/fd/*-cmd* in the aircraft file -->\n'
-            f'<initialize name="reset00">\n{body}\n</initialize>\n')
+    return (
+        '<?xml version="1.0"?>\n<!-- the trim flightdyn solved (level flight); the controls are the '
+        "defaults of fcs/fd/*-cmd* in the aircraft file -->\n"
+        f'<initialize name="reset00">\n{body}\n</initialize>\n'
+    )

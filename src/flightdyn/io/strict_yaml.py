@@ -7,6 +7,7 @@ the dotted key path and both line numbers instead.  Merge keys (``<<: *base``) k
 YAML meaning: a key written next to a merge overrides the merged one, which is not a
 duplicate.  Only PyYAML is imported (no pydantic), so geometry readers can use it cheaply.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -24,7 +25,7 @@ def _key_text(node) -> str:
 
 
 def _check(node, file: str, path: str, seen_nodes: set) -> None:
-    if id(node) in seen_nodes:          # an alias met again (or a recursive structure)
+    if id(node) in seen_nodes:  # an alias met again (or a recursive structure)
         return
     seen_nodes.add(id(node))
     if isinstance(node, MappingNode):
@@ -41,8 +42,11 @@ def _check(node, file: str, path: str, seen_nodes: set) -> None:
                     raise InputError(
                         f"{file}: key '{here}' is written twice (line {first[ident]} and line {line}); "
                         f"YAML would keep the second silently: keep one",
-                        file=file, field=here, value=f"lines {first[ident]} and {line}",
-                        expected="each key once in its mapping")
+                        file=file,
+                        field=here,
+                        value=f"lines {first[ident]} and {line}",
+                        expected="each key once in its mapping",
+                    )
                 first[ident] = line
             _check(value_node, file, here, seen_nodes)
     elif isinstance(node, SequenceNode):

@@ -23,20 +23,57 @@ Examples
 >>> ac = build_aircraft()                 # mu1..mu4, table at 15 deg (cached on disk); or family="dive"
 >>> tr, ss, ma = thesis_modes(ac)         # 0/0/15/15 trimmed on 2 N, Nelson's states, the modes
 """
+
 from __future__ import annotations
 
-from .aero import (FAMILIES, ProfileDrag, common_reference, configuration_model, family_model, rescale,
-                   table_model)
+from .aero import FAMILIES, ProfileDrag, common_reference, configuration_model, family_model, rescale, table_model
 from .aircraft import REPRESENTATIVE, build as build_aircraft, config_for, nelson_state_space, thesis_modes, thesis_trim
 from .lattice import avl_text, lattice_geometry, write_avl
 from .mass import fixed_elements, fixed_elements_model, mass_model, mass_properties, reference_cg, wing_sections
 from .planform import Planform, planform, reference
-from .vehicle import (CONFIG_MEANING, CONFIG_NAMES, Vehicle, config_specs, load_vehicle, parse_config, parse_rates,
-                      vehicle)
+from .vehicle import (
+    CONFIG_MEANING,
+    CONFIG_NAMES,
+    Vehicle,
+    config_specs,
+    load_vehicle,
+    parse_config,
+    parse_rates,
+    vehicle,
+)
 
-__all__ = ["CONFIG_MEANING", "CONFIG_NAMES", "FAMILIES", "Planform", "ProfileDrag", "REPRESENTATIVE", "Vehicle",
-           "avl_text", "build_aircraft", "common_reference", "config_for", "config_specs", "configuration_model",
-           "family_model", "fixed_elements", "fixed_elements_model", "lattice_geometry", "load_vehicle", "mass_model",
-           "mass_properties", "nelson_state_space", "parse_config", "parse_rates", "planform", "reference",
-           "reference_cg", "rescale", "table_model", "thesis_modes", "thesis_trim", "vehicle", "wing_sections",
-           "write_avl"]
+__all__ = [
+    "CONFIG_MEANING",
+    "CONFIG_NAMES",
+    "FAMILIES",
+    "Planform",
+    "ProfileDrag",
+    "REPRESENTATIVE",
+    "Vehicle",
+    "avl_text",
+    "build_aircraft",
+    "common_reference",
+    "config_for",
+    "config_specs",
+    "configuration_model",
+    "family_model",
+    "fixed_elements",
+    "fixed_elements_model",
+    "lattice_geometry",
+    "load_vehicle",
+    "mass_model",
+    "mass_properties",
+    "nelson_state_space",
+    "parse_config",
+    "parse_rates",
+    "planform",
+    "reference",
+    "reference_cg",
+    "rescale",
+    "table_model",
+    "thesis_modes",
+    "thesis_trim",
+    "vehicle",
+    "wing_sections",
+    "write_avl",
+]

@@ -13,6 +13,7 @@ configuration and its mirror image solved once, kept on disk in :func:`cache_fol
 model, its values and its limits are in docs/morphing.md, "Aerodynamics over the
 configuration space and the aircraft".  SI and radians throughout.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -37,7 +38,7 @@ REFERENCE_CONFIG = (0.0, 0.0, 0.0, 0.0)
 
 #: the lattice's controls under the aircraft's names (all in flightdyn's sign convention)
 CONTROLS = ("elevator", "aileron", "rudder")
-_ANTISYMMETRIC = ("aileron", "rudder")       # a mirror image of +delta is -delta
+_ANTISYMMETRIC = ("aileron", "rudder")  # a mirror image of +delta is -delta
 _COEFFS = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
 _LATERAL_COEFFS = ("CY", "Cl", "Cn")
 
@@ -130,17 +131,22 @@ def common_reference(v: Vehicle | None = None) -> Reference:
     """
     from .lattice import lattice_geometry
     from .mass import reference_cg
+
     v = v or _bundled()
     g = lattice_geometry(REFERENCE_CONFIG, v)
-    return Reference(area=float(g.sref), span=float(g.bref), chord=float(g.cref),
-                     point=tuple(float(c) for c in reference_cg(v, axes="body")))
+    return Reference(
+        area=float(g.sref),
+        span=float(g.bref),
+        chord=float(g.cref),
+        point=tuple(float(c) for c in reference_cg(v, axes="body")),
+    )
 
 
 def _split(name: str) -> tuple[str, str]:
     """'Clp' -> ('Cl', 'p'), 'CLad' -> ('CL', 'ad'), 'Cm0' -> ('Cm', '0')."""
     for c in _COEFFS:
-        if name.startswith(c) and name[len(c):] in ("0", "a", "b", "p", "q", "r", "ad"):
-            return c, name[len(c):]
+        if name.startswith(c) and name[len(c) :] in ("0", "a", "b", "p", "q", "r", "ad"):
+            return c, name[len(c) :]
     raise KeyError(name)
 
 
@@ -302,17 +308,17 @@ class FuselageTerms:
         Per radian, on the common reference.
     """
 
-    length: float          # m
-    diameter: float        # m (the vehicle's fuselage width)
-    fineness: float        # length / diameter
+    length: float  # m
+    diameter: float  # m (the vehicle's fuselage width)
+    fineness: float  # length / diameter
     k1: float
     k2: float
-    K: float               # k2 - k1
-    volume: float          # m^3, the whole spheroid
-    x0: float              # m from the nose, where the flow stops being potential
-    S0: float              # m^2, the cross-section there
-    volume_x0: float       # m^3, the volume ahead of x0
-    x_ref: float           # m from the nose, the moment reference (the fixed cg)
+    K: float  # k2 - k1
+    volume: float  # m^3, the whole spheroid
+    x0: float  # m from the nose, where the flow stops being potential
+    S0: float  # m^2, the cross-section there
+    volume_x0: float  # m^3, the volume ahead of x0
+    x_ref: float  # m from the nose, the moment reference (the fixed cg)
     CYb: float
     Cnb: float
     Cma: float
@@ -369,6 +375,7 @@ def fuselage_terms(v: Vehicle | None = None, reference: Reference | None = None)
     (-0.019, -0.017)
     """
     from .mass import reference_cg
+
     v = v or _bundled()
     ref = reference or common_reference(v)
     F = v.fuselage
@@ -378,18 +385,29 @@ def fuselage_terms(v: Vehicle | None = None, reference: Reference | None = None)
     K = k2 - k1
     smax = math.pi * d * d / 4.0
     vol = math.pi / 6.0 * l * d * d
-    x1 = l                                     # dS/dx = -4 S_max (2x/l - 1)/l is most negative at the tail
+    x1 = l  # dS/dx = -4 S_max (2x/l - 1)/l is most negative at the tail
     x0 = l * (0.378 + 0.527 * x1 / l)
     xi0 = 2.0 * x0 / l - 1.0
     s0 = smax * (1.0 - xi0**2)
     vol0 = smax * l / 2.0 * ((xi0 - xi0**3 / 3.0) + 2.0 / 3.0)
     x_m = float(reference_cg(v, axes="avl")[0]) - float(F.x_nose)
-    moment = vol0 - s0 * (x0 - x_m)            # integral_0^x0 dS/dx (x_m - x) dx
-    return FuselageTerms(length=l, diameter=d, fineness=f, k1=k1, k2=k2, K=K, volume=vol, x0=x0, S0=s0,
-                         volume_x0=vol0, x_ref=x_m,
-                         CYb=-2.0 * K * s0 / ref.area,
-                         Cnb=-2.0 * K * moment / (ref.area * ref.span),
-                         Cma=2.0 * K * moment / (ref.area * ref.chord))
+    moment = vol0 - s0 * (x0 - x_m)  # integral_0^x0 dS/dx (x_m - x) dx
+    return FuselageTerms(
+        length=l,
+        diameter=d,
+        fineness=f,
+        k1=k1,
+        k2=k2,
+        K=K,
+        volume=vol,
+        x0=x0,
+        S0=s0,
+        volume_x0=vol0,
+        x_ref=x_m,
+        CYb=-2.0 * K * s0 / ref.area,
+        Cnb=-2.0 * K * moment / (ref.area * ref.span),
+        Cma=2.0 * K * moment / (ref.area * ref.chord),
+    )
 
 
 # ----------------------------------------------------------------------------- one configuration
@@ -417,6 +435,7 @@ def lattice_derivatives(geom, alpha0: float = 0.0) -> tuple[dict, dict]:
         Control -> {CL, CD, CY, Cl, Cm, Cn} per radian.
     """
     from ..aero.vlm import VortexLattice, derivatives_from_vlm
+
     vl = VortexLattice(geom)
     res = vl.solve(alpha=alpha0)
     lo, hi = vl.solve(alpha=alpha0 - _POLAR_STEP), vl.solve(alpha=alpha0 + _POLAR_STEP)
@@ -474,9 +493,15 @@ class _NodeModel(DerivativeModel):
         return super()._blend_centres()
 
 
-def configuration_data(config, v: Vehicle | None = None, *, profile: ProfileDrag | None = None,
-                       alpha0: float = 0.0, reference: Reference | None = None,
-                       fuselage: bool = True) -> NodeData:
+def configuration_data(
+    config,
+    v: Vehicle | None = None,
+    *,
+    profile: ProfileDrag | None = None,
+    alpha0: float = 0.0,
+    reference: Reference | None = None,
+    fuselage: bool = True,
+) -> NodeData:
     """The derivatives of one configuration, referred to the common reference.
 
     The lattice's, with the profile drag, plus the fuselage's side force and yawing moment in
@@ -502,6 +527,7 @@ def configuration_data(config, v: Vehicle | None = None, *, profile: ProfileDrag
     NodeData
     """
     from .lattice import lattice_geometry
+
     v = v or _bundled()
     profile = profile or ProfileDrag()
     ref = reference or common_reference(v)
@@ -588,9 +614,18 @@ def _source_hash() -> str:
     aero = here.parent / "aero"
     h = hashlib.sha1()
     vlm = aero / "vlm"
-    for p in (here / "aero.py", here / "lattice.py", here / "planform.py", here / "vehicle.py",
-              vlm / "solver.py", vlm / "kernel.py", vlm / "geometry.py", vlm / "panelling.py", vlm / "model.py",
-              aero / "derivatives.py"):
+    for p in (
+        here / "aero.py",
+        here / "lattice.py",
+        here / "planform.py",
+        here / "vehicle.py",
+        vlm / "solver.py",
+        vlm / "kernel.py",
+        vlm / "geometry.py",
+        vlm / "panelling.py",
+        vlm / "model.py",
+        aero / "derivatives.py",
+    ):
         try:
             h.update(p.read_bytes())
         except OSError:
@@ -614,14 +649,25 @@ def cache_folder() -> Path:
         table version.
     """
     from ..engine import user_cache_root
+
     return user_cache_root() / "morphing"
 
 
 def _key(v: Vehicle, names, grids, gains, profile: ProfileDrag, alpha0: float) -> str:
     design = {k: asdict(getattr(v, k)) for k in ("wing", "htail", "vtail", "fuselage", "mass")}
-    text = repr((_TABLE_VERSION, design, float(v.joint_range), tuple(names), [np.round(np.asarray(g, float), 12).tolist() for g in grids],
-                 None if gains is None else tuple(float(x) for x in gains), asdict(profile), float(alpha0),
-                 _source_hash()))
+    text = repr(
+        (
+            _TABLE_VERSION,
+            design,
+            float(v.joint_range),
+            tuple(names),
+            [np.round(np.asarray(g, float), 12).tolist() for g in grids],
+            None if gains is None else tuple(float(x) for x in gains),
+            asdict(profile),
+            float(alpha0),
+            _source_hash(),
+        )
+    )
     return hashlib.sha1(text.encode()).hexdigest()[:20]
 
 
@@ -657,9 +703,14 @@ def _pack(nodes: list[NodeData], centres) -> dict:
 
 def _unpack(z) -> tuple[list[NodeData], list]:
     V, C, K = z["values"], z["controls"], z["centres"]
-    nodes = [NodeData(dict(zip(_FIELDS, map(float, row[:-1]))),
-                      {c: dict(zip(_COEFFS, map(float, C[k, j]))) for j, c in enumerate(CONTROLS)}, float(row[-1]))
-             for k, row in enumerate(V)]
+    nodes = [
+        NodeData(
+            dict(zip(_FIELDS, map(float, row[:-1]))),
+            {c: dict(zip(_COEFFS, map(float, C[k, j]))) for j, c in enumerate(CONTROLS)},
+            float(row[-1]),
+        )
+        for k, row in enumerate(V)
+    ]
     return nodes, [tuple(map(float, c)) for c in K]
 
 
@@ -700,9 +751,17 @@ class MorphingTableModel(ConfigTableModel):
         Time spent solving the nodes, 0 when the table was read from the cache.
     """
 
-    def __init__(self, names: Sequence[str], grids: Sequence[Sequence[float]], models, reference: Reference, *,
-                 vehicle: Vehicle, family_gains: tuple[float, float, float, float] | None,
-                 build_seconds: float = 0.0):
+    def __init__(
+        self,
+        names: Sequence[str],
+        grids: Sequence[Sequence[float]],
+        models,
+        reference: Reference,
+        *,
+        vehicle: Vehicle,
+        family_gains: tuple[float, float, float, float] | None,
+        build_seconds: float = 0.0,
+    ):
         super().__init__(names, grids, models, reference)
         self.vehicle = vehicle
         self.family_gains = family_gains
@@ -714,8 +773,16 @@ class MorphingTableModel(ConfigTableModel):
         return self.names
 
 
-def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None, v: Vehicle | None = None, *,
-             profile: ProfileDrag | None = None, alpha0: float = 0.0, cache: bool = True):
+def tabulate(
+    names: Sequence[str],
+    grids: Sequence[Sequence[float]],
+    gains=None,
+    v: Vehicle | None = None,
+    *,
+    profile: ProfileDrag | None = None,
+    alpha0: float = 0.0,
+    cache: bool = True,
+):
     """A table of the configuration-space aerodynamics.
 
     A configuration and its mirror image are solved once.
@@ -760,8 +827,12 @@ def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None,
         if g.size < 1 or np.any(np.diff(g) <= 0) or not np.all(np.isfinite(g)):
             raise InputError(field=f"grid of {n}", value=g.tolist(), expected="finite, strictly increasing angles")
         for x in g:
-            parse_config(to_mu([x] * len(names)) if gains is not None else [x] * 4, unit="rad",
-                         joint_range=v.joint_range, field=f"grid of {n}")
+            parse_config(
+                to_mu([x] * len(names)) if gains is not None else [x] * 4,
+                unit="rad",
+                joint_range=v.joint_range,
+                field=f"grid of {n}",
+            )
     ref = common_reference(v)
     key = _key(v, names, grids, gains, profile, alpha0)
     path = cache_folder() / f"table-{key}.npz"
@@ -774,12 +845,14 @@ def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None,
                 nodes, centres = _unpack(z)
             if len(nodes) == n:
                 models = _models(nodes, ref, centres)
-        except Exception:       # an unreadable or foreign file: build again (and replace it)
+        except Exception:  # an unreadable or foreign file: build again (and replace it)
             models = None
     if models is None:
         if n > 40:
-            _say(f"{v.name}: building the configuration table ({n} nodes over {', '.join(names)}, about "
-                 f"{0.03 * n:.0f} s; kept in {cache_folder()})")
+            _say(
+                f"{v.name}: building the configuration table ({n} nodes over {', '.join(names)}, about "
+                f"{0.03 * n:.0f} s; kept in {cache_folder()})"
+            )
         t0 = time.perf_counter()
         nodes = _nodes(names, grids, to_mu, v, profile, alpha0, ref)
         models = _models(nodes, ref)
@@ -791,13 +864,20 @@ def tabulate(names: Sequence[str], grids: Sequence[Sequence[float]], gains=None,
                 np.savez(tmp, **_pack(nodes, [(m.a_stall_pos, m.a_stall_neg) for m in models]))
                 os.replace(tmp, path)
             except OSError:
-                pass            # a read-only cache: build each time
+                pass  # a read-only cache: build each time
     shape = tuple(g.size for g in grids)
     arr = np.empty(shape, dtype=object)
     arr.reshape(-1)[:] = models
     models = arr
-    return MorphingTableModel(names, grids, models.tolist() if len(shape) > 1 else list(models), ref,
-                              vehicle=v, family_gains=gains, build_seconds=seconds)
+    return MorphingTableModel(
+        names,
+        grids,
+        models.tolist() if len(shape) > 1 else list(models),
+        ref,
+        vehicle=v,
+        family_gains=gains,
+        build_seconds=seconds,
+    )
 
 
 def grid(step: float, joint_range: float) -> np.ndarray:
@@ -828,9 +908,12 @@ def grid(step: float, joint_range: float) -> np.ndarray:
     """
     n = joint_range / step
     if not (step > 0 and math.isfinite(n)) or abs(n - round(n)) > 1e-9 or round(n) < 1:
-        raise InputError(field="table_step", value=f"{math.degrees(step):g} deg",
-                         expected=f"a step that divides the joint range {math.degrees(joint_range):g} deg "
-                                  f"(15, 10, 7.5, 6, 5 deg ...)")
+        raise InputError(
+            field="table_step",
+            value=f"{math.degrees(step):g} deg",
+            expected=f"a step that divides the joint range {math.degrees(joint_range):g} deg "
+            f"(15, 10, 7.5, 6, 5 deg ...)",
+        )
     m = round(n)
     return np.linspace(-joint_range, joint_range, 2 * m + 1)
 
@@ -859,8 +942,14 @@ def table_model(step: float = math.radians(15.0), v: Vehicle | None = None, *, n
     return tabulate(CONFIG_NAMES, (g, g, g, g), None, v, **kw)
 
 
-def family_model(family: str | Sequence[float] = "dive", step: float = math.radians(5.0), v: Vehicle | None = None,
-                 *, nodes=None, **kw):
+def family_model(
+    family: str | Sequence[float] = "dive",
+    step: float = math.radians(5.0),
+    v: Vehicle | None = None,
+    *,
+    nodes=None,
+    **kw,
+):
     """A one-variable table over a family variable d, mu_i = gain_i d.
 
     Parameters

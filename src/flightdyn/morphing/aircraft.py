@@ -11,6 +11,7 @@ every command that takes an aircraft takes the vehicle file (``flightdyn trim mo
 --speed 22 --config 0,0,15,15``); a copy of the vehicle file chooses another table with an
 ``aircraft:`` section (:func:`from_mapping`).  docs/morphing.md, "The aircraft".
 """
+
 from __future__ import annotations
 
 import math
@@ -61,6 +62,7 @@ def family_mass(gains: Sequence[float], v: Vehicle | None = None, cg_moves: bool
     """
     from ..mass import ConfigurationMass, JointRotation, PointMass
     from .mass import fixed_elements, wing_sections
+
     v = v or _bundled()
     g = dict(zip(CONFIG_NAMES, gains))
     moving = []
@@ -68,12 +70,22 @@ def family_mass(gains: Sequence[float], v: Vehicle | None = None, cg_moves: bool
         chain = tuple(JointRotation(j.pivot, j.axis, "d", j.gain * g[j.variable]) for j in pm.chain)
         moving.append(PointMass(pm.mass, pm.position, pm.inertia, chain))
     masses = tuple(pm for _, pm in fixed_elements(v)) + tuple(moving)
-    return ConfigurationMass(0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)), masses, ("d",), cg_moves=cg_moves,
-                             reference_config={"d": 0.0})
+    return ConfigurationMass(
+        0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)), masses, ("d",), cg_moves=cg_moves, reference_config={"d": 0.0}
+    )
 
 
-def build(family=None, *, step: float | None = None, nodes=None, v: Vehicle | None = None,
-          max_thrust: float = MAX_THRUST, cg_moves: bool = False, cache: bool = True, name: str | None = None):
+def build(
+    family=None,
+    *,
+    step: float | None = None,
+    nodes=None,
+    v: Vehicle | None = None,
+    max_thrust: float = MAX_THRUST,
+    cg_moves: bool = False,
+    cache: bool = True,
+    name: str | None = None,
+):
     """The morphing MAV as an :class:`~flightdyn.aircraft.Aircraft`.
 
     Thrust: ``throttle`` (0..1) times ``max_thrust`` along the body x axis through the cg.
@@ -123,6 +135,7 @@ def build(family=None, *, step: float | None = None, nodes=None, v: Vehicle | No
     from .aero import family_gains, family_model, table_model
     from .mass import mass_model, reference_cg
     from .vehicle import config_specs
+
     v = v or _bundled()
     if not (isinstance(max_thrust, (int, float)) and math.isfinite(max_thrust) and max_thrust > 0):
         raise InputError(field="max_thrust", value=max_thrust, expected="a positive thrust in N")
@@ -137,23 +150,40 @@ def build(family=None, *, step: float | None = None, nodes=None, v: Vehicle | No
         mass = family_mass(gains, v, cg_moves)
         dmax = v.joint_range / max(abs(g) for g in gains)
         what = family if isinstance(family, str) else "family"
-        desc = (f"{what} family: mu1..mu4 = d x ({', '.join(f'{g:g}' for g in gains)})")
+        desc = f"{what} family: mu1..mu4 = d x ({', '.join(f'{g:g}' for g in gains)})"
         configuration = {"d": ConfigSpec("d", -dmax, dmax, 0.0, "rad", desc)}
         label = f" ({what} family)"
     lim = SURFACE_LIMIT
-    controls = {"elevator": ControlSpec("elevator", -lim, lim, "rad", "elevator, + trailing edge down"),
-                "aileron": ControlSpec("aileron", -lim, lim, "rad",
-                                       "aileron on the outboard sections (a modelling substitute: the airframe has "
-                                       "none), + right trailing edge down"),
-                "rudder": ControlSpec("rudder", -lim, lim, "rad", "rudder, + trailing edge left"),
-                "throttle": ControlSpec("throttle", 0.0, 1.0, "1", f"fraction of the {max_thrust:g} N thrust")}
-    engine = ConstantThrust(float(max_thrust), position=np.asarray(reference_cg(v, axes="body"), float),
-                            direction=np.array([1.0, 0.0, 0.0]))
-    return Aircraft(name=name or f"{v.name}{label}", reference=aero.reference, mass=mass, aero=aero,
-                    propulsion=(engine,), controls=controls,
-                    description=(v.description + " Aerodynamics: vortex lattice tabulated over the configuration "
-                                 "space (flightdyn.morphing.aero)").strip(),
-                    source=v.source, configuration=configuration)
+    controls = {
+        "elevator": ControlSpec("elevator", -lim, lim, "rad", "elevator, + trailing edge down"),
+        "aileron": ControlSpec(
+            "aileron",
+            -lim,
+            lim,
+            "rad",
+            "aileron on the outboard sections (a modelling substitute: the airframe has "
+            "none), + right trailing edge down",
+        ),
+        "rudder": ControlSpec("rudder", -lim, lim, "rad", "rudder, + trailing edge left"),
+        "throttle": ControlSpec("throttle", 0.0, 1.0, "1", f"fraction of the {max_thrust:g} N thrust"),
+    }
+    engine = ConstantThrust(
+        float(max_thrust), position=np.asarray(reference_cg(v, axes="body"), float), direction=np.array([1.0, 0.0, 0.0])
+    )
+    return Aircraft(
+        name=name or f"{v.name}{label}",
+        reference=aero.reference,
+        mass=mass,
+        aero=aero,
+        propulsion=(engine,),
+        controls=controls,
+        description=(
+            v.description + " Aerodynamics: vortex lattice tabulated over the configuration "
+            "space (flightdyn.morphing.aero)"
+        ).strip(),
+        source=v.source,
+        configuration=configuration,
+    )
 
 
 _AIRCRAFT_KEYS = ("family", "table_step", "nodes", "max_thrust", "cg_moves")
@@ -191,19 +221,27 @@ def from_mapping(raw: Mapping, file: str, path) -> object:
     """
     from ..units import to_si
     from .vehicle import load_vehicle
+
     v = load_vehicle(path)
     sect = raw.get("aircraft") or {}
     if not isinstance(sect, Mapping):
-        raise InputError(file=file, field="aircraft", value=sect,
-                         expected="a mapping with family, table_step, nodes, max_thrust, cg_moves")
+        raise InputError(
+            file=file,
+            field="aircraft",
+            value=sect,
+            expected="a mapping with family, table_step, nodes, max_thrust, cg_moves",
+        )
     for k in sect:
         if k not in _AIRCRAFT_KEYS:
-            raise InputError(file=file, field=f"aircraft.{k}", value=sect[k], expected=f"one of {', '.join(_AIRCRAFT_KEYS)}")
+            raise InputError(
+                file=file, field=f"aircraft.{k}", value=sect[k], expected=f"one of {', '.join(_AIRCRAFT_KEYS)}"
+            )
     family = sect.get("family")
     if family is not None and not isinstance(family, str):
         if not isinstance(family, (list, tuple)):
-            raise InputError(file=file, field="aircraft.family", value=family,
-                             expected="dive, turn or four gains [g1, g2, g3, g4]")
+            raise InputError(
+                file=file, field="aircraft.family", value=family, expected="dive, turn or four gains [g1, g2, g3, g4]"
+            )
     if isinstance(family, str) and family in ("none", "all", "4d"):
         family = None
     step = None
@@ -225,8 +263,12 @@ def from_mapping(raw: Mapping, file: str, path) -> object:
         return build(family, step=step, nodes=nodes, v=v, max_thrust=max_thrust, cg_moves=cg_moves)
     except InputError as exc:
         if exc.file in (None, "", "argument"):
-            raise InputError(file=file, field=f"aircraft.{exc.field}" if exc.field else "aircraft",
-                             value=exc.value, expected=exc.expected) from None
+            raise InputError(
+                file=file,
+                field=f"aircraft.{exc.field}" if exc.field else "aircraft",
+                value=exc.value,
+                expected=exc.expected,
+            ) from None
         raise
 
 
@@ -244,6 +286,7 @@ def is_morphing(ac) -> bool:
         which knows the vehicle's angles.
     """
     from .aero import MorphingTableModel
+
     return isinstance(ac.aero, MorphingTableModel)
 
 
@@ -304,10 +347,14 @@ def config_for(ac, config, *, field: str = "config", file: str = "argument") -> 
     d = float(g @ mu / (g @ g))
     if np.max(np.abs(mu - g * d)) > 1e-9:
         deg = ", ".join(f"{math.degrees(x):g}" for x in mu)
-        raise InputError(file=file, field=field, value=f"{deg} deg",
-                         expected=f"a configuration of this aircraft's family, mu1..mu4 = d x "
-                                  f"({', '.join(f'{x:g}' for x in g)}) (or the full morphing-mav for any "
-                                  f"configuration)")
+        raise InputError(
+            file=file,
+            field=field,
+            value=f"{deg} deg",
+            expected=f"a configuration of this aircraft's family, mu1..mu4 = d x "
+            f"({', '.join(f'{x:g}' for x in g)}) (or the full morphing-mav for any "
+            f"configuration)",
+        )
     return {"d": d}
 
 
@@ -344,23 +391,33 @@ def config_option(ac, text: str | None, *, field: str = "--config") -> dict[str,
         return config_for(ac, mu, field=field)
     specs = dict(getattr(ac, "configuration", {}) or {})
     if not specs:
-        raise InputError(file="argument", field=field, value=text,
-                         expected=f"no value: {ac.name} has no configuration (morphing) variables")
+        raise InputError(
+            file="argument",
+            field=field,
+            value=text,
+            expected=f"no value: {ac.name} has no configuration (morphing) variables",
+        )
     from ..units import to_si
+
     items = [s.strip() for s in str(text).replace(";", ",").split(",")]
     if len(items) != len(specs):
-        raise InputError(file="argument", field=field, value=text,
-                         expected=f"{len(specs)} values ({', '.join(specs)})")
+        raise InputError(file="argument", field=field, value=text, expected=f"{len(specs)} values ({', '.join(specs)})")
     out = {}
     for (name, spec), item in zip(specs.items(), items):
-        val = (to_si(item, "angle", field=f"{field} {name}", file="argument", default_unit="deg")
-               if spec.unit == "rad" else to_si(item, "dimensionless", field=f"{field} {name}", file="argument"))
+        val = (
+            to_si(item, "angle", field=f"{field} {name}", file="argument", default_unit="deg")
+            if spec.unit == "rad"
+            else to_si(item, "dimensionless", field=f"{field} {name}", file="argument")
+        )
         if not spec.min - 1e-12 <= val <= spec.max + 1e-12:
-            raise InputError(file="argument", field=f"{field} {name}", value=item,
-                             expected=f"a value within {spec.min:g} to {spec.max:g} {spec.unit}")
+            raise InputError(
+                file="argument",
+                field=f"{field} {name}",
+                value=item,
+                expected=f"a value within {spec.min:g} to {spec.max:g} {spec.unit}",
+            )
         out[name] = val
     return out
-
 
 
 # ----------------------------------------------------------------------------- the thesis's analyses
@@ -400,10 +457,13 @@ def thesis_trim(ac, config=REPRESENTATIVE, *, altitude: float = 50.0, thrust: fl
         If there is no front-side trim at that thrust between 12 and 40 m/s.
     """
     from ..analysis.trim import trim_constant_thrust
-    res = trim_constant_thrust(ac, altitude, thrust=thrust, config=config_for(ac, config),
-                               speed_range=(12.0, 40.0), n_grid=15)
+
+    res = trim_constant_thrust(
+        ac, altitude, thrust=thrust, config=config_for(ac, config), speed_range=(12.0, 40.0), n_grid=15
+    )
     if res.fast is None:
         from ..errors import TrimError
+
         raise TrimError(f"no front-side trim at {thrust:g} N between 12 and 40 m/s", constraint="thrust")
     return res.fast
 
@@ -445,27 +505,31 @@ def nelson_state_space(ss, trim, axes: str = "stability"):
         For other states or axes.
     """
     from dataclasses import replace as _replace
+
     if axes not in ("stability", "body"):
         raise InputError(field="axes", value=axes, expected="'stability' or 'body'")
     states = list(ss.states)
     want = ["u", "w", "q", "theta", "v", "p", "r", "phi"]
     if states != want:
-        raise InputError(field="state space", value=states, expected=f"the states {', '.join(want)} "
-                                                                    "(linearize(..., velocity='body', heading=False))")
+        raise InputError(
+            field="state space",
+            value=states,
+            expected=f"the states {', '.join(want)} (linearize(..., velocity='body', heading=False))",
+        )
     u0, v0, w0 = (float(x) for x in np.asarray(trim.state, float)[3:6])
     V0 = math.sqrt(u0 * u0 + v0 * v0 + w0 * w0)
     cb = math.sqrt(max(1.0 - (v0 / V0) ** 2, 1e-300))
     ix = {n: k for k, n in enumerate(states)}
     Tb = np.eye(8)
     iv = ix["v"]
-    Tb[iv, ix["u"]] = -u0 * v0 / (V0 ** 3 * cb)
-    Tb[iv, ix["w"]] = -w0 * v0 / (V0 ** 3 * cb)
-    Tb[iv, iv] = (u0 * u0 + w0 * w0) / (V0 ** 3 * cb)
+    Tb[iv, ix["u"]] = -u0 * v0 / (V0**3 * cb)
+    Tb[iv, ix["w"]] = -w0 * v0 / (V0**3 * cb)
+    Tb[iv, iv] = (u0 * u0 + w0 * w0) / (V0**3 * cb)
     Tr = np.eye(8)
     if axes == "stability":
         a0 = math.atan2(w0, u0)
         c, s = math.cos(a0), math.sin(a0)
-        for (x, z) in (("u", "w"), ("p", "r")):
+        for x, z in (("u", "w"), ("p", "r")):
             Tr[ix[x], ix[x]], Tr[ix[x], ix[z]] = c, s
             Tr[ix[z], ix[x]], Tr[ix[z], ix[z]] = -s, c
         Tr[ix["phi"], ix["phi"]] = c
@@ -479,7 +543,7 @@ def nelson_state_space(ss, trim, axes: str = "stability"):
     meta = dict(ss.meta or {})
     meta["axes"] = axes
     x0 = np.asarray(ss.x0, float)
-    if x0.shape == (8,):           # the operating point in the new states (beta exactly)
+    if x0.shape == (8,):  # the operating point in the new states (beta exactly)
         x0 = Tr @ x0
         x0[iv] = math.asin(v0 / V0)
     return _replace(ss, A=T @ ss.A @ Ti, B=T @ ss.B, C=C, D=D, states=new, outputs=outputs, x0=x0, meta=meta)
@@ -518,6 +582,7 @@ def thesis_modes(ac=None, config=REPRESENTATIVE, *, altitude: float = 50.0, thru
     """
     from ..analysis.linearize import linearize
     from ..analysis.modes import modes
+
     ac = ac or build()
     tr = thesis_trim(ac, config, altitude=altitude, thrust=thrust)
     ss = nelson_state_space(linearize(ac, tr, velocity="body", heading=False), tr)

@@ -11,6 +11,7 @@ trimmed on the thesis's constant 2 N; the gains come from
 :func:`flightdyn.analysis.linearize.linearize` of those trims.  The designs and their
 numbers are in docs/missions.md, "The controllers".
 """
+
 from __future__ import annotations
 
 import math
@@ -81,11 +82,14 @@ def node_trim(ac, d: float, *, altitude: float, thrust: float, bank: float = 0.0
     """
     from ..analysis.trim import trim_constant_thrust
     from ..errors import TrimError
-    res = trim_constant_thrust(ac, altitude, thrust=thrust, config={"d": float(d)}, bank=float(bank),
-                               speed_range=(12.0, 40.0), n_grid=15)
+
+    res = trim_constant_thrust(
+        ac, altitude, thrust=thrust, config={"d": float(d)}, bank=float(bank), speed_range=(12.0, 40.0), n_grid=15
+    )
     if res.fast is None:
-        raise TrimError(f"no trim at {thrust:g} N for d = {math.degrees(d):g} deg between 12 and 40 m/s",
-                        constraint="thrust")
+        raise TrimError(
+            f"no trim at {thrust:g} N for d = {math.degrees(d):g} deg between 12 and 40 m/s", constraint="thrust"
+        )
     return res.fast
 
 
@@ -109,6 +113,7 @@ def nodes(ac, values: Sequence[float], *, altitude: float, thrust: float, bank_o
     list of Node
     """
     from ..analysis.linearize import linearize
+
     out = []
     for d in values:
         tr = node_trim(ac, d, altitude=altitude, thrust=thrust, bank=0.0 if bank_of is None else bank_of(d))
@@ -139,19 +144,25 @@ class TrackerGains:
         Of the short-period tracker's closed loop (w, q, xi).
     """
 
-    d: float                 # the configuration it was designed at [rad]
-    speed: float             # its 2 N trim speed [m/s]
-    Kw: float                # rad per m/s
-    Kq: float                # rad per rad/s
-    Ki: float                # rad per rad (integral of q_c - q)
-    k: float                 # feedforward, rad per rad/s of command
+    d: float  # the configuration it was designed at [rad]
+    speed: float  # its 2 N trim speed [m/s]
+    Kw: float  # rad per m/s
+    Kq: float  # rad per rad/s
+    Ki: float  # rad per rad (integral of q_c - q)
+    k: float  # feedforward, rad per rad/s of command
     eigenvalues: np.ndarray  # short-period tracker closed loop (w, q, xi)
 
     def to_dict(self) -> dict:
         """The gains as JSON writes them (the configuration in degrees)."""
-        return {"config_deg": math.degrees(self.d), "speed": self.speed, "Kw": self.Kw, "Kq": self.Kq,
-                "Ki": self.Ki, "k": self.k,
-                "eigenvalues": [[float(z.real), float(z.imag)] for z in self.eigenvalues]}
+        return {
+            "config_deg": math.degrees(self.d),
+            "speed": self.speed,
+            "Kw": self.Kw,
+            "Kq": self.Kq,
+            "Ki": self.Ki,
+            "k": self.k,
+            "eigenvalues": [[float(z.real), float(z.imag)] for z in self.eigenvalues],
+        }
 
 
 def tracker(node: Node, limits=None) -> TrackerGains:
@@ -175,10 +186,17 @@ def tracker(node: Node, limits=None) -> TrackerGains:
     TrackerGains
     """
     from ..analysis.control_design import bryson, lqr
+
     lim = dict(TRACKER_LIMITS, **(limits or {}))
     w = bryson(lim)
-    des = lqr(node.ss, {k: w[k] for k in ("w", "q", "integral_q")}, {"elevator": w["elevator"]},
-              states=["w", "q"], inputs=["elevator"], integrators=[{"measure": "q"}])
+    des = lqr(
+        node.ss,
+        {k: w[k] for k in ("w", "q", "integral_q")},
+        {"elevator": w["elevator"]},
+        states=["w", "q"],
+        inputs=["elevator"],
+        integrators=[{"measure": "q"}],
+    )
     Kw, Kq, Ki = (float(x) for x in des.K[0])
     sub = node.ss.subsystem(["w", "q"], ["elevator"])
     Acl = sub.A - sub.B @ des.K[:, :2]
@@ -227,8 +245,8 @@ class AltitudeController:
     tau: float
     Z: float
     altitude_command: float
-    start: object = None                 # the trim the flight starts from (its controls are the base)
-    eigenvalues: dict = field(default_factory=dict)   # per node d [deg]: closed-loop eigenvalues
+    start: object = None  # the trim the flight starts from (its controls are the base)
+    eigenvalues: dict = field(default_factory=dict)  # per node d [deg]: closed-loop eigenvalues
 
     def gains_at(self, d: float) -> TrackerGains:
         """The gain set flown at the configuration ``d`` [rad]."""
@@ -267,17 +285,30 @@ class AltitudeController:
         flightdyn.controllers.LinearSystem
         """
         from ..controllers import LinearSystem
-        return LinearSystem.scheduled("d", [n.d for n in self.nodes], [self.system(n) for n in self.nodes],
-                                      inputs=("altitude", "w", "q", "theta"), controls=("elevator",),
-                                      interpolation="step", state_names=("theta_command", "integral_q"),
-                                      name="altitude")
+
+        return LinearSystem.scheduled(
+            "d",
+            [n.d for n in self.nodes],
+            [self.system(n) for n in self.nodes],
+            inputs=("altitude", "w", "q", "theta"),
+            controls=("elevator",),
+            interpolation="step",
+            state_names=("theta_command", "integral_q"),
+            name="altitude",
+        )
 
     def to_dict(self) -> dict:
         """The controller as JSON writes it: the gain sets, the switch, the filter and the closed loops."""
-        return {"nominal": self.nominal.to_dict(), "swept": self.swept.to_dict(),
-                "switch_deg": math.degrees(self.switch), "filter_gain": self.k_filter, "filter_tau": self.tau,
-                "Z": self.Z, "altitude_command": self.altitude_command,
-                "closed_loop_max_real": {k: float(np.max(v.real)) for k, v in self.eigenvalues.items()}}
+        return {
+            "nominal": self.nominal.to_dict(),
+            "swept": self.swept.to_dict(),
+            "switch_deg": math.degrees(self.switch),
+            "filter_gain": self.k_filter,
+            "filter_tau": self.tau,
+            "Z": self.Z,
+            "altitude_command": self.altitude_command,
+            "closed_loop_max_real": {k: float(np.max(v.real)) for k, v in self.eigenvalues.items()},
+        }
 
 
 def closed_loop(node: Node, system, inputs: Sequence[str], controls: Sequence[str], states: Sequence[str]):
@@ -313,9 +344,19 @@ def closed_loop(node: Node, system, inputs: Sequence[str], controls: Sequence[st
     return np.linalg.eigvals(np.vstack([top, bottom]))
 
 
-def design_altitude(ac, node_values: Sequence[float], *, altitude: float, altitude_command: float, thrust: float,
-                    nominal: float, swept: float, switch: float | None = None, start=None,
-                    bank_of=None) -> AltitudeController:
+def design_altitude(
+    ac,
+    node_values: Sequence[float],
+    *,
+    altitude: float,
+    altitude_command: float,
+    thrust: float,
+    nominal: float,
+    swept: float,
+    switch: float | None = None,
+    start=None,
+    bank_of=None,
+) -> AltitudeController:
     """Design the altitude controller of a family aircraft.
 
     Trim every node, design the nominal and swept trackers and the outer loop (natural
@@ -360,17 +401,30 @@ def design_altitude(ac, node_values: Sequence[float], *, altitude: float, altitu
     # theta_c = kF (h_c - h) / (tau s + 1)  ->  tau s^2 + s + V kF = 0
     V = float(by_d[float(nominal)].trim.speed)
     tau = 1.0 / (2.0 * OUTER_DAMPING * OUTER_FREQUENCY)
-    kF = OUTER_FREQUENCY ** 2 * tau / V
-    ctl = AltitudeController(tuple(ns), g_nom, g_sw, float(0.5 * (nominal + swept) if switch is None else switch),
-                         kF, tau, PITCH_GAIN, float(altitude_command), start)
+    kF = OUTER_FREQUENCY**2 * tau / V
+    ctl = AltitudeController(
+        tuple(ns),
+        g_nom,
+        g_sw,
+        float(0.5 * (nominal + swept) if switch is None else switch),
+        kF,
+        tau,
+        PITCH_GAIN,
+        float(altitude_command),
+        start,
+    )
     eig = {}
     for n in ns:
-        lam = closed_loop(n, ctl.system(n), ("altitude", "w", "q", "theta"), ("elevator",),
-                          ("u", "w", "q", "theta", "altitude"))
+        lam = closed_loop(
+            n, ctl.system(n), ("altitude", "w", "q", "theta"), ("elevator",), ("u", "w", "q", "theta", "altitude")
+        )
         eig[round(math.degrees(n.d), 6)] = lam
         if np.max(lam.real) >= 0:
-            raise InputError(field="controller", value=f"d = {math.degrees(n.d):g} deg",
-                             expected=f"a stable closed loop (pole at {lam[np.argmax(lam.real)]:.3g} 1/s)")
+            raise InputError(
+                field="controller",
+                value=f"d = {math.degrees(n.d):g} deg",
+                expected=f"a stable closed loop (pole at {lam[np.argmax(lam.real)]:.3g} 1/s)",
+            )
     object.__setattr__(ctl, "eigenvalues", eig)
     return ctl
 
@@ -379,9 +433,19 @@ def design_altitude(ac, node_values: Sequence[float], *, altitude: float, altitu
 #: states and controls of the turn regulator, and their Bryson's-rule limits (designed)
 TURN_STATES = ("u", "w", "q", "theta", "v", "p", "r", "phi")
 TURN_CONTROLS = ("elevator", "aileron", "rudder")
-TURN_LIMITS = {"u": 2.0, "w": 1.0, "q": math.radians(30.0), "theta": math.radians(10.0), "v": 1.0,
-               "p": math.radians(60.0), "r": math.radians(30.0), "phi": math.radians(10.0),
-               "elevator": math.radians(3.0), "aileron": math.radians(3.0), "rudder": math.radians(3.0)}
+TURN_LIMITS = {
+    "u": 2.0,
+    "w": 1.0,
+    "q": math.radians(30.0),
+    "theta": math.radians(10.0),
+    "v": 1.0,
+    "p": math.radians(60.0),
+    "r": math.radians(30.0),
+    "phi": math.radians(10.0),
+    "elevator": math.radians(3.0),
+    "aileron": math.radians(3.0),
+    "rudder": math.radians(3.0),
+}
 
 
 @dataclass(frozen=True)
@@ -421,18 +485,40 @@ class TurnController:
         node, K = self.nodes[j], self.gains[j]
         base = self.start.controls if self.start is not None else node.trim.controls
         x0 = node.trim.state
-        ref = {"u": x0[3], "v": x0[4], "w": x0[5], "p": x0[6], "q": x0[7], "r": x0[8], "phi": node.trim.phi,
-               "theta": node.trim.theta}
+        ref = {
+            "u": x0[3],
+            "v": x0[4],
+            "w": x0[5],
+            "p": x0[6],
+            "q": x0[7],
+            "r": x0[8],
+            "phi": node.trim.phi,
+            "theta": node.trim.theta,
+        }
         bias = [float(node.trim.controls[c] - base[c]) for c in TURN_CONTROLS]
         m = len(TURN_STATES)
-        return (np.zeros((0, 0)), np.zeros((0, m)), np.zeros((len(TURN_CONTROLS), 0)), -K,
-                [float(ref[s]) for s in TURN_STATES], bias)
+        return (
+            np.zeros((0, 0)),
+            np.zeros((0, m)),
+            np.zeros((len(TURN_CONTROLS), 0)),
+            -K,
+            [float(ref[s]) for s in TURN_STATES],
+            bias,
+        )
 
     def block(self):
         """The regulator as one compiled block, switched over d (:class:`flightdyn.controllers.LinearSystem`)."""
         from ..controllers import LinearSystem
-        return LinearSystem.scheduled("d", [n.d for n in self.nodes], [self.system(j) for j in range(len(self.nodes))],
-                                      inputs=TURN_STATES, controls=TURN_CONTROLS, interpolation="step", name="turn")
+
+        return LinearSystem.scheduled(
+            "d",
+            [n.d for n in self.nodes],
+            [self.system(j) for j in range(len(self.nodes))],
+            inputs=TURN_STATES,
+            controls=TURN_CONTROLS,
+            interpolation="step",
+            name="turn",
+        )
 
     def blocks(self) -> tuple:
         """The controller blocks the turn flies."""
@@ -440,11 +526,14 @@ class TurnController:
 
     def to_dict(self) -> dict:
         """The regulator as JSON writes it: states, controls, nodes, banks, gains, spiral poles."""
-        return {"states": list(TURN_STATES), "controls": list(TURN_CONTROLS),
-                "nodes_deg": [math.degrees(n.d) for n in self.nodes],
-                "bank_deg": [math.degrees(n.trim.phi) for n in self.nodes],
-                "K": [K.tolist() for K in self.gains],
-                "spiral": {k: list(v) for k, v in self.spiral.items()}}
+        return {
+            "states": list(TURN_STATES),
+            "controls": list(TURN_CONTROLS),
+            "nodes_deg": [math.degrees(n.d) for n in self.nodes],
+            "bank_deg": [math.degrees(n.trim.phi) for n in self.nodes],
+            "K": [K.tolist() for K in self.gains],
+            "spiral": {k: list(v) for k, v in self.spiral.items()},
+        }
 
 
 def spiral_pole(A: np.ndarray, states: Sequence[str]) -> float:
@@ -482,8 +571,9 @@ def spiral_pole(A: np.ndarray, states: Sequence[str]) -> float:
     return best
 
 
-def design_turn(ac, node_values: Sequence[float], *, altitude: float, thrust: float, bank_of, start=None,
-                limits=None) -> TurnController:
+def design_turn(
+    ac, node_values: Sequence[float], *, altitude: float, thrust: float, bank_of, start=None, limits=None
+) -> TurnController:
     """Design the turn's regulator of a family aircraft.
 
     Trim every node in its banked turn and design its regulator (LQR, Bryson's rule from
@@ -517,16 +607,24 @@ def design_turn(ac, node_values: Sequence[float], *, altitude: float, thrust: fl
         refuses it).
     """
     from ..analysis.control_design import bryson, lqr
+
     w = bryson(dict(TURN_LIMITS, **(limits or {})))
     values = sorted(set(float(v) for v in node_values))
     ns = nodes(ac, values, altitude=altitude, thrust=thrust, bank_of=bank_of)
     gains, spiral = [], {}
     for n in ns:
-        des = lqr(n.ss, {s: w[s] for s in TURN_STATES}, {c: w[c] for c in TURN_CONTROLS},
-                  states=list(TURN_STATES), inputs=list(TURN_CONTROLS))
+        des = lqr(
+            n.ss,
+            {s: w[s] for s in TURN_STATES},
+            {c: w[c] for c in TURN_CONTROLS},
+            states=list(TURN_STATES),
+            inputs=list(TURN_CONTROLS),
+        )
         K = np.asarray(des.K, float)
         sub = n.ss.subsystem(list(TURN_STATES), list(TURN_CONTROLS))
-        spiral[round(math.degrees(n.d), 6)] = (spiral_pole(sub.A, TURN_STATES),
-                                               spiral_pole(sub.A - sub.B @ K, TURN_STATES))
+        spiral[round(math.degrees(n.d), 6)] = (
+            spiral_pole(sub.A, TURN_STATES),
+            spiral_pole(sub.A - sub.B @ K, TURN_STATES),
+        )
         gains.append(K)
     return TurnController(tuple(ns), tuple(gains), spiral, start)

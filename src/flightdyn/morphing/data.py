@@ -1,6 +1,7 @@
 """The thesis data bundled with the package (``flightdyn/data/morphing``, provenance in its
 README.md): Tables 3-1, 3-7 and 3-8 of Grant, *Modeling and Dynamic Analysis of a Multi-Joint
 Morphing Aircraft*, M.S. thesis, University of Florida, 2009, as restored from a damaged text."""
+
 from __future__ import annotations
 
 import csv
@@ -10,7 +11,7 @@ from pathlib import Path
 DATA = Path(__file__).resolve().parents[1] / "data" / "morphing"
 INCH = 0.0254
 GRAM = 1e-3
-G_IN2 = GRAM * INCH**2          # 1 g in^2 = 6.4516e-7 kg m^2
+G_IN2 = GRAM * INCH**2  # 1 g in^2 = 6.4516e-7 kg m^2
 
 #: the six fixed elements (their names in both tables' CSVs)
 FIXED = ("battery", "fuselage", "motor", "tail boom", "vertical tail", "horizontal tail")

@@ -12,6 +12,7 @@ p. 47, but the thesis's AVL trims use one, pp. 64, 79); the ``horizontal tail``
 AVL (p. 51).  The moment reference point is the fixed cg
 (:func:`flightdyn.morphing.mass.reference_cg`) for every configuration (pp. 66-67).
 """
+
 from __future__ import annotations
 
 import math
@@ -61,8 +62,17 @@ def wing_surface(v: Vehicle, p: Planform) -> Surface:
             controls = (Control("aileron", gain=1.0, x_hinge=W.aileron_hinge, sgn_dup=-1.0),)
         elif y <= yel_l + 1e-9:
             controls = (Control("aileron", gain=-1.0, x_hinge=W.aileron_hinge, sgn_dup=-1.0),)
-        secs.append(Section(leading_edge=(float(x), float(y), W.z), chord=float(c), incidence=W.incidence,
-                            camber=camber, n_span=ns, s_space=1.0, controls=controls))
+        secs.append(
+            Section(
+                leading_edge=(float(x), float(y), W.z),
+                chord=float(c),
+                incidence=W.incidence,
+                camber=camber,
+                n_span=ns,
+                s_space=1.0,
+                controls=controls,
+            )
+        )
     return Surface(name="wing", sections=tuple(secs), n_chord=W.n_chord, c_space=1.0, component=1)
 
 
@@ -80,13 +90,28 @@ def tail_surfaces(v: Vehicle) -> tuple[Surface, Surface]:
     H, V = v.htail, v.vtail
     flat = naca4("0000")
     el = (Control("elevator", gain=1.0, x_hinge=H.hinge, sgn_dup=1.0),)
-    ht = Surface(name="horizontal tail", n_chord=H.n_chord, c_space=1.0, y_duplicate=0.0, component=2,
-                 sections=(Section((H.x_le, 0.0, H.z), H.chord, H.incidence, flat, H.n_span, 1.0, el),
-                           Section((H.x_le, 0.5 * H.span, H.z), H.chord, H.incidence, flat, None, 1.0, el)))
+    ht = Surface(
+        name="horizontal tail",
+        n_chord=H.n_chord,
+        c_space=1.0,
+        y_duplicate=0.0,
+        component=2,
+        sections=(
+            Section((H.x_le, 0.0, H.z), H.chord, H.incidence, flat, H.n_span, 1.0, el),
+            Section((H.x_le, 0.5 * H.span, H.z), H.chord, H.incidence, flat, None, 1.0, el),
+        ),
+    )
     ru = (Control("rudder", gain=1.0, x_hinge=V.hinge, hinge_vector=(0.0, 0.0, -1.0), sgn_dup=1.0),)
-    vt = Surface(name="vertical tail", n_chord=V.n_chord, c_space=1.0, component=3,
-                 sections=(Section((V.x_le, 0.0, V.z), V.chord, 0.0, flat, V.n_span, 0.0, ru),
-                           Section((V.x_le, 0.0, V.z + V.span), V.chord, 0.0, flat, None, 0.0, ru)))
+    vt = Surface(
+        name="vertical tail",
+        n_chord=V.n_chord,
+        c_space=1.0,
+        component=3,
+        sections=(
+            Section((V.x_le, 0.0, V.z), V.chord, 0.0, flat, V.n_span, 0.0, ru),
+            Section((V.x_le, 0.0, V.z + V.span), V.chord, 0.0, flat, None, 0.0, ru),
+        ),
+    )
     return ht, vt
 
 
@@ -118,11 +143,19 @@ def lattice_geometry(config, v: Vehicle | None = None, xyz_ref=None) -> Geometry
     p = planform(v, config)
     if xyz_ref is None:
         from .mass import reference_cg
+
         xyz_ref = reference_cg(v, axes="avl")
     deg = [round(math.degrees(m), 6) for m in p.config]
     title = f"{v.name} mu = {deg[0]:g}/{deg[1]:g}/{deg[2]:g}/{deg[3]:g} deg"
-    return Geometry(surfaces=(wing_surface(v, p), *tail_surfaces(v)), sref=p.area, cref=p.chord, bref=p.span,
-                    xyz_ref=tuple(float(c) for c in xyz_ref), title=title, source=f"{v.name} (flightdyn.morphing)")
+    return Geometry(
+        surfaces=(wing_surface(v, p), *tail_surfaces(v)),
+        sref=p.area,
+        cref=p.chord,
+        bref=p.span,
+        xyz_ref=tuple(float(c) for c in xyz_ref),
+        title=title,
+        source=f"{v.name} (flightdyn.morphing)",
+    )
 
 
 # ----------------------------------------------------------------------------- AVL file
@@ -156,14 +189,26 @@ def avl_text(geom: Geometry, comments: tuple[str, ...] = ()) -> str:
     """
     out = [geom.title or "flightdyn geometry"]
     out += [f"# {c}" for c in comments]
-    out += ["#Mach", _f(geom.mach), "#IYsym IZsym Zsym", f"{geom.iysym} {geom.izsym} {_f(geom.zsym)}",
-            "#Sref Cref Bref", f"{_f(geom.sref)} {_f(geom.cref)} {_f(geom.bref)}",
-            "#Xref Yref Zref", " ".join(_f(c) for c in geom.xyz_ref)]
+    out += [
+        "#Mach",
+        _f(geom.mach),
+        "#IYsym IZsym Zsym",
+        f"{geom.iysym} {geom.izsym} {_f(geom.zsym)}",
+        "#Sref Cref Bref",
+        f"{_f(geom.sref)} {_f(geom.cref)} {_f(geom.bref)}",
+        "#Xref Yref Zref",
+        " ".join(_f(c) for c in geom.xyz_ref),
+    ]
     if geom.cdp:
         out += ["#CDp", _f(geom.cdp)]
     for srf in geom.surfaces:
-        out += ["#" + "=" * 70, "SURFACE", srf.name, "#Nchord Cspace" + (" Nspan Sspace" if srf.n_span else ""),
-                f"{srf.n_chord} {_f(srf.c_space)}" + (f" {srf.n_span} {_f(srf.s_space)}" if srf.n_span else "")]
+        out += [
+            "#" + "=" * 70,
+            "SURFACE",
+            srf.name,
+            "#Nchord Cspace" + (" Nspan Sspace" if srf.n_span else ""),
+            f"{srf.n_chord} {_f(srf.c_space)}" + (f" {srf.n_span} {_f(srf.s_space)}" if srf.n_span else ""),
+        ]
         if srf.component is not None:
             out += ["COMPONENT", str(srf.component)]
         if srf.y_duplicate is not None:
@@ -178,8 +223,11 @@ def avl_text(geom: Geometry, comments: tuple[str, ...] = ()) -> str:
                 out += ["NACA", sec.camber.name.split()[1]]
             for c in sec.controls:
                 hv = " ".join(_f(h) for h in c.hinge_vector)
-                out += ["#name gain Xhinge XYZhvec SgnDup", "CONTROL",
-                        f"{c.name} {_f(c.gain)} {_f(c.x_hinge)} {hv} {_f(c.sgn_dup)}"]
+                out += [
+                    "#name gain Xhinge XYZhvec SgnDup",
+                    "CONTROL",
+                    f"{c.name} {_f(c.gain)} {_f(c.x_hinge)} {hv} {_f(c.sgn_dup)}",
+                ]
     return "\n".join(out) + "\n"
 
 
@@ -203,15 +251,20 @@ def write_avl(config, path: str | Path, v: Vehicle | None = None) -> Path:
     v = v or _bundled()
     geom = lattice_geometry(config, v)
     deg = [math.degrees(m) for m in parse_config(config, unit="rad", joint_range=v.joint_range, field="config")]
-    comments = (f"{v.name}: multi-joint morphing MAV written by flightdyn (flightdyn.morphing.write_avl)",
-                ("after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, M.S. thesis, "
-                 "University of Florida, 2009"),
-                ("sweep mu1..mu4 = " + ", ".join(f"{d:g}" for d in deg) + " deg (right inboard, right outboard "
-                 "relative to inboard, left inboard, left outboard relative to inboard; + swept back)"),
-                "axes: x aft, y right, z up; origin at the wing root leading edge; metres; Xref = fixed cg",
-                "Sref = planform area, Cref = mean aerodynamic chord, Bref = spar tip to tip")
+    comments = (
+        f"{v.name}: multi-joint morphing MAV written by flightdyn (flightdyn.morphing.write_avl)",
+        (
+            "after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, M.S. thesis, "
+            "University of Florida, 2009"
+        ),
+        (
+            "sweep mu1..mu4 = " + ", ".join(f"{d:g}" for d in deg) + " deg (right inboard, right outboard "
+            "relative to inboard, left inboard, left outboard relative to inboard; + swept back)"
+        ),
+        "axes: x aft, y right, z up; origin at the wing root leading edge; metres; Xref = fixed cg",
+        "Sref = planform area, Cref = mean aerodynamic chord, Bref = spar tip to tip",
+    )
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(avl_text(geom, comments), encoding="utf-8")
     return path
-

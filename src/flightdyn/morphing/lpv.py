@@ -8,6 +8,7 @@ perturbation so that the total state is continuous; :func:`fly_lpv` integrates t
 state, x_dot = A_j (x - x0_j) + B_j (u - u0_j), the same law (docs/missions.md, "The
 flight").
 """
+
 from __future__ import annotations
 
 import math
@@ -94,8 +95,13 @@ def fly_lpv(des, ctl, m, x_start, start, profile, *, inertia_rates: bool = True,
     prepared = []
     for b in blocks:
         n, mi, p = b.n_states(), len(b.inputs), len(b.controls)
-        vecs = np.asarray(b.schedule.gains) if b.schedule is not None else \
-            b.gain_vector(b.A, b.B, b.C, b.D, [b.reference[s] for s in b.inputs], [b.bias.get(c, 0.0) for c in b.controls])[None]
+        vecs = (
+            np.asarray(b.schedule.gains)
+            if b.schedule is not None
+            else b.gain_vector(
+                b.A, b.B, b.C, b.D, [b.reference[s] for s in b.inputs], [b.bias.get(c, 0.0) for c in b.controls]
+            )[None]
+        )
         pts = np.asarray(b.schedule.points) if b.schedule is not None else np.zeros(1)
         var = b.schedule.variable if b.schedule is not None else None
         mode = b.schedule.interpolation if b.schedule is not None else "step"
@@ -123,9 +129,9 @@ def fly_lpv(des, ctl, m, x_start, start, profile, *, inertia_rates: bool = True,
         B = g[oB:oC].reshape(n, mi)
         C = g[oC:oD].reshape(p, n)
         D = g[oD:oY].reshape(p, mi)
-        yr = g[oY:oY + mi]
+        yr = g[oY : oY + mi]
         o = oY + mi
-        return A, B, C, D, yr, g[o:o + p]
+        return A, B, C, D, yr, g[o : o + p]
 
     def node_of(d):
         j = int(np.searchsorted(node_d, d + 1e-9, side="right") - 1)
@@ -146,12 +152,12 @@ def fly_lpv(des, ctl, m, x_start, start, profile, *, inertia_rates: bool = True,
             Ac, Bc, Cc, Dc, yr, bias = gains(pp, sig)
             n = pp[0]
             y = np.array([sig[s] for s in pp[8]]) - yr
-            xi = xc[o:o + n]
+            xi = xc[o : o + n]
             out = (Cc @ xi if n else 0.0) + Dc @ y + bias
             for k, c in enumerate(pp[7]):
                 u[c] += out[k]
             if n:
-                xcd[o:o + n] = Ac @ xi + Bc @ y
+                xcd[o : o + n] = Ac @ xi + Bc @ y
             o += n
         u = np.clip(u, umin, umax)
         du = np.array([u[ctrl_names.index(c)] for c in inputs]) - u0
@@ -171,8 +177,17 @@ def fly_lpv(des, ctl, m, x_start, start, profile, *, inertia_rates: bool = True,
     # the start: the trim's total state
     x = np.zeros(9)
     phi0, th0, psi0 = (float(a) for a in quat_to_euler(x_start[9:13]))
-    vals = {"u": x_start[3], "v": x_start[4], "w": x_start[5], "p": x_start[6], "q": x_start[7], "r": x_start[8],
-            "phi": phi0, "theta": th0, "altitude": -x_start[2]}
+    vals = {
+        "u": x_start[3],
+        "v": x_start[4],
+        "w": x_start[5],
+        "p": x_start[6],
+        "q": x_start[7],
+        "r": x_start[8],
+        "phi": phi0,
+        "theta": th0,
+        "altitude": -x_start[2],
+    }
     for s, i in idx.items():
         x[i] = vals[s]
     z = np.r_[x, psi0, x_start[0], x_start[1], np.zeros(nc_tot)]
@@ -216,4 +231,5 @@ def fly_lpv(des, ctl, m, x_start, start, profile, *, inertia_rates: bool = True,
 
 def _dcm(phi, th, psi):
     from ..frames import quat_to_dcm
+
     return quat_to_dcm(euler_to_quat(phi, th, psi))

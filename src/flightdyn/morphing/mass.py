@@ -10,6 +10,7 @@ docs/morphing.md, "Mass model".  SI throughout: kg, m, kg m^2, body axes (x forw
 right, z down); positions relative to the reference point of Table 3-8 (the wing root
 leading edge on the centreline).
 """
+
 from __future__ import annotations
 
 
@@ -56,9 +57,9 @@ def _plate_inertia(m: float, span: float, chord: float, spar_fraction: float) ->
     the chord, y along the spar): a uniform thin plate span x chord carrying a share
     ``spar_fraction`` of the mass on its leading edge."""
     f = spar_fraction
-    xc = 0.5 * (1 - f) * chord                          # centroid aft of the spar
-    Ic = m * ((1 - f) * (chord**2 / 12 + (0.5 * chord - xc) ** 2) + f * xc**2)   # about the spanwise axis
-    Is = m * span**2 / 12                               # about the chordwise axis
+    xc = 0.5 * (1 - f) * chord  # centroid aft of the spar
+    Ic = m * ((1 - f) * (chord**2 / 12 + (0.5 * chord - xc) ** 2) + f * xc**2)  # about the spanwise axis
+    Is = m * span**2 / 12  # about the chordwise axis
     return np.diag([Is, Ic, Is + Ic])
 
 
@@ -96,11 +97,20 @@ def wing_sections(v: Vehicle | None = None) -> list[tuple[str, PointMass]]:
         I_out = _plate_inertia(m_out, W.outboard_length, W.chord, W.spar_fraction)
         p_in = (xc, sg * (W.shoulder_y + 0.5 * W.inboard_length), z)
         p_out = (xc, sg * (W.elbow_y + 0.5 * W.outboard_length), z)
-        out.append((f"{side} inboard", PointMass(m_in, p_in, tuple(map(tuple, I_in)),
-                                                 (JointRotation(shoulder, ax, vin, sg),))))
-        out.append((f"{side} outboard", PointMass(m_out, p_out, tuple(map(tuple, I_out)),
-                                                  (JointRotation(elbow, ax, vout, sg),
-                                                   JointRotation(shoulder, ax, vin, sg)))))
+        out.append(
+            (f"{side} inboard", PointMass(m_in, p_in, tuple(map(tuple, I_in)), (JointRotation(shoulder, ax, vin, sg),)))
+        )
+        out.append(
+            (
+                f"{side} outboard",
+                PointMass(
+                    m_out,
+                    p_out,
+                    tuple(map(tuple, I_out)),
+                    (JointRotation(elbow, ax, vout, sg), JointRotation(shoulder, ax, vin, sg)),
+                ),
+            )
+        )
     return out
 
 
@@ -131,8 +141,15 @@ def mass_model(v: Vehicle | None = None, cg_moves: bool = False) -> Configuratio
     """
     v = v or _bundled()
     masses = tuple(pm for _, pm in fixed_elements(v)) + tuple(pm for _, pm in wing_sections(v))
-    return ConfigurationMass(0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)), masses, CONFIG_NAMES,
-                             cg_moves=cg_moves, reference_config={n: 0.0 for n in CONFIG_NAMES})
+    return ConfigurationMass(
+        0.0,
+        (0.0, 0.0, 0.0),
+        np.zeros((3, 3)),
+        masses,
+        CONFIG_NAMES,
+        cg_moves=cg_moves,
+        reference_config={n: 0.0 for n in CONFIG_NAMES},
+    )
 
 
 def fixed_elements_model() -> ConfigurationMass:
@@ -142,8 +159,9 @@ def fixed_elements_model() -> ConfigurationMass:
     -------
     flightdyn.mass.ConfigurationMass
     """
-    return ConfigurationMass(0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)),
-                             tuple(pm for _, pm in fixed_elements()), CONFIG_NAMES)
+    return ConfigurationMass(
+        0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)), tuple(pm for _, pm in fixed_elements()), CONFIG_NAMES
+    )
 
 
 def reference_cg(v: Vehicle | None = None, axes: str = "body") -> np.ndarray:
@@ -216,13 +234,17 @@ def mass_properties(config, rates=None, v: Vehicle | None = None, cg_moves: bool
     rate = None
     if rates is not None:
         from .vehicle import parse_rates
+
         rate = dict(zip(CONFIG_NAMES, parse_rates(rates, unit="rad/s", field="rates")))
     s = mass_model(v, cg_moves).state(0.0, cfg, rate)
     I = s.inertia
-    out = {"mass": s.mass, "cg": s.cg, "inertia": I,
-           "moments": {"Ixx": I[0, 0], "Iyy": I[1, 1], "Izz": I[2, 2],
-                       "Ixy": -I[0, 1], "Ixz": -I[0, 2], "Iyz": -I[1, 2]},
-           "principal": np.linalg.eigvalsh(I)}
+    out = {
+        "mass": s.mass,
+        "cg": s.cg,
+        "inertia": I,
+        "moments": {"Ixx": I[0, 0], "Iyy": I[1, 1], "Izz": I[2, 2], "Ixy": -I[0, 1], "Ixz": -I[0, 2], "Iyz": -I[1, 2]},
+        "principal": np.linalg.eigvalsh(I),
+    }
     if rates is not None:
         out["inertia_rate"] = s.inertia_rate
     return out

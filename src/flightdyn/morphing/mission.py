@@ -11,6 +11,7 @@ equal-but-opposite asymmetric sweep).  The thesis gives no coordinates, dwell ti
 the bundled mission files say what was designed and why.  :func:`load_mission` reads a
 mission, :func:`fly` flies one of its variants (fast, slow, continuous, swept, straight).
 """
+
 from __future__ import annotations
 
 import math
@@ -41,7 +42,7 @@ class Building:
     """
 
     name: str
-    lo: np.ndarray     # (north, east, height)
+    lo: np.ndarray  # (north, east, height)
     hi: np.ndarray
 
     def to_dict(self) -> dict:
@@ -75,9 +76,12 @@ class Window:
 
     def to_dict(self) -> dict:
         """The window as JSON writes it: building, size, centre and face."""
-        return {"building": self.building, "size": self.size,
-                **{a: float(self.centre[i]) for i, a in enumerate(AXES)},
-                "face": f"{'-' if self.side < 0 else '+'}{AXES[self.axis]}"}
+        return {
+            "building": self.building,
+            "size": self.size,
+            **{a: float(self.centre[i]) for i, a in enumerate(AXES)},
+            "face": f"{'-' if self.side < 0 else '+'}{AXES[self.axis]}",
+        }
 
 
 @dataclass(frozen=True)
@@ -141,21 +145,21 @@ class Mission:
     """
 
     name: str
-    kind: str                      # dive | turn
+    kind: str  # dive | turn
     file: str
-    start: dict                    # north, east, altitude [m], heading [rad]
-    thrust: float                  # N
-    duration: float                # s
-    step: float                    # s (integration)
-    nodes: tuple[float, ...]       # d of the configuration nodes [rad]
-    segments: tuple[tuple[float, float], ...]   # (time [s], target d [rad])
-    schedules: dict                # variant -> Schedule
+    start: dict  # north, east, altitude [m], heading [rad]
+    thrust: float  # N
+    duration: float  # s
+    step: float  # s (integration)
+    nodes: tuple[float, ...]  # d of the configuration nodes [rad]
+    segments: tuple[tuple[float, float], ...]  # (time [s], target d [rad])
+    schedules: dict  # variant -> Schedule
     buildings: tuple[Building, ...]
     window: Window
-    altitude_command: float | None = None     # dive [m]
+    altitude_command: float | None = None  # dive [m]
     nominal: float = 0.0
     swept: float = 0.0
-    bank: float = 0.0              # turn: bank at the largest node [rad]
+    bank: float = 0.0  # turn: bank at the largest node [rad]
     raw: dict = field(default_factory=dict, repr=False)
 
     def bank_of(self, d: float) -> float:
@@ -172,12 +176,16 @@ def _open(name_or_path: str) -> tuple[str, str]:
     if name_or_path in MISSIONS:
         res = resources.files("flightdyn.examples").joinpath(f"mission_{name_or_path}.yaml")
         return res.read_text(), f"mission_{name_or_path}.yaml"
-    raise InputError(field="mission", value=name_or_path,
-                     expected=f"a bundled mission ({', '.join(MISSIONS)}) or a mission file (.yaml)")
+    raise InputError(
+        field="mission",
+        value=name_or_path,
+        expected=f"a bundled mission ({', '.join(MISSIONS)}) or a mission file (.yaml)",
+    )
 
 
 def _q(raw, key, kind, file, where, default=None):
     from ..units import to_si
+
     if key not in raw:
         if default is None:
             raise InputError(file=file, field=f"{where}.{key}" if where else key, value=None, expected="a value")
@@ -194,14 +202,20 @@ def _keys(raw, allowed, file, where):
     for k in raw:
         if k not in allowed:
             import difflib
+
             close = difflib.get_close_matches(str(k), sorted(allowed), n=1)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
-            raise InputError(file=file, field=f"{where}.{k}" if where else k, value=k,
-                             expected=f"one of {', '.join(sorted(allowed))}{hint}")
+            raise InputError(
+                file=file,
+                field=f"{where}.{k}" if where else k,
+                value=k,
+                expected=f"one of {', '.join(sorted(allowed))}{hint}",
+            )
 
 
 def _range(raw, key, file, where):
     from ..units import to_si
+
     v = raw.get(key)
     if not isinstance(v, list) or len(v) != 2:
         raise InputError(file=file, field=f"{where}.{key}", value=v, expected="[low, high] in metres")
@@ -241,8 +255,12 @@ def _window(raw, buildings, file) -> Window:
     name = raw.get("building")
     owners = [b for b in buildings if b.name == name]
     if not owners:
-        raise InputError(file=file, field="window.building", value=name,
-                         expected="the name of a building of the mission: " + ", ".join(b.name for b in buildings))
+        raise InputError(
+            file=file,
+            field="window.building",
+            value=name,
+            expected="the name of a building of the mission: " + ", ".join(b.name for b in buildings),
+        )
     b = owners[0]
     tol = 1e-6
     for axis in range(3):
@@ -252,10 +270,14 @@ def _window(raw, buildings, file) -> Window:
             others = [i for i in range(3) if i != axis]
             if all(b.lo[i] + 0.5 * size <= c[i] + tol and c[i] - tol <= b.hi[i] - 0.5 * size for i in others):
                 return Window(b.name, c, size, axis, side)
-    raise InputError(file=file, field="window", value={a: float(c[i]) for i, a in enumerate(AXES)},
-                     expected=f"a window of {size:g} m whose centre lies on a face of building '{b.name}' "
-                              f"(north {b.lo[0]:g}..{b.hi[0]:g} m, east {b.lo[1]:g}..{b.hi[1]:g} m, height "
-                              f"{b.lo[2]:g}..{b.hi[2]:g} m) and which that face holds whole")
+    raise InputError(
+        file=file,
+        field="window",
+        value={a: float(c[i]) for i, a in enumerate(AXES)},
+        expected=f"a window of {size:g} m whose centre lies on a face of building '{b.name}' "
+        f"(north {b.lo[0]:g}..{b.hi[0]:g} m, east {b.lo[1]:g}..{b.hi[1]:g} m, height "
+        f"{b.lo[2]:g}..{b.hi[2]:g} m) and which that face holds whole",
+    )
 
 
 def load_mission(name_or_path: str) -> Mission:
@@ -283,19 +305,36 @@ def load_mission(name_or_path: str) -> Mission:
     ('dive', 5.0, 1.0)
     """
     from ..io.strict_yaml import load_yaml
+
     text, file = _open(str(name_or_path))
     raw = load_yaml(text, file)
-    top = {"mission", "description", "start", "thrust", "duration", "step", "nodes", "segments", "schedules",
-           "buildings", "window", "controller", "turn"}
+    top = {
+        "mission",
+        "description",
+        "start",
+        "thrust",
+        "duration",
+        "step",
+        "nodes",
+        "segments",
+        "schedules",
+        "buildings",
+        "window",
+        "controller",
+        "turn",
+    }
     _keys(raw, top, file, "")
     kind = raw.get("mission")
     if kind not in MISSIONS:
         raise InputError(file=file, field="mission", value=kind, expected="dive or turn")
     st = raw.get("start") or {}
     _keys(st, {"north", "east", "altitude", "heading"}, file, "start")
-    start = {"north": _q(st, "north", "length", file, "start", 0.0), "east": _q(st, "east", "length", file, "start", 0.0),
-             "altitude": _q(st, "altitude", "length", file, "start"),
-             "heading": _q(st, "heading", "angle", file, "start", 0.0)}
+    start = {
+        "north": _q(st, "north", "length", file, "start", 0.0),
+        "east": _q(st, "east", "length", file, "start", 0.0),
+        "altitude": _q(st, "altitude", "length", file, "start"),
+        "heading": _q(st, "heading", "angle", file, "start", 0.0),
+    }
     if not start["altitude"] > 0:
         raise InputError(file=file, field="start.altitude", value=st["altitude"], expected="a height above the ground")
     thrust = _q(raw, "thrust", "force", file, "")
@@ -317,9 +356,13 @@ def load_mission(name_or_path: str) -> Mission:
         if segs and t <= segs[-1][0]:
             raise InputError(file=file, field=f"segments[{k}].at", value=sg["at"], expected="times in increasing order")
         if not (nodes[0] - 1e-9 <= d <= nodes[-1] + 1e-9):
-            raise InputError(file=file, field=f"segments[{k}].to", value=sg["to"],
-                             expected=f"a configuration within the nodes, {math.degrees(nodes[0]):g} to "
-                                      f"{math.degrees(nodes[-1]):g} deg")
+            raise InputError(
+                file=file,
+                field=f"segments[{k}].to",
+                value=sg["to"],
+                expected=f"a configuration within the nodes, {math.degrees(nodes[0]):g} to "
+                f"{math.degrees(nodes[-1]):g} deg",
+            )
         segs.append((t, d))
     scheds = {}
     for nm, sr in (raw.get("schedules") or {}).items():
@@ -327,24 +370,33 @@ def load_mission(name_or_path: str) -> Mission:
             raise InputError(file=file, field=f"schedules.{nm}", value=nm, expected="one of " + ", ".join(VARIANTS))
         scheds[nm] = _schedule(sr, file, f"schedules.{nm}")
         if scheds[nm].form == "fixed" and not (nodes[0] - 1e-9 <= scheds[nm].value <= nodes[-1] + 1e-9):
-            raise InputError(file=file, field=f"schedules.{nm}.value", value=sr["value"],
-                             expected=f"a configuration within the nodes, {math.degrees(nodes[0]):g} to "
-                                      f"{math.degrees(nodes[-1]):g} deg")
+            raise InputError(
+                file=file,
+                field=f"schedules.{nm}.value",
+                value=sr["value"],
+                expected=f"a configuration within the nodes, {math.degrees(nodes[0]):g} to "
+                f"{math.degrees(nodes[-1]):g} deg",
+            )
     blds = []
     for k, br in enumerate(raw.get("buildings") or []):
         _keys(br, {"name", "north", "east", "height"}, file, f"buildings[{k}]")
         rng = [_range(br, a, file, f"buildings[{k}]") for a in AXES]
         if rng[2][0] < 0:
             raise InputError(file=file, field=f"buildings[{k}].height", value=br["height"], expected="heights >= 0")
-        blds.append(Building(str(br.get("name", f"building{k}")), np.array([r[0] for r in rng]),
-                             np.array([r[1] for r in rng])))
+        blds.append(
+            Building(str(br.get("name", f"building{k}")), np.array([r[0] for r in rng]), np.array([r[1] for r in rng]))
+        )
     if not blds:
         raise InputError(file=file, field="buildings", value=None, expected="at least one building")
     for i in range(len(blds)):
         for j in range(i):
             if np.all(blds[i].lo < blds[j].hi) and np.all(blds[j].lo < blds[i].hi):
-                raise InputError(file=file, field=f"buildings[{i}]", value=blds[i].name,
-                                 expected=f"a building that does not overlap building '{blds[j].name}'")
+                raise InputError(
+                    file=file,
+                    field=f"buildings[{i}]",
+                    value=blds[i].name,
+                    expected=f"a building that does not overlap building '{blds[j].name}'",
+                )
     if len({b.name for b in blds}) != len(blds):
         raise InputError(file=file, field="buildings", value=[b.name for b in blds], expected="distinct names")
     window = _window(raw.get("window") or {}, blds, file)
@@ -352,9 +404,11 @@ def load_mission(name_or_path: str) -> Mission:
     extra: dict[str, Any] = {}
     if kind == "dive":
         _keys(ctl, {"altitude_command", "nominal", "swept"}, file, "controller")
-        extra = {"altitude_command": _q(ctl, "altitude_command", "length", file, "controller"),
-                 "nominal": _q(ctl, "nominal", "angle", file, "controller", nodes[0]),
-                 "swept": _q(ctl, "swept", "angle", file, "controller", nodes[-1])}
+        extra = {
+            "altitude_command": _q(ctl, "altitude_command", "length", file, "controller"),
+            "nominal": _q(ctl, "nominal", "angle", file, "controller", nodes[0]),
+            "swept": _q(ctl, "swept", "angle", file, "controller", nodes[-1]),
+        }
         for nm in ("nominal", "swept"):
             if not any(abs(extra[nm] - n) < 1e-9 for n in nodes):
                 raise InputError(file=file, field=f"controller.{nm}", value=ctl.get(nm), expected="one of the nodes")
@@ -362,10 +416,24 @@ def load_mission(name_or_path: str) -> Mission:
         tr = raw.get("turn") or {}
         _keys(tr, {"bank"}, file, "turn")
         from .aircraft import TURN_BANK
+
         extra = {"bank": _q(tr, "bank", "angle", file, "turn", TURN_BANK)}
-    return Mission(name=Path(file).stem, kind=kind, file=file, start=start, thrust=thrust, duration=duration,
-                   step=step, nodes=nodes, segments=tuple(segs), schedules=scheds, buildings=tuple(blds),
-                   window=window, raw=raw, **extra)
+    return Mission(
+        name=Path(file).stem,
+        kind=kind,
+        file=file,
+        start=start,
+        thrust=thrust,
+        duration=duration,
+        step=step,
+        nodes=nodes,
+        segments=tuple(segs),
+        schedules=scheds,
+        buildings=tuple(blds),
+        window=window,
+        raw=raw,
+        **extra,
+    )
 
 
 # ------------------------------------------------------------------------------ schedules
@@ -401,8 +469,12 @@ def profile(m: Mission, variant: str) -> tuple[np.ndarray, np.ndarray]:
     [0, 5, 5, 10]
     """
     if variant not in m.schedules:
-        raise InputError(file=m.file, field="schedules", value=variant,
-                         expected="a variant of this mission: " + ", ".join(m.schedules))
+        raise InputError(
+            file=m.file,
+            field="schedules",
+            value=variant,
+            expected="a variant of this mission: " + ", ".join(m.schedules),
+        )
     s = m.schedules[variant]
     if s.form == "fixed":
         return np.array([0.0, m.duration]), np.array([s.value, s.value])
@@ -420,10 +492,10 @@ def profile(m: Mission, variant: str) -> tuple[np.ndarray, np.ndarray]:
         while abs(target - d) > 1e-12 and t < t_next:
             move = target - d if s.form == "continuous" else math.copysign(min(s.step, abs(target - d)), target - d)
             t_end = t + abs(move) / s.rate
-            if s.form == "continuous" and t_end > t_next:     # the next segment interrupts the move
+            if s.form == "continuous" and t_end > t_next:  # the next segment interrupts the move
                 move *= (t_next - t) / (t_end - t)
                 t_end = t_next
-            t, d = t_end, d + move                            # a step in progress is completed
+            t, d = t_end, d + move  # a step in progress is completed
             times.append(t)
             vals.append(d)
             if s.form == "stepped" and abs(target - d) > 1e-12 and s.dwell > 0 and t < t_next:
@@ -441,6 +513,7 @@ def profile(m: Mission, variant: str) -> tuple[np.ndarray, np.ndarray]:
 def config_schedule(m: Mission, variant: str):
     """The :func:`profile` of a variant as a :class:`flightdyn.configuration.ConfigSchedule` of ``d``."""
     from ..configuration import ConfigSchedule
+
     t, v = profile(m, variant)
     return ConfigSchedule.linear(["d"], t, v[:, None])
 
@@ -467,13 +540,13 @@ class Outcome:
         The least distance of the path from the window centre [m].
     """
 
-    outcome: str                        # hit-window | hit-building | miss
-    time: float | None                  # of the impact [s]
-    point: list | None                  # impact point (north, east, height) [m]
+    outcome: str  # hit-window | hit-building | miss
+    time: float | None  # of the impact [s]
+    point: list | None  # impact point (north, east, height) [m]
     building: str | None
-    miss_distance: float | None         # from the window centre where the window plane is crossed [m]
-    crossing: list | None               # that point
-    closest_approach: float             # least distance of the path from the window centre [m]
+    miss_distance: float | None  # from the window centre where the window plane is crossed [m]
+    crossing: list | None  # that point
+    closest_approach: float  # least distance of the path from the window centre [m]
 
 
 def _enter(p0, p1, b: Building):
@@ -495,7 +568,7 @@ def _enter(p0, p1, b: Building):
         s_out = min(s_out, s2)
         if s_in > s_out:
             return None
-    if face is None:         # started inside
+    if face is None:  # started inside
         return (0.0, None)
     return s_in, face
 
@@ -549,7 +622,7 @@ def judge(t: np.ndarray, P: np.ndarray, m: Mission) -> Outcome:
     # the window plane, crossed moving into the face
     cross = None
     plane = w.centre[i_ax]
-    a_, c_ = P[:end, i_ax] - plane, P[1:end + 1, i_ax] - plane
+    a_, c_ = P[:end, i_ax] - plane, P[1 : end + 1, i_ax] - plane
     ks = np.flatnonzero((a_ < 0) & (c_ >= 0) if w.side < 0 else (a_ > 0) & (c_ <= 0))
     if ks.size:
         k = int(ks[0])
@@ -557,21 +630,34 @@ def judge(t: np.ndarray, P: np.ndarray, m: Mission) -> Outcome:
         if not (impact is not None and k == impact[0] and s > impact[1] + 1e-12):
             cross = P[k] + s * (P[k + 1] - P[k])
     # closest approach over the flown path (segment-wise)
-    seg = P[1:end + 1] - P[:end]
+    seg = P[1 : end + 1] - P[:end]
     rel = w.centre - P[:end]
     lam = np.clip(np.einsum("ij,ij->i", rel, seg) / np.maximum(np.einsum("ij,ij->i", seg, seg), 1e-30), 0, 1)
-    closest = float(np.min(np.linalg.norm(P[:end] + lam[:, None] * seg - w.centre, axis=1))) if end else \
-        float(np.linalg.norm(P[0] - w.centre))
+    closest = (
+        float(np.min(np.linalg.norm(P[:end] + lam[:, None] * seg - w.centre, axis=1)))
+        if end
+        else float(np.linalg.norm(P[0] - w.centre))
+    )
     miss = None if cross is None else float(np.linalg.norm(cross - w.centre))
     if impact is None:
         return Outcome("miss", None, None, None, miss, None if cross is None else cross.tolist(), closest)
     k, s, face, b = impact
     pt = P[k] + s * (P[k + 1] - P[k])
     ti = float(t[k] + s * (t[k + 1] - t[k]))
-    inside = (b.name == w.building and face == (w.axis, w.side)
-              and all(abs(pt[i] - w.centre[i]) <= 0.5 * w.size for i in range(3) if i != w.axis))
-    return Outcome("hit-window" if inside else "hit-building", ti, pt.tolist(), b.name, miss,
-                   None if cross is None else cross.tolist(), closest)
+    inside = (
+        b.name == w.building
+        and face == (w.axis, w.side)
+        and all(abs(pt[i] - w.centre[i]) <= 0.5 * w.size for i in range(3) if i != w.axis)
+    )
+    return Outcome(
+        "hit-window" if inside else "hit-building",
+        ti,
+        pt.tolist(),
+        b.name,
+        miss,
+        None if cross is None else cross.tolist(),
+        closest,
+    )
 
 
 # ------------------------------------------------------------------------------ flight
@@ -605,27 +691,38 @@ class MissionResult:
 
     mission: Mission
     variant: str
-    model: str                         # nonlinear | lpv
+    model: str  # nonlinear | lpv
     inertia_rates: bool
     t: np.ndarray
-    position: np.ndarray               # (n, 3) north, east, height [m]
-    channels: dict                     # name -> array (SI)
+    position: np.ndarray  # (n, 3) north, east, height [m]
+    channels: dict  # name -> array (SI)
     units: dict
     outcome: Outcome
-    schedule: tuple                    # (times, d values)
+    schedule: tuple  # (times, d values)
     controller: dict
-    flight_seconds: float = float("nan")    # wall time of the flight itself [s]
+    flight_seconds: float = float("nan")  # wall time of the flight itself [s]
 
     def to_dict(self) -> dict:
         """The flight as ``flightdyn mission --json`` prints it: the outcome, the miss distance,
         the impact, the window and the controller."""
         o = self.outcome
-        return {"mission": self.mission.name, "kind": self.mission.kind, "variant": self.variant,
-                "model": self.model, "inertia_rates": self.inertia_rates, "outcome": o.outcome,
-                "miss_distance": o.miss_distance, "crossing": o.crossing, "closest_approach": o.closest_approach,
-                "impact_time": o.time, "impact_point": o.point, "building": o.building,
-                "window": self.mission.window.to_dict(), "duration": float(self.t[-1]),
-                "controller": self.controller}
+        return {
+            "mission": self.mission.name,
+            "kind": self.mission.kind,
+            "variant": self.variant,
+            "model": self.model,
+            "inertia_rates": self.inertia_rates,
+            "outcome": o.outcome,
+            "miss_distance": o.miss_distance,
+            "crossing": o.crossing,
+            "closest_approach": o.closest_approach,
+            "impact_time": o.time,
+            "impact_point": o.point,
+            "building": o.building,
+            "window": self.mission.window.to_dict(),
+            "duration": float(self.t[-1]),
+            "controller": self.controller,
+        }
 
 
 @dataclass
@@ -666,11 +763,19 @@ def design(m: Mission, aircraft=None, v=None) -> Design:
     """
     from . import control as C
     from .aircraft import build
+
     ac = aircraft if aircraft is not None else build(family=m.kind, v=v)
     h = m.start["altitude"]
     if m.kind == "dive":
-        ctl = C.design_altitude(ac, m.nodes, altitude=h, altitude_command=m.altitude_command, thrust=m.thrust,
-                                nominal=m.nominal, swept=m.swept)
+        ctl = C.design_altitude(
+            ac,
+            m.nodes,
+            altitude=h,
+            altitude_command=m.altitude_command,
+            thrust=m.thrust,
+            nominal=m.nominal,
+            swept=m.swept,
+        )
     else:
         ctl = C.design_turn(ac, m.nodes, altitude=h, thrust=m.thrust, bank_of=m.bank_of)
     return Design(ac, ctl, {n.d: n.trim for n in ctl.nodes})
@@ -679,6 +784,7 @@ def design(m: Mission, aircraft=None, v=None) -> Design:
 def _start_state(m: Mission, tr):
     """The trim state moved to the mission's start point and heading."""
     from ..frames import euler_to_quat, quat_to_euler
+
     x = np.array(tr.state, float)
     x[0], x[1], x[2] = m.start["north"], m.start["east"], -m.start["altitude"]
     if m.start["heading"]:
@@ -687,8 +793,15 @@ def _start_state(m: Mission, tr):
     return x
 
 
-def fly(m: Mission, variant: str = "fast", *, inertia_rates: bool = True, model: str = "nonlinear",
-        des: Design | None = None, output_rate: float = 100.0) -> MissionResult:
+def fly(
+    m: Mission,
+    variant: str = "fast",
+    *,
+    inertia_rates: bool = True,
+    model: str = "nonlinear",
+    des: Design | None = None,
+    output_rate: float = 100.0,
+) -> MissionResult:
     """Fly one variant of a mission; the outcome from the path (cg) against the buildings.
 
     Parameters
@@ -725,6 +838,7 @@ def fly(m: Mission, variant: str = "fast", *, inertia_rates: bool = True, model:
     """
     import time
     from dataclasses import replace as dc_replace
+
     if model not in ("nonlinear", "lpv"):
         raise InputError(field="model", value=model, expected="nonlinear or lpv")
     des = des or design(m)
@@ -732,18 +846,32 @@ def fly(m: Mission, variant: str = "fast", *, inertia_rates: bool = True, model:
     d0 = float(vals[0])
     start = des.starts.get(d0)
     if start is None:
-        raise InputError(file=m.file, field=f"schedules.{variant}", value=f"{math.degrees(d0):g} deg",
-                         expected="a start configuration on one of the nodes")
+        raise InputError(
+            file=m.file,
+            field=f"schedules.{variant}",
+            value=f"{math.degrees(d0):g} deg",
+            expected="a start configuration on one of the nodes",
+        )
     ctl = dc_replace(des.controller, start=start)
     x0 = _start_state(m, start)
     sched = config_schedule(m, variant)
     t0 = time.perf_counter()
     if model == "nonlinear":
         from ..simulation import StopCriteria, simulate
+
         blocks = ctl.blocks() if hasattr(ctl, "blocks") else (ctl.block(),)
-        res = simulate(des.aircraft, duration=m.duration, dt=m.step, x0=x0, controls=start.controls, config=sched,
-                       controllers=blocks, inertia_rates=inertia_rates, output_rate=output_rate,
-                       stop=StopCriteria(altitude_min=0.0))
+        res = simulate(
+            des.aircraft,
+            duration=m.duration,
+            dt=m.step,
+            x0=x0,
+            controls=start.controls,
+            config=sched,
+            controllers=blocks,
+            inertia_rates=inertia_rates,
+            output_rate=output_rate,
+            stop=StopCriteria(altitude_min=0.0),
+        )
         wall = time.perf_counter() - t0
         h = res.history
         t = np.asarray(h.t)
@@ -753,12 +881,14 @@ def fly(m: Mission, variant: str = "fast", *, inertia_rates: bool = True, model:
         units["d"] = "rad"
     else:
         from .lpv import fly_lpv
-        t, ch, units = fly_lpv(des, ctl, m, x0, start, (times, vals), inertia_rates=inertia_rates,
-                               output_rate=output_rate)
+
+        t, ch, units = fly_lpv(
+            des, ctl, m, x0, start, (times, vals), inertia_rates=inertia_rates, output_rate=output_rate
+        )
         wall = time.perf_counter() - t0
     P = np.column_stack([ch["north"], ch["east"], ch["altitude"]])
     out = judge(t, P, m)
-    if out.time is not None:          # the flight ends at the impact
+    if out.time is not None:  # the flight ends at the impact
         keep = t < out.time
         ch = {k: np.r_[v[keep], np.interp(out.time, t, v)] for k, v in ch.items()}
         t = np.r_[t[keep], out.time]

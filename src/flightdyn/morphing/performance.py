@@ -6,6 +6,7 @@ turn families (the thrust each trim needs and the speed on a constant 2 N, Figs.
 3-38; :func:`drag_curves`).  What they compute and show is in docs/morphing-maps.md.  SI and
 radians inside; the outputs name their units (``_deg`` for degrees, otherwise SI).
 """
+
 from __future__ import annotations
 
 import math
@@ -58,6 +59,7 @@ def parse_speeds(text: str, option: str = "--speeds") -> np.ndarray:
     [18.0, 20.0, 22.0, 24.0]
     """
     from ..units import to_si
+
     expected = "A:B:STEP airspeeds [m/s] with 0 < A <= B and STEP > 0 (e.g. 5:35:0.5), optionally with a unit"
     raw = str(text).strip()
     rng, _, unit = raw.partition(" ")
@@ -112,6 +114,7 @@ def _map_jobs(fn: Callable, common: tuple, jobs: list, workers: int, done: Calla
         return
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
+
     _WORK = (fn, common)
     try:
         with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as pool:
@@ -163,9 +166,18 @@ class CrosswindPoint:
     trim: object = None
 
 
-def crosswind_point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE,
-                    limit: float | None = None, beta_max: float = CROSSWIND_BETA_MAX,
-                    guess: dict | None = None, direction: int = 1) -> CrosswindPoint:
+def crosswind_point(
+    ac,
+    ref,
+    mu,
+    *,
+    speed: float | None = None,
+    altitude: float = ALTITUDE,
+    limit: float | None = None,
+    beta_max: float = CROSSWIND_BETA_MAX,
+    guess: dict | None = None,
+    direction: int = 1,
+) -> CrosswindPoint:
     """The largest trimmable sideslip of one configuration, every surface within its limit.
 
     The lattice is solved at ``mu`` and the search is
@@ -203,6 +215,7 @@ def crosswind_point(ac, ref, mu, *, speed: float | None = None, altitude: float 
     from .aircraft import SURFACE_LIMIT, THRUST, vehicle_of
     from .sweep import _model, trim_at_thrust
     from .vehicle import CONFIG_NAMES
+
     limit = SURFACE_LIMIT if limit is None else limit
     v = vehicle_of(ac)
     a = replace(ac, aero=_model(configuration_data(mu, v, reference=ref), ref))
@@ -264,8 +277,12 @@ class CrosswindMap:
     @property
     def failed(self) -> list[tuple[float, float]]:
         """(right, left) [rad] of the points without a value."""
-        return [(float(self.right[i]), float(self.left[j])) for i in range(self.right.size)
-                for j in range(self.left.size) if not np.isfinite(self.max_sideslip[i, j])]
+        return [
+            (float(self.right[i]), float(self.left[j]))
+            for i in range(self.right.size)
+            for j in range(self.left.size)
+            if not np.isfinite(self.max_sideslip[i, j])
+        ]
 
     def to_json(self) -> dict:
         """The map as ``flightdyn sweep --crosswind --json`` prints it.
@@ -277,43 +294,64 @@ class CrosswindMap:
             "limited_by", "limit_deg", "speed"}``, maps indexed ``[right][left]``, null where
             there is no value.
         """
+
         def grid(a, f):
             return [[None if not np.isfinite(x) else f(x) for x in row] for row in a]
-        return {"right_deg": [float(x) for x in np.round(np.degrees(self.right), 10)],
-                "left_deg": [float(x) for x in np.round(np.degrees(self.left), 10)],
-                "maps": {"max_sideslip_deg": grid(np.degrees(self.max_sideslip), float),
-                         "trim_speed": grid(self.trim_speed, float)},
-                "limited_by": [list(r) for r in self.limited_by],
-                "limit_deg": float(np.degrees(self.limit)),
-                "speed": self.speed}
+
+        return {
+            "right_deg": [float(x) for x in np.round(np.degrees(self.right), 10)],
+            "left_deg": [float(x) for x in np.round(np.degrees(self.left), 10)],
+            "maps": {
+                "max_sideslip_deg": grid(np.degrees(self.max_sideslip), float),
+                "trim_speed": grid(self.trim_speed, float),
+            },
+            "limited_by": [list(r) for r in self.limited_by],
+            "limit_deg": float(np.degrees(self.limit)),
+            "speed": self.speed,
+        }
 
     def _trim_text(self) -> str:
-        return (f"level at {self.speed:g} m/s" if self.speed is not None
-                else "level at each configuration's 2 N trim speed (throttle free in sideslip)") \
-            + f", {self.altitude:g} m"
+        return (
+            f"level at {self.speed:g} m/s"
+            if self.speed is not None
+            else "level at each configuration's 2 N trim speed (throttle free in sideslip)"
+        ) + f", {self.altitude:g} m"
 
     def to_dataset(self):
         """The map as an :class:`xarray.Dataset` over (right_deg, left_deg)."""
         import xarray as xr
+
         coords = {"right_deg": np.round(np.degrees(self.right), 10), "left_deg": np.round(np.degrees(self.left), 10)}
         dims = ("right_deg", "left_deg")
-        ds = xr.Dataset({
-            "max_sideslip_deg": (dims, np.degrees(self.max_sideslip),
-                                 {"long_name": "largest trimmable positive sideslip (wind from the right)",
-                                  "units": "deg"}),
-            "trim_speed": (dims, np.asarray(self.trim_speed, float), {"long_name": "airspeed of the trims",
-                                                                       "units": "m/s"}),
-            "limited_by": (dims, np.asarray(self.limited_by, dtype=str),
-                           {"long_name": "the control on its limit at the largest sideslip, or why no value"}),
-        }, coords=coords, attrs={
-            "title": "morphing MAV, crosswind rejection map",
-            "configuration": "inboard = outboard on each wing: mu1 = mu2 = right, mu3 = mu4 = left",
-            "sweep_convention": "positive swept back; the outboard angle is measured from its inboard section",
-            "trim": self._trim_text(),
-            "control_limit_deg": float(np.degrees(self.limit)),
-            "source": "after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, "
-                      "M.S. thesis, University of Florida, 2009, Fig. 3-27",
-        })
+        ds = xr.Dataset(
+            {
+                "max_sideslip_deg": (
+                    dims,
+                    np.degrees(self.max_sideslip),
+                    {"long_name": "largest trimmable positive sideslip (wind from the right)", "units": "deg"},
+                ),
+                "trim_speed": (
+                    dims,
+                    np.asarray(self.trim_speed, float),
+                    {"long_name": "airspeed of the trims", "units": "m/s"},
+                ),
+                "limited_by": (
+                    dims,
+                    np.asarray(self.limited_by, dtype=str),
+                    {"long_name": "the control on its limit at the largest sideslip, or why no value"},
+                ),
+            },
+            coords=coords,
+            attrs={
+                "title": "morphing MAV, crosswind rejection map",
+                "configuration": "inboard = outboard on each wing: mu1 = mu2 = right, mu3 = mu4 = left",
+                "sweep_convention": "positive swept back; the outboard angle is measured from its inboard section",
+                "trim": self._trim_text(),
+                "control_limit_deg": float(np.degrees(self.limit)),
+                "source": "after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, "
+                "M.S. thesis, University of Florida, 2009, Fig. 3-27",
+            },
+        )
         ds["right_deg"].attrs = {"long_name": "right wing sweep mu1 = mu2", "units": "deg"}
         ds["left_deg"].attrs = {"long_name": "left wing sweep mu3 = mu4", "units": "deg"}
         return ds
@@ -342,9 +380,11 @@ class CrosswindMap:
             for i, r in enumerate(self.right):
                 for j, lft in enumerate(self.left):
                     b, s = math.degrees(self.max_sideslip[i, j]), self.trim_speed[i, j]
-                    fh.write(f"{math.degrees(r):.6g},{math.degrees(lft):.6g},"
-                             f"{'nan' if not math.isfinite(b) else f'{b:.6f}'},"
-                             f"{'nan' if not math.isfinite(s) else f'{s:.6f}'},{self.limited_by[i][j]}\n")
+                    fh.write(
+                        f"{math.degrees(r):.6g},{math.degrees(lft):.6g},"
+                        f"{'nan' if not math.isfinite(b) else f'{b:.6f}'},"
+                        f"{'nan' if not math.isfinite(s) else f'{s:.6f}'},{self.limited_by[i][j]}\n"
+                    )
         return [nc, csv]
 
     def plot(self, folder) -> list[Path]:
@@ -362,12 +402,14 @@ class CrosswindMap:
         list of pathlib.Path
         """
         import matplotlib
+
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         x, y = np.degrees(self.right), np.degrees(self.left)
-        Z = np.degrees(self.max_sideslip).T          # rows: left, columns: right
+        Z = np.degrees(self.max_sideslip).T  # rows: left, columns: right
         X, Y = np.meshgrid(x, y)
         fig, ax = plt.subplots(figsize=(6.2, 5.0))
         finite = Z[np.isfinite(Z)]
@@ -391,8 +433,10 @@ class CrosswindMap:
             ax.set_ylim(y.min() - 0.04 * np.ptp(y), y.max() + 0.08 * np.ptp(y))
         ax.set_xlabel("right wing sweep mu1 = mu2 [deg]")
         ax.set_ylabel("left wing sweep mu3 = mu4 [deg]")
-        ax.set_title(f"largest trimmable sideslip, controls within +/-{math.degrees(self.limit):g} deg\n"
-                     f"{self._trim_text()}", fontsize=8)
+        ax.set_title(
+            f"largest trimmable sideslip, controls within +/-{math.degrees(self.limit):g} deg\n{self._trim_text()}",
+            fontsize=8,
+        )
         ax.grid(True, alpha=0.3)
         fig.tight_layout()
         p = folder / "morphing_crosswind.png"
@@ -406,18 +450,35 @@ def _crosswind_row(ac, ref, speed, altitude, limit, beta_max, right, left):
     from the previous point of the row: [(beta, limited_by, speed)]."""
     out, guess = [], None
     for lft in left:
-        p = crosswind_point(ac, ref, crosswind_configuration(float(right), float(lft)), speed=speed,
-                            altitude=altitude, limit=limit, beta_max=beta_max, guess=guess)
+        p = crosswind_point(
+            ac,
+            ref,
+            crosswind_configuration(float(right), float(lft)),
+            speed=speed,
+            altitude=altitude,
+            limit=limit,
+            beta_max=beta_max,
+            guess=guess,
+        )
         out.append((p.beta, p.limited_by, p.speed))
         if speed is None and np.isfinite(p.speed):
             guess = {"speed": p.speed}
     return out
 
 
-def crosswind_map(right: Sequence[float], left: Sequence[float], *, speed: float | None = None,
-                  altitude: float = ALTITUDE, limit: float | None = None, beta_max: float = CROSSWIND_BETA_MAX,
-                  v=None, ac=None, progress: Callable[[int, int], None] | None = None,
-                  workers: int | None = None) -> CrosswindMap:
+def crosswind_map(
+    right: Sequence[float],
+    left: Sequence[float],
+    *,
+    speed: float | None = None,
+    altitude: float = ALTITUDE,
+    limit: float | None = None,
+    beta_max: float = CROSSWIND_BETA_MAX,
+    v=None,
+    ac=None,
+    progress: Callable[[int, int], None] | None = None,
+    workers: int | None = None,
+) -> CrosswindMap:
     """The crosswind map over a right x left grid of wing angles (the thesis's Fig. 3-27).
 
     The rows are independent (each starts its 2 N speed search cold), so they run in forked
@@ -456,12 +517,14 @@ def crosswind_map(right: Sequence[float], left: Sequence[float], *, speed: float
     from .aero import common_reference
     from .aircraft import SURFACE_LIMIT, vehicle_of
     from .sweep import base_aircraft
+
     if speed is not None:
         _check_positive(speed, "--speed", "airspeed [m/s]")
     limit = SURFACE_LIMIT if limit is None else float(limit)
     if not (math.isfinite(limit) and 0 < limit <= SURFACE_LIMIT + 1e-12):
-        raise InputError(field="limit", value=limit,
-                         expected=f"a surface limit in (0, {math.degrees(SURFACE_LIMIT):g} deg] [rad]")
+        raise InputError(
+            field="limit", value=limit, expected=f"a surface limit in (0, {math.degrees(SURFACE_LIMIT):g} deg] [rad]"
+        )
     if workers is not None and not (isinstance(workers, (int, np.integer)) and workers >= 1):
         raise InputError(field="workers", value=workers, expected="a whole number of processes, 1 or more")
     right = np.asarray(right, float).ravel()
@@ -514,6 +577,7 @@ def default_bank(family: str) -> float:
     (55, 0.0)
     """
     from .aircraft import TURN_BANK
+
     return TURN_BANK if family == "turn" else 0.0
 
 
@@ -533,6 +597,7 @@ def drag_curve_aircraft(family: str, v=None):
         throttle of :data:`DRAG_CURVE_MAX_THRUST`.
     """
     from .aircraft import build
+
     if family not in FAMILY_NAMES:
         raise InputError(file="argument", field="--family", value=family, expected=" or ".join(FAMILY_NAMES))
     return build(family, v=v, max_thrust=DRAG_CURVE_MAX_THRUST)
@@ -586,8 +651,9 @@ class DragCurves:
 
     def condition(self) -> str:
         """The trims' flight condition in words."""
-        return (f"steady banked turn at {math.degrees(self.bank):g} deg" if self.bank != 0.0 else "level flight") \
-            + f", {self.altitude:g} m"
+        return (
+            f"steady banked turn at {math.degrees(self.bank):g} deg" if self.bank != 0.0 else "level flight"
+        ) + f", {self.altitude:g} m"
 
     def to_json(self) -> dict:
         """The curves as ``flightdyn drag-curves --json`` prints them.
@@ -599,36 +665,59 @@ class DragCurves:
             list per angle (N, null where no trim), ``trim_speed`` m/s per angle (null where
             the thrust line does not cross the curve).
         """
+
         def fin(x):
             return float(x) if np.isfinite(x) else None
-        return {"family": self.family,
-                "angles_deg": [float(x) for x in np.round(np.degrees(self.angles), 10)],
-                "speeds": [float(x) for x in self.speeds],
-                "thrust": [[fin(x) for x in row] for row in self.thrust],
-                "trim_speed": [fin(x) for x in self.trim_speed],
-                "trim_elevator_deg": [fin(x) for x in np.degrees(self.trim_elevator)],
-                "constant_thrust": self.constant_thrust,
-                "bank_deg": float(np.degrees(self.bank)),
-                "altitude": self.altitude}
+
+        return {
+            "family": self.family,
+            "angles_deg": [float(x) for x in np.round(np.degrees(self.angles), 10)],
+            "speeds": [float(x) for x in self.speeds],
+            "thrust": [[fin(x) for x in row] for row in self.thrust],
+            "trim_speed": [fin(x) for x in self.trim_speed],
+            "trim_elevator_deg": [fin(x) for x in np.degrees(self.trim_elevator)],
+            "constant_thrust": self.constant_thrust,
+            "bank_deg": float(np.degrees(self.bank)),
+            "altitude": self.altitude,
+        }
 
     def to_dataset(self):
         """The curves as an :class:`xarray.Dataset` over (angle_deg, speed)."""
         import xarray as xr
+
         coords = {"angle_deg": np.round(np.degrees(self.angles), 10), "speed": self.speeds}
-        ds = xr.Dataset({
-            "thrust": (("angle_deg", "speed"), self.thrust, {"long_name": "required thrust of the trim", "units": "N"}),
-            "drag": (("angle_deg", "speed"), self.drag, {"long_name": "aerodynamic drag of the trim", "units": "N"}),
-            "trim_speed": (("angle_deg",), self.trim_speed,
-                           {"long_name": f"front-side airspeed at {self.constant_thrust:g} N", "units": "m/s"}),
-            "trim_elevator_deg": (("angle_deg",), np.degrees(self.trim_elevator),
-                                  {"long_name": f"elevator of the {self.constant_thrust:g} N trim", "units": "deg"}),
-        }, coords=coords, attrs={
-            "title": f"morphing MAV, drag-velocity curves of the {self.family} family",
-            "trim": self.condition(),
-            "constant_thrust_N": self.constant_thrust,
-            "source": "after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, "
-                      "M.S. thesis, University of Florida, 2009, Figs. 3-29 and 3-38",
-        })
+        ds = xr.Dataset(
+            {
+                "thrust": (
+                    ("angle_deg", "speed"),
+                    self.thrust,
+                    {"long_name": "required thrust of the trim", "units": "N"},
+                ),
+                "drag": (
+                    ("angle_deg", "speed"),
+                    self.drag,
+                    {"long_name": "aerodynamic drag of the trim", "units": "N"},
+                ),
+                "trim_speed": (
+                    ("angle_deg",),
+                    self.trim_speed,
+                    {"long_name": f"front-side airspeed at {self.constant_thrust:g} N", "units": "m/s"},
+                ),
+                "trim_elevator_deg": (
+                    ("angle_deg",),
+                    np.degrees(self.trim_elevator),
+                    {"long_name": f"elevator of the {self.constant_thrust:g} N trim", "units": "deg"},
+                ),
+            },
+            coords=coords,
+            attrs={
+                "title": f"morphing MAV, drag-velocity curves of the {self.family} family",
+                "trim": self.condition(),
+                "constant_thrust_N": self.constant_thrust,
+                "source": "after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, "
+                "M.S. thesis, University of Florida, 2009, Figs. 3-29 and 3-38",
+            },
+        )
         ds["angle_deg"].attrs = {"long_name": f"{self.family} family angle d", "units": "deg"}
         ds["speed"].attrs = {"long_name": "airspeed", "units": "m/s"}
         return ds
@@ -655,8 +744,10 @@ class DragCurves:
             for i, a in enumerate(self.angles):
                 for k, s in enumerate(self.speeds):
                     t, d = self.thrust[i, k], self.drag[i, k]
-                    fh.write(f"{math.degrees(a):.6g},{s:.6g},{'nan' if not np.isfinite(t) else f'{t:.8g}'},"
-                             f"{'nan' if not np.isfinite(d) else f'{d:.8g}'}\n")
+                    fh.write(
+                        f"{math.degrees(a):.6g},{s:.6g},{'nan' if not np.isfinite(t) else f'{t:.8g}'},"
+                        f"{'nan' if not np.isfinite(d) else f'{d:.8g}'}\n"
+                    )
         return [nc, csv]
 
     def plot(self, folder) -> list[Path]:
@@ -674,8 +765,10 @@ class DragCurves:
         list of pathlib.Path
         """
         import matplotlib
+
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         fig, (ax, az) = plt.subplots(1, 2, figsize=(11.0, 4.6), gridspec_kw={"width_ratios": [1.5, 1.0]})
@@ -705,8 +798,7 @@ class DragCurves:
             span = max(np.max(np.abs(vals - T0)) if vals.size else 0.0, 0.01 * T0)
             az.set_xlim(lo, hi)
             az.set_ylim(T0 - 1.05 * span, T0 + 1.05 * span)
-            az.set_title(f"at the {T0:g} N crossings: trim speeds {good.min():.2f} to {good.max():.2f} m/s",
-                         fontsize=9)
+            az.set_title(f"at the {T0:g} N crossings: trim speeds {good.min():.2f} to {good.max():.2f} m/s", fontsize=9)
         else:
             az.set_title(f"no crossing of the {T0:g} N line", fontsize=9)
         fig.tight_layout()
@@ -719,12 +811,13 @@ class DragCurves:
 def _drag_curve(ac, speeds, thrust, bank, altitude, d):
     """One configuration d [rad]: (required thrust [N] per speed, drag [N], trim speed, elevator, note)."""
     from ..analysis.trim import required_thrust_curve, trim_constant_thrust
+
     cfg = {"d": float(d)}
     b = None if bank == 0.0 else bank
     _, T, D, _ = required_thrust_curve(ac, altitude, speeds, bank=b, config=cfg)
     Tf = np.full(speeds.size, np.nan)
     Df = np.full(speeds.size, np.nan)
-    Tf[:T.size], Df[:D.size] = T, D
+    Tf[: T.size], Df[: D.size] = T, D
     ok = np.isfinite(Tf)
     if not ok.any():
         return Tf, Df, float("nan"), float("nan"), "no trim at any of the speeds"
@@ -732,19 +825,35 @@ def _drag_curve(ac, speeds, thrust, bank, altitude, d):
     if hi <= lo:
         return Tf, Df, float("nan"), float("nan"), f"trims only at {lo:g} m/s"
     try:
-        res = trim_constant_thrust(ac, altitude, thrust=thrust, bank=b, config=cfg, speed_range=(lo, hi),
-                                   n_grid=max(8, min(40, int(ok.sum()))))
+        res = trim_constant_thrust(
+            ac, altitude, thrust=thrust, bank=b, config=cfg, speed_range=(lo, hi), n_grid=max(8, min(40, int(ok.sum())))
+        )
     except TrimError as exc:
         return Tf, Df, float("nan"), float("nan"), str(exc)
     if res.fast is None:
-        return Tf, Df, float("nan"), float("nan"), (f"{thrust:g} N crosses only the back side of the curve "
-                                                   f"(at {res.slow.speed:.2f} m/s)")
+        return (
+            Tf,
+            Df,
+            float("nan"),
+            float("nan"),
+            (f"{thrust:g} N crosses only the back side of the curve (at {res.slow.speed:.2f} m/s)"),
+        )
     return Tf, Df, float(res.fast.speed), float(res.fast.controls.get("elevator", np.nan)), ""
 
 
-def drag_curves(family: str, angles: Sequence[float], speeds: Sequence[float], *, thrust: float | None = None,
-                bank: float | None = None, altitude: float = ALTITUDE, v=None, ac=None,
-                progress: Callable[[int, int], None] | None = None, workers: int | None = None) -> DragCurves:
+def drag_curves(
+    family: str,
+    angles: Sequence[float],
+    speeds: Sequence[float],
+    *,
+    thrust: float | None = None,
+    bank: float | None = None,
+    altitude: float = ALTITUDE,
+    v=None,
+    ac=None,
+    progress: Callable[[int, int], None] | None = None,
+    workers: int | None = None,
+) -> DragCurves:
     """The drag-velocity curves of a family: the thrust each trim needs, and the front-side speed on a constant thrust.
 
     The thrust the trim needs is the drag along the flight path, the thrust along the body x
@@ -791,32 +900,48 @@ def drag_curves(family: str, angles: Sequence[float], speeds: Sequence[float], *
     """
     from ..analysis.trim import BANK_MAX
     from .aircraft import THRUST
+
     if family not in FAMILY_NAMES:
         raise InputError(file="argument", field="--family", value=family, expected=" or ".join(FAMILY_NAMES))
     thrust = THRUST if thrust is None else _check_positive(thrust, "--thrust", "thrust [N]")
     bank = default_bank(family) if bank is None else bank
     if not (isinstance(bank, (int, float, np.floating)) and math.isfinite(bank) and abs(bank) < BANK_MAX):
-        raise InputError(file="argument", field="--bank", value=bank,
-                         expected=f"a bank angle with |bank| < {math.degrees(BANK_MAX):g} deg [rad]")
+        raise InputError(
+            file="argument",
+            field="--bank",
+            value=bank,
+            expected=f"a bank angle with |bank| < {math.degrees(BANK_MAX):g} deg [rad]",
+        )
     angles = np.asarray(angles, float).ravel()
     speeds = np.asarray(speeds, float).ravel()
     if not (speeds.size and np.all(np.isfinite(speeds)) and np.all(speeds > 0) and np.all(np.diff(speeds) > 0)):
-        raise InputError(file="argument", field="--speeds", value=speeds.tolist()[:5],
-                         expected="positive, finite airspeeds in increasing order [m/s]")
+        raise InputError(
+            file="argument",
+            field="--speeds",
+            value=speeds.tolist()[:5],
+            expected="positive, finite airspeeds in increasing order [m/s]",
+        )
     t0 = time.perf_counter()
     ac = ac or drag_curve_aircraft(family, v)
     nz_max = ac.limits.nz_max
     if bank != 0.0 and 1.0 / math.cos(bank) > nz_max:
-        raise InputError(file="argument", field="--bank", value=f"{math.degrees(bank):g} deg",
-                         expected=f"a bank whose load factor 1/cos(bank) stays within the structural limit "
-                                  f"nz_max = {nz_max:g}")
+        raise InputError(
+            file="argument",
+            field="--bank",
+            value=f"{math.degrees(bank):g} deg",
+            expected=f"a bank whose load factor 1/cos(bank) stays within the structural limit nz_max = {nz_max:g}",
+        )
     specs = getattr(ac, "configuration", {}) or {}
     if "d" in specs:
         lo, hi = specs["d"].min, specs["d"].max
         bad = [a for a in angles if not lo - 1e-12 <= a <= hi + 1e-12]
         if bad:
-            raise InputError(file="argument", field="--angles", value=f"{math.degrees(bad[0]):g} deg",
-                             expected=f"family angles within {math.degrees(lo):g} to {math.degrees(hi):g} deg")
+            raise InputError(
+                file="argument",
+                field="--angles",
+                value=f"{math.degrees(bad[0]):g} deg",
+                expected=f"family angles within {math.degrees(lo):g} to {math.degrees(hi):g} deg",
+            )
     n = angles.size
     shape = (n, speeds.size)
     T = np.full(shape, np.nan)
@@ -834,7 +959,24 @@ def drag_curves(family: str, angles: Sequence[float], speeds: Sequence[float], *
             progress(count, n)
 
     nw = (1 if n < 4 else default_workers(n, 30 * n)) if workers is None else int(workers)
-    _map_jobs(_drag_curve, (ac, speeds, thrust, float(bank), altitude), [(i, float(a)) for i, a in enumerate(angles)],
-              nw, done)
-    return DragCurves(family, angles, speeds, T, D, vt, el, float(thrust), float(bank), float(altitude), notes,
-                      time.perf_counter() - t0)
+    _map_jobs(
+        _drag_curve,
+        (ac, speeds, thrust, float(bank), altitude),
+        [(i, float(a)) for i, a in enumerate(angles)],
+        nw,
+        done,
+    )
+    return DragCurves(
+        family,
+        angles,
+        speeds,
+        T,
+        D,
+        vt,
+        el,
+        float(thrust),
+        float(bank),
+        float(altitude),
+        notes,
+        time.perf_counter() - t0,
+    )

@@ -9,6 +9,7 @@ and the values chosen where the thesis is silent are in docs/morphing.md, "The g
 model" and "Reference quantities and Table 3-1".  Coordinates: AVL geometry axes (x aft, y
 right, z up), origin at the wing root leading edge on the centreline, metres.
 """
+
 from __future__ import annotations
 
 import math
@@ -18,9 +19,9 @@ import numpy as np
 
 from .vehicle import Vehicle, parse_config
 
-_ARC = 6               # points per feather fan
-_MERGE = 1.0e-3        # m: outline vertices closer than this (spanwise) are merged
-_TIP_CHORD = 0.02      # a pointed tip is cut where its chord falls to this fraction of the chord
+_ARC = 6  # points per feather fan
+_MERGE = 1.0e-3  # m: outline vertices closer than this (spanwise) are merged
+_TIP_CHORD = 0.02  # a pointed tip is cut where its chord falls to this fraction of the chord
 
 
 def _rot(d: np.ndarray, lam: float) -> np.ndarray:
@@ -49,14 +50,14 @@ class SidePlanform:
         (k, 3): y (signed, from the centreline outward), x_le, chord [m].
     """
 
-    side: str                       # "right" or "left"
-    inboard_sweep: float            # rad, inboard spar from the perpendicular to the fuselage
-    outboard_sweep: float           # rad, outboard spar from the perpendicular (mu_in + mu_out)
-    shoulder: np.ndarray            # (x, y) leading edge joints, signed y of this side
+    side: str  # "right" or "left"
+    inboard_sweep: float  # rad, inboard spar from the perpendicular to the fuselage
+    outboard_sweep: float  # rad, outboard spar from the perpendicular (mu_in + mu_out)
+    shoulder: np.ndarray  # (x, y) leading edge joints, signed y of this side
     elbow: np.ndarray
     tip: np.ndarray
-    pieces: dict                    # name -> (n, 2) polygon (x, y): centre, inboard, outboard, fans
-    stations: np.ndarray            # (k, 3): y (signed, from the centreline outward), x_le, chord
+    pieces: dict  # name -> (n, 2) polygon (x, y): centre, inboard, outboard, fans
+    stations: np.ndarray  # (k, 3): y (signed, from the centreline outward), x_le, chord
 
 
 def _side(v: Vehicle, mu_in: float, mu_out: float) -> tuple[dict, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -73,10 +74,10 @@ def _side(v: Vehicle, mu_in: float, mu_out: float) -> tuple[dict, np.ndarray, np
     pieces = {"centre": centre, "inboard": inboard, "outboard": outboard}
     if W.feathers:
         # an edge along (cos lam, -sin lam) leaves the joint at angle -lam from aft (toward +y)
-        if lam1 < 0.0:                              # shoulder: between the pod's edge (aft) and the inboard root
+        if lam1 < 0.0:  # shoulder: between the pod's edge (aft) and the inboard root
             th = np.linspace(0.0, -lam1, _ARC + 1)
             pieces["shoulder fan"] = np.vstack([S, S + c * np.stack([np.cos(th), np.sin(th)], axis=1)])
-        if lam2 < lam1:                             # elbow: between the inboard tip and the outboard root
+        if lam2 < lam1:  # elbow: between the inboard tip and the outboard root
             th = np.linspace(-lam1, -lam2, _ARC + 1)
             pieces["elbow fan"] = np.vstack([E, E + c * np.stack([np.cos(th), np.sin(th)], axis=1)])
     polys = list(pieces.values())
@@ -116,7 +117,7 @@ def _envelope(polys, ys: np.ndarray):
             on = (ys >= ymin - tol) & (ys <= ymax + tol)
             if not np.any(on):
                 continue
-            if abs(b[1] - a[1]) < tol:              # streamwise edge: both ends
+            if abs(b[1] - a[1]) < tol:  # streamwise edge: both ends
                 x1, x2 = min(a[0], b[0]), max(a[0], b[0])
                 lo = np.where(on, np.minimum(lo, x1), lo)
                 hi = np.where(on, np.maximum(hi, x2), hi)
@@ -157,8 +158,10 @@ def _simplify(y, lo, hi, required, chord):
     while k < len(y) - 1:
         if not req[k]:
             t = (y[k] - y[k - 1]) / (y[k + 1] - y[k - 1])
-            if (abs(lo[k] - (lo[k - 1] + t * (lo[k + 1] - lo[k - 1]))) < 1e-10 and
-                    abs(hi[k] - (hi[k - 1] + t * (hi[k + 1] - hi[k - 1]))) < 1e-10):
+            if (
+                abs(lo[k] - (lo[k - 1] + t * (lo[k + 1] - lo[k - 1]))) < 1e-10
+                and abs(hi[k] - (hi[k - 1] + t * (hi[k + 1] - hi[k - 1]))) < 1e-10
+            ):
                 del y[k], lo[k], hi[k], req[k]
                 continue
         k += 1
@@ -185,10 +188,16 @@ def side_planform(v: Vehicle, mu_in: float, mu_out: float, side: str = "right") 
     y, le, ch = _simplify(ys, lo, hi, (0.0, S[1], E[1], T[1]), v.wing.chord)
     sg = 1.0 if side == "right" else -1.0
     flip = np.array([1.0, sg])
-    return SidePlanform(side=side, inboard_sweep=mu_in, outboard_sweep=mu_in + mu_out,
-                        shoulder=S * flip, elbow=E * flip, tip=T * flip,
-                        pieces={k: P * flip for k, P in pieces.items()},
-                        stations=np.stack([sg * y, le, ch], axis=1))
+    return SidePlanform(
+        side=side,
+        inboard_sweep=mu_in,
+        outboard_sweep=mu_in + mu_out,
+        shoulder=S * flip,
+        elbow=E * flip,
+        tip=T * flip,
+        pieces={k: P * flip for k, P in pieces.items()},
+        stations=np.stack([sg * y, le, ch], axis=1),
+    )
 
 
 @dataclass(frozen=True)
@@ -212,14 +221,14 @@ class Planform:
         |y| of the MAC station (mean of both sides) [m].
     """
 
-    config: tuple[float, float, float, float]   # rad
+    config: tuple[float, float, float, float]  # rad
     right: SidePlanform
     left: SidePlanform
     span: float
     area: float
-    chord: float                 # mean aerodynamic chord
-    mac_le_x: float              # x of the MAC's leading edge
-    mac_y: float                 # |y| of the MAC station (mean of both sides)
+    chord: float  # mean aerodynamic chord
+    mac_le_x: float  # x of the MAC's leading edge
+    mac_y: float  # |y| of the MAC station (mean of both sides)
 
     def outline(self) -> np.ndarray:
         """The closed outline of the whole wing.
@@ -260,17 +269,28 @@ class Planform:
         """The planform as JSON writes it (``flightdyn geometry --json``): span, chord, area,
         MAC, both sides with their joints and pieces, the sections and the outline (SI; the
         sweeps in degrees)."""
+
         def side(s: SidePlanform):
-            return {"inboard_sweep_deg": math.degrees(s.inboard_sweep),
-                    "outboard_sweep_deg": math.degrees(s.outboard_sweep),
-                    "shoulder": s.shoulder.tolist(), "elbow": s.elbow.tolist(), "tip": s.tip.tolist(),
-                    "pieces": {k: P.tolist() for k, P in s.pieces.items()}}
+            return {
+                "inboard_sweep_deg": math.degrees(s.inboard_sweep),
+                "outboard_sweep_deg": math.degrees(s.outboard_sweep),
+                "shoulder": s.shoulder.tolist(),
+                "elbow": s.elbow.tolist(),
+                "tip": s.tip.tolist(),
+                "pieces": {k: P.tolist() for k, P in s.pieces.items()},
+            }
+
         st = self.stations()
-        return {"span": self.span, "chord": self.chord, "area": self.area,
-                "mac": {"chord": self.chord, "x_le": self.mac_le_x, "y": self.mac_y},
-                "right": side(self.right), "left": side(self.left),
-                "sections": {"y": st[:, 0].tolist(), "x_le": st[:, 1].tolist(), "chord": st[:, 2].tolist()},
-                "outline": self.outline().tolist()}
+        return {
+            "span": self.span,
+            "chord": self.chord,
+            "area": self.area,
+            "mac": {"chord": self.chord, "x_le": self.mac_le_x, "y": self.mac_y},
+            "right": side(self.right),
+            "left": side(self.left),
+            "sections": {"y": st[:, 0].tolist(), "x_le": st[:, 1].tolist(), "chord": st[:, 2].tolist()},
+            "outline": self.outline().tolist(),
+        }
 
 
 def _integrals(st: np.ndarray):

@@ -10,6 +10,7 @@ outboard; ``asymmetric``: the left wing at (inboard, outboard), the right wing s
 rows; what each point computes, how the poles are counted and what the maps show are in
 docs/morphing.md, "Maps over the configuration space".
 """
+
 from __future__ import annotations
 
 import math
@@ -25,8 +26,14 @@ from ..errors import InputError, TrimError
 #: the derivative maps, in output order (names of :mod:`flightdyn.aero.derivatives`)
 DERIVATIVES = ("CLa", "Cma", "Clp", "Cnb", "Cmp", "Clq", "Cnq")
 #: the pole-count maps, in output order
-POLE_COUNTS = ("unstable_poles_long", "unstable_poles_lat", "unstable_poles_coupled",
-               "oscillatory_poles_long", "oscillatory_poles_lat", "oscillatory_poles_coupled")
+POLE_COUNTS = (
+    "unstable_poles_long",
+    "unstable_poles_lat",
+    "unstable_poles_coupled",
+    "oscillatory_poles_long",
+    "oscillatory_poles_lat",
+    "oscillatory_poles_coupled",
+)
 MAPS = DERIVATIVES + POLE_COUNTS
 MODES = ("symmetric", "asymmetric")
 #: altitude of the maps' trims [m] (the thesis's representative flights, thesis_trim's default)
@@ -98,8 +105,12 @@ def parse_range(text: str, option: str, joint_range: float = math.radians(30.0))
     if s <= 0:
         raise InputError(file="argument", field=option, value=text, expected=f"a positive STEP; {expected}")
     if a < -lim - 1e-9 or b > lim + 1e-9:
-        raise InputError(file="argument", field=option, value=text,
-                         expected=f"angles within the joint range +/-{lim:g} deg; {expected}")
+        raise InputError(
+            file="argument",
+            field=option,
+            value=text,
+            expected=f"angles within the joint range +/-{lim:g} deg; {expected}",
+        )
     if a > b:
         raise InputError(file="argument", field=option, value=text, expected=f"A <= B; {expected}")
     n = int(math.floor((b - a) / s + 1e-9)) + 1
@@ -200,6 +211,7 @@ def trim_at_thrust(ac, config: dict, altitude: float, thrust: float, guess: dict
         If there is no front-side trim between 12 and 40 m/s.
     """
     from ..analysis.trim import trim, trim_constant_thrust
+
     g = guess or {}
     v0 = float(g.get("speed", 22.0))
     x0 = g.get("x0")
@@ -214,7 +226,7 @@ def trim_at_thrust(ac, config: dict, altitude: float, thrust: float, guess: dict
             if f1 == f0:
                 raise TrimError("flat drag curve", constraint="thrust")
             v2 = v1 - f1 * (v1 - v0) / (f1 - f0)
-            v2 = min(max(v2, 0.7 * v1), 1.4 * v1)      # keep the step on this branch
+            v2 = min(max(v2, 0.7 * v1), 1.4 * v1)  # keep the step on this branch
             t2 = trim(ac, v2, altitude, config=config, x0=t1.initial_guess(), diagnose=False, max_nfev=40)
             v0, f0, v1, f1, t1 = v1, f1, v2, t2.thrust - thrust, t2
         slope = (f1 - f0) / (v1 - v0) if v1 != v0 else 0.0
@@ -232,6 +244,7 @@ def _model(node, ref):
     """The point's DerivativeModel, stall-blend centres at the linear stall angles (see the
     module docstring)."""
     from .aero import _NodeModel
+
     d = node.derivatives()
     if np.isfinite(d.CLmax) and d.CLa > 0:
         centres = ((d.CLmax - d.CL0) / d.CLa, (-d.CLmax - d.CL0) / d.CLa)
@@ -254,11 +267,20 @@ def base_aircraft(v=None):
         The mass model, engine and controls of :func:`flightdyn.morphing.aircraft.build`.
     """
     from .aircraft import build
+
     return build(nodes=[0.0], v=v, cache=False)
 
 
-def point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE, guess: dict | None = None,
-          exact_centres: bool = False):
+def point(
+    ac,
+    ref,
+    mu,
+    *,
+    speed: float | None = None,
+    altitude: float = ALTITUDE,
+    guess: dict | None = None,
+    exact_centres: bool = False,
+):
     """The derivatives, the trim and the pole counts of one configuration.
 
     The lattice solved at the configuration (no table), the stall-blend centres at the linear
@@ -296,6 +318,7 @@ def point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE
     from .aero import configuration_data, configuration_model
     from .aircraft import THRUST, nelson_state_space, vehicle_of
     from .vehicle import CONFIG_NAMES
+
     v = vehicle_of(ac)
     node = configuration_data(mu, v, reference=ref)
     ders = {n: float(node.values[n]) for n in DERIVATIVES}
@@ -307,6 +330,7 @@ def point(ac, ref, mu, *, speed: float | None = None, altitude: float = ALTITUDE
             tr = trim_at_thrust(a, cfg, altitude, THRUST, guess)
         else:
             from ..analysis.trim import trim
+
             tr = trim(a, speed, altitude, config=cfg, x0=(guess or {}).get("x0"), diagnose=False)
     except TrimError:
         return ders, None, None, None
@@ -347,7 +371,7 @@ class SweepMap:
     speed: float | None
     altitude: float
     seconds: float = 0.0
-    failed: list = field(default_factory=list)     # (inboard, outboard) [rad] of failed trims
+    failed: list = field(default_factory=list)  # (inboard, outboard) [rad] of failed trims
 
     @property
     def n_points(self) -> int:
@@ -365,11 +389,15 @@ class SweepMap:
         """
         out = {}
         for name in MAPS:
-            out[name] = [[None if not np.isfinite(x) else (int(x) if name in POLE_COUNTS else float(x)) for x in r]
-                         for r in self.maps[name]]
-        return {"inboard_deg": [float(x) for x in np.round(np.degrees(self.inboard), 10)],
-                "outboard_deg": [float(x) for x in np.round(np.degrees(self.outboard), 10)],
-                "maps": out}
+            out[name] = [
+                [None if not np.isfinite(x) else (int(x) if name in POLE_COUNTS else float(x)) for x in r]
+                for r in self.maps[name]
+            ]
+        return {
+            "inboard_deg": [float(x) for x in np.round(np.degrees(self.inboard), 10)],
+            "outboard_deg": [float(x) for x in np.round(np.degrees(self.outboard), 10)],
+            "maps": out,
+        }
 
     def to_dataset(self):
         """The maps as a dataset.
@@ -381,36 +409,50 @@ class SweepMap:
             descriptions.
         """
         import xarray as xr
-        coords = {"inboard_deg": np.round(np.degrees(self.inboard), 10),
-                  "outboard_deg": np.round(np.degrees(self.outboard), 10)}
+
+        coords = {
+            "inboard_deg": np.round(np.degrees(self.inboard), 10),
+            "outboard_deg": np.round(np.degrees(self.outboard), 10),
+        }
         data = {}
         for name in MAPS + ("trim_speed",):
             arr = self.trim_speed if name == "trim_speed" else self.maps[name]
             desc, unit = _DESCRIPTION[name]
-            data[name] = (("inboard_deg", "outboard_deg"), np.asarray(arr, float),
-                          {"long_name": desc, "units": unit})
-        which = ("both wings at (inboard, outboard): mu1 = mu3 = inboard, mu2 = mu4 = outboard"
-                 if self.mode == "symmetric" else
-                 "left wing at (inboard, outboard), right wing straight: mu1 = mu2 = 0, mu3 = inboard, mu4 = outboard")
-        trim = (f"level at {self.speed:g} m/s" if self.speed is not None else "level at a constant 2 N of thrust") \
-            + f", {self.altitude:g} m"
-        ds = xr.Dataset(data, coords=coords, attrs={
-            "title": f"morphing MAV, {self.mode} configuration-space maps",
-            "configuration": which,
-            "sweep_convention": "positive swept back; the outboard angle is measured from its inboard section",
-            "trim": trim,
-            "derivatives": "vortex lattice at each configuration, referred to the unswept configuration's "
-                           "area, span and chord; per radian",
-            "poles": "long: 4-state longitudinal block (u, w, q, theta); lat: 4-state lateral block "
-                     "(beta, p, r, phi); coupled: the full 8-state model; a complex pair counts two",
-            "failed_trims": len(self.failed),
-            "source": "after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, "
-                      "M.S. thesis, University of Florida, 2009, Figs. 3-11 to 3-25",
-        })
-        ds["inboard_deg"].attrs = {"long_name": "inboard sweep" + (" (left wing)" if self.mode == "asymmetric" else ""),
-                                   "units": "deg"}
-        ds["outboard_deg"].attrs = {"long_name": "outboard sweep from the inboard section"
-                                    + (" (left wing)" if self.mode == "asymmetric" else ""), "units": "deg"}
+            data[name] = (("inboard_deg", "outboard_deg"), np.asarray(arr, float), {"long_name": desc, "units": unit})
+        which = (
+            "both wings at (inboard, outboard): mu1 = mu3 = inboard, mu2 = mu4 = outboard"
+            if self.mode == "symmetric"
+            else "left wing at (inboard, outboard), right wing straight: mu1 = mu2 = 0, mu3 = inboard, mu4 = outboard"
+        )
+        trim = (
+            f"level at {self.speed:g} m/s" if self.speed is not None else "level at a constant 2 N of thrust"
+        ) + f", {self.altitude:g} m"
+        ds = xr.Dataset(
+            data,
+            coords=coords,
+            attrs={
+                "title": f"morphing MAV, {self.mode} configuration-space maps",
+                "configuration": which,
+                "sweep_convention": "positive swept back; the outboard angle is measured from its inboard section",
+                "trim": trim,
+                "derivatives": "vortex lattice at each configuration, referred to the unswept configuration's "
+                "area, span and chord; per radian",
+                "poles": "long: 4-state longitudinal block (u, w, q, theta); lat: 4-state lateral block "
+                "(beta, p, r, phi); coupled: the full 8-state model; a complex pair counts two",
+                "failed_trims": len(self.failed),
+                "source": "after Grant, Modeling and Dynamic Analysis of a Multi-Joint Morphing Aircraft, "
+                "M.S. thesis, University of Florida, 2009, Figs. 3-11 to 3-25",
+            },
+        )
+        ds["inboard_deg"].attrs = {
+            "long_name": "inboard sweep" + (" (left wing)" if self.mode == "asymmetric" else ""),
+            "units": "deg",
+        }
+        ds["outboard_deg"].attrs = {
+            "long_name": "outboard sweep from the inboard section"
+            + (" (left wing)" if self.mode == "asymmetric" else ""),
+            "units": "deg",
+        }
         return ds
 
     def write(self, folder) -> list[Path]:
@@ -437,8 +479,10 @@ class SweepMap:
             for i, a in enumerate(self.inboard):
                 for j, b in enumerate(self.outboard):
                     vals = [self.trim_speed[i, j] if n == "trim_speed" else self.maps[n][i, j] for n in names]
-                    cells = ["nan" if not np.isfinite(x) else (f"{int(x)}" if n in POLE_COUNTS else f"{x:.10g}")
-                             for n, x in zip(names, vals)]
+                    cells = [
+                        "nan" if not np.isfinite(x) else (f"{int(x)}" if n in POLE_COUNTS else f"{x:.10g}")
+                        for n, x in zip(names, vals)
+                    ]
                     fh.write(f"{math.degrees(a):.6g},{math.degrees(b):.6g}," + ",".join(cells) + "\n")
         return [nc, csv]
 
@@ -455,8 +499,10 @@ class SweepMap:
             ``morphing_sweep_MODE_NAME.png``.
         """
         import matplotlib
+
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
         x = np.degrees(self.inboard)
@@ -464,7 +510,7 @@ class SweepMap:
         side = " (left wing; right wing straight)" if self.mode == "asymmetric" else ""
         paths = []
         for name in MAPS:
-            Z = np.asarray(self.maps[name], float).T       # rows: outboard, columns: inboard
+            Z = np.asarray(self.maps[name], float).T  # rows: outboard, columns: inboard
             desc, unit = _DESCRIPTION[name]
             fig, ax = plt.subplots(figsize=(6.0, 4.8))
             finite = Z[np.isfinite(Z)]
@@ -477,7 +523,7 @@ class SweepMap:
                     cs = ax.contourf(x, y, Z, levels=14, cmap="viridis")
                     ax.contour(x, y, Z, levels=cs.levels, colors="k", linewidths=0.4)
                     cb = fig.colorbar(cs, ax=ax)
-            else:       # a constant map or a single row: show the values as a scatter
+            else:  # a constant map or a single row: show the values as a scatter
                 X, Y = np.meshgrid(x, y)
                 cs = ax.scatter(X.ravel(), Y.ravel(), c=Z.ravel(), cmap="viridis", s=60)
                 cb = fig.colorbar(cs, ax=ax)
@@ -505,8 +551,9 @@ def _point_row(ac, ref, mode, a, outboard, speed, altitude, guess):
     [(derivatives, counts or None, trim speed or None, warm-start guess or None)]."""
     out = []
     for b in outboard:
-        ders, counts, tr, _ = point(ac, ref, configuration(mode, float(a), float(b)), speed=speed,
-                                    altitude=altitude, guess=guess)
+        ders, counts, tr, _ = point(
+            ac, ref, configuration(mode, float(a), float(b)), speed=speed, altitude=altitude, guess=guess
+        )
         if counts is None:
             out.append((ders, None, None, None))
         else:
@@ -551,10 +598,14 @@ def default_workers(n_rows: int, n_points: int) -> int:
     """
     import multiprocessing as mp
     import os
+
     env = os.environ.get("FLIGHTDYN_WORKERS")
     try:
-        cores = int(env) if env else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-                                     else (os.cpu_count() or 1))
+        cores = (
+            int(env)
+            if env
+            else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1))
+        )
     except ValueError:
         raise InputError(field="FLIGHTDYN_WORKERS", value=env, expected="a whole number of processes") from None
     if n_points < 30 or "fork" not in mp.get_all_start_methods():
@@ -567,6 +618,7 @@ def _rows_chunk(payload, rows, threads=None):
     (row, column): what :func:`flightdyn.distributed.map_chunks` gathers for a sweep on a
     Dask scheduler."""
     import xarray as xr
+
     ac, ref, mode, speed, altitude, inboard, rest, starts = payload
     rows = np.asarray(rows, dtype=np.int64)
     data = {n: np.full((rows.size, rest.size), np.nan) for n in MAPS + ("trim_speed",)}
@@ -578,14 +630,26 @@ def _rows_chunk(payload, rows, threads=None):
                 for name, val in c.items():
                     data[name][k, j] = val
                 data["trim_speed"][k, j] = sp
-    return xr.Dataset({n: (("row", "column"), a) for n, a in data.items()},
-                      coords={"row": rows.astype(np.int32), "column": np.arange(rest.size, dtype=np.int32)})
+    return xr.Dataset(
+        {n: (("row", "column"), a) for n, a in data.items()},
+        coords={"row": rows.astype(np.int32), "column": np.arange(rest.size, dtype=np.int32)},
+    )
 
 
-def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *, speed: float | None = None,
-              altitude: float = ALTITUDE, v=None, progress: Callable[[int, int], None] | None = None,
-              ac=None, workers: int | None = None, scheduler: str | None = None,
-              rows_file: str | Path | None = None) -> SweepMap:
+def sweep_map(
+    mode: str,
+    inboard: Sequence[float],
+    outboard: Sequence[float],
+    *,
+    speed: float | None = None,
+    altitude: float = ALTITUDE,
+    v=None,
+    progress: Callable[[int, int], None] | None = None,
+    ac=None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    rows_file: str | Path | None = None,
+) -> SweepMap:
     """The maps over an inboard x outboard grid (docs/morphing.md, "Maps over the configuration space").
 
     The trims are warm-started along each row from its first point, and the first point of a
@@ -644,6 +708,7 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
     """
     from .aero import common_reference
     from .aircraft import vehicle_of
+
     global _WORK
     if mode not in MODES:
         raise InputError(field="mode", value=mode, expected="symmetric or asymmetric")
@@ -679,10 +744,10 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
             progress(done, n)
 
     # the first column, serially: each row's starting guess
-    starts = []             # (the guess for the rest of row i)
+    starts = []  # (the guess for the rest of row i)
     row_start = None
     for i, a in enumerate(inboard):
-        (ders, counts, sp, g), = _point_row(ac, ref, mode, a, outboard[:1], speed, altitude, row_start)
+        ((ders, counts, sp, g),) = _point_row(ac, ref, mode, a, outboard[:1], speed, altitude, row_start)
         store(i, 0, ders, counts, sp)
         if g is not None:
             row_start = g
@@ -694,20 +759,38 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
         if scheduler is not None:
             from .. import __version__
             from ..distributed import map_chunks, study_key
+
             starts_ = [g if g is not None else None for g in starts]
-            key = study_key("sweep", __version__, mode, inboard, outboard, speed, altitude,
-                            [None if g is None else float(g["speed"]) for g in starts_])
-            ds, _ = map_chunks(_rows_chunk, (ac, ref, mode, speed, altitude, inboard, rest, starts_), inboard.size,
-                               out=Path(rows_file or "morphing_sweep_rows.nc"), key=key, dim="row", chunk=1,
-                               scheduler=scheduler, workers=workers,
-                               progress=None if progress is None else
-                               (lambda k, total: progress(inboard.size + k * rest.size, n)))
+            key = study_key(
+                "sweep",
+                __version__,
+                mode,
+                inboard,
+                outboard,
+                speed,
+                altitude,
+                [None if g is None else float(g["speed"]) for g in starts_],
+            )
+            ds, _ = map_chunks(
+                _rows_chunk,
+                (ac, ref, mode, speed, altitude, inboard, rest, starts_),
+                inboard.size,
+                out=Path(rows_file or "morphing_sweep_rows.nc"),
+                key=key,
+                dim="row",
+                chunk=1,
+                scheduler=scheduler,
+                workers=workers,
+                progress=None if progress is None else (lambda k, total: progress(inboard.size + k * rest.size, n)),
+            )
             for name in MAPS:
                 maps[name][:, 1:] = ds[name].values
             speeds[:, 1:] = ds["trim_speed"].values
         elif nw <= 1:
-            results = ((i, [(d, c, sp) for d, c, sp, _ in _point_row(ac, ref, mode, a, r, speed, altitude, g)])
-                       for i, a, r, g in jobs)
+            results = (
+                (i, [(d, c, sp) for d, c, sp, _ in _point_row(ac, ref, mode, a, r, speed, altitude, g)])
+                for i, a, r, g in jobs
+            )
             for i, row in results:
                 for j, (d, c, sp) in enumerate(row, start=1):
                     store(i, j, d, c, sp)
@@ -715,6 +798,7 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
         else:
             import multiprocessing as mp
             from concurrent.futures import ProcessPoolExecutor, as_completed
+
             _WORK = (ac, ref, mode, speed, altitude)
             try:
                 with ProcessPoolExecutor(max_workers=nw, mp_context=mp.get_context("fork")) as pool:
@@ -726,6 +810,10 @@ def sweep_map(mode: str, inboard: Sequence[float], outboard: Sequence[float], *,
                         tick(len(row))
             finally:
                 _WORK = None
-    failed = [(float(inboard[i]), float(outboard[j])) for i in range(shape[0]) for j in range(shape[1])
-              if not np.isfinite(speeds[i, j])]
+    failed = [
+        (float(inboard[i]), float(outboard[j]))
+        for i in range(shape[0])
+        for j in range(shape[1])
+        if not np.isfinite(speeds[i, j])
+    ]
     return SweepMap(mode, inboard, outboard, maps, speeds, speed, altitude, time.perf_counter() - t0, failed)

@@ -7,6 +7,7 @@ University of Florida, 2009).  Lengths accept units ('3 cm', '13.5 in'); everyth
 inside.  Coordinates are in AVL geometry axes (x aft, y right, z up) with the origin at the
 wing root leading edge on the centreline, which is the origin of the thesis's Table 3-8.
 """
+
 from __future__ import annotations
 
 import math
@@ -19,8 +20,12 @@ from ..errors import InputError
 #: configuration variable names, in the thesis's order (Grant 2009, sec. 3.2.2):
 #: right inboard, right outboard, left inboard, left outboard
 CONFIG_NAMES = ("mu1", "mu2", "mu3", "mu4")
-CONFIG_MEANING = {"mu1": "right inboard sweep", "mu2": "right outboard sweep",
-                  "mu3": "left inboard sweep", "mu4": "left outboard sweep"}
+CONFIG_MEANING = {
+    "mu1": "right inboard sweep",
+    "mu2": "right outboard sweep",
+    "mu3": "left inboard sweep",
+    "mu4": "left outboard sweep",
+}
 
 
 @dataclass(frozen=True)
@@ -53,18 +58,18 @@ class WingDesign:
         The spanwise vortex spacing target [m].
     """
 
-    shoulder_y: float          # m, shoulder joint (leading-edge spar pivot) from the centreline
-    inboard_length: float      # m, shoulder to elbow along the spar
-    outboard_length: float     # m, elbow to tip along the spar
-    chord: float               # m, constant chord (perpendicular to the spar)
-    z: float                   # m, wing plane
-    incidence: float           # rad
-    naca: str                  # NACA 4-digit mean line
-    spar_fraction: float       # share of a section's mass in its leading-edge spar
-    feathers: bool             # gaps at the joints filled (fans of radius = chord)
-    aileron_hinge: float       # hinge chord fraction of the (modelling) aileron
+    shoulder_y: float  # m, shoulder joint (leading-edge spar pivot) from the centreline
+    inboard_length: float  # m, shoulder to elbow along the spar
+    outboard_length: float  # m, elbow to tip along the spar
+    chord: float  # m, constant chord (perpendicular to the spar)
+    z: float  # m, wing plane
+    incidence: float  # rad
+    naca: str  # NACA 4-digit mean line
+    spar_fraction: float  # share of a section's mass in its leading-edge spar
+    feathers: bool  # gaps at the joints filled (fans of radius = chord)
+    aileron_hinge: float  # hinge chord fraction of the (modelling) aileron
     n_chord: int
-    strip_width: float         # m, spanwise vortex spacing target
+    strip_width: float  # m, spanwise vortex spacing target
 
     @property
     def elbow_y(self) -> float:
@@ -105,12 +110,12 @@ class TailDesign:
         Vortices.
     """
 
-    span: float                # m, tip to tip (horizontal) or height (vertical)
-    chord: float               # m
-    x_centroid: float          # m, area centroid (= Table 3-8 mass centroid)
-    z: float                   # m, plane (horizontal) or root (vertical)
-    incidence: float           # rad
-    hinge: float               # elevator / rudder hinge chord fraction
+    span: float  # m, tip to tip (horizontal) or height (vertical)
+    chord: float  # m
+    x_centroid: float  # m, area centroid (= Table 3-8 mass centroid)
+    z: float  # m, plane (horizontal) or root (vertical)
+    incidence: float  # rad
+    hinge: float  # elevator / rudder hinge chord fraction
     n_chord: int
     n_span: int
 
@@ -133,8 +138,8 @@ class FuselageDesign:
 class MassDesign:
     """The wing masses of a morphing vehicle: ``wing_mass`` [kg] each, ``inboard_fraction`` on its inboard section."""
 
-    wing_mass: float           # kg, each wing
-    inboard_fraction: float    # share of a wing's mass on its inboard section
+    wing_mass: float  # kg, each wing
+    inboard_fraction: float  # share of a wing's mass on its inboard section
 
 
 @dataclass(frozen=True)
@@ -165,7 +170,7 @@ class Vehicle:
 
     name: str
     description: str
-    joint_range: float         # rad, |mu_i| <= joint_range
+    joint_range: float  # rad, |mu_i| <= joint_range
     wing: WingDesign
     htail: TailDesign
     vtail: TailDesign
@@ -188,6 +193,7 @@ def _get(d: Mapping, key: str, file: str, field: str, default: Any = ...):
 
 def _length(d, key, file, sect, default=..., positive=True) -> float:
     from ..units import to_si
+
     field = f"morphing.{sect}.{key}"
     v = to_si(_get(d, key, file, field, default), "length", field=field, file=file, default_unit="m")
     if positive and not v > 0:
@@ -197,6 +203,7 @@ def _length(d, key, file, sect, default=..., positive=True) -> float:
 
 def _angle(d, key, file, sect, default=...) -> float:
     from ..units import to_si
+
     field = f"morphing.{sect}.{key}"
     return to_si(_get(d, key, file, field, default), "angle", field=field, file=file, default_unit="deg")
 
@@ -241,20 +248,36 @@ def vehicle_from_mapping(raw: Mapping, source: str = "vehicle") -> Vehicle:
         Naming the field: a missing or malformed value.
     """
     from ..units import to_si
+
     file = source
     if not isinstance(raw, Mapping) or not isinstance(raw.get("morphing"), Mapping):
-        raise InputError(file=file, field="morphing", value=None if not isinstance(raw, Mapping) else raw.get("morphing"),
-                         expected="a 'morphing:' section (wing, horizontal_tail, vertical_tail, fuselage, mass)")
+        raise InputError(
+            file=file,
+            field="morphing",
+            value=None if not isinstance(raw, Mapping) else raw.get("morphing"),
+            expected="a 'morphing:' section (wing, horizontal_tail, vertical_tail, fuselage, mass)",
+        )
     m = raw["morphing"]
-    jr = to_si(_get(m, "joint_range", file, "morphing.joint_range", "30 deg"), "angle",
-               field="morphing.joint_range", file=file, default_unit="deg")
+    jr = to_si(
+        _get(m, "joint_range", file, "morphing.joint_range", "30 deg"),
+        "angle",
+        field="morphing.joint_range",
+        file=file,
+        default_unit="deg",
+    )
     if not 0 < jr < math.radians(80):
-        raise InputError(file=file, field="morphing.joint_range", value=math.degrees(jr),
-                         expected="a joint range between 0 and 80 deg")
+        raise InputError(
+            file=file,
+            field="morphing.joint_range",
+            value=math.degrees(jr),
+            expected="a joint range between 0 and 80 deg",
+        )
     w = _get(m, "wing", file, "morphing.wing")
     naca = str(_get(w, "naca", file, "morphing.wing.naca", "0000")).strip()
     if len(naca) != 4 or not naca.isdigit():
-        raise InputError(file=file, field="morphing.wing.naca", value=naca, expected="a 4-digit NACA code such as '3403'")
+        raise InputError(
+            file=file, field="morphing.wing.naca", value=naca, expected="a 4-digit NACA code such as '3403'"
+        )
     wing = WingDesign(
         shoulder_y=_length(w, "shoulder_y", file, "wing"),
         inboard_length=_length(w, "inboard_length", file, "wing"),
@@ -285,20 +308,36 @@ def vehicle_from_mapping(raw: Mapping, source: str = "vehicle") -> Vehicle:
         )
 
     f = _get(m, "fuselage", file, "morphing.fuselage")
-    fus = FuselageDesign(length=_length(f, "length", file, "fuselage"), width=_length(f, "width", file, "fuselage"),
-                         x_nose=_length(f, "x_nose", file, "fuselage", positive=False))
+    fus = FuselageDesign(
+        length=_length(f, "length", file, "fuselage"),
+        width=_length(f, "width", file, "fuselage"),
+        x_nose=_length(f, "x_nose", file, "fuselage", positive=False),
+    )
     ms = _get(m, "mass", file, "morphing.mass")
     mass = MassDesign(
-        wing_mass=to_si(_get(ms, "wing_mass", file, "morphing.mass.wing_mass"), "mass",
-                        field="morphing.mass.wing_mass", file=file, default_unit="kg"),
+        wing_mass=to_si(
+            _get(ms, "wing_mass", file, "morphing.mass.wing_mass"),
+            "mass",
+            field="morphing.mass.wing_mass",
+            file=file,
+            default_unit="kg",
+        ),
         inboard_fraction=_fraction(ms, "inboard_fraction", file, "mass", 0.5),
     )
     if not mass.wing_mass > 0:
         raise InputError(file=file, field="morphing.mass.wing_mass", value=mass.wing_mass, expected="a positive mass")
-    return Vehicle(name=str(raw.get("name", Path(source).stem)), description=str(raw.get("description", "")).strip(),
-                   joint_range=jr, wing=wing, htail=tail("horizontal_tail", False), vtail=tail("vertical_tail", True),
-                   fuselage=fus, mass=mass, source=source,
-                   sources=raw.get("sources") if isinstance(raw.get("sources"), Mapping) else None)
+    return Vehicle(
+        name=str(raw.get("name", Path(source).stem)),
+        description=str(raw.get("description", "")).strip(),
+        joint_range=jr,
+        wing=wing,
+        htail=tail("horizontal_tail", False),
+        vtail=tail("vertical_tail", True),
+        fuselage=fus,
+        mass=mass,
+        source=source,
+        sources=raw.get("sources") if isinstance(raw.get("sources"), Mapping) else None,
+    )
 
 
 _CACHE: dict[str, Vehicle] = {}
@@ -325,15 +364,19 @@ def load_vehicle(name_or_path: str | Path = "morphing-mav") -> Vehicle:
     """
     from ..examples import resolve
     from ..io.files import read_yaml
+
     path = resolve(name_or_path, kind="vehicle file")
     key = str(path.resolve())
     if key not in _CACHE:
         raw = read_yaml(path, "a morphing vehicle description (name, morphing: {wing, horizontal_tail, ...})")
         file = str(name_or_path) if not Path(name_or_path).exists() else str(path)
         if not isinstance(raw, Mapping) or "morphing" not in raw:
-            raise InputError(file=file, field="morphing", value=None,
-                             expected="a morphing vehicle file with a 'morphing:' section, such as the bundled "
-                                      "'morphing-mav'")
+            raise InputError(
+                file=file,
+                field="morphing",
+                value=None,
+                expected="a morphing vehicle file with a 'morphing:' section, such as the bundled 'morphing-mav'",
+            )
         _CACHE[key] = vehicle_from_mapping(raw, source=file)
     return _CACHE[key]
 
@@ -349,8 +392,9 @@ def vehicle() -> Vehicle:
 
 
 # ----------------------------------------------------------------------------- configuration
-def parse_config(values, *, unit: str = "deg", joint_range: float | None = None,
-                 file: str = "argument", field: str = "--config") -> tuple[float, float, float, float]:
+def parse_config(
+    values, *, unit: str = "deg", joint_range: float | None = None, file: str = "argument", field: str = "--config"
+) -> tuple[float, float, float, float]:
     """The four sweep angles (mu1, mu2, mu3, mu4) in radians.
 
     Parameters
@@ -386,6 +430,7 @@ def parse_config(values, *, unit: str = "deg", joint_range: float | None = None,
     True
     """
     from ..units import to_si
+
     if isinstance(values, str):
         items: Sequence = [v.strip() for v in values.replace(";", ",").split(",")]
     elif isinstance(values, Mapping):
@@ -394,18 +439,28 @@ def parse_config(values, *, unit: str = "deg", joint_range: float | None = None,
             raise InputError(file=file, field=field, value=unknown[0], expected=f"the angles {', '.join(CONFIG_NAMES)}")
         missing = [k for k in CONFIG_NAMES if k not in values]
         if missing:
-            raise InputError(file=file, field=f"{field} {missing[0]}", value=None,
-                             expected=f"a value for each of {', '.join(CONFIG_NAMES)}")
+            raise InputError(
+                file=file,
+                field=f"{field} {missing[0]}",
+                value=None,
+                expected=f"a value for each of {', '.join(CONFIG_NAMES)}",
+            )
         items = [values[k] for k in CONFIG_NAMES]
     else:
         try:
             items = list(values)
         except TypeError:
-            raise InputError(file=file, field=field, value=values, expected="four sweep angles MU1,MU2,MU3,MU4") from None
+            raise InputError(
+                file=file, field=field, value=values, expected="four sweep angles MU1,MU2,MU3,MU4"
+            ) from None
     if len(items) != 4:
-        raise InputError(file=file, field=field, value=values if isinstance(values, str) else list(items),
-                         expected="four sweep angles MU1,MU2,MU3,MU4 (right inboard, right outboard, left inboard, "
-                                  "left outboard; degrees, positive swept back)")
+        raise InputError(
+            file=file,
+            field=field,
+            value=values if isinstance(values, str) else list(items),
+            expected="four sweep angles MU1,MU2,MU3,MU4 (right inboard, right outboard, left inboard, "
+            "left outboard; degrees, positive swept back)",
+        )
     lim = math.radians(30.0) if joint_range is None else float(joint_range)
     out = []
     for name, v in zip(CONFIG_NAMES, items):
@@ -414,15 +469,20 @@ def parse_config(values, *, unit: str = "deg", joint_range: float | None = None,
             raise InputError(file=file, field=fld, value=v, expected="a number (an empty item)")
         a = to_si(v, "angle", field=fld, file=file, default_unit=unit)
         if abs(a) > lim * (1 + 1e-12):
-            raise InputError(file=file, field=fld, value=f"{math.degrees(a):g} deg",
-                             expected=f"an angle within the joint range -{math.degrees(lim):g} to "
-                                      f"+{math.degrees(lim):g} deg ({CONFIG_MEANING[name]})")
+            raise InputError(
+                file=file,
+                field=fld,
+                value=f"{math.degrees(a):g} deg",
+                expected=f"an angle within the joint range -{math.degrees(lim):g} to "
+                f"+{math.degrees(lim):g} deg ({CONFIG_MEANING[name]})",
+            )
         out.append(a)
     return tuple(out)
 
 
-def parse_rates(values, *, unit: str = "deg/s", file: str = "argument",
-                field: str = "--rates") -> tuple[float, float, float, float]:
+def parse_rates(
+    values, *, unit: str = "deg/s", file: str = "argument", field: str = "--rates"
+) -> tuple[float, float, float, float]:
     """The four sweep rates in rad/s.
 
     Parameters
@@ -453,6 +513,7 @@ def parse_rates(values, *, unit: str = "deg/s", file: str = "argument",
     [0.0, 0.0, 0.349066, 0.0]
     """
     from ..units import to_si
+
     if isinstance(values, Mapping):
         unknown = [k for k in values if k not in CONFIG_NAMES]
         if unknown:
@@ -466,10 +527,16 @@ def parse_rates(values, *, unit: str = "deg/s", file: str = "argument",
         except TypeError:
             raise InputError(file=file, field=field, value=values, expected="four sweep rates R1,R2,R3,R4") from None
     if len(items) != 4:
-        raise InputError(file=file, field=field, value=values if isinstance(values, str) else list(items),
-                         expected="four sweep rates R1,R2,R3,R4 [deg/s]")
-    return tuple(to_si(v, "angular_rate", field=f"{field} {n}", file=file, default_unit=unit)
-                 for n, v in zip(CONFIG_NAMES, items))
+        raise InputError(
+            file=file,
+            field=field,
+            value=values if isinstance(values, str) else list(items),
+            expected="four sweep rates R1,R2,R3,R4 [deg/s]",
+        )
+    return tuple(
+        to_si(v, "angular_rate", field=f"{field} {n}", file=file, default_unit=unit)
+        for n, v in zip(CONFIG_NAMES, items)
+    )
 
 
 def config_specs(v: Vehicle | None = None):
@@ -486,5 +553,6 @@ def config_specs(v: Vehicle | None = None):
         mu1..mu4, within the joint range, default 0 [rad].
     """
     from ..configuration import ConfigSpec
+
     v = v or vehicle()
     return {n: ConfigSpec(n, -v.joint_range, v.joint_range, 0.0, "rad", CONFIG_MEANING[n]) for n in CONFIG_NAMES}

@@ -2,6 +2,7 @@
 property-tree client (``fgfs --props=PORT``), airports and runways from FlightGear's data,
 and the command line that starts FlightGear to watch a flight.
 """
+
 from __future__ import annotations
 
 import gzip
@@ -36,9 +37,20 @@ def _norm(value: float, spec) -> float:
     return -value / spec.min if spec.min < 0 else 0.0
 
 
-def fdm_values(*, origin: Origin, x, out: dict, controls: dict, aircraft, ground_altitude: float,
-               wow=(0, 0, 0), compression=(0.0, 0.0, 0.0), steer: float = 0.0, stall: float = 0.0,
-               now: float | None = None) -> dict:
+def fdm_values(
+    *,
+    origin: Origin,
+    x,
+    out: dict,
+    controls: dict,
+    aircraft,
+    ground_altitude: float,
+    wow=(0, 0, 0),
+    compression=(0.0, 0.0, 0.0),
+    steer: float = 0.0,
+    stall: float = 0.0,
+    now: float | None = None,
+) -> dict:
     """The FGNetFDM fields (FlightGear's units: rad, m, ft/s, kt) of a flight state.
 
     ``x``: the 13 states (NED position of the cg [m], body velocity, body rates, quaternion);
@@ -46,9 +58,10 @@ def fdm_values(*, origin: Origin, x, out: dict, controls: dict, aircraft, ground
     along body x, y and -z), ``u_air``, ``v_air``, ``w_air`` (air-relative body velocity);
     ``controls``: the applied deflections [rad] and throttle."""
     from ..frames import quat_to_dcm, quat_to_euler
+
     x = np.asarray(x, float)
     phi, theta, psi = (float(a) for a in quat_to_euler(x[9:13]))
-    C = quat_to_dcm(x[9:13])                    # NED -> body
+    C = quat_to_dcm(x[9:13])  # NED -> body
     v_ned = C.T @ x[3:6]
     h = -float(x[2])
     lat, lon = origin.geodetic(x[0], x[1], h)
@@ -69,25 +82,48 @@ def fdm_values(*, origin: Origin, x, out: dict, controls: dict, aircraft, ground
     flap = float(controls.get("flap", 0.0))
     flap_n = flap / cs["flap"].max if "flap" in cs and cs["flap"].max > 0 else 0.0
     return {
-        "longitude": float(lon), "latitude": float(lat), "altitude": h,
-        "agl": h - ground_altitude, "phi": phi, "theta": theta, "psi": float(origin.true_heading(psi)),
-        "alpha": float(out.get("alpha", 0.0)), "beta": float(out.get("beta", 0.0)),
-        "phidot": phidot, "thetadot": thetadot, "psidot": psidot,
-        "vcas": float(out.get("CAS", out.get("V", 0.0))) / KT, "climb_rate": -v_ned[2] / FT,
-        "v_north": vn / FT, "v_east": ve / FT, "v_down": v_ned[2] / FT,
-        "v_wind_body_north": float(out.get("u_air", x[3])) / FT, "v_wind_body_east": float(out.get("v_air", x[4])) / FT,
+        "longitude": float(lon),
+        "latitude": float(lat),
+        "altitude": h,
+        "agl": h - ground_altitude,
+        "phi": phi,
+        "theta": theta,
+        "psi": float(origin.true_heading(psi)),
+        "alpha": float(out.get("alpha", 0.0)),
+        "beta": float(out.get("beta", 0.0)),
+        "phidot": phidot,
+        "thetadot": thetadot,
+        "psidot": psidot,
+        "vcas": float(out.get("CAS", out.get("V", 0.0))) / KT,
+        "climb_rate": -v_ned[2] / FT,
+        "v_north": vn / FT,
+        "v_east": ve / FT,
+        "v_down": v_ned[2] / FT,
+        "v_wind_body_north": float(out.get("u_air", x[3])) / FT,
+        "v_wind_body_east": float(out.get("v_air", x[4])) / FT,
         "v_wind_body_down": float(out.get("w_air", x[5])) / FT,
-        "A_X_pilot": float(out.get("nx", 0.0)) * G0 / FT, "A_Y_pilot": float(out.get("ny", 0.0)) * G0 / FT,
+        "A_X_pilot": float(out.get("nx", 0.0)) * G0 / FT,
+        "A_Y_pilot": float(out.get("ny", 0.0)) * G0 / FT,
         "A_Z_pilot": -float(out.get("nz", 1.0)) * G0 / FT,
-        "stall_warning": float(stall), "slip_deg": -math.degrees(math.atan(float(out.get("ny", 0.0)))),
-        "num_engines": n_eng, "eng_state": [2] * n_eng, "rpm": [rpm] * n_eng,
-        "num_tanks": 0, "num_wheels": 3, "wow": [int(w) for w in wow][:3],
-        "gear_pos": [1.0, 1.0, 1.0], "gear_steer": [float(steer), 0.0, 0.0],
+        "stall_warning": float(stall),
+        "slip_deg": -math.degrees(math.atan(float(out.get("ny", 0.0)))),
+        "num_engines": n_eng,
+        "eng_state": [2] * n_eng,
+        "rpm": [rpm] * n_eng,
+        "num_tanks": 0,
+        "num_wheels": 3,
+        "wow": [int(w) for w in wow][:3],
+        "gear_pos": [1.0, 1.0, 1.0],
+        "gear_steer": [float(steer), 0.0, 0.0],
         "gear_compression": [float(c) for c in compression][:3],
-        "cur_time": int(time.time() if now is None else now), "warp": 0, "visibility": 20000.0,
+        "cur_time": int(time.time() if now is None else now),
+        "warp": 0,
+        "visibility": 20000.0,
         "elevator": _norm(float(controls.get("elevator", 0.0)), cs.get("elevator")),
-        "left_flap": flap_n, "right_flap": flap_n,
-        "left_aileron": -ail, "right_aileron": ail,
+        "left_flap": flap_n,
+        "right_flap": flap_n,
+        "left_aileron": -ail,
+        "right_aileron": ail,
         "rudder": -_norm(float(controls.get("rudder", 0.0)), cs.get("rudder")),
         "nose_wheel": float(steer),
     }
@@ -103,7 +139,9 @@ def parse_hostport(text: str, default_port: int = 5500, option: str = "--flightg
     except ValueError:
         p = -1
     if not 0 < p < 65536:
-        raise InputError(file="argument", field=option, value=text, expected="HOST:PORT with a port 1-65535, e.g. 127.0.0.1:5500")
+        raise InputError(
+            file="argument", field=option, value=text, expected="HOST:PORT with a port 1-65535, e.g. 127.0.0.1:5500"
+        )
     return host, p
 
 
@@ -118,15 +156,23 @@ class FlightGearSender:
         try:
             info = socket.getaddrinfo(host, self.port, socket.AF_INET, socket.SOCK_DGRAM)
         except socket.gaierror as exc:
-            raise InputError(file="argument", field="--flightgear", value=f"{host}:{port}",
-                             expected=f"a host name or address that resolves ({exc.strerror or exc})") from None
+            raise InputError(
+                file="argument",
+                field="--flightgear",
+                value=f"{host}:{port}",
+                expected=f"a host name or address that resolves ({exc.strerror or exc})",
+            ) from None
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             self.sock.connect(info[0][4])
         except OSError as exc:
             self.sock.close()
-            raise InputError(file="argument", field="--flightgear", value=f"{host}:{port}",
-                             expected=f"a reachable host ({exc.strerror or exc})") from None
+            raise InputError(
+                file="argument",
+                field="--flightgear",
+                value=f"{host}:{port}",
+                expected=f"a reachable host ({exc.strerror or exc})",
+            ) from None
         self.sock.setblocking(False)
         self.sent = 0
         self.errors = 0
@@ -138,7 +184,7 @@ class FlightGearSender:
         try:
             self.sock.send(pkt)
             self.sent += 1
-        except OSError:            # refused (nobody listening yet), buffer full: count, go on
+        except OSError:  # refused (nobody listening yet), buffer full: count, go on
             self.errors += 1
 
     def stats(self) -> dict:
@@ -189,13 +235,18 @@ class PropertyClient:
         self.sock.close()
 
 
-def ground_elevation(props: PropertyClient, sender: FlightGearSender, origin: Origin, *, wait: float = 10.0,
-                     height: float = 100.0) -> float:
+def ground_elevation(
+    props: PropertyClient, sender: FlightGearSender, origin: Origin, *, wait: float = 10.0, height: float = 100.0
+) -> float:
     """FlightGear's ground elevation [m] at the origin: the aircraft is placed ``height`` above
     the origin's elevation there (native-FDM packets) and ``/position/ground-elev-m`` is read
     until two readings agree (FlightGear finds the terrain under the aircraft)."""
-    values = {"longitude": origin.lon, "latitude": origin.lat, "altitude": origin.elevation + height,
-              "psi": origin.heading}
+    values = {
+        "longitude": origin.lon,
+        "latitude": origin.lat,
+        "altitude": origin.elevation + height,
+        "psi": origin.heading,
+    }
     last = None
     t0 = time.time()
     while time.time() - t0 < wait:
@@ -210,8 +261,12 @@ def ground_elevation(props: PropertyClient, sender: FlightGearSender, origin: Or
             return v
         last = v
     if last is None:
-        raise InputError(file="argument", field="--flightgear-props", value=None,
-                         expected="a FlightGear that answers /position/ground-elev-m")
+        raise InputError(
+            file="argument",
+            field="--flightgear-props",
+            value=None,
+            expected="a FlightGear that answers /position/ground-elev-m",
+        )
     return last
 
 
@@ -238,8 +293,12 @@ def find_runway(airport: str, runway: str | None = None, root: Path | None = Non
     airport's elevation (row code 1, feet).  Without ``runway``, the first one listed."""
     root = root or fg_root()
     if root is None:
-        raise InputError(file="argument", field="--origin", value=f"{airport}:{runway or ''}",
-                         expected="LAT,LON[,HEADING]: FlightGear's airport data is not installed here")
+        raise InputError(
+            file="argument",
+            field="--origin",
+            value=f"{airport}:{runway or ''}",
+            expected="LAT,LON[,HEADING]: FlightGear's airport data is not installed here",
+        )
     path = root / "Airports" / "apt.dat.gz"
     want = airport.upper()
     elev, found, names = None, None, []
@@ -263,26 +322,49 @@ def find_runway(airport: str, runway: str | None = None, root: Path | None = Non
                     if found is None and (runway is None or name.upper() == runway.upper()):
                         found = (name, la, lo, other[1], other[2])
     if elev is None:
-        raise InputError(file=str(path), field="--origin", value=airport, expected="an airport ICAO code in FlightGear's data")
+        raise InputError(
+            file=str(path), field="--origin", value=airport, expected="an airport ICAO code in FlightGear's data"
+        )
     if found is None:
-        raise InputError(file=str(path), field="--origin", value=f"{airport}:{runway}",
-                         expected=f"a runway of {want}: {', '.join(names)}")
+        raise InputError(
+            file=str(path),
+            field="--origin",
+            value=f"{airport}:{runway}",
+            expected=f"a runway of {want}: {', '.join(names)}",
+        )
     name, la, lo, la2, lo2 = found
     p1, p2 = math.radians(la), math.radians(la2)
     dl = math.radians(lo2 - lo)
-    hdg = math.atan2(math.sin(dl) * math.cos(p2), math.cos(p1) * math.sin(p2) - math.sin(p1) * math.cos(p2) * math.cos(dl))
+    hdg = math.atan2(
+        math.sin(dl) * math.cos(p2), math.cos(p1) * math.sin(p2) - math.sin(p1) * math.cos(p2) * math.cos(dl)
+    )
     return Origin(p1, math.radians(lo), hdg % (2 * math.pi), elev, name=f"{want} runway {name}")
 
 
-def fgfs_command(*, port: int = 5500, props: int | None = 5401, ctrls_port: int | None = None,
-                 aircraft: str = "c172p", airport: str | None = None, origin: Origin | None = None,
-                 display: bool = True) -> list[str]:
+def fgfs_command(
+    *,
+    port: int = 5500,
+    props: int | None = 5401,
+    ctrls_port: int | None = None,
+    aircraft: str = "c172p",
+    airport: str | None = None,
+    origin: Origin | None = None,
+    display: bool = True,
+) -> list[str]:
     """The fgfs command line that shows a flight streamed to ``port``: FlightGear's own flight
     model off (``--fdm=null``), the native-FDM input on, optionally its controls out to
     ``ctrls_port`` and the property server on ``props``."""
-    cmd = [fgfs_binary() or "fgfs", "--fdm=null", f"--native-fdm=socket,in,60,,{port},udp",
-           f"--aircraft={aircraft}", "--disable-sound", "--disable-terrasync", "--disable-real-weather-fetch",
-           "--disable-ai-traffic", "--timeofday=noon"]
+    cmd = [
+        fgfs_binary() or "fgfs",
+        "--fdm=null",
+        f"--native-fdm=socket,in,60,,{port},udp",
+        f"--aircraft={aircraft}",
+        "--disable-sound",
+        "--disable-terrasync",
+        "--disable-real-weather-fetch",
+        "--disable-ai-traffic",
+        "--timeofday=noon",
+    ]
     if props:
         cmd.append(f"--props={props}")
     if ctrls_port:
@@ -290,14 +372,29 @@ def fgfs_command(*, port: int = 5500, props: int | None = 5401, ctrls_port: int 
     if airport:
         cmd.append(f"--airport={airport}")
     elif origin is not None:
-        cmd += [f"--lat={math.degrees(origin.lat):.7f}", f"--lon={math.degrees(origin.lon):.7f}",
-                f"--heading={math.degrees(origin.heading):.1f}"]
+        cmd += [
+            f"--lat={math.degrees(origin.lat):.7f}",
+            f"--lon={math.degrees(origin.lon):.7f}",
+            f"--heading={math.degrees(origin.heading):.1f}",
+        ]
     if not display:
         # headless (a test, Xvfb with software rendering): draw as little as possible, so the
         # main loop, which also serves the property tree, keeps running
-        cmd += ["--geometry=200x150", "--visibility=200", "--fog-fastest", "--disable-clouds",
-                "--disable-clouds3d", "--disable-random-objects", "--disable-random-vegetation",
-                "--disable-random-buildings", "--disable-specular-highlight", "--disable-panel", "--disable-hud",
-                "--disable-horizon-effect", "--disable-splash-screen",
-                "--prop:/sim/rendering/shaders/quality-level=0", "--prop:/sim/frame-rate-throttle-hz=20"]
+        cmd += [
+            "--geometry=200x150",
+            "--visibility=200",
+            "--fog-fastest",
+            "--disable-clouds",
+            "--disable-clouds3d",
+            "--disable-random-objects",
+            "--disable-random-vegetation",
+            "--disable-random-buildings",
+            "--disable-specular-highlight",
+            "--disable-panel",
+            "--disable-hud",
+            "--disable-horizon-effect",
+            "--disable-splash-screen",
+            "--prop:/sim/rendering/shaders/quality-level=0",
+            "--prop:/sim/frame-rate-throttle-hz=20",
+        ]
     return cmd

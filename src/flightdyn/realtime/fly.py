@@ -15,6 +15,7 @@ The limit descent velocity of a touchdown is that of the landing-load rule for l
 airplanes, 14 CFR 23.473(d): V = 4.4 (W/S)^(1/4) ft/s with W/S in lb/ft^2, not less than
 7 and not more than 10 ft/s.
 """
+
 from __future__ import annotations
 
 import math
@@ -65,8 +66,8 @@ def limit_sink_rate(aircraft) -> float:
     >>> round(limit_sink_rate(fd.load_aircraft("navion")) / 0.3048, 2)        # ft/s: 2948 lb on 184 ft^2
     8.8
     """
-    W = float(aircraft.mass.state(0.0).mass) * 9.80665 / 4.4482216152605       # lbf
-    S = aircraft.reference.area / 0.3048 ** 2                                    # ft^2
+    W = float(aircraft.mass.state(0.0).mass) * 9.80665 / 4.4482216152605  # lbf
+    S = aircraft.reference.area / 0.3048**2  # ft^2
     v = min(max(4.4 * (W / S) ** 0.25, 7.0), 10.0)
     return v * 0.3048
 
@@ -128,6 +129,7 @@ class FlyResult:
         """The flight as JSON writes it (``flightdyn fly --json``): the outcome, the counts,
         ``final`` and ``extremes`` by the unit rule (``theta_deg``, ...)."""
         from ..results import output_value
+
         h = self.history
         final = {}
         for k, v in h.channels.items():
@@ -138,12 +140,26 @@ class FlyResult:
             key, lo, unit = output_value(k, float(np.min(h.channels[k])), h.units.get(k, ""))
             _, hi, _ = output_value(k, float(np.max(h.channels[k])), h.units.get(k, ""))
             extremes[key] = {"min": lo, "max": hi, "unit": unit}
-        return {"aircraft": self.aircraft, "outcome": self.outcome, "stop_reason": self.outcome,
-                "message": self.message, "sim_time": self.sim_time, "wall_time": self.wall_time,
-                "samples": len(h.t), "touchdowns": self.touchdowns, "pacing": self.pacing,
-                "flightgear": self.flightgear, "controls_input": self.controls_input, "pilot": self.pilot,
-                "notices": self.notices, "start": self.start, "origin": self.origin, "gear": self.gear,
-                "final": final, "extremes": extremes}
+        return {
+            "aircraft": self.aircraft,
+            "outcome": self.outcome,
+            "stop_reason": self.outcome,
+            "message": self.message,
+            "sim_time": self.sim_time,
+            "wall_time": self.wall_time,
+            "samples": len(h.t),
+            "touchdowns": self.touchdowns,
+            "pacing": self.pacing,
+            "flightgear": self.flightgear,
+            "controls_input": self.controls_input,
+            "pilot": self.pilot,
+            "notices": self.notices,
+            "start": self.start,
+            "origin": self.origin,
+            "gear": self.gear,
+            "final": final,
+            "extremes": extremes,
+        }
 
     def to_dict(self) -> dict:
         """The same as :meth:`summary`."""
@@ -180,6 +196,7 @@ def runway_state(aircraft, gear: Gear, ground_altitude: float) -> np.ndarray:
     (True, 0.0)
     """
     from ..dynamics import initial_state
+
     ms = aircraft.mass.state(0.0)
     m, cg = float(ms.mass), np.asarray(ms.cg, float)
     wheels = gear.wheels
@@ -202,9 +219,11 @@ def runway_state(aircraft, gear: Gear, ground_altitude: float) -> np.ndarray:
         hh, tt = v
         dz = zr * math.cos(tt) - xr * math.sin(tt) - hh
         d = np.maximum(dz, 0.0)
-        arm = xr * math.cos(tt) + zr * math.sin(tt)      # horizontal distance ahead of the cg
+        arm = xr * math.cos(tt) + zr * math.sin(tt)  # horizontal distance ahead of the cg
         return [(k * d).sum() - W, (k * d * arm).sum()]
+
     from scipy.optimize import fsolve
+
     sol, _, ok, _ = fsolve(residual, [h, th], full_output=True, xtol=1e-13)
     if ok == 1 or abs(residual(sol)[0]) < 1e-9 * W:
         h, th = sol
@@ -227,18 +246,42 @@ class Recorder:
 
     def arrays(self):
         """The frames joined: ``(t, x, u, outputs, contacts)``."""
-        return (np.concatenate(self.t), np.concatenate(self.x), np.concatenate(self.u), np.concatenate(self.o),
-                np.concatenate(self.g))
+        return (
+            np.concatenate(self.t),
+            np.concatenate(self.x),
+            np.concatenate(self.u),
+            np.concatenate(self.o),
+            np.concatenate(self.g),
+        )
 
 
-def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim: Mapping | None = None,
-        runway: bool = False, throttle: float | None = None, inputs: Mapping | None = None, env=None,
-        duration: float = 60.0, dt: float = 0.01, frame: float = 0.02, time_scale: float = 1.0,
-        realtime: bool = True, origin: Origin = Origin(0.0, 0.0), gear: Gear | None = None,
-        pilot=None, sender=None, fdm_rate: float = 60.0, panel: Callable | None = None,
-        clock: Callable[[], float] = time.perf_counter, sleep: Callable[[float], None] = time.sleep,
-        step_hook: Callable[[], None] | None = None, stop_when_stopped: bool = True,
-        notices: list | None = None) -> FlyResult:
+def fly(
+    aircraft,
+    *,
+    x0=None,
+    controls: Mapping[str, float] | None = None,
+    trim: Mapping | None = None,
+    runway: bool = False,
+    throttle: float | None = None,
+    inputs: Mapping | None = None,
+    env=None,
+    duration: float = 60.0,
+    dt: float = 0.01,
+    frame: float = 0.02,
+    time_scale: float = 1.0,
+    realtime: bool = True,
+    origin: Origin = Origin(0.0, 0.0),
+    gear: Gear | None = None,
+    pilot=None,
+    sender=None,
+    fdm_rate: float = 60.0,
+    panel: Callable | None = None,
+    clock: Callable[[], float] = time.perf_counter,
+    sleep: Callable[[float], None] = time.sleep,
+    step_hook: Callable[[], None] | None = None,
+    stop_when_stopped: bool = True,
+    notices: list | None = None,
+) -> FlyResult:
     """Fly an aircraft in real time, with its landing gear, for ``duration`` s of simulated time.
 
     The outcomes are those of the module docstring; the ground is at ``origin.elevation``.
@@ -315,11 +358,13 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
     from ..engine.run import open_loop
     from ..inputs import as_signal
     from ..simulation import StopCriteria, trim_condition
+
     notices = [] if notices is None else notices
     env = env or Environment()
     if not (duration > 0 and 0 < dt <= frame <= duration + 1e-12):
-        raise InputError(f"need duration > 0 and 0 < dt <= frame <= duration (got duration={duration} s, "
-                         f"dt={dt} s, frame={frame} s)")
+        raise InputError(
+            f"need duration > 0 and 0 < dt <= frame <= duration (got duration={duration} s, dt={dt} s, frame={frame} s)"
+        )
     if not (time_scale > 0 and math.isfinite(time_scale)):
         raise InputError(file="argument", field="--time-scale", value=time_scale, expected="a positive factor")
     gear = gear or estimate_gear(aircraft)
@@ -335,10 +380,14 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
     elif x0 is None:
         from ..analysis.trim import solved_controls
         from ..analysis.trim import trim as do_trim
+
         tc = trim_condition(aircraft, {} if trim is None else trim, env=env)
         if tc["altitude"] < hg + gear.height(aircraft.mass.state(0.0).cg):
-            raise InputError(field="trim.altitude", value=tc["altitude"],
-                             expected=f"a start above the ground at {hg:g} m (or a runway start)")
+            raise InputError(
+                field="trim.altitude",
+                value=tc["altitude"],
+                expected=f"a start above the ground at {hg:g} m (or a runway start)",
+            )
         held = {k: v for k, v in (controls or {}).items() if k not in solved_controls(aircraft)}
         extra = {k: tc[k] for k in ("gamma", "bank", "sideslip") if tc.get(k) is not None}
         tr = do_trim(aircraft, tc["speed"], tc["altitude"], env=env, controls=held, **extra)
@@ -352,7 +401,7 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
         start = {"kind": "initial state"}
     x0 = normalize_state(np.asarray(x0, float))
     if pilot is not None and hasattr(pilot, "base_throttle"):
-        pilot.base_throttle = base.get("throttle")      # the keyboard's throttle starts at the start's
+        pilot.base_throttle = base.get("throttle")  # the keyboard's throttle starts at the start's
     try:
         packed = pack_aircraft(aircraft, env, times=np.zeros(1))
     except NotCompilable as exc:
@@ -364,11 +413,16 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
         if n not in aircraft.controls:
             raise InputError(field=f"inputs.{n}", value=n, expected=f"a control of {aircraft.name}: {', '.join(names)}")
     if any(s.state_dependent for s in signals.values()):
-        raise InputError(field="inputs", value="a function of the state",
-                         expected="inputs as signals of time (the real-time loop is compiled)")
+        raise InputError(
+            field="inputs",
+            value="a function of the state",
+            expected="inputs as signals of time (the real-time loop is compiled)",
+        )
     stop = StopCriteria()
-    limits = np.array([-1e9, aircraft.limits.nz_min, aircraft.limits.nz_max, stop.speed_max, stop.rate_max,
-                       stop.altitude_max], dtype=float)
+    limits = np.array(
+        [-1e9, aircraft.limits.nz_min, aircraft.limits.nz_max, stop.speed_max, stop.rate_max, stop.altitude_max],
+        dtype=float,
+    )
     GP = gear.pack()
     GE = np.array([hg, FRICTION_SPEED])
     GU = np.zeros(G.NGU)
@@ -395,8 +449,22 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
     steer_max = gear.max_steer
     # warm up (the kernels load from the cache on their first call) before the clock starts
     U1 = np.ascontiguousarray(open_loop(names, base, signals, np.zeros((1, 3))))
-    G.rk4_ground(x, U1, 0.0, dt, 1, packed.M, GP, GU, GE, limits, np.empty((1, x.shape[0])), np.empty((1, nu)),
-                 np.empty((1, L.NOUT)), np.empty((1, GP.shape[0], G.NGS)))
+    G.rk4_ground(
+        x,
+        U1,
+        0.0,
+        dt,
+        1,
+        packed.M,
+        GP,
+        GU,
+        GE,
+        limits,
+        np.empty((1, x.shape[0])),
+        np.empty((1, nu)),
+        np.empty((1, L.NOUT)),
+        np.empty((1, GP.shape[0], G.NGS)),
+    )
     _outputs_at(x, U1[0, 0], packed, GP, GU, GE, np.zeros((1, L.NOUT)))
     if realtime:
         pacer.start()
@@ -419,8 +487,9 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
             U = open_loop(names, base, signals, grid)
             for j, n in enumerate(names):
                 if n in absolute:
-                    U[:, :, j] = absolute[n] + (signals[n].sample(grid) if n in signals and not signals[n].absolute
-                                                else 0.0)
+                    U[:, :, j] = absolute[n] + (
+                        signals[n].sample(grid) if n in signals and not signals[n].absolute else 0.0
+                    )
                 elif n in delta:
                     U[:, :, j] += delta[n]
             U = np.ascontiguousarray(U)
@@ -432,10 +501,15 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
             GSS = np.empty((k, GP.shape[0], G.NGS))
             steps, code = G.rk4_ground(x, U, t0, dt, k, packed.M, GP, GU, GE, limits, XS, US, OS, GSS)
             ts = t0 + dt * np.arange(1, steps + 1)
-            if t_step == 0:       # the start itself
+            if t_step == 0:  # the start itself
                 o0 = np.zeros((1, L.NOUT))
-                rec.add(np.array([0.0]), x[None, :], U[:1, 0, :], _outputs_at(x, U[0, 0], packed, GP, GU, GE, o0),
-                        _contacts(x, GP, GE, packed)[None])
+                rec.add(
+                    np.array([0.0]),
+                    x[None, :],
+                    U[:1, 0, :],
+                    _outputs_at(x, U[0, 0], packed, GP, GU, GE, o0),
+                    _contacts(x, GP, GE, packed)[None],
+                )
             rec.add(ts, XS[:steps], US[:steps], OS[:steps], GSS[:steps])
             x = XS[steps - 1].copy()
             t_step += steps
@@ -447,15 +521,24 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
                     last_sink = v_ned[2]
                     on_ground = False
                     if not airborne_once and _height_agl(XS[i], GP, GE, packed) > 0.05:
-                        airborne_once = True      # a runway start has left the ground
+                        airborne_once = True  # a runway start has left the ground
                     continue
                 if not on_ground and airborne_once:
                     from ..frames import quat_to_euler
+
                     phi, th, _ = (float(a) for a in quat_to_euler(XS[i, 9:13]))
-                    td = {"t": float(ts[i]), "sink_rate": float(max(last_sink, v_ned[2])), "bank_deg": math.degrees(phi),
-                          "pitch_deg": math.degrees(th), "ground_speed": float(math.hypot(v_ned[0], v_ned[1]))}
-                    ok = (td["sink_rate"] <= sink_limit and abs(phi) <= TOUCHDOWN_BANK
-                          and TOUCHDOWN_PITCH[0] <= th <= TOUCHDOWN_PITCH[1])
+                    td = {
+                        "t": float(ts[i]),
+                        "sink_rate": float(max(last_sink, v_ned[2])),
+                        "bank_deg": math.degrees(phi),
+                        "pitch_deg": math.degrees(th),
+                        "ground_speed": float(math.hypot(v_ned[0], v_ned[1])),
+                    }
+                    ok = (
+                        td["sink_rate"] <= sink_limit
+                        and abs(phi) <= TOUCHDOWN_BANK
+                        and TOUCHDOWN_PITCH[0] <= th <= TOUCHDOWN_PITCH[1]
+                    )
                     td["within_limits"] = bool(ok)
                     touchdowns.append(td)
                     if not ok:
@@ -465,8 +548,10 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
                         if abs(phi) > TOUCHDOWN_BANK:
                             why.append(f"bank {math.degrees(phi):.1f} deg beyond {math.degrees(TOUCHDOWN_BANK):g} deg")
                         if not TOUCHDOWN_PITCH[0] <= th <= TOUCHDOWN_PITCH[1]:
-                            why.append(f"pitch {math.degrees(th):.1f} deg outside "
-                                       f"{math.degrees(TOUCHDOWN_PITCH[0]):g}..{math.degrees(TOUCHDOWN_PITCH[1]):g} deg")
+                            why.append(
+                                f"pitch {math.degrees(th):.1f} deg outside "
+                                f"{math.degrees(TOUCHDOWN_PITCH[0]):g}..{math.degrees(TOUCHDOWN_PITCH[1]):g} deg"
+                            )
                         outcome, message = "crashed", f"touched down at t = {ts[i]:.2f} s with " + ", ".join(why)
                         code = -1
                         break
@@ -475,7 +560,9 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
             if code == -1:
                 break
             if code:
-                outcome, message = _stop_outcome(code, x, OS[steps - 1], ts[-1], on_ground, aircraft, gear, GSS[steps - 1])
+                outcome, message = _stop_outcome(
+                    code, x, OS[steps - 1], ts[-1], on_ground, aircraft, gear, GSS[steps - 1]
+                )
                 break
             if landed_ok and on_ground and stop_when_stopped:
                 if float(np.linalg.norm(x[3:6])) < STOPPED_SPEED:
@@ -490,8 +577,21 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
             if step_hook is not None:
                 step_hook()
             if sender is not None and frame_no % fdm_every == 0:
-                sender.send(_packet(origin, x, OS[steps - 1], US[steps - 1], names, aircraft, hg, GSS[steps - 1],
-                                    wheel_idx, GU[G.GU_STEER] / steer_max if steer_max else 0.0, packed))
+                sender.send(
+                    _packet(
+                        origin,
+                        x,
+                        OS[steps - 1],
+                        US[steps - 1],
+                        names,
+                        aircraft,
+                        hg,
+                        GSS[steps - 1],
+                        wheel_idx,
+                        GU[G.GU_STEER] / steer_max if steer_max else 0.0,
+                        packed,
+                    )
+                )
             if panel is not None and frame_no % panel_every == 0:
                 nz = float(OS[steps - 1, L.OUT_NZ])
                 warn = []
@@ -499,10 +599,22 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
                     warn.append(f"overload: nz {nz:.2f}")
                 if on_ground:
                     warn.append("ground contact")
-                panel({"t": float(ts[-1]), "V": float(OS[steps - 1, L.OUT_V]), "altitude": float(-x[2]),
-                       "agl": float(-x[2] - hg), "x": x, "alpha": float(OS[steps - 1, L.OUT_ALPHA]), "nz": nz,
-                       "controls": dict(zip(names, US[steps - 1])), "warnings": warn, "late": pacer.stats.late,
-                       "dropped": getattr(pilot, "dropped", 0), "pilot": getattr(pilot, "name", "none")})
+                panel(
+                    {
+                        "t": float(ts[-1]),
+                        "V": float(OS[steps - 1, L.OUT_V]),
+                        "altitude": float(-x[2]),
+                        "agl": float(-x[2] - hg),
+                        "x": x,
+                        "alpha": float(OS[steps - 1, L.OUT_ALPHA]),
+                        "nz": nz,
+                        "controls": dict(zip(names, US[steps - 1])),
+                        "warnings": warn,
+                        "late": pacer.stats.late,
+                        "dropped": getattr(pilot, "dropped", 0),
+                        "pilot": getattr(pilot, "name", "none"),
+                    }
+                )
             if realtime:
                 pacer.wait(t_step * dt)
     except KeyboardInterrupt:
@@ -512,16 +624,29 @@ def fly(aircraft, *, x0=None, controls: Mapping[str, float] | None = None, trim:
         outcome, message = "landed", f"landed; still rolling out at the end of the run ({t_step * dt:.2f} s)"
     ts, xs, us, os_, gs = rec.arrays()
     hist = _history(aircraft, origin, ts, xs, us, os_, gs, names, gear)
-    res = FlyResult(history=hist, outcome=outcome, message=message, aircraft=aircraft.name, touchdowns=touchdowns,
-                    pacing=pacer.stats.to_dict() if realtime else {"realtime": False},
-                    flightgear=sender.stats() if sender is not None and hasattr(sender, "stats") else None,
-                    controls_input=pilot.stats() if pilot is not None and hasattr(pilot, "stats") else None,
-                    pilot=getattr(pilot, "name", "none") if pilot is not None else "none", notices=list(notices),
-                    start=start, origin={"latitude_deg": math.degrees(origin.lat),
-                                         "longitude_deg": math.degrees(origin.lon),
-                                         "heading_deg": math.degrees(origin.heading), "elevation": hg,
-                                         "name": origin.name},
-                    gear=gear.source, wall_time=float(t_wall1 - t_wall0), sim_time=float(ts[-1]))
+    res = FlyResult(
+        history=hist,
+        outcome=outcome,
+        message=message,
+        aircraft=aircraft.name,
+        touchdowns=touchdowns,
+        pacing=pacer.stats.to_dict() if realtime else {"realtime": False},
+        flightgear=sender.stats() if sender is not None and hasattr(sender, "stats") else None,
+        controls_input=pilot.stats() if pilot is not None and hasattr(pilot, "stats") else None,
+        pilot=getattr(pilot, "name", "none") if pilot is not None else "none",
+        notices=list(notices),
+        start=start,
+        origin={
+            "latitude_deg": math.degrees(origin.lat),
+            "longitude_deg": math.degrees(origin.lon),
+            "heading_deg": math.degrees(origin.heading),
+            "elevation": hg,
+            "name": origin.name,
+        },
+        gear=gear.source,
+        wall_time=float(t_wall1 - t_wall0),
+        sim_time=float(ts[-1]),
+    )
     return res
 
 
@@ -538,6 +663,7 @@ def _contacts(x, GP, GE, packed):
 
 def _mass_state(packed, ms):
     from ..engine.models import mass_state
+
     M = packed.M
     ncfg = int(M[10][L.CFG_N])
     mass_state(M[2], M[3], M[7], M[8], M[9], 0.0, np.zeros(ncfg), np.zeros(ncfg), ms)
@@ -545,40 +671,63 @@ def _mass_state(packed, ms):
 
 def _outputs_at(x, u, packed, GP, GU, GE, out):
     from ..engine.core import NW, scratch
+
     S = scratch()
     xd = np.zeros(x.shape[0])
     uo = np.zeros(len(u))
     ncfg = int(packed.M[10][L.CFG_N])
-    G.rhs_ground(0.0, np.ascontiguousarray(x), np.ascontiguousarray(u, dtype=float), np.zeros(ncfg), np.zeros(ncfg),
-                 packed.M, np.zeros(NW), S, out[0], uo, xd, GP, GU, GE, np.zeros(3), np.zeros(3),
-                 np.zeros((GP.shape[0], G.NGS)))
+    G.rhs_ground(
+        0.0,
+        np.ascontiguousarray(x),
+        np.ascontiguousarray(u, dtype=float),
+        np.zeros(ncfg),
+        np.zeros(ncfg),
+        packed.M,
+        np.zeros(NW),
+        S,
+        out[0],
+        uo,
+        xd,
+        GP,
+        GU,
+        GE,
+        np.zeros(3),
+        np.zeros(3),
+        np.zeros((GP.shape[0], G.NGS)),
+    )
     return out
 
 
 def _v_ned(x):
     from ..frames import quat_to_dcm
+
     return quat_to_dcm(x[9:13]).T @ x[3:6]
 
 
 def _height_agl(x, GP, GE, packed):
     """Height of the lowest wheel above the ground [m]."""
     from ..frames import quat_to_dcm
+
     ms = np.zeros(L.NMS)
     _mass_state(packed, ms)
     C = quat_to_dcm(x[9:13])
-    cg = ms[L.MS_CG:L.MS_CG + 3]
+    cg = ms[L.MS_CG : L.MS_CG + 3]
     z = [x[2] + (C.T @ (GP[k, 0:3] - cg))[2] for k in range(GP.shape[0]) if GP[k, G.GP_KIND] == G.WHEEL]
     return -(max(z) + GE[G.GE_H]) if z else float("inf")
 
 
 def _stop_outcome(code, x, out, t, on_ground, aircraft, gear, GS):
     from ..engine.run import STOP_REASONS
+
     if code == G.STOP_STRUCTURE:
         hit = [c.name for c, g in zip(gear.contacts, GS) if c.kind == "structure" and g[1] > 0]
         return "crashed", f"the {', '.join(hit) or 'structure'} struck the ground at t = {t:.2f} s"
     if code == G.STOP_GEAR:
         hit = [c.name for c, g in zip(gear.contacts, GS) if c.kind == "wheel" and g[0] > c.max_compression]
-        return "crashed", f"the {', '.join(hit) or 'gear'} compressed beyond its travel at t = {t:.2f} s (gear collapse)"
+        return (
+            "crashed",
+            f"the {', '.join(hit) or 'gear'} compressed beyond its travel at t = {t:.2f} s (gear collapse)",
+        )
     if code in (2, 3):
         nz = float(out[L.OUT_NZ])
         lim = aircraft.limits.nz_max if code == 2 else aircraft.limits.nz_min
@@ -592,34 +741,77 @@ def _stop_outcome(code, x, out, t, on_ground, aircraft, gear, GS):
 def _packet(origin, x, out, u, names, aircraft, hg, GS, wheel_idx, steer, packed):
     from ..atmosphere import calibrated_airspeed
     from .flightgear import fdm_values
+
     ctl = dict(zip(names, u))
-    o = {"V": out[L.OUT_V], "alpha": out[L.OUT_ALPHA], "beta": out[L.OUT_BETA], "nx": out[L.OUT_NX],
-         "ny": out[L.OUT_NY], "nz": out[L.OUT_NZ], "u_air": out[L.OUT_UAIR], "v_air": out[L.OUT_UAIR + 1],
-         "w_air": out[L.OUT_UAIR + 2], "CAS": float(calibrated_airspeed(out[L.OUT_V], -x[2]))}
+    o = {
+        "V": out[L.OUT_V],
+        "alpha": out[L.OUT_ALPHA],
+        "beta": out[L.OUT_BETA],
+        "nx": out[L.OUT_NX],
+        "ny": out[L.OUT_NY],
+        "nz": out[L.OUT_NZ],
+        "u_air": out[L.OUT_UAIR],
+        "v_air": out[L.OUT_UAIR + 1],
+        "w_air": out[L.OUT_UAIR + 2],
+        "CAS": float(calibrated_airspeed(out[L.OUT_V], -x[2])),
+    }
     wow = [int(GS[i, 1] > 0) for i in wheel_idx[:3]]
     comp = [float(GS[i, 0]) for i in wheel_idx[:3]]
     # the stall warning: 0 three degrees below the stall (the blend centre of the model), 1 at it
     a_stall = aero_member(aircraft.aero, "a_stall_pos")
     stall = min(max((o["alpha"] - a_stall) / math.radians(3.0) + 1.0, 0.0), 1.0) if math.isfinite(a_stall) else 0.0
-    return fdm_values(origin=origin, x=x[:13], out=o, controls=ctl, aircraft=aircraft, ground_altitude=hg,
-                      wow=wow, compression=comp, steer=steer, stall=stall)
+    return fdm_values(
+        origin=origin,
+        x=x[:13],
+        out=o,
+        controls=ctl,
+        aircraft=aircraft,
+        ground_altitude=hg,
+        wow=wow,
+        compression=comp,
+        steer=steer,
+        stall=stall,
+    )
 
 
 def _history(aircraft, origin, ts, xs, us, os_, gs, names, gear):
     from ..atmosphere import calibrated_airspeed
     from ..frames import quat_to_euler
     from ..results import TimeHistory, _UNITS
+
     phi, theta, psi = quat_to_euler(xs[:, 9:13])
     lat, lon = origin.geodetic(xs[:, 0], xs[:, 1], -xs[:, 2])
-    ch = {"north": xs[:, 0], "east": xs[:, 1], "altitude": -xs[:, 2],
-          "latitude": np.degrees(lat), "longitude": np.degrees(lon),
-          "u": xs[:, 3], "v": xs[:, 4], "w": xs[:, 5], "p": xs[:, 6], "q": xs[:, 7], "r": xs[:, 8],
-          "phi": phi, "theta": theta, "psi": psi,
-          "V": os_[:, L.OUT_V], "alpha": os_[:, L.OUT_ALPHA], "beta": os_[:, L.OUT_BETA],
-          "nz": os_[:, L.OUT_NZ], "ny": os_[:, L.OUT_NY], "qbar": os_[:, L.OUT_QBAR], "mach": os_[:, L.OUT_MACH],
-          "thrust": os_[:, L.OUT_THRUST], "CAS": calibrated_airspeed(os_[:, L.OUT_V], -xs[:, 2]),
-          "Fx": os_[:, L.OUT_F], "Fy": os_[:, L.OUT_F + 1], "Fz": os_[:, L.OUT_F + 2],
-          "L": os_[:, L.OUT_M], "M": os_[:, L.OUT_M + 1], "N": os_[:, L.OUT_M + 2]}
+    ch = {
+        "north": xs[:, 0],
+        "east": xs[:, 1],
+        "altitude": -xs[:, 2],
+        "latitude": np.degrees(lat),
+        "longitude": np.degrees(lon),
+        "u": xs[:, 3],
+        "v": xs[:, 4],
+        "w": xs[:, 5],
+        "p": xs[:, 6],
+        "q": xs[:, 7],
+        "r": xs[:, 8],
+        "phi": phi,
+        "theta": theta,
+        "psi": psi,
+        "V": os_[:, L.OUT_V],
+        "alpha": os_[:, L.OUT_ALPHA],
+        "beta": os_[:, L.OUT_BETA],
+        "nz": os_[:, L.OUT_NZ],
+        "ny": os_[:, L.OUT_NY],
+        "qbar": os_[:, L.OUT_QBAR],
+        "mach": os_[:, L.OUT_MACH],
+        "thrust": os_[:, L.OUT_THRUST],
+        "CAS": calibrated_airspeed(os_[:, L.OUT_V], -xs[:, 2]),
+        "Fx": os_[:, L.OUT_F],
+        "Fy": os_[:, L.OUT_F + 1],
+        "Fz": os_[:, L.OUT_F + 2],
+        "L": os_[:, L.OUT_M],
+        "M": os_[:, L.OUT_M + 1],
+        "N": os_[:, L.OUT_M + 2],
+    }
     units = dict(_UNITS)
     units.update({"latitude": "deg", "longitude": "deg"})
     for j, n in enumerate(names):

@@ -19,6 +19,7 @@ Friction coefficients (``rolling``, ``side``, ``braking``) default to a tyre on 
 concrete: rolling 0.02, side 0.8, braking 0.5 (Raymer, *Aircraft Design: A Conceptual
 Approach*, 5th ed., Table 17.1, mu 0.02-0.03 rolling, 0.3-0.5 braking).
 """
+
 from __future__ import annotations
 
 import math
@@ -54,8 +55,8 @@ class Contact:
     side: float = MU_SIDE
     braking: float = MU_BRAKE
     steerable: bool = False
-    brake: str = "none"          # none, left, right, both
-    kind: str = "wheel"          # wheel or structure
+    brake: str = "none"  # none, left, right, both
+    kind: str = "wheel"  # wheel or structure
     max_compression: float = MAX_COMPRESSION
 
 
@@ -77,7 +78,7 @@ class Gear:
         rows = []
         for c in self.contacts:
             row = np.zeros(G.NGP)
-            row[G.GP_POS:G.GP_POS + 3] = c.position
+            row[G.GP_POS : G.GP_POS + 3] = c.position
             row[G.GP_K], row[G.GP_C] = c.stiffness, c.damping
             row[G.GP_MU_ROLL], row[G.GP_MU_SIDE], row[G.GP_MU_BRAKE] = c.rolling, c.side, c.braking
             row[G.GP_STEER] = float(c.steerable)
@@ -109,8 +110,9 @@ def estimate_gear(aircraft) -> Gear:
     def spring(share):
         k = share * m * G0 / STATIC_DEFLECTION
         return k, 2.0 * DAMPING_RATIO * math.sqrt(k * share * m)
+
     km, cm = spring(share_m)
-    kn, cn = km, cm             # an oleo as stiff as a main leg: the nose is not pressed flat in a push-over
+    kn, cn = km, cm  # an oleo as stiff as a main leg: the nose is not pressed flat in a push-over
     ks, cs = 5.0 * km, 2.0 * cm
     contacts = (
         Contact("nose", (xn, 0.0, z), kn, cn, steerable=True, braking=0.0),
@@ -120,20 +122,30 @@ def estimate_gear(aircraft) -> Gear:
         Contact("left wing tip", (cg[0], -0.5 * b, cg[2] + 0.3 * c), ks, cs, kind="structure"),
         Contact("right wing tip", (cg[0], 0.5 * b, cg[2] + 0.3 * c), ks, cs, kind="structure"),
     )
-    return Gear(contacts, source="estimate",
-                notes=(f"landing gear estimated for a tricycle airplane (no --gear file): wheelbase "
-                       f"{xn - xm:.2f} m, track {2 * ym:.2f} m, cg {z - cg[2]:.2f} m above the ground",))
+    return Gear(
+        contacts,
+        source="estimate",
+        notes=(
+            f"landing gear estimated for a tricycle airplane (no --gear file): wheelbase "
+            f"{xn - xm:.2f} m, track {2 * ym:.2f} m, cg {z - cg[2]:.2f} m above the ground",
+        ),
+    )
 
 
 def _si(value, unit: str, file: str, fld: str) -> float:
     """A number (SI) or a text with a unit ('60000 N/m', '340 lbf/in') in ``unit``."""
     from ..units import ureg
+
     try:
-        v = float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else \
-            float(ureg.Quantity(str(value).replace("^", "**")).to(unit).magnitude)
+        v = (
+            float(value)
+            if isinstance(value, (int, float)) and not isinstance(value, bool)
+            else float(ureg.Quantity(str(value).replace("^", "**")).to(unit).magnitude)
+        )
     except Exception:
-        raise InputError(file=file, field=fld, value=value, expected=f"a value in {unit} or with a unit of "
-                                                                      f"that dimension") from None
+        raise InputError(
+            file=file, field=fld, value=value, expected=f"a value in {unit} or with a unit of that dimension"
+        ) from None
     if not math.isfinite(v):
         raise InputError(file=file, field=fld, value=value, expected="a finite value")
     return v
@@ -143,19 +155,35 @@ def load_gear(path: str | Path) -> Gear:
     """A gear file (module docstring) as a :class:`Gear`; errors name the file and field."""
     from ..io.strict_yaml import load_yaml
     from ..units import to_si
+
     p = Path(path)
     if not p.is_file():
         raise InputError(file=str(p), field="--gear", value=str(p), expected="an existing gear file (YAML)")
     data = load_yaml(p.read_text(encoding="utf-8"), str(p))
     f = str(p)
     if not isinstance(data, dict) or not isinstance(data.get("contacts"), list) or not data["contacts"]:
-        raise InputError(file=f, field="contacts", value=None if not isinstance(data, dict) else data.get("contacts"),
-                         expected="a list of contact points (name, position, stiffness, damping, ...)")
+        raise InputError(
+            file=f,
+            field="contacts",
+            value=None if not isinstance(data, dict) else data.get("contacts"),
+            expected="a list of contact points (name, position, stiffness, damping, ...)",
+        )
     unknown = set(data) - {"contacts", "max_steer", "description"}
     if unknown:
         raise InputError(f"{f}: field '{sorted(unknown)[0]}' is not a known key (contacts, max_steer, description)")
-    keys = {"name", "position", "stiffness", "damping", "rolling", "side", "braking", "steerable", "brake", "kind",
-            "max_compression"}
+    keys = {
+        "name",
+        "position",
+        "stiffness",
+        "damping",
+        "rolling",
+        "side",
+        "braking",
+        "steerable",
+        "brake",
+        "kind",
+        "max_compression",
+    }
     out = []
     for i, c in enumerate(data["contacts"]):
         fld = f"contacts[{i}]"
@@ -173,7 +201,9 @@ def load_gear(path: str | Path) -> Gear:
             raise InputError(file=f, field=f"{fld}.kind", value=kind, expected="wheel or structure")
         k = _si(c["stiffness"], "N/m", f, f"{fld}.stiffness") if "stiffness" in c else None
         if k is None or not k > 0:
-            raise InputError(file=f, field=f"{fld}.stiffness", value=c.get("stiffness"), expected="a positive stiffness (N/m)")
+            raise InputError(
+                file=f, field=f"{fld}.stiffness", value=c.get("stiffness"), expected="a positive stiffness (N/m)"
+            )
         damp = _si(c["damping"], "N*s/m", f, f"{fld}.damping") if "damping" in c else 0.0
         if damp < 0:
             raise InputError(file=f, field=f"{fld}.damping", value=c.get("damping"), expected="a damping >= 0 (N*s/m)")
@@ -187,8 +217,19 @@ def load_gear(path: str | Path) -> Gear:
                 raise InputError(file=f, field=f"{fld}.{name}", value=v, expected="a friction coefficient in [0, 2]")
             mu[name] = v
         mc = to_si(c.get("max_compression", MAX_COMPRESSION), "length", field=f"{fld}.max_compression", file=f)
-        out.append(Contact(str(c.get("name", f"contact {i}")), xyz, k, damp, steerable=bool(c.get("steerable", False)),
-                           brake=brake, kind=kind, max_compression=mc, **mu))
+        out.append(
+            Contact(
+                str(c.get("name", f"contact {i}")),
+                xyz,
+                k,
+                damp,
+                steerable=bool(c.get("steerable", False)),
+                brake=brake,
+                kind=kind,
+                max_compression=mc,
+                **mu,
+            )
+        )
     steer = to_si(data.get("max_steer", "20 deg"), "angle", field="max_steer", file=f)
     if not any(c.kind == "wheel" for c in out):
         raise InputError(file=f, field="contacts", value=len(out), expected="at least one wheel (kind: wheel)")

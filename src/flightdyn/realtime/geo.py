@@ -13,6 +13,7 @@ The heading of the start rotates the flat-earth frame: the run's x axis (north o
 simulation) points along the runway heading.  Over a few kilometres the approximation is
 exact to centimetres.
 """
+
 from __future__ import annotations
 
 import math
@@ -40,7 +41,7 @@ class Origin:
     def radii(self) -> tuple[float, float]:
         s2 = math.sin(self.lat) ** 2
         w = 1.0 - WGS84_E2 * s2
-        return WGS84_A * (1.0 - WGS84_E2) / w ** 1.5, WGS84_A / math.sqrt(w)
+        return WGS84_A * (1.0 - WGS84_E2) / w**1.5, WGS84_A / math.sqrt(w)
 
     def geodetic(self, north, east, altitude):
         """(lat, lon) [rad] of flat-earth positions (in the frame rotated by the heading) at
@@ -65,11 +66,19 @@ def parse_origin(text: str, elevation: float = 0.0) -> Origin:
     except ValueError:
         vals = []
     if len(vals) not in (2, 3) or not all(math.isfinite(v) for v in vals):
-        raise InputError(file="argument", field="--origin", value=text,
-                         expected="LAT,LON[,HEADING] in degrees, e.g. 37.6135,-122.3574,298 (KSFO runway 28R)")
+        raise InputError(
+            file="argument",
+            field="--origin",
+            value=text,
+            expected="LAT,LON[,HEADING] in degrees, e.g. 37.6135,-122.3574,298 (KSFO runway 28R)",
+        )
     lat, lon = vals[0], vals[1]
     if not (-90.0 < lat < 90.0 and -180.0 <= lon <= 360.0):
-        raise InputError(file="argument", field="--origin", value=text,
-                         expected="a latitude inside (-90, 90) deg and a longitude in [-180, 360] deg")
+        raise InputError(
+            file="argument",
+            field="--origin",
+            value=text,
+            expected="a latitude inside (-90, 90) deg and a longitude in [-180, 360] deg",
+        )
     hdg = vals[2] if len(vals) == 3 else 0.0
     return Origin(math.radians(lat), math.radians(lon), math.radians(hdg), float(elevation))

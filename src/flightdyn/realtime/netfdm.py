@@ -15,6 +15,7 @@ metres, angles and body rates in radians (per second), the climb rate and the ve
 feet per second, the pilot accelerations in ft/s^2, the calibrated airspeed in knots,
 control-surface positions normalised to -1..1.
 """
+
 from __future__ import annotations
 
 import math
@@ -23,55 +24,132 @@ from typing import Mapping, Sequence
 
 FDM_VERSION = 24
 CTRLS_VERSION = 27
-FT = 0.3048                 # m
-KT = 1852.0 / 3600.0        # m/s
+FT = 0.3048  # m
+KT = 1852.0 / 3600.0  # m/s
 
 _MAX_ENGINES, _MAX_WHEELS, _MAX_TANKS = 4, 3, 4
 
 #: FGNetFDM, version 24 (net_fdm.hxx): (name, C type, count)
 FDM_LAYOUT: tuple[tuple[str, str, int], ...] = (
-    ("version", "I", 1), ("padding", "I", 1),
-    ("longitude", "d", 1), ("latitude", "d", 1), ("altitude", "d", 1),
-    ("agl", "f", 1), ("phi", "f", 1), ("theta", "f", 1), ("psi", "f", 1), ("alpha", "f", 1), ("beta", "f", 1),
-    ("phidot", "f", 1), ("thetadot", "f", 1), ("psidot", "f", 1), ("vcas", "f", 1), ("climb_rate", "f", 1),
-    ("v_north", "f", 1), ("v_east", "f", 1), ("v_down", "f", 1),
-    ("v_wind_body_north", "f", 1), ("v_wind_body_east", "f", 1), ("v_wind_body_down", "f", 1),
-    ("A_X_pilot", "f", 1), ("A_Y_pilot", "f", 1), ("A_Z_pilot", "f", 1),
-    ("stall_warning", "f", 1), ("slip_deg", "f", 1),
-    ("num_engines", "I", 1), ("eng_state", "I", _MAX_ENGINES), ("rpm", "f", _MAX_ENGINES),
-    ("fuel_flow", "f", _MAX_ENGINES), ("fuel_px", "f", _MAX_ENGINES), ("egt", "f", _MAX_ENGINES),
-    ("cht", "f", _MAX_ENGINES), ("mp_osi", "f", _MAX_ENGINES), ("tit", "f", _MAX_ENGINES),
-    ("oil_temp", "f", _MAX_ENGINES), ("oil_px", "f", _MAX_ENGINES),
-    ("num_tanks", "I", 1), ("fuel_quantity", "f", _MAX_TANKS),
-    ("num_wheels", "I", 1), ("wow", "I", _MAX_WHEELS), ("gear_pos", "f", _MAX_WHEELS),
-    ("gear_steer", "f", _MAX_WHEELS), ("gear_compression", "f", _MAX_WHEELS),
-    ("cur_time", "I", 1), ("warp", "i", 1), ("visibility", "f", 1),
-    ("elevator", "f", 1), ("elevator_trim_tab", "f", 1), ("left_flap", "f", 1), ("right_flap", "f", 1),
-    ("left_aileron", "f", 1), ("right_aileron", "f", 1), ("rudder", "f", 1), ("nose_wheel", "f", 1),
-    ("speedbrake", "f", 1), ("spoilers", "f", 1),
+    ("version", "I", 1),
+    ("padding", "I", 1),
+    ("longitude", "d", 1),
+    ("latitude", "d", 1),
+    ("altitude", "d", 1),
+    ("agl", "f", 1),
+    ("phi", "f", 1),
+    ("theta", "f", 1),
+    ("psi", "f", 1),
+    ("alpha", "f", 1),
+    ("beta", "f", 1),
+    ("phidot", "f", 1),
+    ("thetadot", "f", 1),
+    ("psidot", "f", 1),
+    ("vcas", "f", 1),
+    ("climb_rate", "f", 1),
+    ("v_north", "f", 1),
+    ("v_east", "f", 1),
+    ("v_down", "f", 1),
+    ("v_wind_body_north", "f", 1),
+    ("v_wind_body_east", "f", 1),
+    ("v_wind_body_down", "f", 1),
+    ("A_X_pilot", "f", 1),
+    ("A_Y_pilot", "f", 1),
+    ("A_Z_pilot", "f", 1),
+    ("stall_warning", "f", 1),
+    ("slip_deg", "f", 1),
+    ("num_engines", "I", 1),
+    ("eng_state", "I", _MAX_ENGINES),
+    ("rpm", "f", _MAX_ENGINES),
+    ("fuel_flow", "f", _MAX_ENGINES),
+    ("fuel_px", "f", _MAX_ENGINES),
+    ("egt", "f", _MAX_ENGINES),
+    ("cht", "f", _MAX_ENGINES),
+    ("mp_osi", "f", _MAX_ENGINES),
+    ("tit", "f", _MAX_ENGINES),
+    ("oil_temp", "f", _MAX_ENGINES),
+    ("oil_px", "f", _MAX_ENGINES),
+    ("num_tanks", "I", 1),
+    ("fuel_quantity", "f", _MAX_TANKS),
+    ("num_wheels", "I", 1),
+    ("wow", "I", _MAX_WHEELS),
+    ("gear_pos", "f", _MAX_WHEELS),
+    ("gear_steer", "f", _MAX_WHEELS),
+    ("gear_compression", "f", _MAX_WHEELS),
+    ("cur_time", "I", 1),
+    ("warp", "i", 1),
+    ("visibility", "f", 1),
+    ("elevator", "f", 1),
+    ("elevator_trim_tab", "f", 1),
+    ("left_flap", "f", 1),
+    ("right_flap", "f", 1),
+    ("left_aileron", "f", 1),
+    ("right_aileron", "f", 1),
+    ("rudder", "f", 1),
+    ("nose_wheel", "f", 1),
+    ("speedbrake", "f", 1),
+    ("spoilers", "f", 1),
 )
 
-_CE, _CW, _CT = 4, 16, 8       # FGNetCtrls: engines, wheels, tanks
+_CE, _CW, _CT = 4, 16, 8  # FGNetCtrls: engines, wheels, tanks
 #: FGNetCtrls, version 27 (net_ctrls.hxx): (name, C type, count)
 CTRLS_LAYOUT: tuple[tuple[str, str, int], ...] = (
     ("version", "I", 1),
-    ("aileron", "d", 1), ("elevator", "d", 1), ("rudder", "d", 1), ("aileron_trim", "d", 1),
-    ("elevator_trim", "d", 1), ("rudder_trim", "d", 1), ("flaps", "d", 1), ("spoilers", "d", 1),
+    ("aileron", "d", 1),
+    ("elevator", "d", 1),
+    ("rudder", "d", 1),
+    ("aileron_trim", "d", 1),
+    ("elevator_trim", "d", 1),
+    ("rudder_trim", "d", 1),
+    ("flaps", "d", 1),
+    ("spoilers", "d", 1),
     ("speedbrake", "d", 1),
-    ("flaps_power", "I", 1), ("flap_motor_ok", "I", 1),
-    ("num_engines", "I", 1), ("master_bat", "I", _CE), ("master_alt", "I", _CE), ("magnetos", "I", _CE),
-    ("starter_power", "I", _CE), ("throttle", "d", _CE), ("mixture", "d", _CE), ("condition", "d", _CE),
-    ("fuel_pump_power", "I", _CE), ("prop_advance", "d", _CE), ("feed_tank_to", "I", 4), ("reverse", "I", 4),
-    ("engine_ok", "I", _CE), ("mag_left_ok", "I", _CE), ("mag_right_ok", "I", _CE),
-    ("spark_plugs_ok", "I", _CE), ("oil_press_status", "I", _CE), ("fuel_pump_ok", "I", _CE),
-    ("num_tanks", "I", 1), ("fuel_selector", "I", _CT), ("xfer_pump", "I", 5), ("cross_feed", "I", 1),
-    ("brake_left", "d", 1), ("brake_right", "d", 1), ("copilot_brake_left", "d", 1),
-    ("copilot_brake_right", "d", 1), ("brake_parking", "d", 1),
-    ("gear_handle", "I", 1), ("master_avionics", "I", 1),
-    ("comm_1", "d", 1), ("comm_2", "d", 1), ("nav_1", "d", 1), ("nav_2", "d", 1),
-    ("wind_speed_kt", "d", 1), ("wind_dir_deg", "d", 1), ("turbulence_norm", "d", 1),
-    ("temp_c", "d", 1), ("press_inhg", "d", 1), ("hground", "d", 1), ("magvar", "d", 1),
-    ("icing", "I", 1), ("speedup", "I", 1), ("freeze", "I", 1), ("reserved", "I", 25),
+    ("flaps_power", "I", 1),
+    ("flap_motor_ok", "I", 1),
+    ("num_engines", "I", 1),
+    ("master_bat", "I", _CE),
+    ("master_alt", "I", _CE),
+    ("magnetos", "I", _CE),
+    ("starter_power", "I", _CE),
+    ("throttle", "d", _CE),
+    ("mixture", "d", _CE),
+    ("condition", "d", _CE),
+    ("fuel_pump_power", "I", _CE),
+    ("prop_advance", "d", _CE),
+    ("feed_tank_to", "I", 4),
+    ("reverse", "I", 4),
+    ("engine_ok", "I", _CE),
+    ("mag_left_ok", "I", _CE),
+    ("mag_right_ok", "I", _CE),
+    ("spark_plugs_ok", "I", _CE),
+    ("oil_press_status", "I", _CE),
+    ("fuel_pump_ok", "I", _CE),
+    ("num_tanks", "I", 1),
+    ("fuel_selector", "I", _CT),
+    ("xfer_pump", "I", 5),
+    ("cross_feed", "I", 1),
+    ("brake_left", "d", 1),
+    ("brake_right", "d", 1),
+    ("copilot_brake_left", "d", 1),
+    ("copilot_brake_right", "d", 1),
+    ("brake_parking", "d", 1),
+    ("gear_handle", "I", 1),
+    ("master_avionics", "I", 1),
+    ("comm_1", "d", 1),
+    ("comm_2", "d", 1),
+    ("nav_1", "d", 1),
+    ("nav_2", "d", 1),
+    ("wind_speed_kt", "d", 1),
+    ("wind_dir_deg", "d", 1),
+    ("turbulence_norm", "d", 1),
+    ("temp_c", "d", 1),
+    ("press_inhg", "d", 1),
+    ("hground", "d", 1),
+    ("magvar", "d", 1),
+    ("icing", "I", 1),
+    ("speedup", "I", 1),
+    ("freeze", "I", 1),
+    ("reserved", "I", 25),
 )
 
 _SIZES = {"I": 4, "i": 4, "f": 4, "d": 8}
@@ -100,8 +178,8 @@ def struct_format(layout: Sequence[tuple[str, str, int]]) -> tuple[str, list[tup
 
 _FDM_FMT, _FDM_FIELDS = struct_format(FDM_LAYOUT)
 _CTRLS_FMT, _CTRLS_FIELDS = struct_format(CTRLS_LAYOUT)
-FDM_SIZE = struct.calcsize(_FDM_FMT)          # 408
-CTRLS_SIZE = struct.calcsize(_CTRLS_FMT)      # 744
+FDM_SIZE = struct.calcsize(_FDM_FMT)  # 408
+CTRLS_SIZE = struct.calcsize(_CTRLS_FMT)  # 744
 
 
 def _flatten(fields, values: Mapping[str, object], layout) -> list:
@@ -132,7 +210,7 @@ def pack_fdm(values: Mapping[str, object]) -> bytes:
 
 def _unpack(fmt, fields, data: bytes) -> dict:
     raw = struct.unpack(fmt, data)
-    return {name: (raw[k] if n == 1 else list(raw[k:k + n])) for name, k, n in fields}
+    return {name: (raw[k] if n == 1 else list(raw[k : k + n])) for name, k, n in fields}
 
 
 def unpack_fdm(data: bytes) -> dict:
@@ -152,8 +230,19 @@ class BadPacket(ValueError):
 
 
 #: the FGNetCtrls fields a pilot flies with (all must be finite in an accepted packet)
-CTRLS_USED = ("aileron", "elevator", "rudder", "aileron_trim", "elevator_trim", "rudder_trim", "flaps",
-              "throttle", "brake_left", "brake_right", "brake_parking")
+CTRLS_USED = (
+    "aileron",
+    "elevator",
+    "rudder",
+    "aileron_trim",
+    "elevator_trim",
+    "rudder_trim",
+    "flaps",
+    "throttle",
+    "brake_left",
+    "brake_right",
+    "brake_parking",
+)
 
 
 def decode_ctrls(data: bytes) -> dict:

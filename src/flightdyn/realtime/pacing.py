@@ -11,6 +11,7 @@ the schedule is moved forward instead of racing to catch up, and that slip is re
 
 The clock and the sleep are injected, so tests drive the pacer with a simulated clock.
 """
+
 from __future__ import annotations
 
 import time
@@ -28,11 +29,16 @@ class PacingStats:
     worst_late: float = 0.0
     slips: int = 0
     slipped: float = 0.0
-    late_frames: list = field(default_factory=list)   # (frame, lateness) of the first late frames
+    late_frames: list = field(default_factory=list)  # (frame, lateness) of the first late frames
 
     def to_dict(self) -> dict:
-        return {"frames": self.frames, "late_frames": self.late, "worst_late_s": self.worst_late,
-                "slips": self.slips, "slipped_s": self.slipped}
+        return {
+            "frames": self.frames,
+            "late_frames": self.late,
+            "worst_late_s": self.worst_late,
+            "slips": self.slips,
+            "slipped_s": self.slipped,
+        }
 
 
 class Pacer:
@@ -43,8 +49,16 @@ class Pacer:
     ``tolerance``: a frame up to this late [s] is not counted late (the scheduler's jitter).
     """
 
-    def __init__(self, frame: float, scale: float = 1.0, *, clock: Callable[[], float] = time.perf_counter,
-                 sleep: Callable[[float], None] = time.sleep, tolerance: float = 0.002, max_lag: float = 1.0):
+    def __init__(
+        self,
+        frame: float,
+        scale: float = 1.0,
+        *,
+        clock: Callable[[], float] = time.perf_counter,
+        sleep: Callable[[float], None] = time.sleep,
+        tolerance: float = 0.002,
+        max_lag: float = 1.0,
+    ):
         if not (frame > 0 and scale > 0):
             raise ValueError("frame and scale must be positive")
         self.frame, self.scale = float(frame), float(scale)
@@ -52,7 +66,7 @@ class Pacer:
         self.tolerance, self.max_lag = float(tolerance), float(max_lag)
         self.stats = PacingStats()
         self._t0: float | None = None
-        self._shift = 0.0        # the schedule moved forward by the slips [wall s]
+        self._shift = 0.0  # the schedule moved forward by the slips [wall s]
 
     def start(self) -> None:
         self._t0 = self.clock()

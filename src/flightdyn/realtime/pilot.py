@@ -26,6 +26,7 @@ A joystick mapping file (YAML)::
 Dead zone and expo (the radio-control convention): y = (|x| - dz)/(1 - dz), then
 (1 - e) y + e y^3, with the sign of x.
 """
+
 from __future__ import annotations
 
 import os
@@ -37,8 +38,16 @@ from ..errors import InputError
 from . import netfdm
 
 AXES = ("aileron", "elevator", "rudder", "throttle")
-BUTTONS = ("elevator_trim_down", "elevator_trim_up", "aileron_trim_left", "aileron_trim_right",
-           "rudder_trim_left", "rudder_trim_right", "brakes", "quit")
+BUTTONS = (
+    "elevator_trim_down",
+    "elevator_trim_up",
+    "aileron_trim_left",
+    "aileron_trim_right",
+    "rudder_trim_left",
+    "rudder_trim_right",
+    "brakes",
+    "quit",
+)
 
 
 @dataclass(frozen=True)
@@ -69,9 +78,11 @@ def to_controls(cmd: PilotCommand, aircraft) -> tuple[dict, dict]:
     and those that replace it (throttle, flaps), for ``aircraft``'s controls."""
     sign = {"elevator": 1.0, "aileron": -1.0, "rudder": -1.0}
     delta, absolute = {}, {}
-    for name, (value, trim) in {"elevator": (cmd.elevator, cmd.elevator_trim),
-                                "aileron": (cmd.aileron, cmd.aileron_trim),
-                                "rudder": (cmd.rudder, cmd.rudder_trim)}.items():
+    for name, (value, trim) in {
+        "elevator": (cmd.elevator, cmd.elevator_trim),
+        "aileron": (cmd.aileron, cmd.aileron_trim),
+        "rudder": (cmd.rudder, cmd.rudder_trim),
+    }.items():
         spec = aircraft.controls.get(name)
         if spec is not None:
             delta[name] = _span(sign[name] * (value + trim), spec)
@@ -90,7 +101,7 @@ def shape_axis(x: float, dead_zone: float = 0.0, expo: float = 0.0) -> float:
     if a <= dead_zone:
         return 0.0
     y = (a - dead_zone) / (1.0 - dead_zone)
-    y = (1.0 - expo) * y + expo * y ** 3
+    y = (1.0 - expo) * y + expo * y**3
     return y if x >= 0 else -y
 
 
@@ -107,8 +118,12 @@ class JoystickMapping:
     """Axes and buttons of a joystick (module docstring)."""
 
     device: int = 0
-    axes: tuple = (("aileron", AxisMap(0, dead_zone=0.03)), ("elevator", AxisMap(1, invert=True, dead_zone=0.03)),
-                   ("rudder", AxisMap(3, dead_zone=0.05)), ("throttle", AxisMap(2, invert=True)))
+    axes: tuple = (
+        ("aileron", AxisMap(0, dead_zone=0.03)),
+        ("elevator", AxisMap(1, invert=True, dead_zone=0.03)),
+        ("rudder", AxisMap(3, dead_zone=0.05)),
+        ("throttle", AxisMap(2, invert=True)),
+    )
     buttons: tuple = (("elevator_trim_down", 4), ("elevator_trim_up", 5), ("brakes", 0))
     trim_step: float = 0.02
     source: str = "default mapping"
@@ -117,17 +132,26 @@ class JoystickMapping:
         """A mapped axis or button the device does not have is an :class:`InputError`."""
         for control, m in self.axes:
             if not 0 <= m.axis < n_axes:
-                raise InputError(file=self.source, field=f"axes.{control}.axis", value=m.axis,
-                                 expected=f"an axis of {name}, which has {n_axes} (0 to {n_axes - 1})")
+                raise InputError(
+                    file=self.source,
+                    field=f"axes.{control}.axis",
+                    value=m.axis,
+                    expected=f"an axis of {name}, which has {n_axes} (0 to {n_axes - 1})",
+                )
         for what, b in self.buttons:
             if not 0 <= b < n_buttons:
-                raise InputError(file=self.source, field=f"buttons.{what}", value=b,
-                                 expected=f"a button of {name}, which has {n_buttons} (0 to {max(n_buttons - 1, 0)})")
+                raise InputError(
+                    file=self.source,
+                    field=f"buttons.{what}",
+                    value=b,
+                    expected=f"a button of {name}, which has {n_buttons} (0 to {max(n_buttons - 1, 0)})",
+                )
 
 
 def load_mapping(path: str | Path) -> JoystickMapping:
     """A joystick mapping file (module docstring); errors name the file and field."""
     from ..io.strict_yaml import load_yaml
+
     p = Path(path)
     if not p.is_file():
         raise InputError(file=str(p), field="--mapping", value=str(p), expected="an existing mapping file (YAML)")
@@ -148,7 +172,9 @@ def load_mapping(path: str | Path) -> JoystickMapping:
             raise InputError(file=f, field=f"axes.{name}", value=spec, expected="{axis: N, invert, dead_zone, expo}")
         extra = set(spec) - {"axis", "invert", "dead_zone", "expo"}
         if extra:
-            raise InputError(f"{f}: field 'axes.{name}.{sorted(extra)[0]}' is not a known key (axis, invert, dead_zone, expo)")
+            raise InputError(
+                f"{f}: field 'axes.{name}.{sorted(extra)[0]}' is not a known key (axis, invert, dead_zone, expo)"
+            )
         dz, ex = float(spec.get("dead_zone", 0.0)), float(spec.get("expo", 0.0))
         if not 0.0 <= dz < 1.0:
             raise InputError(file=f, field=f"axes.{name}.dead_zone", value=dz, expected="a fraction in [0, 1)")
@@ -165,8 +191,9 @@ def load_mapping(path: str | Path) -> JoystickMapping:
     dev = data.get("device", 0)
     if not isinstance(dev, int) or dev < 0:
         raise InputError(file=f, field="device", value=dev, expected="a joystick number (0, 1, ...)")
-    return JoystickMapping(device=dev, axes=tuple(axes), buttons=tuple(buttons),
-                           trim_step=float(data.get("trim_step", 0.02)), source=f)
+    return JoystickMapping(
+        device=dev, axes=tuple(axes), buttons=tuple(buttons), trim_step=float(data.get("trim_step", 0.02)), source=f
+    )
 
 
 class Unavailable(Exception):
@@ -180,8 +207,12 @@ def _pygame(video: bool):
         import pygame
     except ImportError as exc:
         raise Unavailable("pygame is not installed (pip install pygame)") from exc
-    if video and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
-                      or os.environ.get("SDL_VIDEODRIVER") or os.name == "nt"):
+    if video and not (
+        os.environ.get("DISPLAY")
+        or os.environ.get("WAYLAND_DISPLAY")
+        or os.environ.get("SDL_VIDEODRIVER")
+        or os.name == "nt"
+    ):
         raise Unavailable("no display for the keyboard window (DISPLAY is not set)")
     pygame.display.init() if video else None
     pygame.joystick.init()
@@ -207,7 +238,7 @@ class JoystickPilot:
         mapping.check(device.get_numaxes(), device.get_numbuttons(), f"joystick {device.get_name()!r}")
         self.values = [float(device.get_axis(i)) for i in range(device.get_numaxes())]
         self.held = [False] * device.get_numbuttons()
-        self.trim = 0.0           # elevator trim
+        self.trim = 0.0  # elevator trim
         self.aileron_trim = 0.0
         self.rudder_trim = 0.0
 
@@ -220,9 +251,14 @@ class JoystickPilot:
                 self.values[ev.axis] = float(ev.value)
             elif ev.type == pg.JOYBUTTONDOWN and 0 <= ev.button < len(self.held):
                 self.held[ev.button] = True
-                step = {"elevator_trim_down": ("trim", 1), "elevator_trim_up": ("trim", -1),
-                        "aileron_trim_right": ("aileron_trim", 1), "aileron_trim_left": ("aileron_trim", -1),
-                        "rudder_trim_right": ("rudder_trim", 1), "rudder_trim_left": ("rudder_trim", -1)}
+                step = {
+                    "elevator_trim_down": ("trim", 1),
+                    "elevator_trim_up": ("trim", -1),
+                    "aileron_trim_right": ("aileron_trim", 1),
+                    "aileron_trim_left": ("aileron_trim", -1),
+                    "rudder_trim_right": ("rudder_trim", 1),
+                    "rudder_trim_left": ("rudder_trim", -1),
+                }
                 for what, (attr, sign) in step.items():
                     if ev.button == buttons.get(what):
                         setattr(self, attr, min(max(getattr(self, attr) + sign * m.trim_step, -1.0), 1.0))
@@ -242,10 +278,18 @@ class JoystickPilot:
                 vals[control] = shape_axis(x, am.dead_zone, am.expo)
         b = buttons.get("brakes")
         brake = 1.0 if b is not None and self.held[b] else 0.0
-        return PilotCommand(aileron=vals.get("aileron", 0.0), elevator=vals.get("elevator", 0.0),
-                            rudder=vals.get("rudder", 0.0), throttle=vals.get("throttle"),
-                            elevator_trim=self.trim, aileron_trim=self.aileron_trim, rudder_trim=self.rudder_trim,
-                            brake_left=brake, brake_right=brake, quit=quit_)
+        return PilotCommand(
+            aileron=vals.get("aileron", 0.0),
+            elevator=vals.get("elevator", 0.0),
+            rudder=vals.get("rudder", 0.0),
+            throttle=vals.get("throttle"),
+            elevator_trim=self.trim,
+            aileron_trim=self.aileron_trim,
+            rudder_trim=self.rudder_trim,
+            brake_left=brake,
+            brake_right=brake,
+            quit=quit_,
+        )
 
     def close(self) -> None:
         pass
@@ -265,7 +309,7 @@ class KeyboardPilot:
             try:
                 self.pg.display.set_mode((320, 80))
                 self.pg.display.set_caption("flightdyn fly: keys go here")
-            except Exception as exc:       # pygame.error: no video device
+            except Exception as exc:  # pygame.error: no video device
                 raise Unavailable(f"no window for the keyboard ({exc})") from exc
         self.step = step
         self.state = PilotCommand(throttle=throttle)
@@ -279,6 +323,7 @@ class KeyboardPilot:
 
         def clip(v):
             return min(max(v, -1.0), 1.0)
+
         for ev in pg.event.get():
             if ev.type == pg.QUIT:
                 quit_ = True
@@ -337,8 +382,12 @@ class FlightGearPilot:
             self.sock.bind((host, int(port)))
         except OSError as exc:
             self.sock.close()
-            raise InputError(file="argument", field="--controls-from-flightgear", value=f"{host}:{port}",
-                             expected=f"a free UDP port to listen on ({exc.strerror or exc})") from None
+            raise InputError(
+                file="argument",
+                field="--controls-from-flightgear",
+                value=f"{host}:{port}",
+                expected=f"a free UDP port to listen on ({exc.strerror or exc})",
+            ) from None
         self.sock.setblocking(False)
         self.max_per_poll = max_per_poll
         self.received = 0
@@ -362,12 +411,18 @@ class FlightGearPilot:
                 self.drop_reasons[why] = self.drop_reasons.get(why, 0) + 1
                 continue
             self.received += 1
-            self.last = PilotCommand(aileron=d["aileron"], elevator=d["elevator"], rudder=d["rudder"],
-                                     throttle=d["throttle"][0], aileron_trim=d["aileron_trim"],
-                                     elevator_trim=d["elevator_trim"], rudder_trim=d["rudder_trim"],
-                                     flaps=d["flaps"],
-                                     brake_left=max(d["brake_left"], d["brake_parking"]),
-                                     brake_right=max(d["brake_right"], d["brake_parking"]))
+            self.last = PilotCommand(
+                aileron=d["aileron"],
+                elevator=d["elevator"],
+                rudder=d["rudder"],
+                throttle=d["throttle"][0],
+                aileron_trim=d["aileron_trim"],
+                elevator_trim=d["elevator_trim"],
+                rudder_trim=d["rudder_trim"],
+                flaps=d["flaps"],
+                brake_left=max(d["brake_left"], d["brake_parking"]),
+                brake_right=max(d["brake_right"], d["brake_parking"]),
+            )
         return self.last if self.last is not None else PilotCommand()
 
     def stats(self) -> dict:
@@ -385,6 +440,7 @@ class ScriptedPilot:
 
     def __init__(self, fn):
         import inspect
+
         self.fn = fn
         self.t = 0.0
         self.x = None

@@ -12,5 +12,6 @@ Modules: :mod:`.wing` (eqs. 1-12), :mod:`.rotational_flow` (McCormick, eqs. 13-1
 (73-80), :mod:`.geometry` (file format), :mod:`.derive_inputs` (how the input tables were made),
 :mod:`.validation` (comparison with the paper's tables).
 """
+
 from .buildup import COMPONENTS, CONFIGURATIONS, SpinTables, components, configuration, spin_tables  # noqa: F401
 from .geometry import SpinAirplane, load_spin_airplane  # noqa: F401

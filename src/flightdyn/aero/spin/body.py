@@ -51,6 +51,7 @@ times smaller than printed and its C_n about twice as large; the printed ratio C
 side-force centre 1.25 m aft of the cg at alpha = 90 deg, omega = 0.5) is what the |phi| form
 gives.  ``tm4009`` reproduces that choice; model A's file uses it to follow the paper.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -64,7 +65,7 @@ def _stations(bd: Body, strips: int | None):
     mid = 0.5 * (edges[1:] + edges[:-1])
     dx = np.diff(edges)
     S_e = np.interp(edges, bd.x, bd.area)
-    dS = np.diff(S_e)                    # dS_B/dx * dx, exact for the interpolated area
+    dS = np.diff(S_e)  # dS_B/dx * dx, exact for the interpolated area
     b_h = np.interp(mid, bd.x, bd.width)
     return mid, dx, dS, b_h
 
@@ -88,7 +89,7 @@ def _strip_forces(ap: SpinAirplane, sin_ac, cos_ac, phi, qc, ql, cy_table, sign_
     cy = _cy_abs(bd, phi, cy_table)
     if sign_mode == "odd":
         sgn = np.sign(phi)
-    else:                                  # tm4009: one sign along the body, that of the aft body
+    else:  # tm4009: one sign along the body, that of the aft body
         sgn = -spin_sign
     dY = -pot * np.sin(phi) + qc * bd.eta * b_h * cy * sgn * dx
     return x, dN, dY
@@ -102,15 +103,16 @@ def strip_coefficients(ap: SpinAirplane, alpha, omega, strips: int | None = None
     a = alpha[..., None]
     k = (2.0 * omega / ap.b)[..., None]
     kx = k * x
-    phi = np.arctan(kx)                                        # (28)
+    phi = np.arctan(kx)  # (28)
     sa, ca = np.sin(a), np.cos(a)
-    ql = 1.0 + (kx * sa) ** 2                                  # (29)
-    cross = sa * np.sqrt(1.0 + kx**2)                          # cross-flow speed / U
+    ql = 1.0 + (kx * sa) ** 2  # (29)
+    cross = sa * np.sqrt(1.0 + kx**2)  # cross-flow speed / U
     V = np.sqrt(ql)
     sin_ac, cos_ac = cross / V, ca / V
     qc = cross**2
-    x, dN, dY = _strip_forces(ap, sin_ac, cos_ac, phi, qc, ql, bd.cy_rotary, bd.side_force_symmetry,
-                              np.sign(omega)[..., None], strips)
+    x, dN, dY = _strip_forces(
+        ap, sin_ac, cos_ac, phi, qc, ql, bd.cy_rotary, bd.side_force_symmetry, np.sign(omega)[..., None], strips
+    )
     CN = dN.sum(-1) / ap.S
     CY = dY.sum(-1) / ap.S
     Cm = (x * dN).sum(-1) / (ap.S * ap.c)
@@ -127,7 +129,7 @@ def static_coefficients(ap: SpinAirplane, alpha, beta, strips: int | None = None
     bta = beta[..., None]
     cos_ac = np.cos(a) * np.cos(bta)
     sin_ac = np.sqrt(np.clip(1.0 - cos_ac**2, 0.0, 1.0))
-    phi = np.arctan2(np.sin(bta), np.sin(a) * np.cos(bta))     # tan(phi) = tan(beta)/sin(alpha)  (27)
+    phi = np.arctan2(np.sin(bta), np.sin(a) * np.cos(bta))  # tan(phi) = tan(beta)/sin(alpha)  (27)
     qc = sin_ac**2
     use_body = np.degrees(np.abs(a)) >= bd.static_switch_alpha_deg
     out = {}

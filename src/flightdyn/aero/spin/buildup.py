@@ -24,6 +24,7 @@ body axes about the cg, wing reference (S_W, b_W for forces/C_l/C_n, c_W for C_m
 CA = -CX.  Left spins: pass omega < 0; the physics is written for a signed Omega, so a left
 spin mirrors a right spin (CY, Cl, Cn change sign, CN, CA, Cm do not).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -69,6 +70,7 @@ def configuration(comps: dict[str, dict], code: str) -> dict[str, np.ndarray]:
     """Sum the components of build-up ``code`` (eqs. 73-80)."""
     if code not in CONFIGURATIONS:
         from ...errors import InputError
+
         raise InputError(file="argument", field="config", value=code, expected=f"one of {', '.join(CONFIGURATIONS)}")
     parts = CONFIGURATIONS[code]
     return {c: sum(comps[p][c] for p in parts) for c in ALL_COEFFS}
@@ -91,8 +93,9 @@ class SpinTables:
             "alpha_deg": [float(a) for a in self.alpha_deg],
             "omega": [float(w) for w in self.omega],
             "components": {k: {c: np.round(v[c], 6).tolist() for c in COEFFS} for k, v in self.components.items()},
-            "configurations": {k: {c: np.round(v[c], 6).tolist() for c in COEFFS}
-                               for k, v in self.configurations.items()},
+            "configurations": {
+                k: {c: np.round(v[c], 6).tolist() for c in COEFFS} for k, v in self.configurations.items()
+            },
         }
 
     def to_csv_rows(self) -> list[dict]:
@@ -102,13 +105,28 @@ class SpinTables:
                 for c in COEFFS:
                     for i, a in enumerate(self.alpha_deg):
                         for j, w in enumerate(self.omega):
-                            rows.append({"tail": self.tail, "kind": kind, "code": code, "coefficient": c,
-                                         "alpha_deg": float(a), "omega": float(w), "value": float(co[c][i, j])})
+                            rows.append(
+                                {
+                                    "tail": self.tail,
+                                    "kind": kind,
+                                    "code": code,
+                                    "coefficient": c,
+                                    "alpha_deg": float(a),
+                                    "omega": float(w),
+                                    "value": float(co[c][i, j]),
+                                }
+                            )
         return rows
 
 
-def spin_tables(ap: SpinAirplane, tail: int, alpha_deg=TABLE_ALPHA_DEG, omega=TABLE_OMEGA,
-                strips: int | None = None, configs=tuple(CONFIGURATIONS)) -> SpinTables:
+def spin_tables(
+    ap: SpinAirplane,
+    tail: int,
+    alpha_deg=TABLE_ALPHA_DEG,
+    omega=TABLE_OMEGA,
+    strips: int | None = None,
+    configs=tuple(CONFIGURATIONS),
+) -> SpinTables:
     """All components and build-ups on the grid alpha_deg x omega (right spin for omega > 0)."""
     a = np.asarray(alpha_deg, float)
     w = np.asarray(omega, float)

@@ -55,6 +55,7 @@ largest recovered angle (39 deg) the curve follows Hoerner's square flat plate, 
 sin(beta) on the plate area.  :func:`datcom_fin_curve` gives the independent Datcom
 (Helmbold) + Hoerner estimate for users without the paper's data.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -66,15 +67,61 @@ DATA = Path(__file__).resolve().parents[2] / "data" / "tm4009"
 
 # ---- wing section ------------------------------------------------------------------------
 _CN_POST = {  # body angle of attack [deg] -> cn; 30/45/60/90 from Table III omega = 0
-    15.0: 0.90, 17.5: 0.80, 20.0: 0.76, 25.0: 0.765, 30.0: 0.823, 35.0: 0.845, 40.0: 0.862, 45.0: 0.870,
-    50.0: 0.835, 55.0: 0.775, 60.0: 0.720, 70.0: 0.705, 80.0: 0.730, 90.0: 0.750,
-    100.0: 0.735, 110.0: 0.70, 120.0: 0.66, 135.0: 0.58, 150.0: 0.45, 165.0: 0.30,
+    15.0: 0.90,
+    17.5: 0.80,
+    20.0: 0.76,
+    25.0: 0.765,
+    30.0: 0.823,
+    35.0: 0.845,
+    40.0: 0.862,
+    45.0: 0.870,
+    50.0: 0.835,
+    55.0: 0.775,
+    60.0: 0.720,
+    70.0: 0.705,
+    80.0: 0.730,
+    90.0: 0.750,
+    100.0: 0.735,
+    110.0: 0.70,
+    120.0: 0.66,
+    135.0: 0.58,
+    150.0: 0.45,
+    165.0: 0.30,
 }
-_CN_NEG = {-165.0: -0.30, -150.0: -0.45, -135.0: -0.60, -120.0: -0.68, -90.0: -0.75, -60.0: -0.68,
-           -45.0: -0.72, -30.0: -0.62, -20.0: -0.55}
-_XCP = {-180.0: 0.75, -150.0: 0.62, -120.0: 0.55, -90.0: 0.50, -45.0: 0.455, -20.0: 0.38, -15.0: 0.30,
-        -12.0: 0.27, 12.5: 0.27, 15.0: 0.32, 20.0: 0.36, 25.0: 0.385, 30.0: 0.41, 37.5: 0.435,
-        45.0: 0.455, 52.5: 0.48, 60.0: 0.50, 90.0: 0.50, 120.0: 0.55, 150.0: 0.62, 180.0: 0.75}
+_CN_NEG = {
+    -165.0: -0.30,
+    -150.0: -0.45,
+    -135.0: -0.60,
+    -120.0: -0.68,
+    -90.0: -0.75,
+    -60.0: -0.68,
+    -45.0: -0.72,
+    -30.0: -0.62,
+    -20.0: -0.55,
+}
+_XCP = {
+    -180.0: 0.75,
+    -150.0: 0.62,
+    -120.0: 0.55,
+    -90.0: 0.50,
+    -45.0: 0.455,
+    -20.0: 0.38,
+    -15.0: 0.30,
+    -12.0: 0.27,
+    12.5: 0.27,
+    15.0: 0.32,
+    20.0: 0.36,
+    25.0: 0.385,
+    30.0: 0.41,
+    37.5: 0.435,
+    45.0: 0.455,
+    52.5: 0.48,
+    60.0: 0.50,
+    90.0: 0.50,
+    120.0: 0.55,
+    150.0: 0.62,
+    180.0: 0.75,
+}
 A_SLOPE, ALPHA0, ALPHA_STALL, ALPHA_NSTALL, CL_MAX = 0.072, -7.0, 12.5, -15.0, 1.10
 
 
@@ -141,6 +188,7 @@ L_V5 = 0.451 * B_W
 def fin_curve_from_table(ref_csv: Path):
     """Recover C*_Y,V(beta) on S_V from Table II tail 5 (see module doc)."""
     import csv
+
     bet, cst = [0.0], [0.0]
     with ref_csv.open() as fh:
         for r in csv.DictReader(fh):
@@ -166,8 +214,9 @@ def fin_curve_from_table(ref_csv: Path):
     return np.concatenate([out_b, tail_b]), np.concatenate([out_c, tail_c])
 
 
-def datcom_fin_curve(aspect_ratio: float = 1.55, end_plate: float = 1.55, beta_stall_deg: float = 30.0,
-                     cn90: float = 1.17, beta_deg=None):
+def datcom_fin_curve(
+    aspect_ratio: float = 1.55, end_plate: float = 1.55, beta_stall_deg: float = 30.0, cn90: float = 1.17, beta_deg=None
+):
     """Independent estimate: Helmbold slope on the effective aspect ratio below stall, Hoerner's
     square plate (C_N = cn90 sin beta) beyond, joined by a 5 deg blend."""
     b = np.arange(0.0, 90.1, 1.0) if beta_deg is None else np.asarray(beta_deg, float)
@@ -192,6 +241,7 @@ def recover_body_crossflow(ref_dir: Path, nodes=tuple(range(0, 45, 5)), strips: 
     """
     import csv
     from scipy.optimize import least_squares
+
     ref: dict = {}
     for f in ("table2_side_force.csv", "table3_normal_force.csv"):
         with (ref_dir / f).open() as fh:
@@ -222,8 +272,9 @@ def recover_body_crossflow(ref_dir: Path, nodes=tuple(range(0, 45, 5)), strips: 
 
     def res(p):
         CN, CY, f, cy = model(p)
-        return np.concatenate([(CN - CN_t) / 1e-3, (CY - CY_t) / 1e-3, 0.5 * np.diff(f, 2) / 0.01,
-                               0.5 * np.diff(cy, 2) / 0.01])
+        return np.concatenate(
+            [(CN - CN_t) / 1e-3, (CY - CY_t) / 1e-3, 0.5 * np.diff(f, 2) / 0.01, 0.5 * np.diff(cy, 2) / 0.01]
+        )
 
     sol = least_squares(res, np.concatenate([np.ones(n), 0.3 * np.ones(n)]))
     _, _, f, cy = model(sol.x)
@@ -234,29 +285,35 @@ def write_all(ref_table2: Path | None = None) -> None:
     DATA.mkdir(parents=True, exist_ok=True)
     a, cn, ca, xcp = wing_section_table()
     with (DATA / "wing_section.csv").open("w") as fh:
-        fh.write("# Wing and horizontal-tail section data of model A, body angle of attack (TM-4009 Fig. 18 lost).\n"
-                 "# Derived by flightdyn.aero.spin.derive_inputs (see its docstring): attached cl = 0.072/deg (alpha + 7 deg),\n"
-                 "# stall 12.5 deg; post-stall cn anchored to TM-4009 Table III omega=0 (30/45/60/90 deg); xcp from Table VI/III.\n"
-                 f"# alpha_stall_deg = {ALPHA_STALL}\n# alpha_stall_reversed_deg = 8.0\n")
+        fh.write(
+            "# Wing and horizontal-tail section data of model A, body angle of attack (TM-4009 Fig. 18 lost).\n"
+            "# Derived by flightdyn.aero.spin.derive_inputs (see its docstring): attached cl = 0.072/deg (alpha + 7 deg),\n"
+            "# stall 12.5 deg; post-stall cn anchored to TM-4009 Table III omega=0 (30/45/60/90 deg); xcp from Table VI/III.\n"
+            f"# alpha_stall_deg = {ALPHA_STALL}\n# alpha_stall_reversed_deg = 8.0\n"
+        )
         fh.write("alpha_deg,cn,ca,xcp\n")
         for r in zip(a, cn, ca, xcp):
             fh.write(f"{r[0]:.1f},{r[1]:.4f},{r[2]:.4f},{r[3]:.4f}\n")
     with (DATA / "body_geometry.csv").open("w") as fh:
-        fh.write("# Model A fuselage: stations from the nose, cross-section area and width (TM-4009 Table I: length 5.39 m,\n"
-                 "# max width 1.09 m, max height 1.15 m, max area 1.16 m^2, volume 3.48 m^3; Fig. 20 lost).\n"
-                 "# Width/height distributions estimated for a light single (cowl, cabin, tapering tail cone, 0.264 m at the end\n"
-                 "# as the Fig. 20 fragment reads); area = 0.925 * width * height (square with rounded top, Fig. 22);\n"
-                 "# the volume integrates to 3.53 m^3 against Table I's 3.48 m^3.\n")
+        fh.write(
+            "# Model A fuselage: stations from the nose, cross-section area and width (TM-4009 Table I: length 5.39 m,\n"
+            "# max width 1.09 m, max height 1.15 m, max area 1.16 m^2, volume 3.48 m^3; Fig. 20 lost).\n"
+            "# Width/height distributions estimated for a light single (cowl, cabin, tapering tail cone, 0.264 m at the end\n"
+            "# as the Fig. 20 fragment reads); area = 0.925 * width * height (square with rounded top, Fig. 22);\n"
+            "# the volume integrates to 3.53 m^3 against Table I's 3.48 m^3.\n"
+        )
         fh.write("x_from_nose,area,width,height\n")
         for x, w, h in zip(BODY_X, BODY_W, BODY_H):
             fh.write(f"{x:.3f},{0.925 * w * h:.4f},{w:.3f},{h:.3f}\n")
     with (DATA / "body_crossflow.csv").open("w") as fh:
-        fh.write("# 2-D cross-flow coefficients per unit width and cross-flow dynamic pressure vs cross-flow angle phi.\n"
-                 "# cx: Polhamus NASA TR R-29 square, 8 % corner radius, cx(0)=1.77; its phi-dependence on 0-40 deg and\n"
-                 "# cy_body (Cy,c(B), Fig. 23) on 0-40 deg RECOVERED from TM-4009 Tables III/II body column at alpha=90 deg\n"
-                 "# (derive_inputs.recover_body_crossflow); beyond 40 deg a-priori shapes (static use only).\n"
-                 "# cy_square: Cy,c(SC) of Polhamus' 8 % square (reconstructed shape).\n"
-                 "# Positive cy = prospin (force towards the side the section moves).  cx even, cy odd in phi.\n")
+        fh.write(
+            "# 2-D cross-flow coefficients per unit width and cross-flow dynamic pressure vs cross-flow angle phi.\n"
+            "# cx: Polhamus NASA TR R-29 square, 8 % corner radius, cx(0)=1.77; its phi-dependence on 0-40 deg and\n"
+            "# cy_body (Cy,c(B), Fig. 23) on 0-40 deg RECOVERED from TM-4009 Tables III/II body column at alpha=90 deg\n"
+            "# (derive_inputs.recover_body_crossflow); beyond 40 deg a-priori shapes (static use only).\n"
+            "# cy_square: Cy,c(SC) of Polhamus' 8 % square (reconstructed shape).\n"
+            "# Positive cy = prospin (force towards the side the section moves).  cx even, cy odd in phi.\n"
+        )
         fh.write("phi_deg,cx,cy_body,cy_square\n")
         nodes, f, cy = recover_body_crossflow(DATA / "reference")
         phis = list(nodes) + sorted(_CX_RATIO_HIGH)
@@ -267,9 +324,11 @@ def write_all(ref_table2: Path | None = None) -> None:
     ref = ref_table2 or (DATA / "reference" / "table2_side_force.csv")
     b, c = fin_curve_from_table(ref)
     with (DATA / "fin_side_force.csv").open("w") as fh:
-        fh.write("# Side-force coefficient C*_Y,V of the unshielded model A fin on its own area S_V vs |beta_V|.\n"
-                 "# Recovered from TM-4009 Table II tail 5 (unshielded) through eqs. (52)-(57) with l_V = 0.451 b_W;\n"
-                 "# beyond 39 deg Hoerner's square flat plate 1.17 sin(beta).  (TM-4009 Fig. 26 lost.)\n")
+        fh.write(
+            "# Side-force coefficient C*_Y,V of the unshielded model A fin on its own area S_V vs |beta_V|.\n"
+            "# Recovered from TM-4009 Table II tail 5 (unshielded) through eqs. (52)-(57) with l_V = 0.451 b_W;\n"
+            "# beyond 39 deg Hoerner's square flat plate 1.17 sin(beta).  (TM-4009 Fig. 26 lost.)\n"
+        )
         fh.write("beta_deg,cy_star\n")
         for x, y in zip(b, c):
             fh.write(f"{x:.3f},{y:.4f}\n")

@@ -28,6 +28,7 @@ Axes: x forward, y right, z down, origin at the centre of gravity; lengths in me
 Relative data paths resolve against the YAML file's folder, then against the package data
 folder ``flightdyn/data`` (so ``tm4009/wing_section.csv`` names the bundled table).
 """
+
 from __future__ import annotations
 
 import csv
@@ -57,10 +58,10 @@ class Surface:
     span: float
     root_chord: float
     tip_chord: float
-    x_le_root: float                 # x of the root leading edge
+    x_le_root: float  # x of the root leading edge
     section: SectionPolar
     strips: int = 25
-    inner: float = 0.0               # half-width of the part not carrying section loads
+    inner: float = 0.0  # half-width of the part not carrying section loads
     z: float = 0.0
 
     @property
@@ -90,7 +91,7 @@ class Surface:
         """Leading-edge x at |y|: straight LE for the wing; unswept quarter chord for a tail."""
         return self.x_le_root - 0.25 * (self.root_chord - self.chord(y)) * self.unswept_quarter_chord
 
-    unswept_quarter_chord: float = 0.0   # 1: tails (quarter-chord line straight), 0: wing (LE straight)
+    unswept_quarter_chord: float = 0.0  # 1: tails (quarter-chord line straight), 0: wing (LE straight)
 
 
 @dataclass(frozen=True)
@@ -137,7 +138,7 @@ class Fin:
     tip_chord: float
     le_sweep: float
     beta_deg: np.ndarray
-    cy_star: np.ndarray          # side-force coefficient of the unshielded fin, on S_V, >= 0 for beta > 0
+    cy_star: np.ndarray  # side-force coefficient of the unshielded fin, on S_V, >= 0 for beta > 0
 
     @property
     def area(self) -> float:
@@ -161,9 +162,9 @@ class TailConfig:
     number: int
     l_V: float
     shielding: bool
-    htail_dx: float = 0.0    # HT mid-chord x minus fin-root quarter-chord x [m] (+ forward)
-    htail_dz: float = 0.0    # HT height above the fin root [m] (+ up)
-    htail_z: float = 0.0     # HT chord plane z in body axes [m] (for the wing-wake test)
+    htail_dx: float = 0.0  # HT mid-chord x minus fin-root quarter-chord x [m] (+ forward)
+    htail_dz: float = 0.0  # HT height above the fin root [m] (+ up)
+    htail_z: float = 0.0  # HT chord plane z in body axes [m] (for the wing-wake test)
     secondary_K: float = 11.0 / 18.0
 
 
@@ -185,8 +186,12 @@ class SpinAirplane:
 
     def tail(self, n: int) -> TailConfig:
         if n not in self.tails:
-            raise InputError(file=self.file, field="aerodynamics.spin_geometry.tails", value=n,
-                             expected=f"one of the tails defined there: {sorted(self.tails)}")
+            raise InputError(
+                file=self.file,
+                field="aerodynamics.spin_geometry.tails",
+                value=n,
+                expected=f"one of the tails defined there: {sorted(self.tails)}",
+            )
         return self.tails[n]
 
 
@@ -227,11 +232,12 @@ def resolve_data(value: Any, field: str, file: str, base: Path) -> Path:
     if not isinstance(value, str) or not value:
         raise InputError(file=file, field=field, value=value, expected="a CSV file path")
     p = Path(value)
-    for cand in ([p] if p.is_absolute() else [base / p, DATA_DIR / p]):
+    for cand in [p] if p.is_absolute() else [base / p, DATA_DIR / p]:
         if cand.exists():
             return cand
-    raise InputError(file=file, field=field, value=value,
-                     expected=f"an existing file (looked in {base} and {DATA_DIR})")
+    raise InputError(
+        file=file, field=field, value=value, expected=f"an existing file (looked in {base} and {DATA_DIR})"
+    )
 
 
 def read_table(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
@@ -241,7 +247,9 @@ def read_table(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
     reader = csv.DictReader(lines)
     miss = [c for c in columns if c not in (reader.fieldnames or [])]
     if miss:
-        raise InputError(file=str(path), field="header", value=reader.fieldnames, expected=f"columns {', '.join(columns)}")
+        raise InputError(
+            file=str(path), field="header", value=reader.fieldnames, expected=f"columns {', '.join(columns)}"
+        )
     out: dict[str, list] = {c: [] for c in columns}
     for i, r in enumerate(reader, start=2):
         for c in columns:
@@ -273,49 +281,77 @@ def _surface(d, where, file, base, *, is_tail: bool, x_ref: float | None = None)
     return Surface(span, cr, ct, xle, sec, strips, inner, z)
 
 
-def spin_airplane_from_dict(data: dict, *, file: str, base: Path, name: str = "",
-                            reference: tuple[float, float, float] | None = None) -> SpinAirplane:
+def spin_airplane_from_dict(
+    data: dict, *, file: str, base: Path, name: str = "", reference: tuple[float, float, float] | None = None
+) -> SpinAirplane:
     """Build from the ``aerodynamics.spin_geometry`` mapping (see module docstring)."""
     W = "aerodynamics.spin_geometry"
     wing = _surface(_get(data, "wing", W, file), f"{W}.wing", file, base, is_tail=False)
     htail = _surface(_get(data, "horizontal_tail", W, file), f"{W}.horizontal_tail", file, base, is_tail=True)
     bd = _get(data, "body", W, file)
     bw = f"{W}.body"
-    tab = read_table(resolve_data(_get(bd, "table", bw, file), f"{bw}.table", file, base),
-                     ("x_from_nose", "area", "width"))
+    tab = read_table(
+        resolve_data(_get(bd, "table", bw, file), f"{bw}.table", file, base), ("x_from_nose", "area", "width")
+    )
     xcg = to_si(_get(bd, "x_cg", bw, file), "length", field=f"{bw}.x_cg", file=file)
     xn = tab["x_from_nose"]
     if np.any(np.diff(xn) <= 0):
-        raise InputError(file=file, field=f"{bw}.table.x_from_nose", value=xn[:5].tolist(), expected="increasing stations")
+        raise InputError(
+            file=file, field=f"{bw}.table.x_from_nose", value=xn[:5].tolist(), expected="increasing stations"
+        )
     if not (xn[0] < xcg < xn[-1]):
-        raise InputError(file=file, field=f"{bw}.x_cg", value=xcg, expected=f"a point on the body ({xn[0]} ... {xn[-1]} m)")
-    cf = read_table(resolve_data(_get(bd, "crossflow", bw, file), f"{bw}.crossflow", file, base),
-                    ("phi_deg", "cx", "cy_body", "cy_square"))
+        raise InputError(
+            file=file, field=f"{bw}.x_cg", value=xcg, expected=f"a point on the body ({xn[0]} ... {xn[-1]} m)"
+        )
+    cf = read_table(
+        resolve_data(_get(bd, "crossflow", bw, file), f"{bw}.crossflow", file, base),
+        ("phi_deg", "cx", "cy_body", "cy_square"),
+    )
     sym = _get(bd, "side_force_symmetry", bw, file, "odd")
     if sym not in ("odd", "tm4009"):
-        raise InputError(file=file, field=f"{bw}.side_force_symmetry", value=sym,
-                         expected="'odd' (fore and aft body strips mirror) or 'tm4009' (as the paper's tables imply)")
-    body = Body(x=(xcg - xn)[::-1].copy(), area=tab["area"][::-1].copy(), width=tab["width"][::-1].copy(),
-                C1=_num(bd, "C1", bw, file), k2_minus_k1=_num(bd, "k2_minus_k1", bw, file),
-                eta=_num(bd, "eta", bw, file, 1.0), crossflow_phi_deg=cf["phi_deg"], cx=cf["cx"],
-                cy_rotary=cf["cy_body"], cy_static=cf["cy_square"], side_force_symmetry=sym,
-                strips=int(_num(bd, "strips", bw, file, 25)),
-                static_switch_alpha_deg=_num(bd, "static_switch_alpha_deg", bw, file, 70.0))
+        raise InputError(
+            file=file,
+            field=f"{bw}.side_force_symmetry",
+            value=sym,
+            expected="'odd' (fore and aft body strips mirror) or 'tm4009' (as the paper's tables imply)",
+        )
+    body = Body(
+        x=(xcg - xn)[::-1].copy(),
+        area=tab["area"][::-1].copy(),
+        width=tab["width"][::-1].copy(),
+        C1=_num(bd, "C1", bw, file),
+        k2_minus_k1=_num(bd, "k2_minus_k1", bw, file),
+        eta=_num(bd, "eta", bw, file, 1.0),
+        crossflow_phi_deg=cf["phi_deg"],
+        cx=cf["cx"],
+        cy_rotary=cf["cy_body"],
+        cy_static=cf["cy_square"],
+        side_force_symmetry=sym,
+        strips=int(_num(bd, "strips", bw, file, 25)),
+        static_switch_alpha_deg=_num(bd, "static_switch_alpha_deg", bw, file, 70.0),
+    )
     fd = _get(data, "vertical_tail", W, file)
     fw = f"{W}.vertical_tail"
-    sf = read_table(resolve_data(_get(fd, "side_force", fw, file), f"{fw}.side_force", file, base),
-                    ("beta_deg", "cy_star"))
-    fin = Fin(span=_positive(_len(fd, "span", fw, file), f"{fw}.span", file),
-              root_chord=_positive(_len(fd, "root_chord", fw, file), f"{fw}.root_chord", file),
-              tip_chord=_positive(_len(fd, "tip_chord", fw, file), f"{fw}.tip_chord", file),
-              le_sweep=to_si(_get(fd, "le_sweep", fw, file, "0 deg"), "angle", field=f"{fw}.le_sweep", file=file),
-              beta_deg=sf["beta_deg"], cy_star=sf["cy_star"])
+    sf = read_table(
+        resolve_data(_get(fd, "side_force", fw, file), f"{fw}.side_force", file, base), ("beta_deg", "cy_star")
+    )
+    fin = Fin(
+        span=_positive(_len(fd, "span", fw, file), f"{fw}.span", file),
+        root_chord=_positive(_len(fd, "root_chord", fw, file), f"{fw}.root_chord", file),
+        tip_chord=_positive(_len(fd, "tip_chord", fw, file), f"{fw}.tip_chord", file),
+        le_sweep=to_si(_get(fd, "le_sweep", fw, file, "0 deg"), "angle", field=f"{fw}.le_sweep", file=file),
+        beta_deg=sf["beta_deg"],
+        cy_star=sf["cy_star"],
+    )
     wk = _get(data, "wake", W, file, {})
-    wake = Wake(major_axis=_num(wk, "major_axis", f"{W}.wake", file, 3.8),
-                center_offset=_num(wk, "center_offset", f"{W}.wake", file, 0.5),
-                width=_num(wk, "width", f"{W}.wake", file, 1.04),
-                alpha_full_model_deg=np.degrees(to_si(wk.get("alpha_full_model", "40 deg"), "angle",
-                                                      field=f"{W}.wake.alpha_full_model", file=file)))
+    wake = Wake(
+        major_axis=_num(wk, "major_axis", f"{W}.wake", file, 3.8),
+        center_offset=_num(wk, "center_offset", f"{W}.wake", file, 0.5),
+        width=_num(wk, "width", f"{W}.wake", file, 1.04),
+        alpha_full_model_deg=np.degrees(
+            to_si(wk.get("alpha_full_model", "40 deg"), "angle", field=f"{W}.wake.alpha_full_model", file=file)
+        ),
+    )
     tails = {}
     for k, td in (_get(data, "tails", W, file) or {}).items():
         tw = f"{W}.tails.{k}"
@@ -323,45 +359,73 @@ def spin_airplane_from_dict(data: dict, *, file: str, base: Path, name: str = ""
             n = int(k)
         except (TypeError, ValueError):
             raise InputError(file=file, field=tw, value=k, expected="a tail number such as 3") from None
-        tails[n] = TailConfig(number=n, l_V=_positive(_len(td, "l_V", tw, file), f"{tw}.l_V", file),
-                              shielding=bool(_get(td, "shielding", tw, file, True)),
-                              htail_dx=to_si(_get(td, "htail_dx", tw, file, 0.0), "length", field=f"{tw}.htail_dx", file=file),
-                              htail_dz=to_si(_get(td, "htail_dz", tw, file, 0.0), "length", field=f"{tw}.htail_dz", file=file),
-                              htail_z=to_si(_get(td, "htail_z", tw, file, 0.0), "length", field=f"{tw}.htail_z", file=file),
-                              secondary_K=_num(td, "secondary_K", tw, file, 11.0 / 18.0))
+        tails[n] = TailConfig(
+            number=n,
+            l_V=_positive(_len(td, "l_V", tw, file), f"{tw}.l_V", file),
+            shielding=bool(_get(td, "shielding", tw, file, True)),
+            htail_dx=to_si(_get(td, "htail_dx", tw, file, 0.0), "length", field=f"{tw}.htail_dx", file=file),
+            htail_dz=to_si(_get(td, "htail_dz", tw, file, 0.0), "length", field=f"{tw}.htail_dz", file=file),
+            htail_z=to_si(_get(td, "htail_z", tw, file, 0.0), "length", field=f"{tw}.htail_z", file=file),
+            secondary_K=_num(td, "secondary_K", tw, file, 11.0 / 18.0),
+        )
     if not tails:
         raise InputError(file=file, field=f"{W}.tails", value=None, expected="at least one tail")
     S, b, c = reference if reference else (wing.area, wing.span, wing.mac)
-    return SpinAirplane(name=name, S=S, b=b, c=c, wing=wing, htail=htail, body=body, fin=fin, wake=wake,
-                        tails=tails, wing_z=to_si(_get(data, "wing_z", W, file, "0.3 m"), "length",
-                                                  field=f"{W}.wing_z", file=file),
-                        file=file, raw=data)
+    return SpinAirplane(
+        name=name,
+        S=S,
+        b=b,
+        c=c,
+        wing=wing,
+        htail=htail,
+        body=body,
+        fin=fin,
+        wake=wake,
+        tails=tails,
+        wing_z=to_si(_get(data, "wing_z", W, file, "0.3 m"), "length", field=f"{W}.wing_z", file=file),
+        file=file,
+        raw=data,
+    )
 
 
 def load_spin_airplane(name_or_path: str | Path) -> SpinAirplane:
     """Read ``aerodynamics.spin_geometry`` (and ``reference``) of an aircraft YAML file."""
     from ...examples import resolve
     from ...io.strict_yaml import load_yaml
+
     path = resolve(name_or_path, kind="aircraft file")
     file = str(path)
     try:
-        raw = load_yaml(path.read_text(encoding="utf-8"), file)   # duplicate keys refused
+        raw = load_yaml(path.read_text(encoding="utf-8"), file)  # duplicate keys refused
     except yaml.YAMLError as exc:
         raise InputError(file=file, field="(file)", value=str(exc).splitlines()[0], expected="valid YAML") from None
     aero = _get(raw, "aerodynamics", "(top level)", file)
     if not isinstance(aero, dict) or "spin_geometry" not in aero:
         from ...examples import list_examples
-        have = [n for n, (p, _) in list_examples().items() if p.suffix in (".yaml", ".yml")
-                and "spin_geometry:" in p.read_text(encoding="utf-8")]
+
+        have = [
+            n
+            for n, (p, _) in list_examples().items()
+            if p.suffix in (".yaml", ".yml") and "spin_geometry:" in p.read_text(encoding="utf-8")
+        ]
         who = raw["name"] if isinstance(raw.get("name"), str) else "this aircraft"
-        raise InputError(f"{file}: {who} has no spin geometry: no 'aerodynamics.spin_geometry' (the TM-4009 "
-                         f"component model: wing, body, horizontal_tail, vertical_tail, tails), so there are no "
-                         f"spin aerodynamics to compute; bundled aircraft with one: {', '.join(have) or 'none'} "
-                         f"(docs/spin.md)", file=file, field="aerodynamics.spin_geometry", value=None,
-                         expected="the TM-4009 spin geometry")
+        raise InputError(
+            f"{file}: {who} has no spin geometry: no 'aerodynamics.spin_geometry' (the TM-4009 "
+            f"component model: wing, body, horizontal_tail, vertical_tail, tails), so there are no "
+            f"spin aerodynamics to compute; bundled aircraft with one: {', '.join(have) or 'none'} "
+            f"(docs/spin.md)",
+            file=file,
+            field="aerodynamics.spin_geometry",
+            value=None,
+            expected="the TM-4009 spin geometry",
+        )
     sg = aero["spin_geometry"]
     ref = _get(raw, "reference", "(top level)", file)
-    refv = (to_si(_get(ref, "area", "reference", file), "area", field="reference.area", file=file),
-            to_si(_get(ref, "span", "reference", file), "length", field="reference.span", file=file),
-            to_si(_get(ref, "chord", "reference", file), "length", field="reference.chord", file=file))
-    return spin_airplane_from_dict(sg, file=file, base=path.parent, name=str(raw.get("name", path.stem)), reference=refv)
+    refv = (
+        to_si(_get(ref, "area", "reference", file), "area", field="reference.area", file=file),
+        to_si(_get(ref, "span", "reference", file), "length", field="reference.span", file=file),
+        to_si(_get(ref, "chord", "reference", file), "length", field="reference.chord", file=file),
+    )
+    return spin_airplane_from_dict(
+        sg, file=file, base=path.parent, name=str(raw.get("name", path.stem)), reference=refv
+    )

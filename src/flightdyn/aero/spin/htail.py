@@ -21,6 +21,7 @@ modelled: this is a spin model).  With model A's positions this reproduces the p
 statements: tails 3 and 4 out of the wake above 20 deg; the T-tail (tail 5) in it near
 20-26 deg and out of it from 30 deg.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -35,16 +36,16 @@ def tail_efficiency(ap: SpinAirplane, tail: TailConfig, alpha):
     w, h = ap.wing, ap.htail
     x_le_w, x_te_w = w.x_le_root, w.x_le_root - w.root_chord
     zw = ap.wing_z
-    xh = h.x_le_root - 0.25 * h.root_chord      # tail quarter chord, x = -l_H
+    xh = h.x_le_root - 0.25 * h.root_chord  # tail quarter chord, x = -l_H
     zh = tail.htail_z
     # normal to the flow direction d = (-cos a, -sin a) in (x, z)
     nx, nz = np.sin(alpha), -np.cos(alpha)
-    s_le = (x_le_w * nx + zw * nz)
-    s_te = (x_te_w * nx + zw * nz)
+    s_le = x_le_w * nx + zw * nz
+    s_te = x_te_w * nx + zw * nz
     s_h = xh * nx + zh * nz
     lo, hi = np.minimum(s_le, s_te), np.maximum(s_le, s_te)
     blend = 0.1 * h.mac
-    depth = np.minimum(s_h - lo, hi - s_h)          # > 0 inside the band
+    depth = np.minimum(s_h - lo, hi - s_h)  # > 0 inside the band
     inside = np.clip(0.5 + depth / blend, 0.0, 1.0)
     stalled = alpha > w.section.alpha_stall
     return np.where(stalled, 1.0 - inside, 1.0)

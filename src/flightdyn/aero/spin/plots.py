@@ -7,6 +7,7 @@ Usage::
     plots.plot_static_body(ap, "out/")              # Figs. 29-31: body vs alpha and beta
     plots.plot_shielded_area(ap, "out/")            # Fig. 28: S_s/S_V vs alpha, all tails
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -18,8 +19,10 @@ from .buildup import COEFFS, SpinTables
 
 def _plt():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -50,6 +53,7 @@ def plot_configurations(t: SpinTables, out: str | Path, name: str = "") -> list[
 def plot_static_body(ap, out: str | Path) -> Path:
     """Static body: CL, CD, Cm against alpha; CY, Cn against beta at several alpha."""
     from .body import static_coefficients
+
     plt = _plt()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -81,6 +85,7 @@ def plot_static_body(ap, out: str | Path) -> Path:
 
 def plot_shielded_area(ap, out: str | Path) -> Path:
     from .vtail import shielded_area
+
     plt = _plt()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -124,7 +129,8 @@ def plot_spin_entry(res, path: str | Path) -> Path:
     axes[1, 0].plot(t, h["V"], label="V [m/s]")
     axes[1, 0].plot(t, h["altitude"] / 100.0, label="altitude [100 m]")
     axes[1, 0].legend()
-    from ...plots import plot_controls     # each surface its own style: elevator and rudder overlap at -25 deg
+    from ...plots import plot_controls  # each surface its own style: elevator and rudder overlap at -25 deg
+
     plot_controls(axes[1, 1], t, h, ("elevator", "rudder", "aileron"))
     axes[1, 1].legend()
     axes[1, 1].set_ylabel("controls [deg]")

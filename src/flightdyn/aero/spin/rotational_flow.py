@@ -45,6 +45,7 @@ Delta C_l,H = -(1/(S_W b_W)) int y dN', Delta C_m,H = (1/(S_W c_W)) int x_cp' dN
 x_cp' at half the local chord.  (The form that the y-component of the gradient alone gives,
 (rho/2) Omega^2 (s^2 - y^2), would be 8 times smaller: 0.0148 omega^2.)
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -99,13 +100,13 @@ def wing_increment(ap: SpinAirplane, alpha, omega) -> dict:
     """McCormick increments Delta CN, Cl, Cm (and zero CY, Cn, CA) of the wing, shape alpha*omega."""
     alpha, omega = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(omega, float))
     w = ap.wing
-    k = 2.0 * omega / ap.b                    # Omega/U per metre
+    k = 2.0 * omega / ap.b  # Omega/U per metre
     CN = np.zeros_like(alpha)
     Cl = np.zeros_like(alpha)
     Cm = np.zeros_like(alpha)
     for panel in (+1, -1):
         u1, u2 = stalled_interval(alpha, k, panel, w)
-        dp = lambda u: k**2 * (u2**2 - u**2)                       # Delta p / q_inf
+        dp = lambda u: k**2 * (u2**2 - u**2)  # Delta p / q_inf
         CN = CN + _quad(u1, u2, lambda u: dp(u) * w.chord(u)) / ap.S
         Cl = Cl - panel * _quad(u1, u2, lambda u: u * dp(u) * w.chord(u)) / (ap.S * ap.b)
         Cm = Cm + _quad(u1, u2, lambda u: (w.x_le(u) - 0.5 * w.chord(u)) * dp(u) * w.chord(u)) / (ap.S * ap.c)

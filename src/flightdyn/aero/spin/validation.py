@@ -25,6 +25,7 @@ Tolerance (decided from the uncertainty of what each cell depends on, not from t
   (section data between the four anchor angles, body cross-flow data, shielded area fitted
   to within 0.04 S_V), whose uncertainty is about that size.
 """
+
 from __future__ import annotations
 
 import csv
@@ -37,43 +38,82 @@ from .buildup import components
 from .geometry import DATA_DIR, SpinAirplane
 
 REF_DIR = DATA_DIR / "tm4009" / "reference"
-TABLES = {"table2_side_force.csv": ("II", "CY"), "table3_normal_force.csv": ("III", "CN"),
-          "table4_yawing_moment.csv": ("IV", "Cn"), "table5_rolling_moment.csv": ("V", "Cl"),
-          "table6_pitching_moment.csv": ("VI", "Cm")}
+TABLES = {
+    "table2_side_force.csv": ("II", "CY"),
+    "table3_normal_force.csv": ("III", "CN"),
+    "table4_yawing_moment.csv": ("IV", "Cn"),
+    "table5_rolling_moment.csv": ("V", "Cl"),
+    "table6_pitching_moment.csv": ("VI", "Cm"),
+}
 TIGHT = (0.005, 0.05)
 LOOSE = (0.02, 0.10)
 
 #: groups of solid cells where this implementation is known to differ from the paper, with the
 #: reason (docs/validation/tm4009.md discusses each).  (table, code, alphas, (omega_min, omega_max))
 KNOWN_DISAGREEMENTS = [
-    ("III", "H_rot", (30.0,), (0.6, 0.9),
-     "the paper's H' at 30 deg drops to half the full-stall value from omega = 0.6 (outboard tail "
-     "panel unstalled); with alpha_l = alpha - atan(Omega y/U) the tail tips stay above the 12.5 deg "
-     "stall up to omega = 0.9 (tip alpha_l >= 14 deg), so strip geometry keeps both panels stalled"),
+    (
+        "III",
+        "H_rot",
+        (30.0,),
+        (0.6, 0.9),
+        "the paper's H' at 30 deg drops to half the full-stall value from omega = 0.6 (outboard tail "
+        "panel unstalled); with alpha_l = alpha - atan(Omega y/U) the tail tips stay above the 12.5 deg "
+        "stall up to omega = 0.9 (tip alpha_l >= 14 deg), so strip geometry keeps both panels stalled",
+    ),
     ("VI", "H_rot", (30.0,), (0.6, 0.9), "same as Table III H_rot at 30 deg (C_m' = -3.03 C_N')"),
-    ("III", "W_rot", (45.0,), (0.8, 0.8),
-     "stall extent: our eta_L = 0.82 against 0.87 implied by the paper at 45 deg, omega = 0.8 "
-     "(the section stall angle is one number here; the paper's boundary moves between 11.4 and 13.3 deg)"),
+    (
+        "III",
+        "W_rot",
+        (45.0,),
+        (0.8, 0.8),
+        "stall extent: our eta_L = 0.82 against 0.87 implied by the paper at 45 deg, omega = 0.8 "
+        "(the section stall angle is one number here; the paper's boundary moves between 11.4 and 13.3 deg)",
+    ),
     ("V", "W_rot", (45.0,), (0.8, 0.8), "same stall-extent difference as Table III W_rot 45 deg, omega = 0.8"),
-    ("V", "W", (30.0,), (0.3, 0.6),
-     "wing roll at 30 deg depends on the section curve between 5 and 25 deg (Fig. 18 lost): the left, "
-     "unstalling wing gains more normal force in our curve than in the paper's"),
-    ("VI", "B", (60.0, 90.0), (0.0, 0.9),
-     "body pitching moment: our Munk term C1 (k2-k1) V_B = 1.19*0.86*3.53 m^3 is about 1.5 times what "
-     "the paper's C_m,B implies, and the body planform (Fig. 20 lost) puts the cross-flow centroid "
-     "0.36 m aft of the cg against the paper's 0.43 m"),
-    ("II", "B", (30.0, 45.0, 60.0), (0.7, 0.9),
-     "body side force at high rate and alpha < 90 deg: our per-strip potential (Munk) side force "
-     "(zero at 90 deg) puts ours 15-30 % above the paper; without it ours would be 30-40 % below; "
-     "the weighting of that term in the paper's eq. (33) is not legible"),
-    ("IV", "V_tail4", (60.0,), (0.8, 0.8),
-     "fin arm: one l_V = 3.68 m for tail 4, while the paper's C_n/C_Y ratios spread over 0.490-0.496 b_W"),
+    (
+        "V",
+        "W",
+        (30.0,),
+        (0.3, 0.6),
+        "wing roll at 30 deg depends on the section curve between 5 and 25 deg (Fig. 18 lost): the left, "
+        "unstalling wing gains more normal force in our curve than in the paper's",
+    ),
+    (
+        "VI",
+        "B",
+        (60.0, 90.0),
+        (0.0, 0.9),
+        "body pitching moment: our Munk term C1 (k2-k1) V_B = 1.19*0.86*3.53 m^3 is about 1.5 times what "
+        "the paper's C_m,B implies, and the body planform (Fig. 20 lost) puts the cross-flow centroid "
+        "0.36 m aft of the cg against the paper's 0.43 m",
+    ),
+    (
+        "II",
+        "B",
+        (30.0, 45.0, 60.0),
+        (0.7, 0.9),
+        "body side force at high rate and alpha < 90 deg: our per-strip potential (Munk) side force "
+        "(zero at 90 deg) puts ours 15-30 % above the paper; without it ours would be 30-40 % below; "
+        "the weighting of that term in the paper's eq. (33) is not legible",
+    ),
+    (
+        "IV",
+        "V_tail4",
+        (60.0,),
+        (0.8, 0.8),
+        "fin arm: one l_V = 3.68 m for tail 4, while the paper's C_n/C_Y ratios spread over 0.490-0.496 b_W",
+    ),
 ]
 
 
 def known_disagreement(cell: "Cell") -> str | None:
     for tab, code, alphas, (w0, w1) in [k[:4] for k in KNOWN_DISAGREEMENTS]:
-        if cell.table == tab and cell.code == code and cell.alpha_deg in alphas and w0 - 1e-9 <= cell.omega <= w1 + 1e-9:
+        if (
+            cell.table == tab
+            and cell.code == code
+            and cell.alpha_deg in alphas
+            and w0 - 1e-9 <= cell.omega <= w1 + 1e-9
+        ):
             return next(k[4] for k in KNOWN_DISAGREEMENTS if k[:4] == (tab, code, alphas, (w0, w1)))
     return None
 
@@ -107,10 +147,22 @@ class Cell:
         return abs(self.diff) <= self.tolerance
 
     def to_dict(self) -> dict:
-        return {"table": self.table, "coefficient": self.coefficient, "code": self.code, "tail": self.tail,
-                "alpha_deg": self.alpha_deg, "omega": self.omega, "paper": self.paper, "ours": self.ours,
-                "diff": self.diff, "confidence": self.confidence, "role": self.role, "tier": self.tier,
-                "tolerance": self.tolerance, "within": self.within}
+        return {
+            "table": self.table,
+            "coefficient": self.coefficient,
+            "code": self.code,
+            "tail": self.tail,
+            "alpha_deg": self.alpha_deg,
+            "omega": self.omega,
+            "paper": self.paper,
+            "ours": self.ours,
+            "diff": self.diff,
+            "confidence": self.confidence,
+            "role": self.role,
+            "tier": self.tier,
+            "tolerance": self.tolerance,
+            "within": self.within,
+        }
 
 
 def _split(code: str) -> tuple[str, int]:
@@ -162,9 +214,22 @@ def compare(ap: SpinAirplane, ref_dir: Path = REF_DIR, strips: int | None = None
         al, om = float(r["alpha_deg"]), round(float(r["omega"]), 2)
         v = by_tail[tail][comp][r["coefficient"]][alphas.index(al), omegas.index(om)]
         coef = r["coefficient"]
-        out.append(Cell(table=r["table"], coefficient=coef, code=r["component"], tail=tail, alpha_deg=al,
-                        omega=om, paper=float(r["value"]), ours=float(v), confidence=r["confidence"],
-                        note=r.get("note", ""), role=_role(coef, comp, tail, al, om), tier=_tier(coef, comp)))
+        out.append(
+            Cell(
+                table=r["table"],
+                coefficient=coef,
+                code=r["component"],
+                tail=tail,
+                alpha_deg=al,
+                omega=om,
+                paper=float(r["value"]),
+                ours=float(v),
+                confidence=r["confidence"],
+                note=r.get("note", ""),
+                role=_role(coef, comp, tail, al, om),
+                tier=_tier(coef, comp),
+            )
+        )
     return out
 
 
@@ -180,8 +245,15 @@ def summary(cells: list[Cell]) -> dict:
         d["within"] += int(c.within)
         d["sq"] += c.diff**2
         d["max"] = max(d["max"], abs(c.diff))
-    return {f"{k[0]} {k[1]}": {"n": v["n"], "within": v["within"], "rms": (v["sq"] / v["n"]) ** 0.5,
-                                "max_abs_diff": v["max"]} for k, v in out.items()}
+    return {
+        f"{k[0]} {k[1]}": {
+            "n": v["n"],
+            "within": v["within"],
+            "rms": (v["sq"] / v["n"]) ** 0.5,
+            "max_abs_diff": v["max"],
+        }
+        for k, v in out.items()
+    }
 
 
 def markdown_report(cells: list[Cell]) -> str:
@@ -200,18 +272,26 @@ def markdown_report(cells: list[Cell]) -> str:
                 lines.append("|---|" + "---|" * len(row))
                 lines.append("| paper | " + " | ".join(f"{c.paper:.3f}" for c in row) + " |")
                 lines.append("| ours | " + " | ".join(f"{c.ours:.3f}" for c in row) + " |")
-                lines.append("| diff | " + " | ".join(
-                    (f"**{c.diff:+.3f}**" if not c.within else f"{c.diff:+.3f}") for c in row) + " |")
-                lines.append("| conf. / role | " + " | ".join(
-                    f"{c.confidence[0]}{'/in' if c.role == 'input' else ''}" for c in row) + " |")
+                lines.append(
+                    "| diff | "
+                    + " | ".join((f"**{c.diff:+.3f}**" if not c.within else f"{c.diff:+.3f}") for c in row)
+                    + " |"
+                )
+                lines.append(
+                    "| conf. / role | "
+                    + " | ".join(f"{c.confidence[0]}{'/in' if c.role == 'input' else ''}" for c in row)
+                    + " |"
+                )
                 lines.append("")
     return "\n".join(lines)
 
 
 def summary_markdown(cells: list[Cell]) -> str:
     """Per table and component: solid validation cells, within tolerance, RMS and max |diff|."""
-    lines = ["| table | component | solid validation cells | within tolerance | excused (known) | RMS diff | max abs diff |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "| table | component | solid validation cells | within tolerance | excused (known) | RMS diff | max abs diff |",
+        "|---|---|---|---|---|---|---|",
+    ]
     groups: dict = {}
     for c in cells:
         if c.confidence != "high" or c.role != "validation":
@@ -220,14 +300,17 @@ def summary_markdown(cells: list[Cell]) -> str:
     order = {"II": 0, "III": 1, "IV": 2, "V": 3, "VI": 4}
     for (tab, code), cc in sorted(groups.items(), key=lambda kv: (order[kv[0][0]], kv[0][1])):
         d = np.array([c.diff for c in cc])
-        lines.append(f"| {tab} | {code} | {len(cc)} | {sum(c.within for c in cc)} | "
-                     f"{sum((not c.within) and known_disagreement(c) is not None for c in cc)} | "
-                     f"{np.sqrt(np.mean(d**2)):.4f} | {np.abs(d).max():.3f} |")
+        lines.append(
+            f"| {tab} | {code} | {len(cc)} | {sum(c.within for c in cc)} | "
+            f"{sum((not c.within) and known_disagreement(c) is not None for c in cc)} | "
+            f"{np.sqrt(np.mean(d**2)):.4f} | {np.abs(d).max():.3f} |"
+        )
     return "\n".join(lines)
 
 
 if __name__ == "__main__":  # python -m flightdyn.aero.spin.validation  -> tables for the docs
     from .geometry import load_spin_airplane
+
     cs = compare(load_spin_airplane("model-a"))
     print(summary_markdown(cs))
     print(markdown_report(cs))

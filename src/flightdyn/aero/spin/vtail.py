@@ -52,6 +52,7 @@ K = 11/18 with l_V = 3.48 m.  K = 11/18 is used (per tail: ``secondary_K``).
 Left spins (omega < 0) follow from the same formulas: beta_V > 0, C_Y,V < 0, and C_l, C_n
 change sign with it, as the text says below eq. (59).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -72,8 +73,8 @@ def fin_planform(ap: SpinAirplane, tail: TailConfig, n: int = _GRID):
     zbar = f.span * (1 + 2 * lam) / (3 * (1 + lam))
     t = np.tan(f.le_sweep)
     x_le_root = -tail.l_V + 0.25 * mac + zbar * t
-    s = (np.arange(n) + 0.5) / n             # along span
-    u = (np.arange(n) + 0.5) / n             # along chord
+    s = (np.arange(n) + 0.5) / n  # along span
+    u = (np.arange(n) + 0.5) / n  # along chord
     S, U = np.meshgrid(s, u, indexing="ij")
     c = f.root_chord + (f.tip_chord - f.root_chord) * S
     x = x_le_root - S * f.span * t - U * c
@@ -87,11 +88,11 @@ def _inside_wake(ap: SpinAirplane, tail: TailConfig, alpha, x, z):
     f = ap.fin
     c_f = ap.htail.mac
     x_le_root = fin_planform(ap, tail, 2)[3]
-    xh = x_le_root - 0.25 * f.root_chord + tail.htail_dx     # HT mid-chord x
-    zh = -tail.htail_dz                                       # HT height above fin root (up = -z)
+    xh = x_le_root - 0.25 * f.root_chord + tail.htail_dx  # HT mid-chord x
+    zh = -tail.htail_dz  # HT height above fin root (up = -z)
     a = np.asarray(alpha)[..., None]
     sa = np.abs(np.sin(a))
-    dx, dz = -np.cos(a), -np.sin(a)                          # air moves aft and up in body axes
+    dx, dz = -np.cos(a), -np.sin(a)  # air moves aft and up in body axes
     nx, nz = -dz, dx
     half_major = 0.5 * ap.wake.major_axis * c_f * sa
     half_minor = 0.5 * ap.wake.width * c_f * sa
@@ -154,11 +155,11 @@ def fin_coefficients(ap: SpinAirplane, tail: TailConfig, alpha, omega):
     Ss, h_s, h_u = shielded_region(ap, tail, alpha)
     S_V, S, b = ap.fin.area, ap.S, ap.b
     w = 2.0 * omega * (tail.l_V / b) * np.sin(alpha)
-    beta_V = -np.arcsin(w / np.sqrt(1.0 + w**2))                       # (52)
-    qv = 1.0 + w**2                                                     # (53)
+    beta_V = -np.arcsin(w / np.sqrt(1.0 + w**2))  # (52)
+    qv = 1.0 + w**2  # (53)
     CY = qv * (S_V - Ss) / S * fin_side_force_star(ap, np.abs(beta_V)) * np.sign(-beta_V)
     zero = np.zeros_like(CY)
     V = {"CA": zero, "CY": CY, "CN": zero, "Cl": CY * h_u / b, "Cm": zero, "Cn": -CY * tail.l_V / b}
-    CYs = np.sign(omega) * tail.secondary_K * (Ss / S) * w**2            # (70-71)
+    CYs = np.sign(omega) * tail.secondary_K * (Ss / S) * w**2  # (70-71)
     Vs = {"CA": zero, "CY": CYs, "CN": zero, "Cl": CYs * h_s / b, "Cm": zero, "Cn": -CYs * tail.l_V / b}
     return {"V": V, "V_sec": Vs}

@@ -28,6 +28,7 @@ pressure in chords.  (The paper writes eqs. 7-11 with y = (U/Omega) tan(theta); 
 tan(theta) sec^4(theta) d theta of its eq. (9) is y q_l dy in that variable.)  Strips are
 an array axis: midpoint rule, ``strips`` strips over the span.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -47,8 +48,7 @@ def strip_stations(surf: Surface, strips: int | None = None):
     return y, dyy, surf.chord(y)
 
 
-def strip_coefficients(surf: Surface, ap: SpinAirplane, alpha, omega, strips: int | None = None,
-                       eta=1.0) -> dict:
+def strip_coefficients(surf: Surface, ap: SpinAirplane, alpha, omega, strips: int | None = None, eta=1.0) -> dict:
     """Body-axis coefficients of a surface by strip theory; shape of broadcast(alpha, omega).
 
     ``eta`` multiplies everything (tail efficiency, eq. 39 ff.).  Returns CA (axial, + aft),
@@ -57,11 +57,11 @@ def strip_coefficients(surf: Surface, ap: SpinAirplane, alpha, omega, strips: in
     alpha, omega = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(omega, float))
     y, dy, c = strip_stations(surf, strips)
     a = alpha[..., None]
-    ky = (2.0 * omega / ap.b)[..., None] * y          # Omega y / U
-    al = a + np.arctan(ky)                             # (1)
-    ql = 1.0 + ky**2                                   # (3)
+    ky = (2.0 * omega / ap.b)[..., None] * y  # Omega y / U
+    al = a + np.arctan(ky)  # (1)
+    ql = 1.0 + ky**2  # (3)
     cn, ca, xcp = surf.section.evaluate(al)
-    dN = ql * cn * c * dy                              # per q_inf
+    dN = ql * cn * c * dy  # per q_inf
     dA = ql * ca * c * dy
     x_cp = surf.x_le(y) - xcp * c
     e = np.asarray(eta, float)

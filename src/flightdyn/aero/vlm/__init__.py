@@ -13,6 +13,7 @@ Modules: :mod:`.geometry` (surfaces, sections, controls, camber lines), :mod:`.p
 conventions and their sources are in ``docs/vlm.md``.  Names are imported on first use, so
 ``import flightdyn.aero.vlm`` loads neither SciPy nor numba.
 """
+
 from __future__ import annotations
 
 import importlib
@@ -23,19 +24,53 @@ USE_COMPILED = True
 
 #: public name -> the module of this package that defines it
 _EXPORTS = {
-    "DEG": "geometry", "CamberLine": "geometry", "Control": "geometry", "Geometry": "geometry",
-    "Section": "geometry", "Surface": "geometry", "camber_from_coordinates": "geometry", "naca4": "geometry",
-    "Lattice": "panelling", "chordwise_spacing": "panelling", "panel": "panelling",
+    "DEG": "geometry",
+    "CamberLine": "geometry",
+    "Control": "geometry",
+    "Geometry": "geometry",
+    "Section": "geometry",
+    "Surface": "geometry",
+    "camber_from_coordinates": "geometry",
+    "naca4": "geometry",
+    "Lattice": "panelling",
+    "chordwise_spacing": "panelling",
+    "panel": "panelling",
     "spanwise_spacing": "panelling",
-    "SpanLoading": "solver", "VLMResult": "solver", "VortexLattice": "solver", "horseshoe_velocity": "solver",
-    "geometry_from_mapping": "avl", "load_geometry": "avl", "read_avl": "avl",
-    "VLMDerivativeModel": "model", "derivatives_from_vlm": "model",
+    "SpanLoading": "solver",
+    "VLMResult": "solver",
+    "VortexLattice": "solver",
+    "horseshoe_velocity": "solver",
+    "geometry_from_mapping": "avl",
+    "load_geometry": "avl",
+    "read_avl": "avl",
+    "VLMDerivativeModel": "model",
+    "derivatives_from_vlm": "model",
 }
 
-__all__ = ["DEG", "USE_COMPILED", "CamberLine", "Control", "Geometry", "Lattice", "Section", "SpanLoading", "Surface",
-           "VLMDerivativeModel", "VLMResult", "VortexLattice", "camber_from_coordinates", "chordwise_spacing",
-           "derivatives_from_vlm", "geometry_from_mapping", "horseshoe_velocity", "load_geometry", "naca4", "panel",
-           "read_avl", "spanwise_spacing"]
+__all__ = [
+    "DEG",
+    "USE_COMPILED",
+    "CamberLine",
+    "Control",
+    "Geometry",
+    "Lattice",
+    "Section",
+    "SpanLoading",
+    "Surface",
+    "VLMDerivativeModel",
+    "VLMResult",
+    "VortexLattice",
+    "camber_from_coordinates",
+    "chordwise_spacing",
+    "derivatives_from_vlm",
+    "geometry_from_mapping",
+    "horseshoe_velocity",
+    "load_geometry",
+    "naca4",
+    "panel",
+    "read_avl",
+    "spanwise_spacing",
+]
 
 if TYPE_CHECKING:
     from .avl import geometry_from_mapping, load_geometry, read_avl

@@ -11,6 +11,7 @@ Usage::
     geom = read_avl("plane.avl")              # AVL 3.x format
     geom = load_geometry("plane.yaml")        # same model, YAML form
 """
+
 from __future__ import annotations
 
 import math
@@ -21,8 +22,25 @@ from typing import Any
 from ...errors import GeometryError, InputError
 from .geometry import DEG, CamberLine, Control, Geometry, Section, Surface, camber_from_coordinates, naca4
 
-_SURFACE_KEYS = ("COMP", "INDE", "YDUP", "SCAL", "TRAN", "ANGL", "NOWA", "NOAL", "NOLO",
-                 "SECT", "NACA", "AIRF", "AFIL", "CONT", "CLAF", "CDCL", "DESI")
+_SURFACE_KEYS = (
+    "COMP",
+    "INDE",
+    "YDUP",
+    "SCAL",
+    "TRAN",
+    "ANGL",
+    "NOWA",
+    "NOAL",
+    "NOLO",
+    "SECT",
+    "NACA",
+    "AIRF",
+    "AFIL",
+    "CONT",
+    "CLAF",
+    "CDCL",
+    "DESI",
+)
 _TOP_KEYS = ("SURF", "BODY")
 
 
@@ -180,15 +198,30 @@ def read_avl(path: str | Path, text: str | None = None) -> Geometry:
         raise GeometryError(f"{name}: no SURFACE found; expected at least one lifting surface")
     for srf in surfaces:
         if srf.y_duplicate is not None and iysym != 0:
-            raise GeometryError(f"{srf.where}: surface '{srf.name}' uses YDUPLICATE with iYsym = {iysym}; "
-                                "expected iYsym = 0 (the primer forbids both: the image would coincide)")
+            raise GeometryError(
+                f"{srf.where}: surface '{srf.name}' uses YDUPLICATE with iYsym = {iysym}; "
+                "expected iYsym = 0 (the primer forbids both: the image would coincide)"
+            )
     if warnings:
         import warnings as _w
+
         for msg in warnings:
             _w.warn(msg, UserWarning, stacklevel=2)
-    return Geometry(surfaces=tuple(surfaces), sref=sref, cref=cref, bref=bref, xyz_ref=tuple(xyz),
-                    mach=mach, iysym=iysym, izsym=izsym, zsym=zsym, cdp=cdp, title=title.strip(),
-                    source=str(path), warnings=tuple(warnings))
+    return Geometry(
+        surfaces=tuple(surfaces),
+        sref=sref,
+        cref=cref,
+        bref=bref,
+        xyz_ref=tuple(xyz),
+        mach=mach,
+        iysym=iysym,
+        izsym=izsym,
+        zsym=zsym,
+        cdp=cdp,
+        title=title.strip(),
+        source=str(path),
+        warnings=tuple(warnings),
+    )
 
 
 def _read_surface(L: _Lines, ln0: int, path: Path, warnings: list[str]) -> Surface:
@@ -240,8 +273,16 @@ def _read_surface(L: _Lines, ln0: int, path: Path, warnings: list[str]) -> Surfa
             flags["noload"] = True
         elif key == "SECT":
             sl, st, s = L.numbers("Xle Yle Zle Chord Ainc [Nspan Sspace]", 5)
-            sec: dict[str, Any] = {"le": s[:3], "chord": s[3], "ainc": s[4], "where": f"{name}:{sl}",
-                                   "text": st, "controls": [], "camber": CamberLine.flat(), "claf": 1.0}
+            sec: dict[str, Any] = {
+                "le": s[:3],
+                "chord": s[3],
+                "ainc": s[4],
+                "where": f"{name}:{sl}",
+                "text": st,
+                "controls": [],
+                "camber": CamberLine.flat(),
+                "claf": 1.0,
+            }
             if len(s) >= 7:
                 if s[5] < 1 or s[5] != int(s[5]):
                     raise L.error(sl, st, "Nspan a positive integer")
@@ -268,7 +309,9 @@ def _read_surface(L: _Lines, ln0: int, path: Path, warnings: list[str]) -> Surfa
                 try:
                     sec["camber"] = naca4(code, x_range)
                 except GeometryError:
-                    raise L.error(cl, ct, "a 4-digit NACA code such as 2412 (5-digit sections are not supported)") from None
+                    raise L.error(
+                        cl, ct, "a 4-digit NACA code such as 2412 (5-digit sections are not supported)"
+                    ) from None
             elif key == "AIRF":
                 xs, ys = [], []
                 while L.more():
@@ -277,7 +320,8 @@ def _read_surface(L: _Lines, ln0: int, path: Path, warnings: list[str]) -> Surfa
                     if len(nums) < 2:
                         break
                     L.next("coordinates")
-                    xs.append(nums[0]); ys.append(nums[1])
+                    xs.append(nums[0])
+                    ys.append(nums[1])
                 sec["camber"] = camber_from_coordinates(xs, ys, name="inline airfoil", x_range=x_range, source=where)
             elif key == "AFIL":
                 cl, ct = L.next("an airfoil file name")
@@ -297,8 +341,11 @@ def _read_surface(L: _Lines, ln0: int, path: Path, warnings: list[str]) -> Surfa
                     raise L.error(cl, ct, "name gain Xhinge Xhvec Yhvec Zhvec SgnDup (a name and 6 numbers)")
                 if abs(nums[1]) > 1.0:
                     raise L.error(cl, ct, "Xhinge between -1 and 1 (a chord fraction)")
-                sec["controls"].append(Control(name=parts[0], gain=nums[0], x_hinge=nums[1],
-                                               hinge_vector=tuple(nums[2:5]), sgn_dup=nums[5]))
+                sec["controls"].append(
+                    Control(
+                        name=parts[0], gain=nums[0], x_hinge=nums[1], hinge_vector=tuple(nums[2:5]), sgn_dup=nums[5]
+                    )
+                )
             elif key == "CLAF":
                 _, _, (claf,) = L.numbers("CLaf", 1, 1)
                 sec["claf"] = claf
@@ -310,12 +357,36 @@ def _read_surface(L: _Lines, ln0: int, path: Path, warnings: list[str]) -> Surfa
                 L.next("DName Wdes")
                 warnings.append(f"{where}: DESIGN variables are ignored")
         else:
-            raise L.error(ln, tx, "a surface keyword (" + ", ".join(
-                ["COMPONENT", "YDUPLICATE", "SCALE", "TRANSLATE", "ANGLE", "NOWAKE", "NOALBE", "NOLOAD",
-                 "SECTION", "NACA", "AIRFOIL", "AFILE", "CONTROL", "CLAF", "CDCL", "DESIGN"]) + ") or SURFACE/BODY")
+            raise L.error(
+                ln,
+                tx,
+                "a surface keyword ("
+                + ", ".join(
+                    [
+                        "COMPONENT",
+                        "YDUPLICATE",
+                        "SCALE",
+                        "TRANSLATE",
+                        "ANGLE",
+                        "NOWAKE",
+                        "NOALBE",
+                        "NOLOAD",
+                        "SECTION",
+                        "NACA",
+                        "AIRFOIL",
+                        "AFILE",
+                        "CONTROL",
+                        "CLAF",
+                        "CDCL",
+                        "DESIGN",
+                    ]
+                )
+                + ") or SURFACE/BODY",
+            )
     if len(sections) < 2:
-        raise GeometryError(f"{name}:{ln0}: surface '{sname}' has {len(sections)} SECTION(s); "
-                            "expected at least two (root and tip)")
+        raise GeometryError(
+            f"{name}:{ln0}: surface '{sname}' has {len(sections)} SECTION(s); expected at least two (root and tip)"
+        )
     secs = []
     for s in sections:
         le = tuple(s["le"][k] * scale[k] + trans[k] for k in range(3))
@@ -323,28 +394,50 @@ def _read_surface(L: _Lines, ln0: int, path: Path, warnings: list[str]) -> Surfa
         if not chord > 0:
             raise GeometryError(f"{s['where']}: '{s['text']}': chord {chord:g}; expected a chord > 0")
         if nspan is None and "nspan" not in s and s is not sections[-1]:
-            raise GeometryError(f"{s['where']}: '{s['text']}': no Nspan Sspace on this SECTION nor on the "
-                                f"SURFACE line of '{sname}'; expected one of them")
-        secs.append(Section(leading_edge=le, chord=chord, incidence=(s["ainc"] + dainc) * DEG,
-                            camber=s["camber"], n_span=s.get("nspan"), s_space=s.get("sspace", 1.0),
-                            controls=tuple(s["controls"]), claf=s["claf"], where=s["where"]))
-    return Surface(name=sname, sections=tuple(secs), n_chord=nchord, c_space=cspace, n_span=nspan,
-                   s_space=sspace if sspace is not None else 1.0,
-                   y_duplicate=None if ydup is None else ydup, component=comp,
-                   where=f"{name}:{ln0}", **flags)
+            raise GeometryError(
+                f"{s['where']}: '{s['text']}': no Nspan Sspace on this SECTION nor on the "
+                f"SURFACE line of '{sname}'; expected one of them"
+            )
+        secs.append(
+            Section(
+                leading_edge=le,
+                chord=chord,
+                incidence=(s["ainc"] + dainc) * DEG,
+                camber=s["camber"],
+                n_span=s.get("nspan"),
+                s_space=s.get("sspace", 1.0),
+                controls=tuple(s["controls"]),
+                claf=s["claf"],
+                where=s["where"],
+            )
+        )
+    return Surface(
+        name=sname,
+        sections=tuple(secs),
+        n_chord=nchord,
+        c_space=cspace,
+        n_span=nspan,
+        s_space=sspace if sspace is not None else 1.0,
+        y_duplicate=None if ydup is None else ydup,
+        component=comp,
+        where=f"{name}:{ln0}",
+        **flags,
+    )
 
 
 def _read_airfoil_file(fpath: Path, where: str, text: str, x_range) -> CamberLine:
     try:
         lines = fpath.read_text(encoding="utf-8", errors="replace").splitlines()
     except OSError:
-        raise GeometryError(f"{where}: '{text}': airfoil file {fpath} cannot be read; expected an existing "
-                            "XFOIL-type coordinate file") from None
+        raise GeometryError(
+            f"{where}: '{text}': airfoil file {fpath} cannot be read; expected an existing XFOIL-type coordinate file"
+        ) from None
     xs, ys = [], []
     for k, line in enumerate(lines):
         nums = _leading_numbers(line)
         if len(nums) >= 2:
-            xs.append(nums[0]); ys.append(nums[1])
+            xs.append(nums[0])
+            ys.append(nums[1])
         elif k > 0 and xs:
             break
     return camber_from_coordinates(xs, ys, name=fpath.stem, x_range=x_range, source=f"{fpath.name} ({where})")
@@ -393,6 +486,7 @@ def geometry_from_mapping(data: dict, source: str = "geometry", base_dir: Path |
               - {le: [0, 5, 0], chord: 1.0, controls: [{name: aileron, gain: 1, x_hinge: 0.75, sgn_dup: -1}]}
     """
     from ...units import to_si
+
     base_dir = base_dir or Path(".")
 
     def err(field, value, expected):
@@ -440,28 +534,58 @@ def geometry_from_mapping(data: dict, source: str = "geometry", base_dir: Path |
             controls = []
             for k, c in enumerate(sec.get("controls") or []):
                 try:
-                    controls.append(Control(name=str(c["name"]), gain=float(c.get("gain", 1.0)),
-                                            x_hinge=float(c.get("x_hinge", 0.75)),
-                                            hinge_vector=tuple(float(v) for v in c.get("hinge_vector", (0, 0, 0))),
-                                            sgn_dup=float(c.get("sgn_dup", 1.0))))
+                    controls.append(
+                        Control(
+                            name=str(c["name"]),
+                            gain=float(c.get("gain", 1.0)),
+                            x_hinge=float(c.get("x_hinge", 0.75)),
+                            hinge_vector=tuple(float(v) for v in c.get("hinge_vector", (0, 0, 0))),
+                            sgn_dup=float(c.get("sgn_dup", 1.0)),
+                        )
+                    )
                 except (KeyError, TypeError, ValueError):
                     raise err(f"{fj}.controls[{k}]", c, "{name, gain, x_hinge, hinge_vector, sgn_dup}") from None
-            secs.append(Section(leading_edge=tuple(length(v, f"{fj}.le") for v in le),
-                                chord=length(sec.get("chord"), f"{fj}.chord"),
-                                incidence=angle_deg(sec.get("incidence", 0.0), f"{fj}.incidence"),
-                                camber=camber, n_span=sec.get("n_span"), s_space=float(sec.get("s_space", 1.0)),
-                                controls=tuple(controls), claf=float(sec.get("claf", 1.0)),
-                                where=f"{source} {fj}"))
+            secs.append(
+                Section(
+                    leading_edge=tuple(length(v, f"{fj}.le") for v in le),
+                    chord=length(sec.get("chord"), f"{fj}.chord"),
+                    incidence=angle_deg(sec.get("incidence", 0.0), f"{fj}.incidence"),
+                    camber=camber,
+                    n_span=sec.get("n_span"),
+                    s_space=float(sec.get("s_space", 1.0)),
+                    controls=tuple(controls),
+                    claf=float(sec.get("claf", 1.0)),
+                    where=f"{source} {fj}",
+                )
+            )
         ydup = s.get("y_duplicate")
-        surfaces.append(Surface(name=str(s.get("name", f"surface{i}")), sections=tuple(secs),
-                                n_chord=int(s.get("n_chord", 8)), c_space=float(s.get("c_space", 1.0)),
-                                n_span=s.get("n_span"), s_space=float(s.get("s_space", 1.0)),
-                                y_duplicate=None if ydup is None else length(ydup, f"{f}.y_duplicate"),
-                                component=s.get("component"), where=f"{source} {f}"))
-    return Geometry(surfaces=tuple(surfaces), sref=sref, cref=cref, bref=bref, xyz_ref=xyz,
-                    mach=float(data.get("mach", 0.0)), iysym=int(sym.get("iysym", 0)), izsym=int(sym.get("izsym", 0)),
-                    zsym=length(sym.get("zsym", 0.0), "symmetry.zsym"), cdp=float(data.get("cdp", 0.0)),
-                    title=str(data.get("title", "")), source=source)
+        surfaces.append(
+            Surface(
+                name=str(s.get("name", f"surface{i}")),
+                sections=tuple(secs),
+                n_chord=int(s.get("n_chord", 8)),
+                c_space=float(s.get("c_space", 1.0)),
+                n_span=s.get("n_span"),
+                s_space=float(s.get("s_space", 1.0)),
+                y_duplicate=None if ydup is None else length(ydup, f"{f}.y_duplicate"),
+                component=s.get("component"),
+                where=f"{source} {f}",
+            )
+        )
+    return Geometry(
+        surfaces=tuple(surfaces),
+        sref=sref,
+        cref=cref,
+        bref=bref,
+        xyz_ref=xyz,
+        mach=float(data.get("mach", 0.0)),
+        iysym=int(sym.get("iysym", 0)),
+        izsym=int(sym.get("izsym", 0)),
+        zsym=length(sym.get("zsym", 0.0), "symmetry.zsym"),
+        cdp=float(data.get("cdp", 0.0)),
+        title=str(data.get("title", "")),
+        source=source,
+    )
 
 
 def load_geometry(name_or_path: str | Path) -> Geometry:
@@ -491,13 +615,15 @@ def load_geometry(name_or_path: str | Path) -> Geometry:
     ('aileron', 'elevator', 'rudder')
     """
     from ...examples import resolve
+
     p = resolve(name_or_path, kind="geometry file")
     if p.suffix.lower() in (".yaml", ".yml"):
         import yaml
 
         from ...io.strict_yaml import load_yaml
+
         try:
-            data = load_yaml(p.read_text(encoding="utf-8"), p.name)   # duplicate keys refused
+            data = load_yaml(p.read_text(encoding="utf-8"), p.name)  # duplicate keys refused
         except yaml.YAMLError as exc:
             raise InputError(f"{p.name}: not valid YAML ({exc})") from None
         if isinstance(data, dict) and "geometry" in data and "surfaces" not in data:

@@ -15,6 +15,7 @@ Usage::
                   Section(leading_edge=(0.2, 5, 0.3), chord=0.6, incidence=-2 * DEG)))
     geom = Geometry(surfaces=(wing,), sref=8.0, cref=0.8, bref=10.0, xyz_ref=(0.25, 0, 0))
 """
+
 from __future__ import annotations
 
 import math
@@ -54,7 +55,7 @@ class CamberLine:
     name: str = "flat"
     x: tuple[float, ...] = (0.0, 1.0)
     z: tuple[float, ...] = (0.0, 0.0)
-    analytic: tuple[float, float] | None = None     # NACA 4-digit (m, p) for exact slopes
+    analytic: tuple[float, float] | None = None  # NACA 4-digit (m, p) for exact slopes
     x_range: tuple[float, float] = (0.0, 1.0)
 
     @classmethod
@@ -77,7 +78,7 @@ class CamberLine:
         """
         xc = np.asarray(xc, dtype=float)
         x1, x2 = self.x_range
-        xa = x1 + (x2 - x1) * xc          # position on the airfoil
+        xa = x1 + (x2 - x1) * xc  # position on the airfoil
         if self.analytic is not None:
             m, p = self.analytic
             if m == 0.0 or p == 0.0:
@@ -90,6 +91,7 @@ class CamberLine:
         if len(xs) < 3:
             return np.full_like(xa, (zs[-1] - zs[0]) / (xs[-1] - xs[0]))
         from scipy.interpolate import CubicSpline
+
         return CubicSpline(xs, zs)(xa, 1)
 
 
@@ -127,8 +129,13 @@ def naca4(code: str, x_range: tuple[float, float] = (0.0, 1.0)) -> CamberLine:
     return CamberLine(name=f"NACA {digits}", analytic=(m, p), x_range=x_range)
 
 
-def camber_from_coordinates(x: Sequence[float], y: Sequence[float], name: str = "airfoil",
-                            x_range: tuple[float, float] = (0.0, 1.0), source: str = "airfoil") -> CamberLine:
+def camber_from_coordinates(
+    x: Sequence[float],
+    y: Sequence[float],
+    name: str = "airfoil",
+    x_range: tuple[float, float] = (0.0, 1.0),
+    source: str = "airfoil",
+) -> CamberLine:
     """Camber line of an airfoil given by its contour, as AVL's AIRFOIL and AFILE read it.
 
     The contour is splined against arc length and split at the leading edge (the smallest
@@ -157,18 +164,27 @@ def camber_from_coordinates(x: Sequence[float], y: Sequence[float], name: str = 
         Fewer than 5 finite points, a degenerate contour or one without a leading edge.
     """
     from scipy.interpolate import CubicSpline
+
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     if x.size < 5 or x.size != y.size or not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-        raise GeometryError(file=source, field="airfoil coordinates", value=f"{x.size} points",
-                            expected="at least 5 finite x/c, y/c pairs running TE -> LE -> TE")
+        raise GeometryError(
+            file=source,
+            field="airfoil coordinates",
+            value=f"{x.size} points",
+            expected="at least 5 finite x/c, y/c pairs running TE -> LE -> TE",
+        )
     ds = np.hypot(np.diff(x), np.diff(y))
     keep = np.concatenate([[True], ds > 1e-12])
     x, y = x[keep], y[keep]
     sarc = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
     if x.size < 5 or sarc[-1] <= 0:
-        raise GeometryError(file=source, field="airfoil coordinates", value="degenerate contour",
-                            expected="points spanning a nonzero chord")
+        raise GeometryError(
+            file=source,
+            field="airfoil coordinates",
+            value="degenerate contour",
+            expected="points spanning a nonzero chord",
+        )
     sx, sy = CubicSpline(sarc, x), CubicSpline(sarc, y)
     ss = np.linspace(0.0, sarc[-1], 4001)
     xs, ys = sx(ss), sy(ss)
@@ -176,18 +192,24 @@ def camber_from_coordinates(x: Sequence[float], y: Sequence[float], name: str = 
     ile = int(np.argmin(xs))
     chord = float(te[0] - xs[ile])
     if chord <= 0 or ile in (0, ss.size - 1):
-        raise GeometryError(file=source, field="airfoil coordinates", value="no leading edge",
-                            expected="coordinates that run TE -> LE -> TE")
+        raise GeometryError(
+            file=source,
+            field="airfoil coordinates",
+            value="no leading edge",
+            expected="coordinates that run TE -> LE -> TE",
+        )
     # x normalised by the chord; y kept in the file's axes (not rotated onto the LE-TE
     # line): AVL's camber slopes are relative to the file's x axis (checked via optvl)
     u = (xs - xs[ile]) / chord
     v = (ys - ys[ile]) / chord
     ua, va = u[: ile + 1][::-1], v[: ile + 1][::-1]
     ub, vb = u[ile:], v[ile:]
+
     def mono(uu, vv):
         order = np.maximum.accumulate(uu)
         keep = np.concatenate([[True], np.diff(order) > 0])
         return order[keep], vv[keep]
+
     ua, va = mono(ua, va)
     ub, vb = mono(ub, vb)
     xg = 0.5 * (1 - np.cos(np.linspace(0.0, np.pi, 201)))
@@ -255,7 +277,7 @@ class Section:
     s_space: float = 1.0
     controls: tuple[Control, ...] = ()
     claf: float = 1.0
-    where: str = ""            # "file.avl:line" for error messages
+    where: str = ""  # "file.avl:line" for error messages
 
     def moved(self, leading_edge) -> "Section":
         """A copy with its leading edge at ``leading_edge``."""
@@ -333,13 +355,14 @@ class Surface:
         [0.5, 0.866025, 0.0]
         """
         if not 0 <= joint < len(self.sections) - 1:
-            raise GeometryError(field=f"{self.name}.joint", value=joint,
-                                expected=f"a section index 0..{len(self.sections) - 2}")
+            raise GeometryError(
+                field=f"{self.name}.joint", value=joint, expected=f"a section index 0..{len(self.sections) - 2}"
+            )
         pivot = np.asarray(self.sections[joint].leading_edge, dtype=float)
         c, s = math.cos(angle), math.sin(angle)
         sign = 1.0 if self.sections[-1].leading_edge[1] >= pivot[1] else -1.0
         out = list(self.sections[: joint + 1])
-        for sec in self.sections[joint + 1:]:
+        for sec in self.sections[joint + 1 :]:
             d = np.asarray(sec.leading_edge, dtype=float) - pivot
             dx = c * d[0] + sign * s * d[1]
             dy = -sign * s * d[0] + c * d[1]
@@ -417,6 +440,7 @@ class Geometry:
             No surface of that name.
         """
         if name not in [s.name for s in self.surfaces]:
-            raise GeometryError(file=self.source, field="surface", value=name,
-                                expected=f"one of {[s.name for s in self.surfaces]}")
+            raise GeometryError(
+                file=self.source, field="surface", value=name, expected=f"one of {[s.name for s in self.surfaces]}"
+            )
         return replace(self, surfaces=tuple(surface if s.name == name else s for s in self.surfaces))

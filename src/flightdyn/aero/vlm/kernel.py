@@ -6,6 +6,7 @@ The equations are those of the numpy reference in :mod:`flightdyn.aero.vlm.solve
 missing or ``FLIGHTDYN_NO_NUMBA=1``; the solver then uses numpy.  Compiled code is cached
 next to this file (numba ``cache=True``), so only the first use pays the compilation.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -18,27 +19,37 @@ AVAILABLE = False
 if os.environ.get("FLIGHTDYN_NO_NUMBA", "") not in ("1", "true", "yes"):
     try:
         import numba as _nb
+
         AVAILABLE = True
     except Exception:  # pragma: no cover - numba absent
         AVAILABLE = False
 
 if AVAILABLE:
+
     @_nb.njit(inline="always", cache=True)
     def _pair(px, py, pz, A, B, j, rcj):  # pragma: no cover - compiled
-        r1x = px - A[j, 0]; r1y = py - A[j, 1]; r1z = pz - A[j, 2]
-        r2x = px - B[j, 0]; r2y = py - B[j, 1]; r2z = pz - B[j, 2]
+        r1x = px - A[j, 0]
+        r1y = py - A[j, 1]
+        r1z = pz - A[j, 2]
+        r2x = px - B[j, 0]
+        r2y = py - B[j, 1]
+        r2z = pz - B[j, 2]
         n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
         n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
         cx = r1y * r2z - r1z * r2y
         cy = r1z * r2x - r1x * r2z
         cz = r1x * r2y - r1y * r2x
-        ux = 0.0; uy = 0.0; uz = 0.0
+        ux = 0.0
+        uy = 0.0
+        uz = 0.0
         if rcj == 0.0:
             t = n1 * n2
             den = t * (t + r1x * r2x + r1y * r2y + r1z * r2z)
             if den > 1e-10 * t * t:
                 f = (n1 + n2) / den
-                ux = cx * f; uy = cy * f; uz = cz * f
+                ux = cx * f
+                uy = cy * f
+                uz = cz * f
             den = n2 * (n2 - r2x)
             if den > 1e-10 * n2 * n2:
                 uy -= r2z / den
@@ -48,7 +59,9 @@ if AVAILABLE:
                 uy += r1z / den
                 uz -= r1y / den
         else:
-            lx = B[j, 0] - A[j, 0]; ly = B[j, 1] - A[j, 1]; lz = B[j, 2] - A[j, 2]
+            lx = B[j, 0] - A[j, 0]
+            ly = B[j, 1] - A[j, 1]
+            lz = B[j, 2] - A[j, 2]
             l2 = lx * lx + ly * ly + lz * lz
             c2 = cx * cx + cy * cy + cz * cz
             r2c = rcj * rcj
@@ -56,7 +69,9 @@ if AVAILABLE:
             if den > 1e-24 * l2 * l2 and n1 > 0.0 and n2 > 0.0:
                 num = (lx * r1x + ly * r1y + lz * r1z) / n1 - (lx * r2x + ly * r2y + lz * r2z) / n2
                 f = num / den
-                ux = cx * f; uy = cy * f; uz = cz * f
+                ux = cx * f
+                uy = cy * f
+                uz = cz * f
             h2 = r2y * r2y + r2z * r2z
             den = math.sqrt(h2 * h2 + r2c * r2c)
             if den > 1e-300 and n2 > 1e-300:
@@ -96,7 +111,9 @@ if AVAILABLE:
         use_core = rc.shape[0] == N
         s = sign / (4.0 * math.pi)
         for i in range(M):
-            nx = nrm[i, 0] * xs; ny = nrm[i, 1]; nz = nrm[i, 2]
+            nx = nrm[i, 0] * xs
+            ny = nrm[i, 1]
+            nz = nrm[i, 2]
             for j in range(N):
                 rcj = rc[j] if (use_core and cp[i] != cs[j]) else 0.0
                 ux, uy, uz = _pair(P[i, 0], P[i, 1], P[i, 2], A, B, j, rcj)
@@ -114,7 +131,9 @@ if AVAILABLE:
             for j in range(N):
                 rcj = rc[j] if (use_core and cp[i] != cs[j]) else 0.0
                 ux, uy, uz = _pair(P[i, 0], P[i, 1], P[i, 2], A, B, j, rcj)
-                ux *= s * xs; uy *= s; uz *= s
+                ux *= s * xs
+                uy *= s
+                uz *= s
                 for k in range(K):
                     x = X[j, k]
                     out[i, 0, k] += ux * x

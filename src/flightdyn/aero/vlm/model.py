@@ -7,6 +7,7 @@ solution into derivatives and :class:`VLMDerivativeModel` is the model it return
 is linearised once rather than solved at every call, are in ``docs/vlm.md`` ("In an
 aircraft file").
 """
+
 from __future__ import annotations
 
 from dataclasses import replace
@@ -17,6 +18,7 @@ from ...io.schema.vlm import VlmSpec
 from ..derivatives import DerivativeModel, StabilityDerivatives
 from ..registry import BuildContext, register_aero_model
 from .avl import load_geometry
+
 
 class VLMDerivativeModel(DerivativeModel):
     """The ``model: vlm`` aero model: the derivative model of one lattice solution, which it keeps.
@@ -36,8 +38,9 @@ class VLMDerivativeModel(DerivativeModel):
         self.vlm_result = vlm_result
 
 
-def derivatives_from_vlm(result, cd0: float = 0.0, k: float | None = None,
-                         control_map: dict[str, str] | None = None, **options) -> StabilityDerivatives:
+def derivatives_from_vlm(
+    result, cd0: float = 0.0, k: float | None = None, control_map: dict[str, str] | None = None, **options
+) -> StabilityDerivatives:
     """Stability derivatives of a lattice solution, linear about its alpha and beta.
 
     CL0 = CL - CLa alpha0 (and likewise Cm0, CY0, Cl0, Cn0, with the cross-coupling terms of
@@ -86,16 +89,32 @@ def derivatives_from_vlm(result, cd0: float = 0.0, k: float | None = None,
     # the cross-coupling derivatives of an asymmetric configuration; a symmetric lattice gives
     # them as round-off, which is set to zero (relative to the largest derivative of the set)
     scale = max(abs(float(v)) for v in d.values())
-    cross = {n: (float(d[n]) if abs(float(d[n])) > 1e-9 * scale else 0.0)
-             for n in ("CLb", "CLp", "CLr", "CYa", "CYq", "Cla", "Clq", "Cmb", "Cmp", "Cmr", "Cna", "Cnq")}
+    cross = {
+        n: (float(d[n]) if abs(float(d[n])) > 1e-9 * scale else 0.0)
+        for n in ("CLb", "CLp", "CLr", "CYa", "CYq", "Cla", "Clq", "Cmb", "Cmp", "Cmr", "Cna", "Cnq")
+    }
     b0 = result.beta
     vals = dict(
-        CL0=result.CL - d["CLa"] * a0 - cross["CLb"] * b0, CLa=d["CLa"], CLq=d["CLq"],
-        CD0=cd0, k=k,
-        Cm0=result.Cm - d["Cma"] * a0 - cross["Cmb"] * b0, Cma=d["Cma"], Cmq=d["Cmq"],
-        CY0=result.CY - d["CYb"] * b0 - cross["CYa"] * a0, CYb=d["CYb"], CYp=d["CYp"], CYr=d["CYr"],
-        Cl0=result.Cl - d["Clb"] * b0 - cross["Cla"] * a0, Clb=d["Clb"], Clp=d["Clp"], Clr=d["Clr"],
-        Cn0=result.Cn - d["Cnb"] * b0 - cross["Cna"] * a0, Cnb=d["Cnb"], Cnp=d["Cnp"], Cnr=d["Cnr"],
+        CL0=result.CL - d["CLa"] * a0 - cross["CLb"] * b0,
+        CLa=d["CLa"],
+        CLq=d["CLq"],
+        CD0=cd0,
+        k=k,
+        Cm0=result.Cm - d["Cma"] * a0 - cross["Cmb"] * b0,
+        Cma=d["Cma"],
+        Cmq=d["Cmq"],
+        CY0=result.CY - d["CYb"] * b0 - cross["CYa"] * a0,
+        CYb=d["CYb"],
+        CYp=d["CYp"],
+        CYr=d["CYr"],
+        Cl0=result.Cl - d["Clb"] * b0 - cross["Cla"] * a0,
+        Clb=d["Clb"],
+        Clp=d["Clp"],
+        Clr=d["Clr"],
+        Cn0=result.Cn - d["Cnb"] * b0 - cross["Cna"] * a0,
+        Cnb=d["Cnb"],
+        Cnp=d["Cnp"],
+        Cnr=d["Cnr"],
         **cross,
     )
     return StabilityDerivatives(**vals, controls=controls, axes="stability", **options)
@@ -107,11 +126,20 @@ def _scaled(geom, unit: float):
         return geom
     surfaces = []
     for s in geom.surfaces:
-        secs = tuple(replace(sec, leading_edge=tuple(v * unit for v in sec.leading_edge), chord=sec.chord * unit)
-                     for sec in s.sections)
+        secs = tuple(
+            replace(sec, leading_edge=tuple(v * unit for v in sec.leading_edge), chord=sec.chord * unit)
+            for sec in s.sections
+        )
         surfaces.append(replace(s, sections=secs, y_duplicate=None if s.y_duplicate is None else s.y_duplicate * unit))
-    return replace(geom, surfaces=tuple(surfaces), sref=geom.sref * unit**2, cref=geom.cref * unit,
-                   bref=geom.bref * unit, xyz_ref=tuple(v * unit for v in geom.xyz_ref), zsym=geom.zsym * unit)
+    return replace(
+        geom,
+        surfaces=tuple(surfaces),
+        sref=geom.sref * unit**2,
+        cref=geom.cref * unit,
+        bref=geom.bref * unit,
+        xyz_ref=tuple(v * unit for v in geom.xyz_ref),
+        zsym=geom.zsym * unit,
+    )
 
 
 @register_aero_model("vlm", schema=VlmSpec)
@@ -142,6 +170,7 @@ def build(spec: VlmSpec, ctx: BuildContext) -> VLMDerivativeModel:
         a control map naming a control the lattice does not have.
     """
     from .solver import VortexLattice
+
     geom = _scaled(load_geometry(spec.geometry), spec.length_unit)
     # the engine dimensionalises with the aircraft file's reference (area, span, chord,
     # moment point), so the lattice is solved with exactly those values

@@ -5,6 +5,7 @@ control points and normals, placed as AVL 3.36 places them.
 :func:`spanwise_spacing` and :func:`chordwise_spacing` are AVL's spacing rules.  The
 conventions and how they were measured are in ``docs/vlm.md`` ("Panelling").
 """
+
 from __future__ import annotations
 
 import math
@@ -55,9 +56,11 @@ def spanwise_spacing(n: int, space: float) -> tuple[np.ndarray, np.ndarray]:
     ([0.0, 0.25, 0.5, 0.75, 1.0], [0.125, 0.375, 0.625, 0.875])
     """
     weq, wcos, wsin = _blend_weights(space)
+
     def F(t):
         s = (1.0 - np.cos(0.5 * np.pi * t)) if space >= 0 else np.sin(0.5 * np.pi * t)
         return weq * t + wcos * 0.5 * (1.0 - np.cos(np.pi * t)) + wsin * s
+
     k = np.arange(n + 1) / n
     return F(k), F((np.arange(n) + 0.5) / n)
 
@@ -104,13 +107,19 @@ def chordwise_spacing(n: int, space: float, claf=1.0) -> tuple[np.ndarray, np.nd
     eq = (np.arange(n + 1) / n, (i + 0.25) / n, (i + 0.25) / n + k * 0.5 / n)
     dth = np.pi / (4 * n + 2)
     fc = lambda th: 0.5 * (1 - np.cos(th))
-    cos_ = (np.concatenate([[0.0], fc((4 * i[1:] + 1) * dth), [1.0]]), fc((4 * i + 2) * dth),
-            fc((4 * i + 2 + 2 * k) * dth))
+    cos_ = (
+        np.concatenate([[0.0], fc((4 * i[1:] + 1) * dth), [1.0]]),
+        fc((4 * i + 2) * dth),
+        fc((4 * i + 2 + 2 * k) * dth),
+    )
     dph = 0.5 * np.pi / (4 * n + 1)
     if space >= 0:
         fs = lambda ph: 1 - np.cos(ph)
-        sin_ = (np.concatenate([[0.0], fs((4 * i[1:] + 1) * dph), [1.0]]), fs((4 * i + 2) * dph),
-                fs((4 * i + 2 + 2 * k) * dph))
+        sin_ = (
+            np.concatenate([[0.0], fs((4 * i[1:] + 1) * dph), [1.0]]),
+            fs((4 * i + 2) * dph),
+            fs((4 * i + 2 + 2 * k) * dph),
+        )
     else:
         fs = np.sin
         sin_ = (np.concatenate([fs(4 * i * dph), [1.0]]), fs((4 * i + 1) * dph), fs((4 * i + 1 + 2 * k) * dph))
@@ -148,10 +157,10 @@ class Lattice:
     strip_surface: np.ndarray
     surface_names: tuple[str, ...]
     control_names: tuple[str, ...]
-    loaded: np.ndarray          # per element: counts in the totals (not NOLOAD)
+    loaded: np.ndarray  # per element: counts in the totals (not NOLOAD)
     sees_freestream: np.ndarray  # per element: False for NOALBE
-    rv: np.ndarray              # force point on each bound leg, at the control point's station
-    strip_cp: np.ndarray        # (S, 3) strip LE at the control-point station (Trefftz points)
+    rv: np.ndarray  # force point on each bound leg, at the control point's station
+    strip_cp: np.ndarray  # (S, 3) strip LE at the control-point station (Trefftz points)
     images: tuple[tuple[int, float, float], ...] = ()
 
     @property
@@ -163,41 +172,67 @@ class Lattice:
 def _check_surface(srf: Surface, geom: Geometry) -> None:
     where = srf.where or geom.source or "geometry"
     if len(srf.sections) < 2:
-        raise GeometryError(file=where, field=f"surface '{srf.name}'", value=f"{len(srf.sections)} section(s)",
-                            expected="at least two SECTIONs (root and tip)")
+        raise GeometryError(
+            file=where,
+            field=f"surface '{srf.name}'",
+            value=f"{len(srf.sections)} section(s)",
+            expected="at least two SECTIONs (root and tip)",
+        )
     if srf.n_chord < 1:
-        raise GeometryError(file=where, field=f"surface '{srf.name}'.Nchord", value=srf.n_chord,
-                            expected="a positive number of chordwise vortices")
+        raise GeometryError(
+            file=where,
+            field=f"surface '{srf.name}'.Nchord",
+            value=srf.n_chord,
+            expected="a positive number of chordwise vortices",
+        )
     for sec in srf.sections:
         w = sec.where or where
         vals = list(sec.leading_edge) + [sec.chord, sec.incidence]
         if not all(math.isfinite(v) for v in vals):
             raise GeometryError(file=w, field=f"surface '{srf.name}' section", value=vals, expected="finite numbers")
         if not sec.chord > 0.0:
-            raise GeometryError(file=w, field=f"surface '{srf.name}' section chord", value=sec.chord,
-                                expected="a chord > 0 (zero chord gives a singular system)")
+            raise GeometryError(
+                file=w,
+                field=f"surface '{srf.name}' section chord",
+                value=sec.chord,
+                expected="a chord > 0 (zero chord gives a singular system)",
+            )
     for a, b in zip(srf.sections[:-1], srf.sections[1:]):
         d = np.subtract(b.leading_edge, a.leading_edge)
         if math.hypot(d[1], d[2]) <= 1e-9 * max(1.0, a.chord):
-            raise GeometryError(file=b.where or where, field=f"surface '{srf.name}' section",
-                                value=tuple(b.leading_edge),
-                                expected="a section at a different spanwise (y, z) position from the previous "
-                                         "one (coincident sections give zero-span strips)")
+            raise GeometryError(
+                file=b.where or where,
+                field=f"surface '{srf.name}' section",
+                value=tuple(b.leading_edge),
+                expected="a section at a different spanwise (y, z) position from the previous "
+                "one (coincident sections give zero-span strips)",
+            )
         if srf.n_span is None and (a.n_span is None or a.n_span < 1):
-            raise GeometryError(file=a.where or where, field=f"surface '{srf.name}' section Nspan",
-                                value=a.n_span, expected="Nspan >= 1 on the section or on the SURFACE line")
+            raise GeometryError(
+                file=a.where or where,
+                field=f"surface '{srf.name}' section Nspan",
+                value=a.n_span,
+                expected="Nspan >= 1 on the section or on the SURFACE line",
+            )
     if srf.y_duplicate is not None:
         ys = np.array([s.leading_edge[1] for s in srf.sections]) - srf.y_duplicate
         if ys.min() < -1e-9 * geom.bref and ys.max() > 1e-9 * geom.bref:
-            raise GeometryError(file=where, field=f"surface '{srf.name}'", value=f"y from {ys.min() + srf.y_duplicate:g} "
-                                f"to {ys.max() + srf.y_duplicate:g}",
-                                expected=f"a surface on one side of its YDUPLICATE plane y = {srf.y_duplicate:g} "
-                                         "(it crosses the plane and would overlap its own image)")
+            raise GeometryError(
+                file=where,
+                field=f"surface '{srf.name}'",
+                value=f"y from {ys.min() + srf.y_duplicate:g} to {ys.max() + srf.y_duplicate:g}",
+                expected=f"a surface on one side of its YDUPLICATE plane y = {srf.y_duplicate:g} "
+                "(it crosses the plane and would overlap its own image)",
+            )
     if geom.iysym != 0:
         ys = np.array([s.leading_edge[1] for s in srf.sections])
         if ys.min() < -1e-9 * geom.bref:
-            raise GeometryError(file=where, field=f"surface '{srf.name}'", value=f"y down to {ys.min():g}",
-                                expected="only the y >= 0 half when iYsym is set (the image supplies the rest)")
+            raise GeometryError(
+                file=where,
+                field=f"surface '{srf.name}'",
+                value=f"y down to {ys.min():g}",
+                expected="only the y >= 0 half when iYsym is set (the image supplies the rest)",
+            )
 
 
 def _strip_fractions(srf: Surface) -> list[tuple[int, np.ndarray, np.ndarray]]:
@@ -222,9 +257,13 @@ def _strip_fractions(srf: Surface) -> list[tuple[int, np.ndarray, np.ndarray]]:
     for j in range(len(secs) - 1):
         k0, k1 = knot[j], knot[j + 1]
         if k1 <= k0:
-            raise GeometryError(file=srf.where, field=f"surface '{srf.name}' Nspan", value=srf.n_span,
-                                expected=f"more spanwise vortices than section intervals ({len(secs) - 1})")
-        e = edges[k0:k1 + 1]
+            raise GeometryError(
+                file=srf.where,
+                field=f"surface '{srf.name}' Nspan",
+                value=srf.n_span,
+                expected=f"more spanwise vortices than section intervals ({len(secs) - 1})",
+            )
+        e = edges[k0 : k1 + 1]
         c = ctrl[k0:k1]
         span = e[-1] - e[0]
         out.append((j, (e - e[0]) / span, (c - e[0]) / span))
@@ -236,21 +275,36 @@ def _surface_elements(srf: Surface, isurf: int, control_names: tuple[str, ...]) 
     xe, xv, _ = chordwise_spacing(srf.n_chord, srf.c_space)
     nc = srf.n_chord
     ncon = len(control_names)
-    out = {k: [] for k in ("rv1", "rv2", "rv", "rc", "normal", "dcontrol", "hinge", "corners",
-                           "strip_le", "strip_cp", "strip_chord", "strip_width")}
+    out = {
+        k: []
+        for k in (
+            "rv1",
+            "rv2",
+            "rv",
+            "rc",
+            "normal",
+            "dcontrol",
+            "hinge",
+            "corners",
+            "strip_le",
+            "strip_cp",
+            "strip_chord",
+            "strip_width",
+        )
+    }
     xhat = np.array([1.0, 0.0, 0.0])
     for j, te, tc in _strip_fractions(srf):
         A, B = srf.sections[j], srf.sections[j + 1]
         la, lb = np.asarray(A.leading_edge, float), np.asarray(B.leading_edge, float)
         ca, cb = A.chord, B.chord
-        le_e = la + te[:, None] * (lb - la)                 # (ns+1, 3)
+        le_e = la + te[:, None] * (lb - la)  # (ns+1, 3)
         ch_e = ca + te * (cb - ca)
-        le_c = la + tc[:, None] * (lb - la)                 # (ns, 3)
+        le_c = la + tc[:, None] * (lb - la)  # (ns, 3)
         ch_c = ca + tc * (cb - ca)
-        wa = (1 - tc) * ca / ch_c                           # chord weights (AVL interpolation)
+        wa = (1 - tc) * ca / ch_c  # chord weights (AVL interpolation)
         wb = tc * cb / ch_c
         claf = wa * A.claf + wb * B.claf
-        xc = chordwise_spacing(nc, srf.c_space, claf)[2]         # (ns, nc) with CLAF shift
+        xc = chordwise_spacing(nc, srf.c_space, claf)[2]  # (ns, nc) with CLAF shift
         ainc = wa * A.incidence + wb * B.incidence
         slope = wa[:, None] * A.camber.slope(xc) + wb[:, None] * B.camber.slope(xc)
         rv1 = le_e[:-1, None, :] + (xv[None, :, None] * ch_e[:-1, None, None]) * xhat
@@ -265,7 +319,7 @@ def _surface_elements(srf: Surface, isurf: int, control_names: tuple[str, ...]) 
         syz = np.stack([np.zeros(len(d)), d[:, 1], d[:, 2]], axis=-1)
         syz /= np.linalg.norm(syz, axis=-1, keepdims=True)
         n0 = np.cross(xhat, syz)
-        th = ainc[:, None] - np.arctan(slope)               # (ns, nc)
+        th = ainc[:, None] - np.arctan(slope)  # (ns, nc)
         cvec = np.cos(th)[..., None] * xhat - np.sin(th)[..., None] * n0[:, None, :]
         nrm = np.cross(cvec, rv2 - rv1)
         nrm /= np.linalg.norm(nrm, axis=-1, keepdims=True)
@@ -278,7 +332,7 @@ def _surface_elements(srf: Surface, isurf: int, control_names: tuple[str, ...]) 
                 continue
             cA = ca_by_name[cb_.name]
             ic = control_names.index(cb_.name)
-            gain = (1 - tc) * cA.gain + tc * cb_.gain       # gain: plain linear (as AVL)
+            gain = (1 - tc) * cA.gain + tc * cb_.gain  # gain: plain linear (as AVL)
             xh = wa * cA.x_hinge + wb * cb_.x_hinge
             p0, p1 = xe[:-1][None, :], xe[1:][None, :]
             ah = np.abs(xh)[:, None]
@@ -299,8 +353,15 @@ def _surface_elements(srf: Surface, isurf: int, control_names: tuple[str, ...]) 
         x1 = xe[1:][None, :, None]
         c0 = ch_e[:-1, None, None]
         c1 = ch_e[1:, None, None]
-        corners = np.stack([le_e[:-1, None, :] + x0 * c0 * xhat, le_e[1:, None, :] + x0 * c1 * xhat,
-                            le_e[1:, None, :] + x1 * c1 * xhat, le_e[:-1, None, :] + x1 * c0 * xhat], axis=2)
+        corners = np.stack(
+            [
+                le_e[:-1, None, :] + x0 * c0 * xhat,
+                le_e[1:, None, :] + x0 * c1 * xhat,
+                le_e[1:, None, :] + x1 * c1 * xhat,
+                le_e[:-1, None, :] + x1 * c0 * xhat,
+            ],
+            axis=2,
+        )
         out["rv1"].append(rv1.reshape(-1, 3))
         out["rv2"].append(rv2.reshape(-1, 3))
         out["rc"].append(rc.reshape(-1, 3))
@@ -320,14 +381,17 @@ def _surface_elements(srf: Surface, isurf: int, control_names: tuple[str, ...]) 
 
 def _mirror(el: dict, y0: float, sgn: np.ndarray) -> dict:
     """YDUPLICATE image: reflect about y = y0, swap bound ends, mirror hinge, times -SgnDup."""
+
     def m(p):
         q = p.copy()
         q[..., 1] = 2 * y0 - q[..., 1]
         return q
+
     def mv(v):
         q = v.copy()
         q[..., 1] = -q[..., 1]
         return q
+
     out = dict(el)
     out["rv1"], out["rv2"] = m(el["rv2"]), m(el["rv1"])
     out["rc"] = m(el["rc"])
@@ -370,8 +434,7 @@ def panel(geom: Geometry) -> Lattice:
     80
     """
     if not geom.surfaces:
-        raise GeometryError(file=geom.source or "geometry", field="surfaces", value=0,
-                            expected="at least one SURFACE")
+        raise GeometryError(file=geom.source or "geometry", field="surfaces", value=0, expected="at least one SURFACE")
     for name, v in (("Sref", geom.sref), ("Cref", geom.cref), ("Bref", geom.bref)):
         if not (math.isfinite(v) and v > 0):
             raise GeometryError(file=geom.source or "geometry", field=name, value=v, expected="a positive number")
@@ -401,7 +464,7 @@ def panel(geom: Geometry) -> Lattice:
     cat = lambda key: np.concatenate([e[key] for _, e in parts], axis=0)
     strip_ids, surf_ids, comp_ids, load_ids, albe_ids = [], [], [], [], []
     s0 = 0
-    for (k, e) in parts:
+    for k, e in parts:
         ns = e["strip_chord"].shape[0]
         strip_ids.append(np.repeat(np.arange(s0, s0 + ns), e["nchord"]))
         surf_ids.append(np.full(ns * e["nchord"], k))
@@ -417,11 +480,25 @@ def panel(geom: Geometry) -> Lattice:
     if len(images) == 2:
         images.append((3, float(geom.zsym), float(np.sign(geom.iysym) * np.sign(geom.izsym))))
     return Lattice(
-        rv1=cat("rv1"), rv2=cat("rv2"), rc=cat("rc"), normal=cat("normal"), rv=cat("rv"), strip_cp=cat("strip_cp"),
-        strip=np.concatenate(strip_ids), surface=np.concatenate(surf_ids), component=np.concatenate(comp_ids),
-        dcontrol=cat("dcontrol"), hinge=cat("hinge"), corners=cat("corners"),
-        strip_le=cat("strip_le"), strip_chord=cat("strip_chord"), strip_width=cat("strip_width"),
-        strip_surface=np.concatenate(strip_surface), surface_names=tuple(surf_names), control_names=names,
-        loaded=np.concatenate(load_ids).astype(bool), sees_freestream=np.concatenate(albe_ids).astype(bool),
+        rv1=cat("rv1"),
+        rv2=cat("rv2"),
+        rc=cat("rc"),
+        normal=cat("normal"),
+        rv=cat("rv"),
+        strip_cp=cat("strip_cp"),
+        strip=np.concatenate(strip_ids),
+        surface=np.concatenate(surf_ids),
+        component=np.concatenate(comp_ids),
+        dcontrol=cat("dcontrol"),
+        hinge=cat("hinge"),
+        corners=cat("corners"),
+        strip_le=cat("strip_le"),
+        strip_chord=cat("strip_chord"),
+        strip_width=cat("strip_width"),
+        strip_surface=np.concatenate(strip_surface),
+        surface_names=tuple(surf_names),
+        control_names=names,
+        loaded=np.concatenate(load_ids).astype(bool),
+        sees_freestream=np.concatenate(albe_ids).astype(bool),
         images=tuple(images),
     )

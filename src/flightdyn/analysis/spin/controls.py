@@ -3,6 +3,7 @@
 Signs are flightdyn's (docs/conventions.md); the settings and their sources are in docs/spin.md,
 "With the pro-spin controls of the free-spin tests".
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,8 +22,15 @@ CONTROL_SETS: dict[str, dict[str, tuple[str, float]]] = {
 }
 
 
-def spin_controls(name: str = "neutral", aircraft=None, *, elevator: float | None = None,
-                  rudder: float | None = None, aileron: float | None = None, field_prefix: str = "") -> dict[str, float]:
+def spin_controls(
+    name: str = "neutral",
+    aircraft=None,
+    *,
+    elevator: float | None = None,
+    rudder: float | None = None,
+    aileron: float | None = None,
+    field_prefix: str = "",
+) -> dict[str, float]:
     """Control deflections of a named setting of :data:`CONTROL_SETS` for a right spin.
 
     Parameters
@@ -52,9 +60,11 @@ def spin_controls(name: str = "neutral", aircraft=None, *, elevator: float | Non
     {'elevator': 0.0, 'rudder': 0.0, 'aileron': 0.0}
     """
     from ...errors import InputError
+
     if name not in CONTROL_SETS:
-        raise InputError(file="argument", field=f"{field_prefix}controls", value=name,
-                         expected=f"one of {', '.join(CONTROL_SETS)}")
+        raise InputError(
+            file="argument", field=f"{field_prefix}controls", value=name, expected=f"one of {', '.join(CONTROL_SETS)}"
+        )
     specs = getattr(aircraft, "controls", None) or {}
     out = {}
     for surface, (rule, deg) in CONTROL_SETS[name].items():
@@ -66,16 +76,27 @@ def spin_controls(name: str = "neutral", aircraft=None, *, elevator: float | Non
     for surface, v in out.items():
         spec = specs.get(surface)
         if not np.isfinite(v) or (spec is not None and not spec.min - 1e-12 <= v <= spec.max + 1e-12):
-            lim = (f"within the {surface}'s limits {np.degrees(spec.min):+.1f} to {np.degrees(spec.max):+.1f} deg"
-                   if spec is not None else "a finite angle")
-            raise InputError(file="argument", field=f"{field_prefix}{surface}", value=f"{np.degrees(v):.4g} deg",
-                             expected=lim)
+            lim = (
+                f"within the {surface}'s limits {np.degrees(spec.min):+.1f} to {np.degrees(spec.max):+.1f} deg"
+                if spec is not None
+                else "a finite angle"
+            )
+            raise InputError(
+                file="argument", field=f"{field_prefix}{surface}", value=f"{np.degrees(v):.4g} deg", expected=lim
+            )
     return out
 
 
-def spin_setting(name: str | None, aircraft, *, elevator: float | None = None, rudder: float | None = None,
-                 aileron: float | None = None, config: str = "BWHV",
-                 field_prefix: str = "") -> tuple[str, dict[str, float] | None]:
+def spin_setting(
+    name: str | None,
+    aircraft,
+    *,
+    elevator: float | None = None,
+    rudder: float | None = None,
+    aileron: float | None = None,
+    config: str = "BWHV",
+    field_prefix: str = "",
+) -> tuple[str, dict[str, float] | None]:
     """The control setting of the equilibria: a named set, with single surfaces replaced.
 
     Parameters
@@ -112,19 +133,25 @@ def spin_setting(name: str | None, aircraft, *, elevator: float | None = None, r
     ('neutral', None)
     """
     from ...errors import InputError
+
     name = name or "neutral"
     if name not in CONTROL_SETS:
-        raise InputError(file="argument", field=f"{field_prefix}controls", value=name,
-                         expected=f"one of {', '.join(CONTROL_SETS)}")
+        raise InputError(
+            file="argument", field=f"{field_prefix}controls", value=name, expected=f"one of {', '.join(CONTROL_SETS)}"
+        )
     given = {k: v for k, v in (("elevator", elevator), ("rudder", rudder), ("aileron", aileron)) if v is not None}
     if name == "neutral" and not any(given.values()):
-        if given:                        # explicit zeros: the neutral setting, said so
+        if given:  # explicit zeros: the neutral setting, said so
             spin_controls("neutral", None, **given, field_prefix=field_prefix)
         return name, None
     if config != "BWHV":
-        raise InputError(file="argument", field=f"{field_prefix}config", value=config,
-                         expected="BWHV with control deflections: the TM-4009 build-ups have no control surfaces; "
-                                  "the rotary 6-DOF model of the tail (BWHV) carries the controls")
+        raise InputError(
+            file="argument",
+            field=f"{field_prefix}config",
+            value=config,
+            expected="BWHV with control deflections: the TM-4009 build-ups have no control surfaces; "
+            "the rotary 6-DOF model of the tail (BWHV) carries the controls",
+        )
     ctl = spin_controls(name, aircraft, **given, field_prefix=field_prefix)
     label = name if not given else ("selected" if name == "neutral" else f"{name} (edited)")
     return label, ctl

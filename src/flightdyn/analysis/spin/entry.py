@@ -4,6 +4,7 @@ The flight is compared with the equilibria of the same model (wings-level, with 
 the full helical spin with its linear stability); docs/spin.md, "Rotary-balance model in the
 6-DOF engine", has the measured results of model A.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -23,17 +24,17 @@ class SpinEntryResult:
 
     tail: int | None
     pro_spin_controls_deg: dict
-    predicted: list                   # equilibria of the same model with those controls
-    settled: bool                     # last window steady and near a predicted stable equilibrium
+    predicted: list  # equilibria of the same model with those controls
+    settled: bool  # last window steady and near a predicted stable equilibrium
     nearest: dict | None
-    nearest_with_sideslip: dict | None   # the same equilibrium with roll balanced by sideslip
-    helical: dict | None                 # the full steady helical spin nearest the flight (seeded from it),
-                                         # with its linear stability (stable_linear, eigenvalues, ...)
-    window: dict                      # mean/std of alpha, omega, descent speed, spin rate over the window
+    nearest_with_sideslip: dict | None  # the same equilibrium with roll balanced by sideslip
+    helical: dict | None  # the full steady helical spin nearest the flight (seeded from it),
+    # with its linear stability (stable_linear, eigenvalues, ...)
+    window: dict  # mean/std of alpha, omega, descent speed, spin rate over the window
     recovered: bool
-    recovery_time_s: float | None     # from the recovery input to |Omega_down| < 20 % of its value and alpha < 20 deg
+    recovery_time_s: float | None  # from the recovery input to |Omega_down| < 20 % of its value and alpha < 20 deg
     recovery_turns: float | None
-    altitude_lost_m: float            # from the recovery input to the lowest point of the pull-out
+    altitude_lost_m: float  # from the recovery input to the lowest point of the pull-out
     histories: dict = field(default_factory=dict, repr=False)
 
     def to_dict(self) -> dict:
@@ -69,20 +70,39 @@ def recovery_inputs(de, dr, da, t_entry, t_rec):
         ``{"elevator", "rudder", "aileron"}``: absolute :class:`~flightdyn.inputs.Table` schedules [rad].
     """
     from ...inputs import Table
+
     return {
-        "elevator": Table((0.0, t_entry, t_entry + 1.5, t_rec + 0.5, t_rec + 0.8, t_rec + 2.0, t_rec + 2.3),
-                          (0.0, 0.0, de, de, np.radians(5.0), np.radians(5.0), 0.0), absolute=True),
-        "rudder": Table((0.0, t_entry + 1.0, t_entry + 1.5, t_rec, t_rec + 0.3, t_rec + 2.0, t_rec + 2.3),
-                        (0.0, 0.0, dr, dr, -dr, -dr, 0.0), absolute=True),
+        "elevator": Table(
+            (0.0, t_entry, t_entry + 1.5, t_rec + 0.5, t_rec + 0.8, t_rec + 2.0, t_rec + 2.3),
+            (0.0, 0.0, de, de, np.radians(5.0), np.radians(5.0), 0.0),
+            absolute=True,
+        ),
+        "rudder": Table(
+            (0.0, t_entry + 1.0, t_entry + 1.5, t_rec, t_rec + 0.3, t_rec + 2.0, t_rec + 2.3),
+            (0.0, 0.0, dr, dr, -dr, -dr, 0.0),
+            absolute=True,
+        ),
         "aileron": Table((0.0, t_entry, t_rec, t_rec + 0.3), (0.0, da, da, 0.0), absolute=True),
     }
 
 
-def simulate_spin_entry(aircraft, *, elevator_deg: float = -25.0, rudder_deg: float = -25.0,
-                        aileron_deg: float = 0.0, entry_time: float = 2.0, recovery_time: float = 45.0,
-                        duration: float = 70.0, dt: float = 0.01, altitude: float = 3000.0, speed: float = 32.0,
-                        alpha0_deg: float = 8.0, window_s: float = 10.0, tol_alpha_deg: float = 5.0,
-                        tol_omega: float = 0.05) -> SpinEntryResult:
+def simulate_spin_entry(
+    aircraft,
+    *,
+    elevator_deg: float = -25.0,
+    rudder_deg: float = -25.0,
+    aileron_deg: float = 0.0,
+    entry_time: float = 2.0,
+    recovery_time: float = 45.0,
+    duration: float = 70.0,
+    dt: float = 0.01,
+    altitude: float = 3000.0,
+    speed: float = 32.0,
+    alpha0_deg: float = 8.0,
+    window_s: float = 10.0,
+    tol_alpha_deg: float = 5.0,
+    tol_omega: float = 0.05,
+) -> SpinEntryResult:
     """Stall at idle, apply pro-spin controls, let the spin develop, then recover.
 
     Controls (flightdyn signs, docs/conventions.md): elevator negative = trailing edge up (stick
@@ -121,6 +141,7 @@ def simulate_spin_entry(aircraft, *, elevator_deg: float = -25.0, rudder_deg: fl
     from ...atmosphere import density
     from ...dynamics import initial_state
     from ...simulation import StopCriteria, simulate
+
     ac = aircraft
     md = mass_data(ac)
     a0 = np.radians(alpha0_deg)
@@ -137,57 +158,97 @@ def simulate_spin_entry(aircraft, *, elevator_deg: float = -25.0, rudder_deg: fl
     om_down, om = _spin_channels(h, ac.reference.span)
     win = (t >= tr - window_s) & (t < tr)
     alpha = h["alpha"]
-    W = {"alpha_deg_mean": float(np.degrees(alpha[win].mean())), "alpha_deg_std": float(np.degrees(alpha[win].std())),
-         "omega_mean": float(om[win].mean()), "omega_std": float(om[win].std()),
-         "descent_speed_mean": float(h["V"][win].mean()), "spin_rate_deg_s_mean": float(np.degrees(om_down[win].mean()))}
+    W = {
+        "alpha_deg_mean": float(np.degrees(alpha[win].mean())),
+        "alpha_deg_std": float(np.degrees(alpha[win].std())),
+        "omega_mean": float(om[win].mean()),
+        "omega_std": float(om[win].std()),
+        "descent_speed_mean": float(h["V"][win].mean()),
+        "spin_rate_deg_s_mean": float(np.degrees(om_down[win].mean())),
+    }
     pro = {"elevator": de, "rudder": dr, "aileron": da}
-    rho_w = float(density(float(h["altitude"][win].mean())))      # the spin's own altitude
+    rho_w = float(density(float(h["altitude"][win].mean())))  # the spin's own altitude
     W["rho"] = rho_w
     pred = find_spin_modes_model(ac.aero, md, pro, rho=rho_w)
-    pred_b = [e2 for e2 in (refine_with_sideslip(ac.aero, md, e, pro, rho=rho_w) for e in pred if e.stable)
-              if e2 is not None]
+    pred_b = [
+        e2 for e2 in (refine_with_sideslip(ac.aero, md, e, pro, rho=rho_w) for e in pred if e.stable) if e2 is not None
+    ]
     W["beta_deg_mean"] = float(np.degrees(h["beta"][win].mean()))
     sign = np.sign(W["omega_mean"]) or 1.0
     stable = [e for e in pred if e.stable]
     nearest = None
     if stable:
-        e = min(stable, key=lambda e: abs(e.alpha_deg - W["alpha_deg_mean"]) / 10 + abs(e.omega - sign * W["omega_mean"]))
-        nearest = {"alpha_deg": e.alpha_deg, "omega": e.omega, "d_alpha_deg": W["alpha_deg_mean"] - e.alpha_deg,
-                   "d_omega": abs(W["omega_mean"]) - e.omega, "descent_speed": e.descent_speed,
-                   "spin_rate_deg_s": e.spin_rate_deg_s}
+        e = min(
+            stable, key=lambda e: abs(e.alpha_deg - W["alpha_deg_mean"]) / 10 + abs(e.omega - sign * W["omega_mean"])
+        )
+        nearest = {
+            "alpha_deg": e.alpha_deg,
+            "omega": e.omega,
+            "d_alpha_deg": W["alpha_deg_mean"] - e.alpha_deg,
+            "d_omega": abs(W["omega_mean"]) - e.omega,
+            "descent_speed": e.descent_speed,
+            "spin_rate_deg_s": e.spin_rate_deg_s,
+        }
     steady = W["alpha_deg_std"] < 3.0 and W["omega_std"] < 0.03 and abs(W["omega_mean"]) > 0.05
-    settled = bool(steady and nearest is not None and abs(nearest["d_alpha_deg"]) <= tol_alpha_deg
-                   and abs(nearest["d_omega"]) <= tol_omega)
+    settled = bool(
+        steady
+        and nearest is not None
+        and abs(nearest["d_alpha_deg"]) <= tol_alpha_deg
+        and abs(nearest["d_omega"]) <= tol_omega
+    )
     with_beta = None
     if pred_b:
-        e = min(pred_b, key=lambda e: abs(e.alpha_deg - W["alpha_deg_mean"]) / 10 + abs(e.omega - sign * W["omega_mean"]))
-        with_beta = {"alpha_deg": e.alpha_deg, "omega": e.omega, "beta_deg": e.beta_deg,
-                     "descent_speed": e.descent_speed, "spin_rate_deg_s": e.spin_rate_deg_s,
-                     "d_alpha_deg": W["alpha_deg_mean"] - e.alpha_deg, "d_omega": abs(W["omega_mean"]) - e.omega,
-                     "d_beta_deg": W["beta_deg_mean"] - e.beta_deg}
-    seed = SpinEquilibrium(W["alpha_deg_mean"], abs(W["omega_mean"]), W["descent_speed_mean"], 0, 0, 0, 0, False,
-                           0, 0, 0, 0, 0, 0)
+        e = min(
+            pred_b, key=lambda e: abs(e.alpha_deg - W["alpha_deg_mean"]) / 10 + abs(e.omega - sign * W["omega_mean"])
+        )
+        with_beta = {
+            "alpha_deg": e.alpha_deg,
+            "omega": e.omega,
+            "beta_deg": e.beta_deg,
+            "descent_speed": e.descent_speed,
+            "spin_rate_deg_s": e.spin_rate_deg_s,
+            "d_alpha_deg": W["alpha_deg_mean"] - e.alpha_deg,
+            "d_omega": abs(W["omega_mean"]) - e.omega,
+            "d_beta_deg": W["beta_deg_mean"] - e.beta_deg,
+        }
+    seed = SpinEquilibrium(
+        W["alpha_deg_mean"], abs(W["omega_mean"]), W["descent_speed_mean"], 0, 0, 0, 0, False, 0, 0, 0, 0, 0, 0
+    )
     hs = solve_helical_spin(ac.aero, md, seed, pro, rho_w) if steady else None
-    if hs is not None:                    # its dynamic stability (linearised 6-DOF model)
+    if hs is not None:  # its dynamic stability (linearised 6-DOF model)
         hs = helical_with_linear_stability(ac, hs, pro, rho_w)
     helical = None
     if hs is not None:
         helical = hs.to_dict()
-        helical.update(d_alpha_deg=W["alpha_deg_mean"] - hs.alpha_deg, d_omega=abs(W["omega_mean"]) - hs.omega,
-                       d_beta_deg=W["beta_deg_mean"] - hs.beta_deg, d_airspeed=W["descent_speed_mean"] - hs.airspeed)
+        helical.update(
+            d_alpha_deg=W["alpha_deg_mean"] - hs.alpha_deg,
+            d_omega=abs(W["omega_mean"]) - hs.omega,
+            d_beta_deg=W["beta_deg_mean"] - hs.beta_deg,
+            d_airspeed=W["descent_speed_mean"] - hs.airspeed,
+        )
     after = t >= tr
     spin_level = abs(W["spin_rate_deg_s_mean"])
     done = after & (np.abs(np.degrees(om_down)) < 0.2 * max(spin_level, 1e-9)) & (np.degrees(np.abs(alpha)) < 20.0)
     rec_t = float(t[done][0] - tr) if done.any() else None
-    turns = float(np.trapezoid(np.abs(om_down[after & (t <= tr + rec_t)]), t[after & (t <= tr + rec_t)]) / (2 * np.pi)) \
-        if rec_t is not None else None
-    return SpinEntryResult(tail=getattr(ac.aero, "tail", None),
-                           pro_spin_controls_deg={"elevator": elevator_deg, "rudder": rudder_deg,
-                                                  "aileron": aileron_deg},
-                           predicted=pred, settled=settled, nearest=nearest, nearest_with_sideslip=with_beta,
-                           helical=helical,
-                           window=W, recovered=rec_t is not None,
-                           recovery_time_s=rec_t, recovery_turns=turns,
-                           altitude_lost_m=float(np.interp(tr, t, h["altitude"]) - h["altitude"][after].min())
-                           if after.any() else float("nan"),
-                           histories={"run": run_rec, "omega": om, "omega_down": om_down})
+    turns = (
+        float(np.trapezoid(np.abs(om_down[after & (t <= tr + rec_t)]), t[after & (t <= tr + rec_t)]) / (2 * np.pi))
+        if rec_t is not None
+        else None
+    )
+    return SpinEntryResult(
+        tail=getattr(ac.aero, "tail", None),
+        pro_spin_controls_deg={"elevator": elevator_deg, "rudder": rudder_deg, "aileron": aileron_deg},
+        predicted=pred,
+        settled=settled,
+        nearest=nearest,
+        nearest_with_sideslip=with_beta,
+        helical=helical,
+        window=W,
+        recovered=rec_t is not None,
+        recovery_time_s=rec_t,
+        recovery_turns=turns,
+        altitude_lost_m=float(np.interp(tr, t, h["altitude"]) - h["altitude"][after].min())
+        if after.any()
+        else float("nan"),
+        histories={"run": run_rec, "omega": om, "omega_down": om_down},
+    )

@@ -5,6 +5,7 @@ moments balance the inertia moments, the weight the vertical aerodynamic force. 
 two moment balances on an (alpha, omega) grid, refined; the derivation, the stability criteria
 and the results for model A are in docs/spin.md ("Equilibrium spin modes").
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -28,12 +29,12 @@ class SpinEquilibrium:
     """
 
     alpha_deg: float
-    omega: float                   # Omega b / 2U (positive: right spin)
-    descent_speed: float           # U [m/s]
-    spin_rate: float               # Omega [rad/s]
+    omega: float  # Omega b / 2U (positive: right spin)
+    descent_speed: float  # U [m/s]
+    spin_rate: float  # Omega [rad/s]
     spin_rate_deg_s: float
     turn_time_s: float
-    spin_radius: float             # R [m]
+    spin_radius: float  # R [m]
     stable: bool
     Cl_residual: float
     CN: float
@@ -41,16 +42,16 @@ class SpinEquilibrium:
     Cn: float
     dF1_dalpha: float
     dCn_domega: float
-    beta_deg: float = 0.0             # sideslip at the cg (0 unless refined with sideslip)
+    beta_deg: float = 0.0  # sideslip at the cg (0 unless refined with sideslip)
     # dynamic stability from the linearised 6-DOF model about the helical spin of this mode
     stable_linear: bool | None = None
     unstable_roots: int | None = None
-    eigenvalues: tuple = ()              # ((re, im), ...) [1/s], largest real part first
-    least_damped: dict | None = None     # the oscillatory mode of smallest damping ratio
-    dominant: dict | None = None         # the root of largest real part (decay/divergence rate)
-    linear_point: dict | None = None     # the helical spin linearised about, and its stationarity residual
-    wings_level_residual: dict | None = None   # the same residual of this wings-level state
-    linear: object = field(default=None, repr=False, compare=False)   # the LinearSpinStability
+    eigenvalues: tuple = ()  # ((re, im), ...) [1/s], largest real part first
+    least_damped: dict | None = None  # the oscillatory mode of smallest damping ratio
+    dominant: dict | None = None  # the root of largest real part (decay/divergence rate)
+    linear_point: dict | None = None  # the helical spin linearised about, and its stationarity residual
+    wings_level_residual: dict | None = None  # the same residual of this wings-level state
+    linear: object = field(default=None, repr=False, compare=False)  # the LinearSpinStability
 
     def to_dict(self) -> dict:
         """JSON-ready; the spin rate as ``spin_rate_deg_s`` only (files and JSON write angular
@@ -70,12 +71,18 @@ class SpinModes:
 
     def to_dict(self) -> dict:
         """``{"tail", "config", "rho", "equilibria": [...], "observed": [...]}``, JSON-ready."""
-        return {"tail": self.tail, "config": self.config, "rho": self.rho,
-                "equilibria": [e.to_dict() for e in self.equilibria], "observed": self.observed}
+        return {
+            "tail": self.tail,
+            "config": self.config,
+            "rho": self.rho,
+            "equilibria": [e.to_dict() for e in self.equilibria],
+            "observed": self.observed,
+        }
 
 
 def _coeffs(ap, tail, config, alpha, omega, strips=None):
     from ...aero.spin.buildup import components, configuration
+
     return configuration(components(ap, tail, alpha, omega, strips=strips), config)
 
 
@@ -127,16 +134,35 @@ def _equilibrium(res, md, S, b, a, w, rho) -> SpinEquilibrium:
     q = 0.5 * rho * U**2
     R = q * S * (CN * np.cos(a) - CA * np.sin(a)) / (md.mass * Om**2) if Om > 0 else np.nan
     stable = bool(F1a < 0 and dCn_dw_total < 0)
-    return SpinEquilibrium(alpha_deg=float(np.degrees(a)), omega=float(w), descent_speed=float(U), spin_rate=float(Om),
-                           spin_rate_deg_s=float(np.degrees(Om)), turn_time_s=float(2 * np.pi / Om) if Om > 0 else np.nan,
-                           spin_radius=float(R), stable=stable, Cl_residual=float(np.asarray(co["Cl"])), CN=CN,
-                           Cm=float(np.asarray(co["Cm"])), Cn=float(np.asarray(co["Cn"])), dF1_dalpha=float(F1a),
-                           dCn_domega=float(dCn_dw_total))
+    return SpinEquilibrium(
+        alpha_deg=float(np.degrees(a)),
+        omega=float(w),
+        descent_speed=float(U),
+        spin_rate=float(Om),
+        spin_rate_deg_s=float(np.degrees(Om)),
+        turn_time_s=float(2 * np.pi / Om) if Om > 0 else np.nan,
+        spin_radius=float(R),
+        stable=stable,
+        Cl_residual=float(np.asarray(co["Cl"])),
+        CN=CN,
+        Cm=float(np.asarray(co["Cm"])),
+        Cn=float(np.asarray(co["Cn"])),
+        dF1_dalpha=float(F1a),
+        dCn_domega=float(dCn_dw_total),
+    )
 
 
-def find_spin_modes(ap, md: MassData, tail: int, rho: float = 1.225, config: str = "BWHV",
-                    alpha_deg=(15.0, 90.0), omega_max: float = 1.2, d_alpha: float = 1.0,
-                    d_omega: float = 0.01) -> SpinModes:
+def find_spin_modes(
+    ap,
+    md: MassData,
+    tail: int,
+    rho: float = 1.225,
+    config: str = "BWHV",
+    alpha_deg=(15.0, 90.0),
+    omega_max: float = 1.2,
+    d_alpha: float = 1.0,
+    d_omega: float = 0.01,
+) -> SpinModes:
     """All right-spin equilibria of a TM-4009 build-up (left spins mirror them).
 
     Parameters
@@ -173,6 +199,7 @@ def find_spin_modes(ap, md: MassData, tail: int, rho: float = 1.225, config: str
     [(26.7, 0.451, False), (40.3, 0.46, True), (70.9, 0.872, True)]
     """
     from ...errors import InputError
+
     if not (rho > 0 and np.isfinite(rho)):
         raise InputError(file="argument", field="rho", value=rho, expected="a positive density [kg/m^3]")
     res = lambda a, w: residuals(ap, md, tail, a, w, rho, config)
@@ -208,21 +235,46 @@ def model_residuals(aero, md: MassData, alpha, omega, controls=None, rho: float 
         CA = -CX, CY, CN = -CZ, Cl, Cm, Cn.
     """
     from ...aero.base import FlowState
+
     ref = aero.reference
     a, w = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(omega, float))
     Om = 2 * w * V / ref.span
     ctl = {k: np.full(a.shape, float(v)) for k, v in (controls or {}).items()}
-    c = aero.coefficients(FlowState(V=np.full(a.shape, V), alpha=a, beta=np.zeros(a.shape), p=Om * np.cos(a),
-                                    q=np.zeros(a.shape), r=Om * np.sin(a), rho=rho), ctl)
-    co = {"CA": -np.asarray(c.CX), "CY": np.asarray(c.CY), "CN": -np.asarray(c.CZ), "Cl": np.asarray(c.Cl),
-          "Cm": np.asarray(c.Cm), "Cn": np.asarray(c.Cn)}
+    c = aero.coefficients(
+        FlowState(
+            V=np.full(a.shape, V),
+            alpha=a,
+            beta=np.zeros(a.shape),
+            p=Om * np.cos(a),
+            q=np.zeros(a.shape),
+            r=Om * np.sin(a),
+            rho=rho,
+        ),
+        ctl,
+    )
+    co = {
+        "CA": -np.asarray(c.CX),
+        "CY": np.asarray(c.CY),
+        "CN": -np.asarray(c.CZ),
+        "Cl": np.asarray(c.Cl),
+        "Cm": np.asarray(c.Cm),
+        "Cn": np.asarray(c.Cn),
+    }
     k = 8.0 * w**2 / (rho * ref.area * ref.chord * ref.span**2)
     inertia = k * ((md.Ixx - md.Izz) * np.sin(a) * np.cos(a) + md.Ixz * np.cos(2 * a))
     return co["Cm"] - inertia, co["Cn"], co
 
 
-def find_spin_modes_model(aero, md: MassData, controls=None, rho: float = 1.225, alpha_deg=(15.0, 90.0),
-                          omega_max: float = 1.2, d_alpha: float = 1.0, d_omega: float = 0.01) -> list:
+def find_spin_modes_model(
+    aero,
+    md: MassData,
+    controls=None,
+    rho: float = 1.225,
+    alpha_deg=(15.0, 90.0),
+    omega_max: float = 1.2,
+    d_alpha: float = 1.0,
+    d_omega: float = 0.01,
+) -> list:
     """Right-spin equilibria of any aero model with fixed controls (e.g. pro-spin).
 
     Parameters
@@ -296,6 +348,7 @@ def observed_modes(tail: int) -> list[dict]:
     """
     import csv
     from ...aero.spin.validation import REF_DIR
+
     out = []
     with (REF_DIR / "spin_modes_observed.csv").open() as fh:
         for r in csv.DictReader(fh):

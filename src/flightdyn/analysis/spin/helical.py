@@ -5,6 +5,7 @@ Omega and V; equations: the three moment balances M_aero = omega x (I omega) and
 force balances with the centripetal acceleration.  With any aero model; the equations are
 written out in docs/spin.md ("The steady helical spin").
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -29,15 +30,15 @@ class HelicalSpin:
 
     alpha_deg: float
     beta_deg: float
-    theta_deg: float            # pitch attitude
-    phi_deg: float              # bank attitude (wing tilt relative to the horizontal)
-    omega: float                # Omega b / 2V (Omega about the vertical, V the airspeed)
+    theta_deg: float  # pitch attitude
+    phi_deg: float  # bank attitude (wing tilt relative to the horizontal)
+    omega: float  # Omega b / 2V (Omega about the vertical, V the airspeed)
     spin_rate_deg_s: float
-    airspeed: float             # V [m/s]
-    descent_speed: float        # vertical component of V [m/s]
-    spin_radius: float          # R [m]
-    helix_angle_deg: float      # angle of the velocity to the vertical
-    residual: float             # max |equation residual| at the solution (coefficients / g)
+    airspeed: float  # V [m/s]
+    descent_speed: float  # vertical component of V [m/s]
+    spin_radius: float  # R [m]
+    helix_angle_deg: float  # angle of the velocity to the vertical
+    residual: float  # max |equation residual| at the solution (coefficients / g)
     # dynamic stability (linear_spin_stability; None until assessed)
     stable_linear: bool | None = None
     unstable_roots: int | None = None
@@ -81,6 +82,7 @@ def helical_spin_equations(aero, md: MassData, x, controls=None, rho: float = 1.
         (d, v_hat, R, cos gamma).
     """
     from ...aero.base import FlowState
+
     a, b, th, ph, Om, V = x
     ref = aero.reference
     d = np.array([-np.sin(th), np.sin(ph) * np.cos(th), np.cos(ph) * np.cos(th)])
@@ -90,12 +92,21 @@ def helical_spin_equations(aero, md: MassData, x, controls=None, rho: float = 1.
     qS = 0.5 * rho * V * V * ref.area
     I = np.array([[md.Ixx, 0.0, -md.Ixz], [0.0, md.Iyy, 0.0], [-md.Ixz, 0.0, md.Izz]])
     Min = np.cross(w, I @ w)
-    Rm = np.array([float(c.Cl) - Min[0] / (qS * ref.span), float(c.Cm) - Min[1] / (qS * ref.chord),
-                   float(c.Cn) - Min[2] / (qS * ref.span)])
+    Rm = np.array(
+        [
+            float(c.Cl) - Min[0] / (qS * ref.span),
+            float(c.Cm) - Min[1] / (qS * ref.chord),
+            float(c.Cn) - Min[2] / (qS * ref.span),
+        ]
+    )
     cg = float(np.clip(v @ d, -1.0, 1.0))
     hor = v - cg * d
     sg = np.linalg.norm(hor)
-    t = hor / sg if sg > 1e-9 else np.cross(d, [0.0, 1.0, 0.0]) / max(np.linalg.norm(np.cross(d, [0.0, 1.0, 0.0])), 1e-9)
+    t = (
+        hor / sg
+        if sg > 1e-9
+        else np.cross(d, [0.0, 1.0, 0.0]) / max(np.linalg.norm(np.cross(d, [0.0, 1.0, 0.0])), 1e-9)
+    )
     e_out = np.cross(t, d) * np.sign(Om)
     R = V * sg / max(abs(Om), 1e-9)
     F = qS * np.array([float(c.CX), float(c.CY), float(c.CZ)])
@@ -138,14 +149,29 @@ def solve_helical_spin(aero, md: MassData, start: SpinEquilibrium, controls=None
         return None
     a, b, th, ph, Om, V = r.x
     _, (d, v, R, cg) = helical_spin_equations(aero, md, r.x, controls, rho)
-    return HelicalSpin(alpha_deg=float(np.degrees(a)), beta_deg=float(np.degrees(b)), theta_deg=float(np.degrees(th)),
-                       phi_deg=float(np.degrees(ph)), omega=float(Om * aero.reference.span / (2 * V)),
-                       spin_rate_deg_s=float(np.degrees(Om)), airspeed=float(V), descent_speed=float(V * cg),
-                       spin_radius=float(R), helix_angle_deg=float(np.degrees(np.arccos(cg))), residual=res)
+    return HelicalSpin(
+        alpha_deg=float(np.degrees(a)),
+        beta_deg=float(np.degrees(b)),
+        theta_deg=float(np.degrees(th)),
+        phi_deg=float(np.degrees(ph)),
+        omega=float(Om * aero.reference.span / (2 * V)),
+        spin_rate_deg_s=float(np.degrees(Om)),
+        airspeed=float(V),
+        descent_speed=float(V * cg),
+        spin_radius=float(R),
+        helix_angle_deg=float(np.degrees(np.arccos(cg))),
+        residual=res,
+    )
 
 
-def find_helical_spins(aero, md: MassData, controls=None, rho: float = 1.225,
-                       alpha_seeds_deg=tuple(range(20, 90, 5)), omega_seeds=(0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0)) -> list:
+def find_helical_spins(
+    aero,
+    md: MassData,
+    controls=None,
+    rho: float = 1.225,
+    alpha_seeds_deg=tuple(range(20, 90, 5)),
+    omega_seeds=(0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0),
+) -> list:
     """Steady helical spins found from a grid of seeds (alpha, omega); duplicates merged.
 
     Stability is not assessed here: pass each through
@@ -172,8 +198,22 @@ def find_helical_spins(aero, md: MassData, controls=None, rho: float = 1.225,
     out: list[HelicalSpin] = []
     for a in alpha_seeds_deg:
         for w in omega_seeds:
-            seed = SpinEquilibrium(float(a), float(w), 40.0 * np.sqrt(1.225 / rho) * (1.0 if a < 60 else 0.6),
-                                   0, 0, 0, 0, False, 0, 0, 0, 0, 0, 0)
+            seed = SpinEquilibrium(
+                float(a),
+                float(w),
+                40.0 * np.sqrt(1.225 / rho) * (1.0 if a < 60 else 0.6),
+                0,
+                0,
+                0,
+                0,
+                False,
+                0,
+                0,
+                0,
+                0,
+                0,
+                0,
+            )
             h = solve_helical_spin(aero, md, seed, controls, rho)
             if h is None or h.omega <= 0.02 or not 0 < h.alpha_deg < 90:
                 continue

@@ -3,6 +3,7 @@
 The spin balances need only these five numbers; :func:`mass_data` takes them from a loaded
 :class:`~flightdyn.aircraft.Aircraft` (``flightdyn.load_aircraft``), at t = 0.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -4,6 +4,7 @@ The wings-level equilibria (:mod:`~flightdyn.analysis.spin.equilibrium`) leave t
 moment out; here the sideslip is the third unknown that balances it, at zero spin radius
 (docs/spin.md, "Equilibrium spin modes").
 """
+
 from __future__ import annotations
 
 from dataclasses import replace
@@ -40,18 +41,22 @@ def sideslip_residuals_grid(aero, md: MassData, alpha, omega, beta, controls=Non
         Aerodynamic minus inertial moment, as coefficients.
     """
     from ...aero.base import FlowState
+
     ref = aero.reference
     a, w, bt = np.broadcast_arrays(np.asarray(alpha, float), np.asarray(omega, float), np.asarray(beta, float))
     Om = 2 * w * V / ref.span
     p, q, r = Om * np.cos(a) * np.cos(bt), Om * np.sin(bt), Om * np.sin(a) * np.cos(bt)
     Ix, Iy, Iz, Ixz = md.Ixx, md.Iyy, md.Izz, md.Ixz
-    hx, hy, hz = Ix * p - Ixz * r, Iy * q, Iz * r - Ixz * p            # I omega
-    Mx, My, Mz = q * hz - r * hy, r * hx - p * hz, p * hy - q * hx     # omega x (I omega)
+    hx, hy, hz = Ix * p - Ixz * r, Iy * q, Iz * r - Ixz * p  # I omega
+    Mx, My, Mz = q * hz - r * hy, r * hx - p * hz, p * hy - q * hx  # omega x (I omega)
     qS = 0.5 * rho * V * V * ref.area
     ctl = {k: np.full(a.shape, float(v)) for k, v in (controls or {}).items()}
     c = aero.coefficients(FlowState(V=np.full(a.shape, V), alpha=a, beta=bt, p=p, q=q, r=r, rho=rho), ctl)
-    return (np.asarray(c.Cl) - Mx / (qS * ref.span), np.asarray(c.Cm) - My / (qS * ref.chord),
-            np.asarray(c.Cn) - Mz / (qS * ref.span))
+    return (
+        np.asarray(c.Cl) - Mx / (qS * ref.span),
+        np.asarray(c.Cm) - My / (qS * ref.chord),
+        np.asarray(c.Cn) - Mz / (qS * ref.span),
+    )
 
 
 def sideslip_residuals(aero, md: MassData, alpha, omega, beta, controls=None, rho: float = 1.225, V: float = 30.0):
@@ -84,6 +89,7 @@ def sideslip_residuals(aero, md: MassData, alpha, omega, beta, controls=None, rh
         The aerodynamic coefficients at the point.
     """
     from ...aero.base import FlowState
+
     ref = aero.reference
     a, w, bt = (float(alpha), float(omega), float(beta))
     Om = 2 * w * V / ref.span
@@ -98,8 +104,9 @@ def sideslip_residuals(aero, md: MassData, alpha, omega, beta, controls=None, rh
     return Rl, Rm, Rn, c
 
 
-def refine_with_sideslip(aero, md: MassData, eq: SpinEquilibrium, controls=None, rho: float = 1.225,
-                         beta0: float = 0.0):
+def refine_with_sideslip(
+    aero, md: MassData, eq: SpinEquilibrium, controls=None, rho: float = 1.225, beta0: float = 0.0
+):
     """A wings-level equilibrium with its rolling moment balanced by sideslip.
 
     Roll, pitch and yaw are solved together for (alpha, omega, beta), starting from ``eq``;
@@ -139,7 +146,18 @@ def refine_with_sideslip(aero, md: MassData, eq: SpinEquilibrium, controls=None,
     F = np.array([float(c.CX), float(c.CY), float(c.CZ)])
     vhat = np.array([np.cos(a) * np.cos(bt), np.sin(bt), np.sin(a) * np.cos(bt)])
     Fh = np.linalg.norm(F - (F @ vhat) * vhat) * 0.5 * rho * U * U * ref.area
-    return replace(eq, alpha_deg=float(np.degrees(a)), omega=float(w), beta_deg=float(np.degrees(bt)),
-                   descent_speed=float(U), spin_rate=float(Om), spin_rate_deg_s=float(np.degrees(Om)),
-                   turn_time_s=float(2 * np.pi / Om), spin_radius=float(Fh / (md.mass * Om**2)), Cl_residual=0.0,
-                   CN=-float(c.CZ), Cm=float(c.Cm), Cn=float(c.Cn))
+    return replace(
+        eq,
+        alpha_deg=float(np.degrees(a)),
+        omega=float(w),
+        beta_deg=float(np.degrees(bt)),
+        descent_speed=float(U),
+        spin_rate=float(Om),
+        spin_rate_deg_s=float(np.degrees(Om)),
+        turn_time_s=float(2 * np.pi / Om),
+        spin_radius=float(Fh / (md.mass * Om**2)),
+        Cl_residual=0.0,
+        CN=-float(c.CZ),
+        Cm=float(c.Cm),
+        Cn=float(c.Cn),
+    )

@@ -6,6 +6,7 @@ first carried to the helical spin of the same model.  Small-disturbance theory a
 spin as in Stengel, *Flight Dynamics* (Princeton, 2004); the reduced state, the tolerance and
 the results are in docs/spin.md ("Dynamic stability of the equilibria").
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
@@ -29,8 +30,19 @@ SPIN_STATES = ("u", "w", "q", "theta", "v", "p", "r", "phi")
 STABILITY_TOL = 1e-3
 
 #: The geometry of a helical spin reported beside the stability of a wings-level mode.
-HELICAL_GEOMETRY = ("alpha_deg", "beta_deg", "theta_deg", "phi_deg", "omega", "spin_rate_deg_s", "airspeed",
-                    "descent_speed", "spin_radius", "helix_angle_deg", "residual")
+HELICAL_GEOMETRY = (
+    "alpha_deg",
+    "beta_deg",
+    "theta_deg",
+    "phi_deg",
+    "omega",
+    "spin_rate_deg_s",
+    "airspeed",
+    "descent_speed",
+    "spin_radius",
+    "helix_angle_deg",
+    "residual",
+)
 
 #: A helical spin belongs to a wings-level equilibrium when it lies within these of it (the
 #: "near" of simulate_spin_entry's settling test).
@@ -56,6 +68,7 @@ def constant_density_environment(rho: float):
         The default environment with that density everywhere.
     """
     from ...dynamics import Environment
+
     r = float(rho)
     return Environment(density=lambda h: np.full(np.shape(h), r) if np.ndim(h) else r)
 
@@ -65,6 +78,7 @@ def _altitude_for(rho: float) -> float:
     from scipy.optimize import brentq
 
     from ...atmosphere import density
+
     f = lambda h: float(density(h)) - rho
     try:
         return float(brentq(f, -1000.0, 20000.0, xtol=1e-6))
@@ -95,10 +109,21 @@ def spin_state(alpha, beta, theta, phi, Omega, V, altitude: float = 0.0, psi: fl
         The state of :func:`flightdyn.dynamics.initial_state`.
     """
     from ...dynamics import initial_state
+
     d = np.array([-np.sin(theta), np.sin(phi) * np.cos(theta), np.cos(phi) * np.cos(theta)])
     w = Omega * d
-    return initial_state(altitude=altitude, u=V * np.cos(alpha) * np.cos(beta), v=V * np.sin(beta),
-                         w=V * np.sin(alpha) * np.cos(beta), p=w[0], q=w[1], r=w[2], phi=phi, theta=theta, psi=psi)
+    return initial_state(
+        altitude=altitude,
+        u=V * np.cos(alpha) * np.cos(beta),
+        v=V * np.sin(beta),
+        w=V * np.sin(alpha) * np.cos(beta),
+        p=w[0],
+        q=w[1],
+        r=w[2],
+        phi=phi,
+        theta=theta,
+        psi=psi,
+    )
 
 
 def helical_state(hs: HelicalSpin, altitude: float = 0.0) -> np.ndarray:
@@ -116,8 +141,9 @@ def helical_state(hs: HelicalSpin, altitude: float = 0.0) -> np.ndarray:
     ndarray
         As :func:`spin_state`.
     """
-    return spin_state(*np.radians([hs.alpha_deg, hs.beta_deg, hs.theta_deg, hs.phi_deg, hs.spin_rate_deg_s]),
-                      hs.airspeed, altitude)
+    return spin_state(
+        *np.radians([hs.alpha_deg, hs.beta_deg, hs.theta_deg, hs.phi_deg, hs.spin_rate_deg_s]), hs.airspeed, altitude
+    )
 
 
 def wings_level_state(e: SpinEquilibrium, altitude: float = 0.0) -> np.ndarray:
@@ -173,6 +199,7 @@ def stationarity_residual(aircraft, x, controls=None, env=None) -> dict:
     """
     from ...dynamics import Environment, evaluate
     from ...frames import quat_to_euler
+
     env = env or Environment()
     x = np.asarray(x, float)
     ev = evaluate(0.0, x[None, :], _full_controls(aircraft, controls), aircraft, env)
@@ -182,8 +209,16 @@ def stationarity_residual(aircraft, x, controls=None, env=None) -> dict:
     phid = p + (q * np.sin(phi) + r * np.cos(phi)) * np.tan(th)
     thd = q * np.cos(phi) - r * np.sin(phi)
     Om = float(np.linalg.norm(x[6:9]))
-    out = {"u_dot": xd[3], "v_dot": xd[4], "w_dot": xd[5], "p_dot": xd[6], "q_dot": xd[7], "r_dot": xd[8],
-           "phi_dot": phid, "theta_dot": thd}
+    out = {
+        "u_dot": xd[3],
+        "v_dot": xd[4],
+        "w_dot": xd[5],
+        "p_dot": xd[6],
+        "q_dot": xd[7],
+        "r_dot": xd[8],
+        "phi_dot": phid,
+        "theta_dot": thd,
+    }
     out = {k: float(v) for k, v in out.items()}
     out["accel_g"] = float(np.linalg.norm(xd[3:6]) / env.gravity)
     out["ang_accel"] = float(np.linalg.norm(xd[6:9]) / max(Om * Om, 1e-12))
@@ -196,35 +231,50 @@ def stationarity_residual(aircraft, x, controls=None, env=None) -> dict:
 class LinearSpinStability:
     """Eigen-analysis of the 6-DOF model linearised about a steady spin (:func:`linear_spin_stability`)."""
 
-    state_space: object                 # linearize.StateSpace in SPIN_STATES
-    modal: object                       # modes.ModalAnalysis
-    eigenvalues: np.ndarray             # complex, largest real part first
-    unstable_roots: int                 # Re > tol
+    state_space: object  # linearize.StateSpace in SPIN_STATES
+    modal: object  # modes.ModalAnalysis
+    eigenvalues: np.ndarray  # complex, largest real part first
+    unstable_roots: int  # Re > tol
     stable: bool
-    least_damped: dict | None           # oscillatory mode of smallest damping ratio
-    dominant: dict                      # root of largest real part
-    residual: dict                      # stationarity_residual at the point
+    least_damped: dict | None  # oscillatory mode of smallest damping ratio
+    dominant: dict  # root of largest real part
+    residual: dict  # stationarity_residual at the point
     tol: float
     rho: float
 
     def to_dict(self) -> dict:
         """JSON-ready: the stability fields, the eigenvalues as [re, im] and the state names."""
-        return {"stable_linear": self.stable, "unstable_roots": self.unstable_roots,
-                "eigenvalues": [[float(l.real), float(l.imag)] for l in self.eigenvalues],
-                "least_damped": self.least_damped, "dominant": self.dominant, "residual": self.residual,
-                "tol": self.tol, "states": list(self.state_space.states)}
+        return {
+            "stable_linear": self.stable,
+            "unstable_roots": self.unstable_roots,
+            "eigenvalues": [[float(l.real), float(l.imag)] for l in self.eigenvalues],
+            "least_damped": self.least_damped,
+            "dominant": self.dominant,
+            "residual": self.residual,
+            "tol": self.tol,
+            "states": list(self.state_space.states),
+        }
 
 
 def _mode_dict(lam: complex, name: str) -> dict:
     from ..modes import modal_parameters
+
     par = modal_parameters(lam)
-    return {"name": name, "eigenvalue": [float(lam.real), float(abs(lam.imag))], "wn": float(par["wn"]),
-            "zeta": float(par["zeta"]), "frequency": float(abs(lam.imag)), "period": par["period"],
-            "time_to_half": par["time_to_half"], "time_to_double": par["time_to_double"]}
+    return {
+        "name": name,
+        "eigenvalue": [float(lam.real), float(abs(lam.imag))],
+        "wn": float(par["wn"]),
+        "zeta": float(par["zeta"]),
+        "frequency": float(abs(lam.imag)),
+        "period": par["period"],
+        "time_to_half": par["time_to_half"],
+        "time_to_double": par["time_to_double"],
+    }
 
 
-def linear_spin_stability(aircraft, x0, controls=None, rho: float = 1.225, *, tol: float = STABILITY_TOL,
-                          step: float | None = None) -> LinearSpinStability:
+def linear_spin_stability(
+    aircraft, x0, controls=None, rho: float = 1.225, *, tol: float = STABILITY_TOL, step: float | None = None
+) -> LinearSpinStability:
     """The 6-DOF model linearised about a spin state, and its eigenvalues.
 
     Central differences of ``dynamics.evaluate`` in the reduced states :data:`SPIN_STATES`
@@ -256,11 +306,17 @@ def linear_spin_stability(aircraft, x0, controls=None, rho: float = 1.225, *, to
     """
     from ..linearize import DEFAULT_STEP, linearize
     from ..modes import modes as modal
+
     env = constant_density_environment(rho)
     ctl = _full_controls(aircraft, controls)
     res = stationarity_residual(aircraft, x0, ctl, env)
-    ss = linearize(aircraft, {"state": np.asarray(x0, float), "controls": ctl, "environment": env},
-                   velocity="body", heading=False, step=DEFAULT_STEP if step is None else step)
+    ss = linearize(
+        aircraft,
+        {"state": np.asarray(x0, float), "controls": ctl, "environment": env},
+        velocity="body",
+        heading=False,
+        step=DEFAULT_STEP if step is None else step,
+    )
     ma = modal(ss)
     lam = np.linalg.eigvals(ss.A)
     lam = lam[np.lexsort((-lam.imag, -lam.real))]
@@ -269,21 +325,37 @@ def linear_spin_stability(aircraft, x0, controls=None, rho: float = 1.225, *, to
     def name_of(l):
         m = min(ma.modes, key=lambda m: abs(m.eigenvalue - complex(l.real, abs(l.imag))))
         return m.name
+
     osc = [l for l in lam if l.imag > 1e-9 * max(1.0, abs(l))]
     ld = None
     if osc:
         l = min(osc, key=lambda l: -l.real / abs(l))
         ld = _mode_dict(l, name_of(l))
     dom = _mode_dict(lam[0], name_of(lam[0]))
-    return LinearSpinStability(state_space=ss, modal=ma, eigenvalues=lam, unstable_roots=n_unst, stable=n_unst == 0,
-                               least_damped=ld, dominant=dom, residual=res, tol=tol, rho=float(rho))
+    return LinearSpinStability(
+        state_space=ss,
+        modal=ma,
+        eigenvalues=lam,
+        unstable_roots=n_unst,
+        stable=n_unst == 0,
+        least_damped=ld,
+        dominant=dom,
+        residual=res,
+        tol=tol,
+        rho=float(rho),
+    )
 
 
 def _linear_fields(lin: LinearSpinStability, point: dict) -> dict:
-    return dict(stable_linear=bool(lin.stable), unstable_roots=lin.unstable_roots,
-                eigenvalues=tuple((float(l.real), float(l.imag)) for l in lin.eigenvalues),
-                least_damped=lin.least_damped, dominant=lin.dominant,
-                linear_point=dict(point, residual=lin.residual), linear=lin)
+    return dict(
+        stable_linear=bool(lin.stable),
+        unstable_roots=lin.unstable_roots,
+        eigenvalues=tuple((float(l.real), float(l.imag)) for l in lin.eigenvalues),
+        least_damped=lin.least_damped,
+        dominant=lin.dominant,
+        linear_point=dict(point, residual=lin.residual),
+        linear=lin,
+    )
 
 
 def helical_with_linear_stability(aircraft, hs: HelicalSpin, controls=None, rho: float = 1.225) -> HelicalSpin:
@@ -311,8 +383,9 @@ def helical_with_linear_stability(aircraft, hs: HelicalSpin, controls=None, rho:
     return replace(hs, **_linear_fields(lin, pt))
 
 
-def equilibrium_with_linear_stability(aircraft, e: SpinEquilibrium, controls=None, rho: float = 1.225,
-                                      md: MassData | None = None) -> SpinEquilibrium:
+def equilibrium_with_linear_stability(
+    aircraft, e: SpinEquilibrium, controls=None, rho: float = 1.225, md: MassData | None = None
+) -> SpinEquilibrium:
     """The dynamic stability of one wings-level equilibrium.
 
     The wings-level state is not an equilibrium of the 6-DOF equations (the horizontal force
@@ -343,19 +416,37 @@ def equilibrium_with_linear_stability(aircraft, e: SpinEquilibrium, controls=Non
     md = md or mass_data(aircraft)
     alt = _altitude_for(rho)
     env = constant_density_environment(rho)
-    wl = stationarity_residual(aircraft, wings_level_state(e, alt), controls, env) \
-        if np.isfinite(e.descent_speed) and np.isfinite(e.spin_rate) else None
+    wl = (
+        stationarity_residual(aircraft, wings_level_state(e, alt), controls, env)
+        if np.isfinite(e.descent_speed) and np.isfinite(e.spin_rate)
+        else None
+    )
     hs = solve_helical_spin(aircraft.aero, md, e, controls, rho)
-    if hs is None or abs(hs.alpha_deg - e.alpha_deg) > HELIX_MATCH_ALPHA_DEG \
-            or abs(hs.omega - e.omega) > HELIX_MATCH_OMEGA:
-        note = "no steady helical spin of the 6-DOF model within 5 deg / 0.05 of this mode" if hs is None else \
-            f"the nearest helical spin ({hs.alpha_deg:.1f} deg, {hs.omega:.3f}) is another mode"
+    if (
+        hs is None
+        or abs(hs.alpha_deg - e.alpha_deg) > HELIX_MATCH_ALPHA_DEG
+        or abs(hs.omega - e.omega) > HELIX_MATCH_OMEGA
+    ):
+        note = (
+            "no steady helical spin of the 6-DOF model within 5 deg / 0.05 of this mode"
+            if hs is None
+            else f"the nearest helical spin ({hs.alpha_deg:.1f} deg, {hs.omega:.3f}) is another mode"
+        )
         return replace(e, wings_level_residual=wl, linear_point={"helical": None, "note": note})
     h2 = helical_with_linear_stability(aircraft, hs, controls, rho)
-    fields = {k: getattr(h2, k) for k in ("stable_linear", "unstable_roots", "eigenvalues", "least_damped",
-                                          "dominant", "linear_point", "linear")}
-    fields["linear_point"] = dict(fields["linear_point"],
-                                  helical={k: float(getattr(hs, k)) for k in HELICAL_GEOMETRY})
+    fields = {
+        k: getattr(h2, k)
+        for k in (
+            "stable_linear",
+            "unstable_roots",
+            "eigenvalues",
+            "least_damped",
+            "dominant",
+            "linear_point",
+            "linear",
+        )
+    }
+    fields["linear_point"] = dict(fields["linear_point"], helical={k: float(getattr(hs, k)) for k in HELICAL_GEOMETRY})
     return replace(e, wings_level_residual=wl, **fields)
 
 

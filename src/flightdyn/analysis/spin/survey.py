@@ -4,6 +4,7 @@ The equilibria (the TM-4009 build-up with neutral controls, else the rotary 6-DO
 the deflections), their dynamic stability, optionally the helical spins and a flown spin entry,
 in one typed result (docs/spin.md).
 """
+
 from __future__ import annotations
 
 import math
@@ -24,14 +25,14 @@ LINEAR_ONLY_BWHV = "dynamic stability: only for BWHV (the build-up the 6-DOF rot
 class SpinModeSurvey:
     """The result of :func:`survey_spin_modes` (angles in rad as attributes, degrees in :meth:`to_dict`)."""
 
-    modes: SpinModes                               # the equilibria (with their linear stability if assessed)
-    setting: str                                   # name of the control setting ('neutral', 'pro-spin', ...)
-    controls: dict[str, float] | None              # the deflections of the equilibria [rad]; None: neutral
-    linear: bool                                   # dynamic stability asked for
-    linear_note: str | None                        # why it was not assessed, or None
-    helical: dict[str, list[HelicalSpin]] | None   # helical spins per control set (``helix``)
-    helical_controls: dict[str, dict[str, float] | None]   # the deflections [rad] of each set (None: zero)
-    flight: SpinEntryResult | None                 # the flown spin entry (``fly``)
+    modes: SpinModes  # the equilibria (with their linear stability if assessed)
+    setting: str  # name of the control setting ('neutral', 'pro-spin', ...)
+    controls: dict[str, float] | None  # the deflections of the equilibria [rad]; None: neutral
+    linear: bool  # dynamic stability asked for
+    linear_note: str | None  # why it was not assessed, or None
+    helical: dict[str, list[HelicalSpin]] | None  # helical spins per control set (``helix``)
+    helical_controls: dict[str, dict[str, float] | None]  # the deflections [rad] of each set (None: zero)
+    flight: SpinEntryResult | None  # the flown spin entry (``fly``)
 
     @property
     def shown_controls(self) -> dict[str, float]:
@@ -56,9 +57,19 @@ class SpinModeSurvey:
         return d
 
 
-def survey_spin_modes(airplane, aircraft, tail: int, *, config: str = "BWHV", rho: float = 1.225,
-                      controls: dict[str, float] | None = None, setting: str = "neutral", linear: bool = True,
-                      helix: bool = False, fly: bool = False) -> SpinModeSurvey:
+def survey_spin_modes(
+    airplane,
+    aircraft,
+    tail: int,
+    *,
+    config: str = "BWHV",
+    rho: float = 1.225,
+    controls: dict[str, float] | None = None,
+    setting: str = "neutral",
+    linear: bool = True,
+    helix: bool = False,
+    fly: bool = False,
+) -> SpinModeSurvey:
     """The equilibrium spins of one tail, their stability, and optionally helical spins and a flight.
 
     Parameters
@@ -97,12 +108,18 @@ def survey_spin_modes(airplane, aircraft, tail: int, *, config: str = "BWHV", rh
         The equilibria and what else was asked for.
     """
     from . import entry
+
     md = mass_data(aircraft)
     if controls is None:
         modes = find_spin_modes(airplane, md, tail, rho=rho, config=config)
-    else:                                    # the rotary 6-DOF model (BWHV) with the deflections
-        modes = SpinModes(tail=tail, config=config, rho=rho, observed=observed_modes(tail),
-                          equilibria=find_spin_modes_model(aircraft.aero, md, controls, rho=rho))
+    else:  # the rotary 6-DOF model (BWHV) with the deflections
+        modes = SpinModes(
+            tail=tail,
+            config=config,
+            rho=rho,
+            observed=observed_modes(tail),
+            equilibria=find_spin_modes_model(aircraft.aero, md, controls, rho=rho),
+        )
     linear_note = None
     if linear and config != "BWHV":
         linear_note = LINEAR_ONLY_BWHV
@@ -114,11 +131,24 @@ def survey_spin_modes(airplane, aircraft, tail: int, *, config: str = "BWHV", rh
         sets = {"zero_controls": None, "pro_spin": spin_controls("pro-spin", aircraft)}
         if controls is not None and not any(controls == c for c in sets.values()):
             sets["anti_spin" if setting == "anti-spin" else "selected_controls"] = controls
-        helical = {k: [helical_with_linear_stability(aircraft, h, c, rho) for h in find_helical_spins(aircraft.aero, md, c, rho)]
-                   for k, c in sets.items()}
+        helical = {
+            k: [
+                helical_with_linear_stability(aircraft, h, c, rho)
+                for h in find_helical_spins(aircraft.aero, md, c, rho)
+            ]
+            for k, c in sets.items()
+        }
     flight = None
     if fly:
         flown = controls if controls is not None else spin_controls("pro-spin", aircraft)
         flight = entry.simulate_spin_entry(aircraft, **{f"{k}_deg": math.degrees(v) for k, v in flown.items()})
-    return SpinModeSurvey(modes=modes, setting=setting, controls=controls, linear=linear, linear_note=linear_note,
-                          helical=helical, helical_controls=sets, flight=flight)
+    return SpinModeSurvey(
+        modes=modes,
+        setting=setting,
+        controls=controls,
+        linear=linear,
+        linear_note=linear_note,
+        helical=helical,
+        helical_controls=sets,
+        flight=flight,
+    )

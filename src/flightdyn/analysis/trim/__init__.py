@@ -11,6 +11,7 @@ Modules: :mod:`.solver` (unknowns, residual, Jacobian, Newton and least squares)
 :mod:`.constant_thrust`, :mod:`.sideslip_limit`, :mod:`.stall`, :mod:`.kinematics` and
 :mod:`.result`.
 """
+
 from .constant_thrust import ConstantThrustTrim, required_thrust_curve, trim_constant_thrust
 from .kinematics import assemble_state, theta_from_gamma
 from .result import TrimResult
@@ -20,6 +21,19 @@ from .stall import _stall_alpha as _stall_alpha  # the default start's stall che
 from .stall import stall_speed
 from .steady import trim
 
-__all__ = ["trim", "TrimResult", "trim_constant_thrust", "ConstantThrustTrim", "required_thrust_curve",
-           "max_sideslip", "SideslipLimit", "stall_speed", "solved_controls", "theta_from_gamma", "assemble_state",
-           "BANK_MAX", "RESIDUAL_TOL", "ROLES"]
+__all__ = [
+    "trim",
+    "TrimResult",
+    "trim_constant_thrust",
+    "ConstantThrustTrim",
+    "required_thrust_curve",
+    "max_sideslip",
+    "SideslipLimit",
+    "stall_speed",
+    "solved_controls",
+    "theta_from_gamma",
+    "assemble_state",
+    "BANK_MAX",
+    "RESIDUAL_TOL",
+    "ROLES",
+]

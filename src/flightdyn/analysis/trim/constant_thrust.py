@@ -7,6 +7,7 @@ each crossing with the thrust line is refined by Brent's method, and the result 
 fast (front-side) and the slow (back-side) branch where they exist
 (:func:`trim_constant_thrust`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -70,16 +71,30 @@ class ConstantThrustTrim:
             tr, source = (self.fast, "fast trim") if self.fast is not None else (self.slow, "slow trim")
             thrust = float(tr.thrust)
         ok = np.isfinite(self.required_thrust) & np.isfinite(self.drag)
-        return {"thrust": thrust, "thrust_source": source, "throttle": self.throttle,
-                "fast": self.fast.to_dict() if self.fast else None,
-                "slow": self.slow.to_dict() if self.slow else None,
-                "curve": {"speed": self.speeds[ok].tolist(), "required_thrust": self.required_thrust[ok].tolist(),
-                          "drag": self.drag[ok].tolist()}}
+        return {
+            "thrust": thrust,
+            "thrust_source": source,
+            "throttle": self.throttle,
+            "fast": self.fast.to_dict() if self.fast else None,
+            "slow": self.slow.to_dict() if self.slow else None,
+            "curve": {
+                "speed": self.speeds[ok].tolist(),
+                "required_thrust": self.required_thrust[ok].tolist(),
+                "drag": self.drag[ok].tolist(),
+            },
+        }
 
 
-def required_thrust_curve(aircraft: Aircraft, altitude: float, speeds, *, gamma: float = 0.0, bank: float | None = None,
-                          env: Environment = Environment(), config: Mapping[str, float] | None = None
-                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list]:
+def required_thrust_curve(
+    aircraft: Aircraft,
+    altitude: float,
+    speeds,
+    *,
+    gamma: float = 0.0,
+    bank: float | None = None,
+    env: Environment = Environment(),
+    config: Mapping[str, float] | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, list]:
     """Trim at each of ``speeds``: the required thrust and the drag against airspeed.
 
     The throttle is free within its limits; each trim is warm-started from the last.
@@ -128,12 +143,22 @@ def required_thrust_curve(aircraft: Aircraft, altitude: float, speeds, *, gamma:
     fails_after_ok = 0
     last_ok = -1
     for i, v in enumerate(speeds):
-        if fails_after_ok >= 2:       # past the top speed (full throttle): stop sampling
+        if fails_after_ok >= 2:  # past the top speed (full throttle): stop sampling
             n = last_ok + 1
             return speeds[:n], T[:n], D[:n], trims[:n]
         try:
-            tr = trim(aircraft, float(v), altitude, gamma=gamma, bank=bank, env=env, x0=guess, diagnose=False,
-                      max_nfev=40, config=config)
+            tr = trim(
+                aircraft,
+                float(v),
+                altitude,
+                gamma=gamma,
+                bank=bank,
+                env=env,
+                x0=guess,
+                diagnose=False,
+                max_nfev=40,
+                config=config,
+            )
         except TrimError:
             fails_after_ok += guess is not None
             continue
@@ -156,8 +181,11 @@ def _check_thrust_or_throttle(aircraft: Aircraft, thrust, throttle) -> None:
         if spec is None:
             raise TrimError("the aircraft has no throttle", constraint="controls")
         if not spec.min <= throttle <= spec.max:
-            raise TrimError(f"throttle {throttle:g} is outside its limits [{spec.min:g}, {spec.max:g}]",
-                            constraint="throttle", nearest=float(np.clip(throttle, spec.min, spec.max)))
+            raise TrimError(
+                f"throttle {throttle:g} is outside its limits [{spec.min:g}, {spec.max:g}]",
+                constraint="throttle",
+                nearest=float(np.clip(throttle, spec.min, spec.max)),
+            )
 
 
 def _branch(speeds, excess, ok, tr: TrimResult) -> str | None:
@@ -185,44 +213,75 @@ def _least_thrust_speed(aircraft, altitude, speeds, ok, j, *, gamma, bank, env, 
     if not 0 <= k < len(speeds):
         return f"the {edge} speed sampled, not necessarily the minimum-drag speed"
     try:
-        trim(aircraft, float(speeds[k]), altitude, gamma=gamma, bank=bank, env=env, diagnose=False, max_nfev=40,
-             config=config)
+        trim(
+            aircraft,
+            float(speeds[k]),
+            altitude,
+            gamma=gamma,
+            bank=bank,
+            env=env,
+            diagnose=False,
+            max_nfev=40,
+            config=config,
+        )
     except TrimError as exc:
         c = exc.constraint
-        reason = ("the wing stalls" if c in ("alpha", "stall") else
-                  f"the {c} reaches its limit" if c in aircraft.controls else "the forces do not balance")
+        reason = (
+            "the wing stalls"
+            if c in ("alpha", "stall")
+            else f"the {c} reaches its limit"
+            if c in aircraft.controls
+            else "the forces do not balance"
+        )
         return f"the {edge} trimmable speed, not the minimum-drag speed (at {speeds[k]:.2f} m/s {reason})"
     return f"the {edge} trimmable speed sampled, not necessarily the minimum-drag speed"
 
 
-def _no_crossing(aircraft, altitude, thrust, throttle, speeds, T, trims, excess, ok, *, gamma, bank, env,
-                 config) -> TrimError:
+def _no_crossing(
+    aircraft, altitude, thrust, throttle, speeds, T, trims, excess, ok, *, gamma, bank, env, config
+) -> TrimError:
     """The error of a thrust (throttle) that meets the curve nowhere: above the requirement
     at every trimmable speed, or below its least value (nearest achievable: that value)."""
     what = f"thrust {thrust:.4g} N" if thrust is not None else f"throttle {throttle:g}"
     if np.nanmax(excess[ok]) < 0:
         jm = int(np.nanargmax(np.where(ok, excess, -np.inf)))
-        near = (T[jm] if thrust is not None else trims[jm].controls["throttle"])
-        return TrimError(f"{what} exceeds what level flight needs at every trimmable speed up to "
-                         f"{speeds[ok][-1]:.2f} m/s; the largest requirement is {near:.4g} at "
-                         f"{speeds[jm]:.2f} m/s (the aircraft would accelerate or climb)",
-                         constraint="thrust", nearest=float(near))
+        near = T[jm] if thrust is not None else trims[jm].controls["throttle"]
+        return TrimError(
+            f"{what} exceeds what level flight needs at every trimmable speed up to "
+            f"{speeds[ok][-1]:.2f} m/s; the largest requirement is {near:.4g} at "
+            f"{speeds[jm]:.2f} m/s (the aircraft would accelerate or climb)",
+            constraint="thrust",
+            nearest=float(near),
+        )
     j = int(np.nanargmin(np.where(ok, excess, np.inf)))
-    near = (T[j] if thrust is not None else trims[j].controls["throttle"])
+    near = T[j] if thrust is not None else trims[j].controls["throttle"]
     least = f"{near:.4g}{' N' if thrust is not None else ''} at {speeds[j]:.2f} m/s"
     where = _least_thrust_speed(aircraft, altitude, speeds, ok, j, gamma=gamma, bank=bank, env=env, config=config)
     if where is None:
-        return TrimError(f"{what} is below the minimum drag of steady flight: the least thrust that trims is "
-                         f"{least} (minimum-drag speed)", constraint="thrust", nearest=float(near))
-    return TrimError(f"{what} is below the least thrust that trims, {least}: {where}",
-                     constraint="thrust", nearest=float(near))
+        return TrimError(
+            f"{what} is below the minimum drag of steady flight: the least thrust that trims is "
+            f"{least} (minimum-drag speed)",
+            constraint="thrust",
+            nearest=float(near),
+        )
+    return TrimError(
+        f"{what} is below the least thrust that trims, {least}: {where}", constraint="thrust", nearest=float(near)
+    )
 
 
-def trim_constant_thrust(aircraft: Aircraft, altitude: float, *, thrust: float | None = None,
-                         throttle: float | None = None, gamma: float = 0.0, bank: float | None = None,
-                         speed_range: tuple[float, float] | None = None, n_grid: int = 40,
-                         env: Environment = Environment(), config: Mapping[str, float] | None = None
-                         ) -> ConstantThrustTrim:
+def trim_constant_thrust(
+    aircraft: Aircraft,
+    altitude: float,
+    *,
+    thrust: float | None = None,
+    throttle: float | None = None,
+    gamma: float = 0.0,
+    bank: float | None = None,
+    speed_range: tuple[float, float] | None = None,
+    n_grid: int = 40,
+    env: Environment = Environment(),
+    config: Mapping[str, float] | None = None,
+) -> ConstantThrustTrim:
     """Find the airspeeds at which the aircraft trims with a given thrust or throttle.
 
     Where the required-thrust (drag) curve crosses the thrust line (Grant's thesis, sec.
@@ -279,8 +338,9 @@ def trim_constant_thrust(aircraft: Aircraft, altitude: float, *, thrust: float |
     v_s, _ = stall_speed(aircraft, altitude, n_req * np.cos(gamma), env, config)
     lo, hi = speed_range if speed_range is not None else (1.01 * v_s, 6.0 * v_s)
     speeds = np.geomspace(lo, hi, n_grid)
-    speeds, T, D, trims = required_thrust_curve(aircraft, altitude, speeds, gamma=gamma, bank=bank, env=env,
-                                                config=config)
+    speeds, T, D, trims = required_thrust_curve(
+        aircraft, altitude, speeds, gamma=gamma, bank=bank, env=env, config=config
+    )
     if thrust is not None:
         excess = T - thrust
         value_of = lambda tr: tr.thrust - thrust  # noqa: E731
@@ -289,14 +349,25 @@ def trim_constant_thrust(aircraft: Aircraft, altitude: float, *, thrust: float |
         value_of = lambda tr: tr.controls["throttle"] - throttle  # noqa: E731
     ok = np.isfinite(excess)
     if not np.any(ok):
-        raise TrimError(f"no trimmable speed between {lo:.2f} and {hi:.2f} m/s at {altitude:.0f} m",
-                        constraint="equilibrium")
+        raise TrimError(
+            f"no trimmable speed between {lo:.2f} and {hi:.2f} m/s at {altitude:.0f} m", constraint="equilibrium"
+        )
     found: list[TrimResult] = []
     guesses: dict[str, dict] = {}
 
     def f(v):
-        tr = trim(aircraft, float(v), altitude, gamma=gamma, bank=bank, env=env, x0=guesses.get("x0"),
-                  diagnose=False, max_nfev=40, config=config)
+        tr = trim(
+            aircraft,
+            float(v),
+            altitude,
+            gamma=gamma,
+            bank=bank,
+            env=env,
+            x0=guesses.get("x0"),
+            diagnose=False,
+            max_nfev=40,
+            config=config,
+        )
         guesses["x0"] = tr.initial_guess()
         return value_of(tr)
 
@@ -304,6 +375,7 @@ def trim_constant_thrust(aircraft: Aircraft, altitude: float, *, thrust: float |
         if ok[i] and ok[i + 1] and np.sign(excess[i]) != np.sign(excess[i + 1]):
             guesses["x0"] = trims[i].initial_guess()
             from scipy.optimize import brentq
+
             v = brentq(f, speeds[i], speeds[i + 1], xtol=1e-9, rtol=1e-12)
             tr = trim(aircraft, float(v), altitude, gamma=gamma, bank=bank, env=env, x0=guesses["x0"], config=config)
             found.append(tr)
@@ -317,7 +389,21 @@ def trim_constant_thrust(aircraft: Aircraft, altitude: float, *, thrust: float |
         elif side == "slow" and (slow is None or tr.speed < slow.speed):
             slow = tr
     if fast is None and slow is None:
-        raise _no_crossing(aircraft, altitude, thrust, throttle, speeds, T, trims, excess, ok, gamma=gamma, bank=bank,
-                           env=env, config=config)
-    return ConstantThrustTrim(fast=fast, slow=slow, thrust=thrust, throttle=throttle, speeds=speeds,
-                              required_thrust=T, drag=D)
+        raise _no_crossing(
+            aircraft,
+            altitude,
+            thrust,
+            throttle,
+            speeds,
+            T,
+            trims,
+            excess,
+            ok,
+            gamma=gamma,
+            bank=bank,
+            env=env,
+            config=config,
+        )
+    return ConstantThrustTrim(
+        fast=fast, slow=slow, thrust=thrust, throttle=throttle, speeds=speeds, required_thrust=T, drag=D
+    )

@@ -4,6 +4,7 @@ The pitch angle from the flight-path constraint (Stevens, Lewis & Johnson, *Airc
 Control and Simulation*, 3rd ed., eq. 3.6-3) and the body rates of a steady turn (ibid.
 eq. 3.6-1), assembled into 13-state vectors, batched over a leading axis.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -85,6 +86,7 @@ def assemble_state(V, h, alpha, beta, phi, gamma, psi_dot, psi=0.0, wind_ned=Non
     quat = euler_to_quat(phi, theta, np.broadcast_to(psi, phi.shape))
     if wind_ned is not None and np.any(np.asarray(wind_ned) != 0):
         from ...frames import quat_to_dcm
+
         wb = np.einsum("...ij,j->...i", quat_to_dcm(quat), np.asarray(wind_ned, float))
         u, v, w = u + wb[..., 0], v + wb[..., 1], w + wb[..., 2]
     zeros = np.zeros_like(alpha)

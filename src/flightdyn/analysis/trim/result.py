@@ -4,6 +4,7 @@ Every analysis of the package returns it (or holds it: a constant-thrust branch,
 at the largest sideslip), and :meth:`TrimResult.to_dict` writes it by the unit rule of the
 package's JSON (docs/conventions.md, "Units").
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -97,24 +98,36 @@ class TrimResult:
             (docs/conventions.md, "Units").
         """
         from ...results import output_dict
+
         deg = np.degrees
         state_units = {"p": "rad/s", "q": "rad/s", "r": "rad/s"}
         cfg_units = {k: (config_units or {}).get(k, "rad") for k in self.config}
         return {
             "condition": self.condition,
-            "speed": self.speed, "altitude": self.altitude,
-            "alpha_deg": float(deg(self.alpha)), "beta_deg": float(deg(self.beta)),
-            "phi_deg": float(deg(self.phi)), "theta_deg": float(deg(self.theta)),
+            "speed": self.speed,
+            "altitude": self.altitude,
+            "alpha_deg": float(deg(self.alpha)),
+            "beta_deg": float(deg(self.beta)),
+            "phi_deg": float(deg(self.phi)),
+            "theta_deg": float(deg(self.theta)),
             "psi_deg": float(deg(self.psi)),
-            "gamma_deg": float(deg(self.gamma)), "turn_rate_deg_s": float(deg(self.turn_rate)),
-            "thrust": self.thrust, "drag": self.drag, "lift": self.lift, "nz": self.nz,
-            "load_factor": self.load_factor, "climb_rate": self.climb_rate,
-            "controls": output_dict({k: float(v) for k, v in self.controls.items()},
-                                    {k: ("1" if k.startswith("throttle") else "rad") for k in self.controls}),
+            "gamma_deg": float(deg(self.gamma)),
+            "turn_rate_deg_s": float(deg(self.turn_rate)),
+            "thrust": self.thrust,
+            "drag": self.drag,
+            "lift": self.lift,
+            "nz": self.nz,
+            "load_factor": self.load_factor,
+            "climb_rate": self.climb_rate,
+            "controls": output_dict(
+                {k: float(v) for k, v in self.controls.items()},
+                {k: ("1" if k.startswith("throttle") else "rad") for k in self.controls},
+            ),
             "state": output_dict({n: float(v) for n, v in zip(STATE_NAMES, self.state)}, state_units),
             "residual_norm": float(np.linalg.norm(self.residual)),
-            **({"config": output_dict({k: float(v) for k, v in self.config.items()}, cfg_units)}
-               if self.config else {}),
+            **(
+                {"config": output_dict({k: float(v) for k, v in self.config.items()}, cfg_units)} if self.config else {}
+            ),
         }
 
     def initial_guess(self) -> dict:
@@ -126,5 +139,4 @@ class TrimResult:
             ``alpha``, ``beta``, ``phi``, ``psi_dot`` and the controls, to pass as
             ``trim(..., x0=)``.
         """
-        return {"alpha": self.alpha, "beta": self.beta, "phi": self.phi, "psi_dot": self.turn_rate,
-                **self.controls}
+        return {"alpha": self.alpha, "beta": self.beta, "phi": self.phi, "psi_dot": self.turn_rate, **self.controls}

@@ -5,6 +5,7 @@ Aircraft*, M.S. thesis, University of Florida, 2009), Fig. 3-27, with +/-15 deg 
 continuation of steady-heading sideslip trims in beta, each warm-started from the last,
 bisected at the first angle that does not trim.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -45,9 +46,12 @@ class SideslipLimit:
     def to_dict(self) -> dict:
         """JSON-ready: ``beta_deg``, ``saturating``, ``limit_deg`` and the ``trim``'s
         :meth:`TrimResult.to_dict`."""
-        return {"beta_deg": float(np.degrees(self.beta)), "saturating": self.saturating,
-                "limit_deg": None if self.limit is None else float(np.degrees(self.limit)),
-                "trim": self.trim.to_dict() if self.trim else None}
+        return {
+            "beta_deg": float(np.degrees(self.beta)),
+            "saturating": self.saturating,
+            "limit_deg": None if self.limit is None else float(np.degrees(self.limit)),
+            "trim": self.trim.to_dict() if self.trim else None,
+        }
 
 
 def _saturating(tr: TrimResult, bounds) -> str:
@@ -64,10 +68,19 @@ def _saturating(tr: TrimResult, bounds) -> str:
     return sat
 
 
-def max_sideslip(aircraft: Aircraft, speed: float, altitude: float, *, limit: float | None = np.radians(15.0),
-                 direction: int = 1, step: float = np.radians(2.0), tol: float = np.radians(0.01),
-                 beta_max: float = np.radians(45.0), env: Environment = Environment(),
-                 config: Mapping[str, float] | None = None) -> SideslipLimit:
+def max_sideslip(
+    aircraft: Aircraft,
+    speed: float,
+    altitude: float,
+    *,
+    limit: float | None = np.radians(15.0),
+    direction: int = 1,
+    step: float = np.radians(2.0),
+    tol: float = np.radians(0.01),
+    beta_max: float = np.radians(45.0),
+    env: Environment = Environment(),
+    config: Mapping[str, float] | None = None,
+) -> SideslipLimit:
     """Largest steady-heading sideslip with every surface within +/- ``limit``.
 
     Continuation in beta (steps of ``step``, each trim warm-started from the last), then a
@@ -117,16 +130,29 @@ def max_sideslip(aircraft: Aircraft, speed: float, altitude: float, *, limit: fl
 
     def attempt(beta):
         try:
-            tr = trim(aircraft, speed, altitude, sideslip=direction * beta, env=env, x0=state["x0"],
-                      control_limits=limit, diagnose=False, max_nfev=40, config=config)
+            tr = trim(
+                aircraft,
+                speed,
+                altitude,
+                sideslip=direction * beta,
+                env=env,
+                x0=state["x0"],
+                control_limits=limit,
+                diagnose=False,
+                max_nfev=40,
+                config=config,
+            )
         except TrimError:
             return None
         return tr
 
     last = attempt(0.0)
     if last is None:
-        raise TrimError(f"no wings-level trim at {speed:.2f} m/s, {altitude:.0f} m with the controls within "
-                        f"the limits: the sideslip search needs a trimmable start", constraint="equilibrium")
+        raise TrimError(
+            f"no wings-level trim at {speed:.2f} m/s, {altitude:.0f} m with the controls within "
+            f"the limits: the sideslip search needs a trimmable start",
+            constraint="equilibrium",
+        )
     state["x0"] = last.initial_guess()
     b_ok, b_bad = 0.0, None
     b = step

@@ -10,6 +10,7 @@ iterations and, where they do not converge cleanly, scipy's bounded least square
 that fails raises :class:`Infeasible` naming what is at its limit, one that converges gives
 a :class:`~flightdyn.analysis.trim.TrimResult`.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -25,12 +26,16 @@ from .result import TrimResult
 from .stall import _stall_alpha
 
 #: the controls that trim each axis, in order of preference
-ROLES = {"pitch": ("elevator", "stabilizer", "elevon_sym"), "roll": ("aileron",), "yaw": ("rudder",),
-         "thrust": ("throttle",)}
-RESIDUAL_TOL = 1e-6          # m/s^2 and rad/s^2: largest acceptable trim acceleration
+ROLES = {
+    "pitch": ("elevator", "stabilizer", "elevon_sym"),
+    "roll": ("aileron",),
+    "yaw": ("rudder",),
+    "thrust": ("throttle",),
+}
+RESIDUAL_TOL = 1e-6  # m/s^2 and rad/s^2: largest acceptable trim acceleration
 BANK_MAX = np.radians(89.0)
-_NEWTON_TOL = 1e-12          # Newton's convergence: every residual below this
-_AT_BOUND = 1e-9             # an unknown this close to a bound is at it
+_NEWTON_TOL = 1e-12  # Newton's convergence: every residual below this
+_AT_BOUND = 1e-9  # an unknown this close to a bound is at it
 
 
 class Infeasible(Exception):
@@ -92,10 +97,14 @@ def control_bounds(ac: Aircraft, control_limits) -> dict[str, tuple[float, float
         return {n: ((max(lo, -lim), min(hi, lim)) if n != "throttle" else (lo, hi)) for n, (lo, hi) in out.items()}
     for n, (lo, hi) in dict(control_limits).items():
         if n not in out:
-            raise InputError(field="control_limits", value=n, expected=f"a control of {ac.name}: {', '.join(ac.controls)}")
+            raise InputError(
+                field="control_limits", value=n, expected=f"a control of {ac.name}: {', '.join(ac.controls)}"
+            )
         out[n] = (max(out[n][0], float(lo)), min(out[n][1], float(hi)))
         if out[n][0] > out[n][1]:
-            raise InputError(field=f"control_limits.{n}", value=(lo, hi), expected="limits overlapping the control's range")
+            raise InputError(
+                field=f"control_limits.{n}", value=(lo, hi), expected="limits overlapping the control's range"
+            )
     return out
 
 
@@ -104,8 +113,11 @@ def _still_air_wind(env: Environment, altitude, turning: bool) -> np.ndarray:
     """The steady wind at the trim altitude; a turn is refused in wind (not an equilibrium)."""
     wind = np.asarray(env.wind(0.0, np.array([0.0, 0.0, -altitude])), float)
     if turning and np.any(wind != 0):
-        raise TrimError("a steady turn is not an equilibrium in a uniform wind (the wind turns in body axes); "
-                        "trim the turn in still air", constraint="wind")
+        raise TrimError(
+            "a steady turn is not an equilibrium in a uniform wind (the wind turns in body axes); "
+            "trim the turn in still air",
+            constraint="wind",
+        )
     return wind
 
 
@@ -113,7 +125,7 @@ def _turn_rate_of_load_factor(load_factor, gamma, speed, g):
     """psi_dot of a steady turn at load factor n normal to the path: g sqrt(n^2 - cos^2 gamma)
     / (V cos gamma)."""
     cg = np.cos(gamma)
-    return g * np.sqrt(max(load_factor ** 2 - cg * cg, 0.0)) / (speed * cg) * np.sign(load_factor or 1.0)
+    return g * np.sqrt(max(load_factor**2 - cg * cg, 0.0)) / (speed * cg) * np.sign(load_factor or 1.0)
 
 
 def _attitude_unknowns(speed, g, bank, turn_rate, sideslip) -> dict[str, tuple[float, float, float]]:
@@ -166,11 +178,11 @@ class TrimProblem:
     z0: np.ndarray
     lo: np.ndarray
     hi: np.ndarray
-    residual_rows: list[int]       # of the state derivative: u_dot, (v_dot,) w_dot, (p_dot,) q_dot, (r_dot)
+    residual_rows: list[int]  # of the state derivative: u_dot, (v_dot,) w_dot, (p_dot,) q_dot, (r_dot)
     fixed_beta: float
     fixed_phi: float
     fixed_turn_rate: float
-    held: dict[str, float]         # every control's value when not solved for
+    held: dict[str, float]  # every control's value when not solved for
     turning: bool
     glide: bool
     sideslip: float | None
@@ -213,17 +225,43 @@ class TrimProblem:
 
     def condition(self, gamma) -> str:
         """The name of the condition: turn, sideslip, glide, level, climb or descent."""
-        return ("turn" if self.turning else "sideslip" if self.sideslip is not None else "glide" if self.glide else
-                "level" if gamma == 0 else "climb" if gamma > 0 else "descent")
+        return (
+            "turn"
+            if self.turning
+            else "sideslip"
+            if self.sideslip is not None
+            else "glide"
+            if self.glide
+            else "level"
+            if gamma == 0
+            else "climb"
+            if gamma > 0
+            else "descent"
+        )
 
 
-def trim_problem(ac: Aircraft, speed, altitude, gamma, bank, turn_rate, load_factor, sideslip, env, x0, bounds,
-                 config=None, controls=None) -> TrimProblem:
+def trim_problem(
+    ac: Aircraft,
+    speed,
+    altitude,
+    gamma,
+    bank,
+    turn_rate,
+    load_factor,
+    sideslip,
+    env,
+    x0,
+    bounds,
+    config=None,
+    controls=None,
+) -> TrimProblem:
     """The trim equations of a condition; exactly one of ``bank`` / ``turn_rate`` /
     ``load_factor`` or ``sideslip`` (or none) is given.  Raises :class:`TrimError` for a
     condition the aircraft's controls or the wind rule out."""
     if _find_control(ac, "pitch") is None:
-        raise TrimError("the aircraft has no pitch control (elevator or stabilizer) to trim with", constraint="controls")
+        raise TrimError(
+            "the aircraft has no pitch control (elevator or stabilizer) to trim with", constraint="controls"
+        )
     lateral = _has_lateral_controls(ac)
     g = env.gravity
     turning = bank is not None or turn_rate is not None or load_factor is not None
@@ -242,15 +280,29 @@ def trim_problem(ac: Aircraft, speed, altitude, gamma, bank, turn_rate, load_fac
         unk["gamma"] = (-0.1, -np.pi / 3, np.pi / 6)
     _warm_start(unk, x0)
     names = list(unk)
-    held = ac.neutral_controls()          # the controls not solved for: neutral, or as given
+    held = ac.neutral_controls()  # the controls not solved for: neutral, or as given
     held.update(controls or {})
     return TrimProblem(
-        aircraft=ac, speed=speed, altitude=altitude, gamma=gamma, env=env, config=config, wind=wind, names=names,
-        z0=np.array([unk[n][0] for n in names]), lo=np.array([unk[n][1] for n in names]),
-        hi=np.array([unk[n][2] for n in names]), residual_rows=[3, 4, 5, 6, 7, 8] if lateral else [3, 5, 7],
-        fixed_beta=sideslip if sideslip is not None else 0.0, fixed_phi=bank if bank is not None else 0.0,
-        fixed_turn_rate=turn_rate if turn_rate is not None else 0.0, held=held, turning=turning, glide=glide,
-        sideslip=sideslip)
+        aircraft=ac,
+        speed=speed,
+        altitude=altitude,
+        gamma=gamma,
+        env=env,
+        config=config,
+        wind=wind,
+        names=names,
+        z0=np.array([unk[n][0] for n in names]),
+        lo=np.array([unk[n][1] for n in names]),
+        hi=np.array([unk[n][2] for n in names]),
+        residual_rows=[3, 4, 5, 6, 7, 8] if lateral else [3, 5, 7],
+        fixed_beta=sideslip if sideslip is not None else 0.0,
+        fixed_phi=bank if bank is not None else 0.0,
+        fixed_turn_rate=turn_rate if turn_rate is not None else 0.0,
+        held=held,
+        turning=turning,
+        glide=glide,
+        sideslip=sideslip,
+    )
 
 
 # -- the solution ------------------------------------------------------------------------------------
@@ -305,8 +357,18 @@ def _newton(fun, jac, z0, lo, hi, max_iter: int = 30):
 def _least_squares(p: TrimProblem, max_nfev: int) -> np.ndarray:
     """The bounded least-squares minimum of the residual (scipy's trust-region reflective)."""
     from scipy.optimize import least_squares
-    sol = least_squares(p.residual, p.start(), jac=p.jacobian, bounds=(p.lo, p.hi), method="trf",
-                        xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=max_nfev)
+
+    sol = least_squares(
+        p.residual,
+        p.start(),
+        jac=p.jacobian,
+        bounds=(p.lo, p.hi),
+        method="trf",
+        xtol=1e-14,
+        ftol=1e-14,
+        gtol=1e-14,
+        max_nfev=max_nfev,
+    )
     return sol.x
 
 
@@ -315,7 +377,7 @@ def _root(p: TrimProblem, a_stall: float | None, max_nfev: int) -> np.ndarray:
     angle ``a_stall``, else the bounded least-squares minimum (which may leave a residual)."""
     z = _newton(p.residual, p.jacobian, p.start(), p.lo, p.hi)
     if z is not None and a_stall is not None and z[p.names.index("alpha")] > a_stall:
-        z = None          # a post-stall root: let the bounded least-squares search decide
+        z = None  # a post-stall root: let the bounded least-squares search decide
     if z is None:
         z = _least_squares(p, max_nfev)
     return z
@@ -323,8 +385,11 @@ def _root(p: TrimProblem, a_stall: float | None, max_nfev: int) -> np.ndarray:
 
 def _controls_at_limit(p: TrimProblem, z) -> list[str]:
     """The solved controls that ended at a bound."""
-    return [n for i, n in enumerate(p.names)
-            if n in p.aircraft.controls and (z[i] <= p.lo[i] + _AT_BOUND or z[i] >= p.hi[i] - _AT_BOUND)]
+    return [
+        n
+        for i, n in enumerate(p.names)
+        if n in p.aircraft.controls and (z[i] <= p.lo[i] + _AT_BOUND or z[i] >= p.hi[i] - _AT_BOUND)
+    ]
 
 
 def _alpha_at_bound(p: TrimProblem, z) -> bool:
@@ -348,7 +413,9 @@ def _limits_reached(p: TrimProblem, z, at_limit: list[str], alpha_bound: bool) -
         if n in p.names:
             i = p.names.index(n)
             if z[i] <= p.lo[i] + _AT_BOUND or z[i] >= p.hi[i] - _AT_BOUND:
-                parts.append({"phi": "bank angle", "psi_dot": "turn rate", "beta": "sideslip"}[n] + " at the search bound")
+                parts.append(
+                    {"phi": "bank angle", "psi_dot": "turn rate", "beta": "sideslip"}[n] + " at the search bound"
+                )
     return parts
 
 
@@ -358,10 +425,14 @@ def _failure(p: TrimProblem, z, resid, cond: str) -> Infeasible:
     alpha_bound = _alpha_at_bound(p, z)
     parts = _limits_reached(p, z, at_limit, alpha_bound)
     why = "; ".join(parts) if parts else "no combination of the free variables balances the forces"
-    return Infeasible(f"no {cond} trim at {p.speed:.2f} m/s, {p.altitude:.0f} m: {why} "
-                      f"(largest residual acceleration {np.max(np.abs(resid)):.3g})",
-                      at_limit[0] if at_limit else ("alpha" if alpha_bound else "equilibrium"), at_limit, alpha_bound,
-                      float(z[p.names.index("alpha")]))
+    return Infeasible(
+        f"no {cond} trim at {p.speed:.2f} m/s, {p.altitude:.0f} m: {why} "
+        f"(largest residual acceleration {np.max(np.abs(resid)):.3g})",
+        at_limit[0] if at_limit else ("alpha" if alpha_bound else "equilibrium"),
+        at_limit,
+        alpha_bound,
+        float(z[p.names.index("alpha")]),
+    )
 
 
 def _path_forces(ev, x, alpha: float, beta: float, W: float) -> tuple[float, float, float]:
@@ -380,6 +451,7 @@ def _path_forces(ev, x, alpha: float, beta: float, W: float) -> tuple[float, flo
 def _result(p: TrimProblem, z, resid, gamma, cond: str) -> TrimResult:
     """The :class:`TrimResult` of the converged unknowns ``z``."""
     from ...mass import state_of
+
     alpha, beta, phi, psi_dot, ctrl, _ = p.unpack(z)
     ac, env = p.aircraft, p.env
     x, theta = assemble_state(p.speed, p.altitude, alpha, beta, phi, gamma, psi_dot, wind_ned=p.wind)
@@ -388,22 +460,55 @@ def _result(p: TrimProblem, z, resid, gamma, cond: str) -> TrimResult:
     W = state_of(ac.mass, 0.0, p.config).mass * env.gravity
     a, b = float(alpha[0]), float(beta[0])
     n_perp, drag, lift = _path_forces(ev, x[0], a, b, W)
-    return TrimResult(state=x[0], controls=controls, speed=float(p.speed), altitude=float(p.altitude),
-                      alpha=a, beta=b, phi=float(phi[0]), theta=float(theta[0]),
-                      psi=0.0, gamma=float(gamma), turn_rate=float(psi_dot[0]), thrust=float(ev.thrust),
-                      nz=float(ev.nz), residual=resid, condition=cond, environment=env,
-                      load_factor=n_perp, drag=drag, lift=lift, climb_rate=float(-ev.xdot[2]), weight=float(W),
-                      config=dict(p.config or {}))
+    return TrimResult(
+        state=x[0],
+        controls=controls,
+        speed=float(p.speed),
+        altitude=float(p.altitude),
+        alpha=a,
+        beta=b,
+        phi=float(phi[0]),
+        theta=float(theta[0]),
+        psi=0.0,
+        gamma=float(gamma),
+        turn_rate=float(psi_dot[0]),
+        thrust=float(ev.thrust),
+        nz=float(ev.nz),
+        residual=resid,
+        condition=cond,
+        environment=env,
+        load_factor=n_perp,
+        drag=drag,
+        lift=lift,
+        climb_rate=float(-ev.xdot[2]),
+        weight=float(W),
+        config=dict(p.config or {}),
+    )
 
 
-def solve(ac: Aircraft, speed, altitude, gamma, bank, turn_rate, load_factor, sideslip, env, x0, bounds,
-          max_nfev=100, config=None, controls=None) -> TrimResult:
+def solve(
+    ac: Aircraft,
+    speed,
+    altitude,
+    gamma,
+    bank,
+    turn_rate,
+    load_factor,
+    sideslip,
+    env,
+    x0,
+    bounds,
+    max_nfev=100,
+    config=None,
+    controls=None,
+) -> TrimResult:
     """One trim solve of the condition (see :func:`trim_problem`), without the search for
     the nearest achievable value.  Raises :class:`Infeasible` when the forces do not
     balance within :data:`RESIDUAL_TOL` or the only equilibrium is beyond the stall angle,
     :class:`TrimError` for a condition ruled out before solving."""
-    p = trim_problem(ac, speed, altitude, gamma, bank, turn_rate, load_factor, sideslip, env, x0, bounds,
-                     config, controls)
+    p = trim_problem(
+        ac, speed, altitude, gamma, bank, turn_rate, load_factor, sideslip, env, x0, bounds, config, controls
+    )
     a_stall = _stall_alpha(ac, speed, env.density(altitude), config)
     z = _root(p, a_stall, max_nfev)
     resid = p.residual(z)
@@ -415,7 +520,13 @@ def solve(ac: Aircraft, speed, altitude, gamma, bank, turn_rate, load_factor, si
     a = float(z[p.names.index("alpha")])
     # stall: a solution beyond the angle of maximum lift is a post-stall equilibrium, not a trim
     if a_stall is not None and a > a_stall + 1e-6:
-        raise Infeasible(f"no {cond} trim at {speed:.2f} m/s, {altitude:.0f} m before the stall: the only "
-                         f"equilibrium found is post-stall (alpha {np.degrees(a):.1f} deg > stall angle "
-                         f"{np.degrees(a_stall):.1f} deg)", "stall", [], True, a)
+        raise Infeasible(
+            f"no {cond} trim at {speed:.2f} m/s, {altitude:.0f} m before the stall: the only "
+            f"equilibrium found is post-stall (alpha {np.degrees(a):.1f} deg > stall angle "
+            f"{np.degrees(a_stall):.1f} deg)",
+            "stall",
+            [],
+            True,
+            a,
+        )
     return _result(p, z, resid, gamma, cond)

@@ -4,6 +4,7 @@ The lift curve is sampled every 0.1 deg from -10 to 50 deg; its interior maximum
 stall angle (the trim refuses an equilibrium beyond it) and CLmax, from which
 V_s = sqrt(2 n W / (rho S CLmax)) (Anderson, *Aircraft Performance and Design*, ch. 5).
 """
+
 from __future__ import annotations
 
 from typing import Mapping
@@ -21,8 +22,13 @@ _ALPHA_GRID = np.radians(np.linspace(-10.0, 50.0, 601))
 def _lift_curve(ac: Aircraft, speed, rho, alphas, config=None):
     """(CL at each of ``alphas`` with neutral controls, the aero model's reference)."""
     ref = ac.aero.reference
-    flow = FlowState(V=np.full_like(alphas, speed), alpha=alphas, beta=np.zeros_like(alphas), rho=rho,
-                     config={k: np.full_like(alphas, v) for k, v in (config or {}).items()})
+    flow = FlowState(
+        V=np.full_like(alphas, speed),
+        alpha=alphas,
+        beta=np.zeros_like(alphas),
+        rho=rho,
+        config={k: np.full_like(alphas, v) for k, v in (config or {}).items()},
+    )
     co = ac.aero.coefficients(flow, ac.neutral_controls())
     return np.asarray(co.CX) * np.sin(alphas) - np.asarray(co.CZ) * np.cos(alphas), ref
 
@@ -35,9 +41,13 @@ def _stall_alpha(ac: Aircraft, speed, rho, config=None) -> float | None:
     return float(_ALPHA_GRID[k]) if 0 < k < len(CL) - 1 else None
 
 
-def stall_speed(aircraft: Aircraft, altitude: float = 0.0, load_factor: float = 1.0,
-                env: Environment = Environment(), config: Mapping[str, float] | None = None
-                ) -> tuple[float, float]:
+def stall_speed(
+    aircraft: Aircraft,
+    altitude: float = 0.0,
+    load_factor: float = 1.0,
+    env: Environment = Environment(),
+    config: Mapping[str, float] | None = None,
+) -> tuple[float, float]:
     """Stall speed and CLmax of the lift curve at neutral controls.
 
     V_s = sqrt(2 n W / (rho S CLmax)) with CLmax the maximum of the lift curve (Anderson,
@@ -94,8 +104,11 @@ def _clmax_text(ac: Aircraft, clmax: float) -> str:
     model; when the curve cannot reach the declared value (stall blends that overlap, as with a
     lift slope given per degree by mistake), both are named."""
     from ...aero.derivatives import DerivativeModel
+
     declared = ac.aero.d.CLmax if isinstance(ac.aero, DerivativeModel) else None
     if declared is not None and np.isfinite(declared) and abs(clmax - declared) > 1e-3 * declared:
-        return (f"CLmax {clmax:.3g}, the maximum of the lift curve: the declared aerodynamics.CLmax "
-                f"{declared:.3g} is not reached (check CLa and CL0)")
+        return (
+            f"CLmax {clmax:.3g}, the maximum of the lift curve: the declared aerodynamics.CLmax "
+            f"{declared:.3g} is not reached (check CLa and CL0)"
+        )
     return f"CLmax {clmax:.3g}"

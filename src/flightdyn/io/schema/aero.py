@@ -2,6 +2,7 @@
 rest (the one its model registered in :mod:`flightdyn.aero.registry`; derivatives,
 rotary, ...).  A model registered without a schema keeps its mapping for its builder.
 """
+
 from __future__ import annotations
 
 from typing import Annotated, Any
@@ -14,6 +15,7 @@ from .errors import Dispatch, Problem
 
 def _schema(raw: Any):
     from ...aero.registry import schema_of
+
     try:
         return schema_of(raw.get("model")) if isinstance(raw, dict) else None
     except KeyError:
@@ -22,6 +24,7 @@ def _schema(raw: Any):
 
 def _section(v, info: ValidationInfo):
     from ...aero.registry import known_models, schema_of
+
     if not isinstance(v, dict):
         raise Problem("a mapping with a 'model' key")
     name = v.get("model")

@@ -6,6 +6,7 @@ positive mass, a physically possible inertia tensor, min < max, an engine's thro
 engine that exists); :mod:`flightdyn.io.build` turns the spec into the aircraft's objects.
 See docs/aircraft-files.md.
 """
+
 from __future__ import annotations
 
 import math
@@ -59,15 +60,19 @@ class MassSpec(Strict):
     @model_validator(mode="after")
     def _possible_tensor(self):
         from ...mass import check_inertia
+
         why = check_inertia(self.inertia())
         if why:
-            raise Problem(f"a physically possible inertia tensor: {why}",
-                          value={k: getattr(self, k) for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")})
+            raise Problem(
+                f"a physically possible inertia tensor: {why}",
+                value={k: getattr(self, k) for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")},
+            )
         return self
 
     def inertia(self):
         """The inertia tensor (3 x 3, kg m^2)."""
         from ...mass import inertia_tensor
+
         return inertia_tensor(self.Ixx, self.Iyy, self.Izz, self.Ixy, self.Ixz, self.Iyz)
 
 
@@ -75,20 +80,23 @@ class PropulsionSpec(Strict):
     """One engine of ``propulsion``: constant thrust, or a momentum-theory propeller."""
 
     type: Literal["constant", "propeller"]
-    max_thrust: Force | None = None          # constant
-    diameter: Length | None = None           # propeller
+    max_thrust: Force | None = None  # constant
+    diameter: Length | None = None  # propeller
     rated_power: Power | None = None
     efficiency: Number = 0.8
     position: Vector3 = (0.0, 0.0, 0.0)
-    angle: Angle = 0.0                        # thrust-line up-tilt
+    angle: Angle = 0.0  # thrust-line up-tilt
     toe: Angle = 0.0
 
     @model_validator(mode="after")
     def _complete(self):
         if self.type == "constant":
             if self.max_thrust is None or self.max_thrust < 0:
-                raise Problem("a non-negative force such as '500 lbf' for type 'constant'", at=("max_thrust",),
-                              value=self.max_thrust)
+                raise Problem(
+                    "a non-negative force such as '500 lbf' for type 'constant'",
+                    at=("max_thrust",),
+                    value=self.max_thrust,
+                )
             return self
         for key in ("diameter", "rated_power"):
             val = getattr(self, key)
@@ -173,9 +181,11 @@ class AircraftSpec(Strict):
     reference: ReferenceSpec
     mass: MassSpec
     aerodynamics: AeroSection
-    propulsion: Annotated[list[PropulsionSpec], BeforeValidator(_engines),
-                          Expect("an engine (a mapping with a 'type') or a list of engines")] = \
-        Field(default_factory=list)
+    propulsion: Annotated[
+        list[PropulsionSpec],
+        BeforeValidator(_engines),
+        Expect("an engine (a mapping with a 'type') or a list of engines"),
+    ] = Field(default_factory=list)
     controls: dict[str, ControlEntry] = Field(default_factory=dict)
     limits: LimitsSpec = LimitsSpec()
     sources: dict[str, str] | str | None = None
@@ -195,18 +205,31 @@ class AircraftSpec(Strict):
             m = re.fullmatch(r"throttle_(\d+)", name)
             if m and not 1 <= int(m.group(1)) <= n:
                 k = len(self.propulsion)
-                raise Problem(f"a throttle of one of the {n} engines (throttle_1 .. throttle_{n})" if n else
-                              "an engine's own throttle, which only a propulsion list of two or more engines has "
-                              f"(this aircraft has {k or 'no'} engine{'s' if k != 1 else ''}); 'throttle' moves "
-                              "the engine", at=("controls", name), value=name)
+                raise Problem(
+                    f"a throttle of one of the {n} engines (throttle_1 .. throttle_{n})"
+                    if n
+                    else "an engine's own throttle, which only a propulsion list of two or more engines has "
+                    f"(this aircraft has {k or 'no'} engine{'s' if k != 1 else ''}); 'throttle' moves "
+                    "the engine",
+                    at=("controls", name),
+                    value=name,
+                )
         return self
 
 
 def aircraft_aliases(raw: Any) -> dict[str, str]:
     """Field paths as the file writes them: one engine written as a mapping has no ``[0]``."""
-    return {"propulsion[0]": "propulsion"} if isinstance(raw, dict) and isinstance(raw.get("propulsion"), dict) \
-        else {}
+    return {"propulsion[0]": "propulsion"} if isinstance(raw, dict) and isinstance(raw.get("propulsion"), dict) else {}
 
 
-__all__ = ["AircraftSpec", "ControlEntry", "LimitsSpec", "MassSpec", "PropulsionSpec", "ReferenceSpec",
-           "ThrottleEntry", "aircraft_aliases", "control_schema"]
+__all__ = [
+    "AircraftSpec",
+    "ControlEntry",
+    "LimitsSpec",
+    "MassSpec",
+    "PropulsionSpec",
+    "ReferenceSpec",
+    "ThrottleEntry",
+    "aircraft_aliases",
+    "control_schema",
+]

@@ -2,6 +2,7 @@
 keys, and a section validated by a schema its own value selects (:func:`nested`) reports
 its problems under its own field path.
 """
+
 from __future__ import annotations
 
 from typing import Any, Mapping
@@ -30,13 +31,21 @@ def entries(data: Mapping, choose, context: Mapping | None = None) -> dict:
     """Validate each entry of the mapping ``data`` with the schema ``choose(name)`` selects;
     the errors of all entries are raised together, each under its entry's name."""
     from pydantic_core import InitErrorDetails
+
     out, errors = {}, []
     for name, entry in data.items():
         try:
             out[name] = choose(name).model_validate(entry, context=context)
         except ValidationError as exc:
-            errors += [InitErrorDetails(type=e["type"], loc=(name,) + tuple(e["loc"]), input=e["input"],  # type: ignore[typeddict-item]
-                                        ctx=e.get("ctx", {})) for e in exc.errors()]
+            errors += [
+                InitErrorDetails(
+                    type=e["type"],
+                    loc=(name,) + tuple(e["loc"]),
+                    input=e["input"],  # type: ignore[typeddict-item]
+                    ctx=e.get("ctx", {}),
+                )
+                for e in exc.errors()
+            ]
     if errors:
         raise ValidationError.from_exception_data("entries", errors)
     return out

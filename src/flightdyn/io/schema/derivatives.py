@@ -6,6 +6,7 @@ suggests the closest known one (``Cmalpha``: did you mean ``Cma``?) or, for a fl
 spelled another way, how to write it.  Values are per radian; a unit such as ``0.08 /deg``
 is converted.  The builder is :func:`flightdyn.aero.derivatives_file.build`.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -22,11 +23,36 @@ from .units import Coefficient, PerAngle
 #: the stall options and their dimensions
 OPTIONS = {"CLmax": "dimensionless", "CN90": "dimensionless", "stall_sharpness": "per_angle"}
 #: every key of the section but ``model``
-ALL_NAMES = list(DERIVATIVE_NAMES) + [c + s for c in CONTROL_COEFFS for s in CONTROL_SUFFIXES] + list(OPTIONS) + \
-    ["axes"]
+ALL_NAMES = (
+    list(DERIVATIVE_NAMES) + [c + s for c in CONTROL_COEFFS for s in CONTROL_SUFFIXES] + list(OPTIONS) + ["axes"]
+)
 #: the derivatives that are not per angle (constants, the polar factor, rate derivatives)
-ANGLE_FREE = {"CL0", "CD0", "Cm0", "CY0", "Cl0", "Cn0", "k", "CLq", "CLad", "Cmq", "Cmad", "CYp", "CYr",
-              "Clp", "Clr", "Cnp", "Cnr", "CLp", "CLr", "CYq", "Clq", "Cmp", "Cmr", "Cnq"}
+ANGLE_FREE = {
+    "CL0",
+    "CD0",
+    "Cm0",
+    "CY0",
+    "Cl0",
+    "Cn0",
+    "k",
+    "CLq",
+    "CLad",
+    "Cmq",
+    "Cmad",
+    "CYp",
+    "CYr",
+    "Clp",
+    "Clr",
+    "Cnp",
+    "Cnr",
+    "CLp",
+    "CLr",
+    "CYq",
+    "Clq",
+    "Cmp",
+    "Cmr",
+    "Cnq",
+}
 
 
 def dimension(name: str) -> str | None:
@@ -49,8 +75,18 @@ def short_form(name: str) -> str:
     """'CLalpha' -> 'CLa', 'Cnbeta' -> 'Cnb', 'Cm_delta_e' -> 'Cmde': the long spellings people
     type, mapped onto AVL's short names for the suggestion in an error message."""
     out = name.replace("_", "")
-    for long, short in (("alphadot", "ad"), ("alpha", "a"), ("beta", "b"), ("deltae", "de"), ("deltaa", "da"),
-                        ("deltar", "dr"), ("delta", "d"), ("elevator", "de"), ("aileron", "da"), ("rudder", "dr")):
+    for long, short in (
+        ("alphadot", "ad"),
+        ("alpha", "a"),
+        ("beta", "b"),
+        ("deltae", "de"),
+        ("deltaa", "da"),
+        ("deltar", "dr"),
+        ("delta", "d"),
+        ("elevator", "de"),
+        ("aileron", "da"),
+        ("rudder", "dr"),
+    ):
         out = out.replace(long, short)
     return out
 
@@ -94,12 +130,18 @@ class _Derivatives(Strict):
         """The expectation told about a key that is not a derivative name."""
         if is_flap_derivative(name):
             from ...aero.checks import missing_control_text
+
             short = re.sub(r"d?flaps?", "df", short_form(name))
-            return (f"a flap derivative written '{short}' (CLdf, CDdf, Cmdf: per radian of flap, positive trailing "
-                    f"edge down); it acts through a 'flap' control, and if {missing_control_text('flap')}, remove it")
-        close = difflib.get_close_matches(short_form(name), ALL_NAMES, n=1, cutoff=0.75) or \
-            difflib.get_close_matches(name, ALL_NAMES, n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else "; see the list of derivative names in docs/aircraft-files.md"
+            return (
+                f"a flap derivative written '{short}' (CLdf, CDdf, Cmdf: per radian of flap, positive trailing "
+                f"edge down); it acts through a 'flap' control, and if {missing_control_text('flap')}, remove it"
+            )
+        close = difflib.get_close_matches(short_form(name), ALL_NAMES, n=1, cutoff=0.75) or difflib.get_close_matches(
+            name, ALL_NAMES, n=1
+        )
+        hint = (
+            f"; did you mean '{close[0]}'?" if close else "; see the list of derivative names in docs/aircraft-files.md"
+        )
         return f"a known derivative name (this key is not one){hint}"
 
     def given(self) -> dict[str, float]:
@@ -111,10 +153,16 @@ class _Derivatives(Strict):
         return self._written.get(name)
 
 
-_FIELDS: dict[str, Any] = {name: (PerAngle if dimension(name) == "per_angle" else Coefficient, None)
-                           for name in ALL_NAMES if name != "axes"}
+_FIELDS: dict[str, Any] = {
+    name: (PerAngle if dimension(name) == "per_angle" else Coefficient, None) for name in ALL_NAMES if name != "axes"
+}
 
 #: the schema of the section (fields: ``model``, ``axes`` and every name of :data:`ALL_NAMES`)
-DerivativesSpec = create_model("DerivativesSpec", __base__=_Derivatives, __module__=__name__,  # type: ignore[call-overload]
-                               __doc__="``aerodynamics: {model: derivatives, ...}``: derivatives per radian "
-                                       "(rates nondimensional), stall options, axes.", **_FIELDS)
+DerivativesSpec = create_model(
+    "DerivativesSpec",
+    __base__=_Derivatives,
+    __module__=__name__,  # type: ignore[call-overload]
+    __doc__="``aerodynamics: {model: derivatives, ...}``: derivatives per radian "
+    "(rates nondimensional), stall options, axes.",
+    **_FIELDS,
+)

@@ -5,6 +5,7 @@ in the command line), with the nearest known key suggested for a misspelt one.
 Validators raise :class:`Problem` (a ``ValueError``) to give their expectation in words,
 and, where the problem lies below or beside the validated value, its sub-path and value.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -19,7 +20,7 @@ from ...errors import InputError
 #: at most this many problems are listed, then "... and N more problem(s)"
 MAX_LINES = 5
 
-_RAW = object()          # Problem.value: "the value pydantic validated" (the default)
+_RAW = object()  # Problem.value: "the value pydantic validated" (the default)
 
 
 class Problem(ValueError):
@@ -101,8 +102,15 @@ def suggest(name: str, allowed) -> str:
     return ""
 
 
-def validate(model: type[BaseModel], raw: Any, *, file: str, field: str = "", context: Mapping | None = None,
-             aliases: Mapping[str, str] | None = None) -> Any:
+def validate(
+    model: type[BaseModel],
+    raw: Any,
+    *,
+    file: str,
+    field: str = "",
+    context: Mapping | None = None,
+    aliases: Mapping[str, str] | None = None,
+) -> Any:
     """Validate ``raw`` (a file's mapping, or one section of it) against ``model``.
 
     Parameters
@@ -152,8 +160,15 @@ def validate(model: type[BaseModel], raw: Any, *, file: str, field: str = "", co
         raise input_error(exc, model, raw, file=file, field=field, aliases=aliases) from None
 
 
-def input_error(exc: ValidationError, model: type[BaseModel], raw: Any, *, file: str, field: str = "",
-                aliases: Mapping[str, str] | None = None) -> InputError:
+def input_error(
+    exc: ValidationError,
+    model: type[BaseModel],
+    raw: Any,
+    *,
+    file: str,
+    field: str = "",
+    aliases: Mapping[str, str] | None = None,
+) -> InputError:
     """The :class:`~flightdyn.errors.InputError` of a pydantic ``ValidationError`` raised by
     ``model`` on ``raw``; the arguments are those of :func:`validate`."""
     prefix = tuple(p for p in field.replace("]", "").replace("[", ".").split(".") if p) if field else ()
@@ -165,8 +180,9 @@ def input_error(exc: ValidationError, model: type[BaseModel], raw: Any, *, file:
             lines.append(f"{file}: field '{where}' is missing; it is required{': ' + expected if expected else ''}")
         elif kind == "extra":
             parent = _path(prefix + loc[:-1], aliases)
-            lines.append(f"{file}: field '{where}' is not a known key{' of ' + repr(parent) if parent else ''}"
-                         f"{expected}")
+            lines.append(
+                f"{file}: field '{where}' is not a known key{' of ' + repr(parent) if parent else ''}{expected}"
+            )
         else:
             lines.append(f"{file}: field '{where}': got {value!r}; expected {expected}")
     if len(problems) > MAX_LINES:
@@ -176,8 +192,13 @@ def input_error(exc: ValidationError, model: type[BaseModel], raw: Any, *, file:
         loc, kind, value, expected = problems[0]
         err.field = _path(prefix + loc, aliases)
         err.value = None if kind == "missing" else value
-        err.expected = (expected if kind == "value" else "a known key" + expected if kind == "extra"
-                        else "the field, which is required" + (f": {expected}" if expected else ""))
+        err.expected = (
+            expected
+            if kind == "value"
+            else "a known key" + expected
+            if kind == "extra"
+            else "the field, which is required" + (f": {expected}" if expected else "")
+        )
     return err
 
 
@@ -185,17 +206,28 @@ def reraise(exc: ValidationError, at: tuple = ()) -> ValidationError:
     """A ``ValidationError`` with the errors of ``exc`` below ``at``: raised inside a
     validator, pydantic puts them under the validated field (a section validated with its
     own schema, an entry validated with the schema its name selects)."""
-    return ValidationError.from_exception_data(exc.title, [
-        InitErrorDetails(type=e["type"], loc=tuple(at) + tuple(e["loc"]), input=e["input"],  # type: ignore[typeddict-item]
-                         ctx=e.get("ctx", {})) for e in exc.errors()])
+    return ValidationError.from_exception_data(
+        exc.title,
+        [
+            InitErrorDetails(
+                type=e["type"],
+                loc=tuple(at) + tuple(e["loc"]),
+                input=e["input"],  # type: ignore[typeddict-item]
+                ctx=e.get("ctx", {}),
+            )
+            for e in exc.errors()
+        ],
+    )
 
 
 # --------------------------------------------------------------------------- internals
 
+
 def _is_tag(part) -> bool:
     """A location part that names a validator or a union branch, not a key."""
-    return isinstance(part, str) and (part.startswith("function-") or "[" in part
-                                      or part in ("str", "int", "float", "bool", "list", "dict", "tuple"))
+    return isinstance(part, str) and (
+        part.startswith("function-") or "[" in part or part in ("str", "int", "float", "bool", "list", "dict", "tuple")
+    )
 
 
 def _problem(err, root: type[BaseModel], raw: Any) -> tuple[tuple, str, Any, str]:
@@ -206,7 +238,7 @@ def _problem(err, root: type[BaseModel], raw: Any) -> tuple[tuple, str, Any, str
     if isinstance(found, Problem):
         loc = loc + found.at
         return loc, "value", err.get("input") if found.value is _RAW else found.value, found.expected
-    if kind == "missing" and loc and isinstance(loc[-1], int):      # a short list [x, y]: the list is wrong
+    if kind == "missing" and loc and isinstance(loc[-1], int):  # a short list [x, y]: the list is wrong
         told = _metadata(_annotation_at(root, loc[:-1], raw), Expect)
         if told is not None:
             return loc[:-1], "value", err.get("input"), told.text
@@ -242,7 +274,7 @@ def _path(loc: tuple, aliases: Mapping[str, str] | None) -> str:
         out += f"[{part}]" if isinstance(part, int) else ("." if out else "") + str(part)
     for old, new in (aliases or {}).items():
         if out == old or out.startswith(old + ".") or out.startswith(old + "["):
-            out = new + out[len(old):]
+            out = new + out[len(old) :]
     return out
 
 

@@ -6,6 +6,7 @@ Keys: ``static`` (the attached-flow model, validated by its own model's schema),
 with ``tail``, ``alpha_grid`` [deg], ``omega_grid`` and ``rudder_shielding``, or ``table``
 (a rotary-balance CSV).  The builder is :func:`flightdyn.aero.rotary.build`.
 """
+
 from __future__ import annotations
 
 import math
@@ -71,8 +72,10 @@ class RotarySpec(Strict):
     """``aerodynamics: {model: rotary, ...}``."""
 
     model: Literal["rotary"]
-    static: AeroSection = Field(description="the conventional aerodynamic model for attached flow, e.g. "
-                                            "{model: derivatives, CL0: 0.4, CLa: 4.5, ...}")
+    static: AeroSection = Field(
+        description="the conventional aerodynamic model for attached flow, e.g. "
+        "{model: derivatives, CL0: 0.4, CLa: 4.5, ...}"
+    )
     blend: Annotated[BlendSpec, BeforeValidator(_blend)] = BlendSpec()
     table: ExistingFile = None
     spin_geometry: dict[str, Any] | None = None
@@ -86,6 +89,8 @@ class RotarySpec(Strict):
     def _rotary_data(cls, data, handler):
         spec = handler(data)
         if spec.table is None and spec.spin_geometry is None:
-            raise Problem("either 'spin_geometry' (strip theory) or 'table' (rotary-balance CSV)",
-                          value=sorted(k for k in data if k != "model"))
+            raise Problem(
+                "either 'spin_geometry' (strip theory) or 'table' (rotary-balance CSV)",
+                value=sorted(k for k in data if k != "model"),
+            )
         return spec

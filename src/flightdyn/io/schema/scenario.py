@@ -6,6 +6,7 @@ Values are validated into SI; ``inputs``, ``controllers`` and ``config`` are che
 the aircraft when the scenario is prepared (:mod:`flightdyn.scenario`).  See
 docs/aircraft-files.md, "Scenario files".
 """
+
 from __future__ import annotations
 
 import math
@@ -22,11 +23,11 @@ class TrimInitial(Strict):
     """A trim start, the keys of ``simulate(trim=...)``; a missing speed or altitude is the
     aircraft's default start (``simulation.default_start``)."""
 
-    speed: TrimSpeed | None = None      # true airspeed, or '120 kt CAS' / '61 m/s EAS'
+    speed: TrimSpeed | None = None  # true airspeed, or '120 kt CAS' / '61 m/s EAS'
     altitude: Length | None = None
-    gamma: Angle | None = None          # flight-path angle (climb)
-    bank: Angle | None = None           # coordinated turn
-    sideslip: Angle | None = None       # steady-heading sideslip
+    gamma: Angle | None = None  # flight-path angle (climb)
+    bank: Angle | None = None  # coordinated turn
+    sideslip: Angle | None = None  # steady-heading sideslip
     heading: Angle = 0.0
     #: controls the trim holds where given (a flap, an engine's own throttle: throttle_2: 0)
     controls: dict[str, Any] = Field(default_factory=dict)
@@ -101,9 +102,13 @@ class TurbulenceSpec(Strict):
     @classmethod
     def _fig7(cls, v):
         from ...turbulence import PROBABILITIES
+
         if v is not None and not any(abs(v - p) <= 1e-9 * p for p in PROBABILITIES):
-            raise Problem("one of the probabilities of exceedance of MIL-F-8785C fig. 7: "
-                          + ", ".join(f"{p:g}" for p in PROBABILITIES) + " (light 1e-2, moderate 1e-3, severe 1e-5)")
+            raise Problem(
+                "one of the probabilities of exceedance of MIL-F-8785C fig. 7: "
+                + ", ".join(f"{p:g}" for p in PROBABILITIES)
+                + " (light 1e-2, moderate 1e-3, severe 1e-5)"
+            )
         return v
 
     @field_validator("seed")
@@ -116,6 +121,7 @@ class TurbulenceSpec(Strict):
     def build(self, file: str | None = None, field: str = "wind.turbulence"):
         """The :class:`flightdyn.turbulence.Turbulence` it describes (:func:`flightdyn.io.build.turbulence`)."""
         from ..build import turbulence
+
         return turbulence(self, file, field)
 
 
@@ -147,7 +153,7 @@ class ScenarioSpec(Strict):
     description: str = ""
     initial: InitialSpec = InitialSpec(trim=None)
     inputs: dict[str, Any] = Field(default_factory=dict)
-    duration: Time | None = None        # None: simulation.DEFAULT_DURATION
+    duration: Time | None = None  # None: simulation.DEFAULT_DURATION
     dt: Time = 0.01
     integrator: Literal["rk4", "adaptive"] = "rk4"
     rtol: Number = 1e-8
@@ -156,8 +162,9 @@ class ScenarioSpec(Strict):
     stop: StopSpec = StopSpec()
     output_rate: Frequency | None = None
     #: controller blocks (flightdyn.controllers.from_spec checks them against the aircraft)
-    controllers: Annotated[list[Any], Expect("a list of controller blocks ({type: pid, ...})")] = \
-        Field(default_factory=list)
+    controllers: Annotated[list[Any], Expect("a list of controller blocks ({type: pid, ...})")] = Field(
+        default_factory=list
+    )
     #: configuration schedule (flightdyn.configuration.schedule_from_spec)
     config: dict[str, Any] | None = None
 
@@ -173,8 +180,12 @@ class ScenarioSpec(Strict):
     def _step(cls, data, handler):
         spec = handler(data)
         from ...simulation import DEFAULT_DURATION
+
         duration = DEFAULT_DURATION if spec.duration is None else spec.duration
         if spec.dt <= 0 or spec.dt > duration:
-            raise Problem(f"a time step with 0 < dt <= duration ({duration:g} s)", at=("dt",),
-                          value=data.get("dt", "0.01 s (default)") if isinstance(data, dict) else spec.dt)
+            raise Problem(
+                f"a time step with 0 < dt <= duration ({duration:g} s)",
+                at=("dt",),
+                value=data.get("dt", "0.01 s (default)") if isinstance(data, dict) else spec.dt,
+            )
         return spec

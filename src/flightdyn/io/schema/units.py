@@ -6,6 +6,7 @@ is refused where the dimension has a unit (it is ambiguous), unless the type say
 read it.  :class:`Dim` marks each type with its dimension, so the dimension of any field
 of a file can be read from the schema (:func:`dimension_of`).
 """
+
 from __future__ import annotations
 
 import math
@@ -94,8 +95,11 @@ Coefficient = quantity("dimensionless", bare="si")
 #: a derivative per angle ('0.08 1/deg'); bare: per radian
 PerAngle = quantity("per_angle", bare="si")
 #: a body-axes vector [x, y, z] of lengths
-Vector3 = Annotated[tuple[Length, Length, Length], Field(description="[x, y, z] body axes"),
-                    Expect("a list [x, y, z] of three values with units")]
+Vector3 = Annotated[
+    tuple[Length, Length, Length],
+    Field(description="[x, y, z] body axes"),
+    Expect("a list [x, y, z] of three values with units"),
+]
 
 
 def _trim_speed(v):
@@ -104,17 +108,21 @@ def _trim_speed(v):
     (``'61.733 m/s CAS'``) for :func:`flightdyn.simulation.trim_condition` to convert at the
     trim altitude."""
     from ...atmosphere import parse_airspeed
+
     if isinstance(v, bool):
         raise ValueError(describe("speed"))
     if isinstance(v, (int, float)) and v != 0:
-        raise ValueError(f"{describe('speed')}, with its unit (a bare number is ambiguous), or a calibrated or "
-                         f"equivalent airspeed such as '120 kt CAS'")
+        raise ValueError(
+            f"{describe('speed')}, with its unit (a bare number is ambiguous), or a calibrated or "
+            f"equivalent airspeed such as '120 kt CAS'"
+        )
     try:
         value, kind = parse_airspeed(v)
     except InputError as exc:
         msg = exc.expected or describe("speed")
-        raise ValueError(msg if "CAS" in msg else msg + " (or a calibrated or equivalent airspeed such as "
-                         "'120 kt CAS')") from None
+        raise ValueError(
+            msg if "CAS" in msg else msg + " (or a calibrated or equivalent airspeed such as '120 kt CAS')"
+        ) from None
     return value if kind == "TAS" else f"{value!r} m/s {kind}"
 
 
@@ -164,5 +172,6 @@ def dimension_of(model, path: tuple, raw: Any = None) -> str | None:
     'per_angle'
     """
     from .errors import _annotation_at, _metadata
+
     found = _metadata(_annotation_at(model, tuple(path), raw), Dim)
     return None if found is None else found.dimension

@@ -8,6 +8,7 @@ Keys: ``geometry`` (an AVL or YAML geometry file, relative to the aircraft file)
 needs the geometry (its Mach number, its controls' names) is checked by the builder,
 :func:`flightdyn.aero.vlm.model.build`; docs/vlm.md has the keys.
 """
+
 from __future__ import annotations
 
 from typing import Annotated, Any, Literal
@@ -46,16 +47,20 @@ class VlmSpec(Strict):
     model: Literal["vlm"]
     geometry: ExistingFile = Field(description="the AVL (.avl) or YAML geometry file of the lifting surfaces")
     length_unit: FileLength = to_si("1 m", "length")
-    origin: Annotated[tuple[AvlLength, AvlLength, AvlLength], Expect("three lengths [x, y, z] in AVL axes")] = \
-        (0.0, 0.0, 0.0)
+    origin: Annotated[tuple[AvlLength, AvlLength, AvlLength], Expect("three lengths [x, y, z] in AVL axes")] = (
+        0.0,
+        0.0,
+        0.0,
+    )
     alpha: PointAngle = 0.0
     beta: PointAngle = 0.0
-    mach: Coefficient | None = None          # None: the geometry's own
+    mach: Coefficient | None = None  # None: the geometry's own
     CD0: Coefficient = 0.0
     #: the profile polar's (CL, CD) points, fitted by CD = CD0 + k_p CL^2
     polar: Annotated[Any, BeforeValidator(_polar)] = None
-    controls: Annotated[dict[str, Any], Expect("a mapping model-control-name: AVL-control-name (prefix - to flip)")] \
-        | None = None
+    controls: (
+        Annotated[dict[str, Any], Expect("a mapping model-control-name: AVL-control-name (prefix - to flip)")] | None
+    ) = None
     k: Coefficient | None = None
     CLmax: Coefficient | None = None
 
@@ -65,4 +70,3 @@ class VlmSpec(Strict):
         if v is not None and not 0.0 <= v < 1.0:
             raise Problem("0 <= Mach < 1")
         return v
-
