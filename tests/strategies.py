@@ -1,10 +1,14 @@
 """Hypothesis strategies: random but physically plausible flightdyn aircraft, flight states,
 winds and control values, built in Python (no files).
 
-    aircraft(axes=None, stall=None, alpha_dot=None, offset=None, propulsion=None, mass=None)
+    aircraft(axes=None, stall=None, alpha_dot=None, offset=None, propulsion=None, mass=None,
+             asymmetric=None, symmetric=False)
         -> flightdyn.aircraft.Aircraft with a DerivativeModel, a ConstantMass (or a
            PrescribedInertia I(t) = I0 + t I_dot, valid for 0 <= t <= 1 s), engines and controls
            elevator, aileron, rudder [rad] and throttle ['1'].
+    earth_to_body(quat) -> the NED -> body direction-cosine matrix (3, 3)
+    zero_aero(ac) -> the same airframe (mass, engines, controls) with every aerodynamic
+           coefficient zero.
     flight_states(ac, wind_ned=(0, 0, 0), max_altitude=10000.0) -> state x (13,)
     winds(ac) -> steady wind (3,) NED [m/s]
     control_values(ac) -> {name: value} inside the control limits
@@ -19,6 +23,8 @@ makes them positive definite and the principal moments obey the triangle inequal
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 from hypothesis import assume
@@ -68,12 +74,16 @@ def _rotation(rx: float, ry: float, rz: float) -> np.ndarray:
 
 
 @st.composite
-def second_moments(draw, mass: float, span: float) -> np.ndarray:
+def second_moments(draw, mass: float, span: float, symmetric: bool = False) -> np.ndarray:
     """The second-moment matrix J = sum m r r^T [kg m^2] of a random mass distribution:
     spreads along x, y, z of about 0.08..0.22, 0.06..0.2 and 0.02..0.07 span, principal axes
-    inclined up to 10 deg in pitch and 3 deg in roll and yaw."""
+    inclined up to 10 deg in pitch and 3 deg in roll and yaw (``symmetric``: in pitch only,
+    a distribution mirror-symmetric about the x-z plane, Jxy = Jyz = 0)."""
     s = np.array([draw(_f(0.08, 0.22)), draw(_f(0.06, 0.20)), draw(_f(0.02, 0.07))]) * span
-    R = _rotation(draw(_f(-3, 3)) * DEG, draw(_f(-10, 10)) * DEG, draw(_f(-3, 3)) * DEG)
+    rx, ry, rz = draw(_f(-3, 3)) * DEG, draw(_f(-10, 10)) * DEG, draw(_f(-3, 3)) * DEG
+    if symmetric:
+        rx = rz = 0.0
+    R = _rotation(rx, ry, rz)
     return mass * R @ np.diag(s * s) @ R.T
 
 
@@ -107,6 +117,7 @@ def aircraft(
     propulsion: str | None = None,
     mass: str | None = None,
     asymmetric: bool | None = None,
+    symmetric: bool = False,
 ) -> Aircraft:
     """A random light airplane or UAV (module docstring).
 
@@ -114,8 +125,15 @@ def aircraft(
     ``alpha_dot`` non-zero CLad and Cmad; ``offset`` moment reference point away from the
     CG; ``propulsion`` one of :data:`PROPULSION_KINDS`; ``mass`` one of :data:`MASS_KINDS`;
     ``asymmetric`` the cross-coupling derivatives of an asymmetric airplane (CLb, Cmp, Clq...,
-    of the size a one-sided wing sweep gives), else zero.
+    of the size a one-sided wing sweep gives), else zero.  ``symmetric``: an airplane
+    mirror-symmetric about its x-z plane (no cross-coupling derivatives, no side force,
+    rolling or yawing moment at zero sideslip, rates and lateral controls, no drag of the rudder's
+    deflection -- a linear term in it would be one-sided --, cg, reference point and engines on
+    the plane of symmetry or in mirrored pairs, thrust lines without toe, inertia products
+    Ixy = Iyz = 0 also in I_dot).
     """
+    if symmetric:
+        asymmetric = False
     axes = _pick(draw, axes, ("stability", "body"))
     stall = _pick(draw, stall, (True, False))
     alpha_dot = _pick(draw, alpha_dot, (True, False))
@@ -142,6 +160,8 @@ def aircraft(
         )
     else:
         ref_point = cg.copy()
+    if symmetric:
+        cg[1] = ref_point[1] = 0.0
     ref = Reference(area=S, span=span, chord=chord, point=tuple(float(v) for v in ref_point))
 
     # ---- derivatives (per rad)
@@ -184,6 +204,8 @@ def aircraft(
             ("Cnq", 0.2),
         ):
             d[name] = draw(_f(-size, size))
+    if symmetric:
+        d.update(CY0=0.0, Cl0=0.0, Cn0=0.0)
     d["CLad"] = draw(_f(0.5, 3.0)) if alpha_dot else 0.0
     d["Cmad"] = draw(_f(-12.0, -1.0)) if alpha_dot else 0.0
     controls_d = {
@@ -196,6 +218,8 @@ def aircraft(
             "CD": draw(_f(0.0, 0.05)),
         },
     }
+    if symmetric:
+        controls_d["rudder"]["CD"] = 0.0
     options = dict(axes=axes)
     if stall:
         options.update(CLmax=draw(_f(1.0, 1.8)), CN90=draw(_f(1.0, 1.4)), stall_sharpness=draw(_f(30.0, 100.0)))
@@ -204,7 +228,7 @@ def aircraft(
     aero = DerivativeModel(derivs, ref)
 
     # ---- mass model
-    J0 = draw(second_moments(m, span))
+    J0 = draw(second_moments(m, span, symmetric))
     I0 = inertia_from_second_moments(J0)
     if mass == "constant":
         mass_model = ConstantMass(m, cg, I0)
@@ -213,7 +237,10 @@ def aircraft(
         # |c| <= 5 %/s: J stays positive definite (t <= 1 s), so I(t) = I0 + t I_dot stays a
         # physically possible tensor
         L = np.linalg.cholesky(J0)
-        Q = _rotation(*(draw(_f(-np.pi, np.pi)) for _ in range(3)))
+        angles = [draw(_f(-np.pi, np.pi)) for _ in range(3)]
+        if symmetric:  # a rotation about y keeps J_dot (so I_dot) free of xy and yz products
+            angles[0] = angles[2] = 0.0
+        Q = _rotation(*angles)
         J_dot = L @ Q @ np.diag([draw(_f(-0.05, 0.05)) for _ in range(3)]) @ Q.T @ L.T
         I_dot = inertia_from_second_moments(J_dot)
         mass_model = PrescribedInertia(
@@ -226,7 +253,7 @@ def aircraft(
         pos = cg + np.array(
             [(-1.0 if pusher else 1.0) * draw(_f(0.2, 0.6)) * chord * 3, y_side, draw(_f(-0.15, 0.15)) * chord]
         )
-        direction = thrust_direction(draw(_f(-5, 5)) * DEG, draw(_f(-3, 3)) * DEG)
+        direction = thrust_direction(draw(_f(-5, 5)) * DEG, 0.0 if symmetric else draw(_f(-3, 3)) * DEG)
         W = m * G0
         if kind == "constant":
             return ConstantThrust(max_thrust=W * draw(_f(0.2, 0.8)), position=pos, direction=direction)
@@ -245,13 +272,40 @@ def aircraft(
     elif propulsion == "twin":
         kind = draw(st.sampled_from(("constant", "momentum")))
         y = draw(_f(0.1, 0.3)) * span
-        engines = (engine(kind, -y), engine(kind, +y))
+        left = engine(kind, -y)
+        if symmetric:  # its mirror image
+            right = replace(left, position=left.position * np.array([1.0, -1.0, 1.0]))
+        else:
+            right = engine(kind, +y)
+        engines = (left, right)
+    elif symmetric:  # mixed: one of each kind, on the plane of symmetry
+        engines = (engine("constant"), engine("momentum"))
     else:  # mixed: one of each kind, anywhere
         engines = (engine("constant", draw(_f(-0.3, 0.3)) * span), engine("momentum", draw(_f(-0.3, 0.3)) * span))
 
     controls = {n: ControlSpec(n, lo, hi, "1" if n == "throttle" else "rad") for n, (lo, hi) in CONTROL_LIMITS.items()}
-    name = f"random {axes} {'stall' if stall else 'linear'} {propulsion} {mass}"
+    name = f"random {axes} {'stall' if stall else 'linear'} {propulsion} {mass}{' symmetric' if symmetric else ''}"
     return Aircraft(name=name, reference=ref, mass=mass_model, aero=aero, propulsion=engines, controls=controls)
+
+
+def zero_aero(ac: Aircraft) -> Aircraft:
+    """``ac`` with an all-zero derivative model (same reference, mass, engines and controls):
+    no aerodynamic force or moment at any flow, so with the throttle at 0 the body moves
+    under gravity alone."""
+    return replace(ac, name=ac.name + " (no aerodynamics)", aero=DerivativeModel(StabilityDerivatives(), ac.reference))
+
+
+def earth_to_body(quat) -> np.ndarray:
+    """The earth (NED) -> body direction-cosine matrix of a unit quaternion, scalar first
+    (Stevens, Lewis & Johnson, *Aircraft Control and Simulation*, 3rd ed., sec. 1.8)."""
+    q0, q1, q2, q3 = quat
+    return np.array(
+        [
+            [q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)],
+            [2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)],
+            [2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
+        ]
+    )
 
 
 @st.composite
@@ -304,16 +358,7 @@ def flight_states(
     q = draw(_f(-0.05, 0.05)) * 2 * V / c
     r = draw(_f(-0.05, 0.05)) * 2 * V / b
     quat = draw(unit_quaternions())
-    q0, q1, q2, q3 = quat
-    # earth -> body DCM of the quaternion (SLJ sec. 1.8), to add the wind in body axes
-    C = np.array(
-        [
-            [q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)],
-            [2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)],
-            [2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
-        ]
-    )
-    v_body = v_air + C @ np.asarray(wind_ned, dtype=float)
+    v_body = v_air + earth_to_body(quat) @ np.asarray(wind_ned, dtype=float)
     pos = [draw(_f(-1e4, 1e4)), draw(_f(-1e4, 1e4)), -h]
     return np.concatenate([pos, v_body, [p, q, r], quat])
 
