@@ -165,6 +165,31 @@ def test_constant_thrust_with_linear_drag_has_one_branch(navion):
     assert res.fast.speed == pytest.approx(V0, rel=1e-6)
 
 
+def test_constant_thrust_between_the_samples_and_at_the_ends(navion_prop):
+    """Crossings the sampled curve does not show by a change of sign: a thrust just above the
+    minimum drag (both trims between the samples next to the minimum-drag speed), one between
+    the last sampled speed's requirement and full throttle's (trimmed between that speed and
+    the top speed), and full throttle itself (at the top speed).  Each is the thrust of a
+    level trim at a speed: it flies there again."""
+    grid = trim_constant_thrust(navion_prop, 1000.0, thrust=1600.0)
+    T = grid.required_thrust
+    j = int(np.nanargmin(T))
+    v_top_sampled = grid.speeds[np.isfinite(T)][-1]
+    for V, branch in ((0.5 * (grid.speeds[j - 1] + grid.speeds[j]), "slow"), (1.02 * v_top_sampled, "fast")):
+        ref = trim(navion_prop, float(V), 1000.0)
+        assert ref.thrust < T[j] or ref.thrust > np.nanmax(T)  # not a crossing of the samples
+        res = trim_constant_thrust(navion_prop, 1000.0, thrust=ref.thrust)
+        assert getattr(res, branch).speed == pytest.approx(V, rel=1e-8)
+        assert getattr(res, branch).thrust == pytest.approx(ref.thrust, rel=1e-8)
+        if branch == "slow":  # and its other branch past the minimum-drag speed
+            assert grid.speeds[j - 1] < res.slow.speed < res.fast.speed < grid.speeds[j + 1]
+    full = trim_constant_thrust(navion_prop, 1000.0, throttle=1.0)
+    assert full.fast.controls["throttle"] == pytest.approx(1.0, abs=1e-9) and full.fast.speed > v_top_sampled
+    with pytest.raises(TrimError) as e:
+        trim_constant_thrust(navion_prop, 1000.0, thrust=full.fast.thrust * 1.01)
+    assert e.value.nearest == pytest.approx(full.fast.thrust, rel=1e-6)
+
+
 def test_constant_thrust_below_minimum_drag(navion_prop):
     with pytest.raises(TrimError) as e:
         trim_constant_thrust(navion_prop, 1000.0, thrust=1000.0)

@@ -237,19 +237,85 @@ def _least_thrust_speed(aircraft, altitude, speeds, ok, j, *, gamma, bank, env, 
     return f"the {edge} trimmable speed sampled, not necessarily the minimum-drag speed"
 
 
+def _hidden_crossings(grid, speeds, excess, ok, trims, trim_at, value_of, crossing, scale) -> list:
+    """Crossings of the thrust line that the sampled curve does not show by a change of sign:
+    two either side of a sampled extremum (a thrust just above the minimum drag, whose two
+    trims lie between the samples next to the minimum-drag speed) and one between an end
+    of the trimmable speeds and the sample next to it that does not trim (a thrust just
+    below full throttle's, trimmed between the last sampled speed and the top speed; full
+    throttle itself at the top speed).  ``trim_at(v)`` is the trim at v, ``value_of`` its
+    excess over the thrust line, ``crossing(a, b, start)`` the trim where that is zero in
+    [a, b], ``scale`` the size of the given thrust or throttle.  Returns the (trim, branch)
+    pairs and the trims at the ends found."""
+    from scipy.optimize import minimize_scalar
+
+    out = []
+    ends = []
+    idx = np.flatnonzero(ok)
+    # an extremum of the excess at a sampled speed, of the sign of its neighbours
+    for j in idx:
+        if j == 0 or j + 1 >= len(speeds) or not (ok[j - 1] and ok[j + 1]):
+            continue
+        e0, e1, e2 = excess[j - 1], excess[j], excess[j + 1]
+        s = np.sign(e1)
+        if s == 0 or np.sign(e0) != s or np.sign(e2) != s or not (s * e1 < s * e0 and s * e1 < s * e2):
+            continue
+        trim_at(speeds[j])  # the warm start
+        res = minimize_scalar(
+            lambda v: s * value_of(trim_at(v)),
+            bounds=(speeds[j - 1], speeds[j + 1]),
+            method="bounded",
+            options={"xatol": 1e-9 * speeds[j]},
+        )
+        if s * res.fun < 0:  # the extremum is across the thrust line: a crossing on each side
+            first, second = ("slow", "fast") if s > 0 else ("fast", "slow")
+            out.append((crossing(speeds[j - 1], res.x, trims[j - 1]), first))
+            out.append((crossing(res.x, speeds[j + 1], trims[j + 1]), second))
+    # the ends of the trimmable speeds, where the next sample does not trim
+    for k, step in ((idx[0], -1), (idx[-1], 1)):
+        n = k + step
+        if not 0 <= n < len(grid) or (n < len(speeds) and ok[n]):
+            continue
+        a, b, edge = grid[k], grid[n], trims[k]
+        trim_at(a)  # the warm start
+        for _ in range(60):  # bisection for the trimmable speed nearest the sample that is not
+            if abs(b - a) <= 1e-9 * abs(a):
+                break
+            m = 0.5 * (a + b)
+            try:
+                edge = trim_at(m)
+            except TrimError:
+                b = m
+                continue
+            a = m
+        ends.append(edge)
+        value = value_of(edge)
+        rising = (value > excess[k]) == (step > 0)
+        if np.sign(value) != np.sign(excess[k]) and value != 0.0:
+            lo_v, hi_v = (a, grid[k]) if step < 0 else (grid[k], a)
+            out.append((crossing(lo_v, hi_v, trims[k]), "fast" if rising else "slow"))
+        elif abs(value) <= 1e-7 * scale:  # the end itself: the thrust line meets the curve at its limit
+            out.append((edge, "fast" if rising else "slow"))
+    return out, ends
+
+
 def _no_crossing(
-    aircraft, altitude, thrust, throttle, speeds, T, trims, excess, ok, *, gamma, bank, env, config
+    aircraft, altitude, thrust, throttle, speeds, T, trims, excess, ok, *, gamma, bank, env, config, ends=()
 ) -> TrimError:
     """The error of a thrust (throttle) that meets the curve nowhere: above the requirement
-    at every trimmable speed, or below its least value (nearest achievable: that value)."""
+    at every trimmable speed (the sampled ones and the ``ends`` of the trimmable range), or
+    below its least value (nearest achievable: that value)."""
     what = f"thrust {thrust:.4g} N" if thrust is not None else f"throttle {throttle:g}"
     if np.nanmax(excess[ok]) < 0:
         jm = int(np.nanargmax(np.where(ok, excess, -np.inf)))
-        near = T[jm] if thrust is not None else trims[jm].controls["throttle"]
+        need = [(T[jm] if thrust is not None else trims[jm].controls["throttle"], speeds[jm])]
+        need += [(tr.thrust if thrust is not None else tr.controls["throttle"], tr.speed) for tr in ends]
+        near, v_near = max(need)
+        top = max([speeds[ok][-1]] + [tr.speed for tr in ends])
         return TrimError(
             f"{what} exceeds what level flight needs at every trimmable speed up to "
-            f"{speeds[ok][-1]:.2f} m/s; the largest requirement is {near:.4g} at "
-            f"{speeds[jm]:.2f} m/s (the aircraft would accelerate or climb)",
+            f"{top:.2f} m/s; the largest requirement is {near:.4g} at "
+            f"{v_near:.2f} m/s (the aircraft would accelerate or climb)",
             constraint="thrust",
             nearest=float(near),
         )
@@ -287,7 +353,12 @@ def trim_constant_thrust(
     Where the required-thrust (drag) curve crosses the thrust line (Grant's thesis, sec.
     3.4): the curve is sampled on ``n_grid`` speeds in ``speed_range``, every crossing is
     refined by Brent's method, and the result holds the fast branch (front side,
-    dT/dV > 0) and the slow branch (back side) when they exist.
+    dT/dV > 0) and the slow branch (back side) when they exist.  Crossings between the
+    samples that no change of sign shows are sought too: the sampled minimum of the
+    required thrust is refined (a thrust just above the minimum drag meets the curve twice
+    between two samples), and so is each end of the trimmable speeds where the next sample
+    does not trim (the top speed at full throttle: a thrust above the last sample's
+    requirement, or full throttle itself, trims between that sample and the top speed).
 
     Parameters
     ----------
@@ -324,7 +395,8 @@ def trim_constant_thrust(
         trimmable speeds (``nearest``: that least value; the message says whether its speed
         is the minimum-drag speed or the lowest trimmable one, and what stops the trim
         below it: a control limit such as the elevator's, or the stall) or above the
-        requirement at every trimmable speed.
+        requirement at every trimmable speed (``nearest``: the requirement at the top
+        speed).
 
     Examples
     --------
@@ -337,9 +409,9 @@ def trim_constant_thrust(
     n_req = 1.0 / np.cos(bank) if bank is not None else 1.0
     v_s, _ = stall_speed(aircraft, altitude, n_req * np.cos(gamma), env, config)
     lo, hi = speed_range if speed_range is not None else (1.01 * v_s, 6.0 * v_s)
-    speeds = np.geomspace(lo, hi, n_grid)
+    grid = np.geomspace(lo, hi, n_grid)
     speeds, T, D, trims = required_thrust_curve(
-        aircraft, altitude, speeds, gamma=gamma, bank=bank, env=env, config=config
+        aircraft, altitude, grid, gamma=gamma, bank=bank, env=env, config=config
     )
     if thrust is not None:
         excess = T - thrust
@@ -352,10 +424,12 @@ def trim_constant_thrust(
         raise TrimError(
             f"no trimmable speed between {lo:.2f} and {hi:.2f} m/s at {altitude:.0f} m", constraint="equilibrium"
         )
-    found: list[TrimResult] = []
+    from scipy.optimize import brentq
+
+    found: list[tuple[TrimResult, str | None]] = []  # each crossing, and its branch where known
     guesses: dict[str, dict] = {}
 
-    def f(v):
+    def trim_at(v):
         tr = trim(
             aircraft,
             float(v),
@@ -369,21 +443,28 @@ def trim_constant_thrust(
             config=config,
         )
         guesses["x0"] = tr.initial_guess()
-        return value_of(tr)
+        return tr
+
+    def f(v):
+        return value_of(trim_at(v))
+
+    def crossing(a, b, start):
+        guesses["x0"] = start.initial_guess()
+        v = brentq(f, a, b, xtol=1e-9, rtol=1e-12)
+        return trim(aircraft, float(v), altitude, gamma=gamma, bank=bank, env=env, x0=guesses["x0"], config=config)
 
     for i in range(len(speeds) - 1):
         if ok[i] and ok[i + 1] and np.sign(excess[i]) != np.sign(excess[i + 1]):
-            guesses["x0"] = trims[i].initial_guess()
-            from scipy.optimize import brentq
-
-            v = brentq(f, speeds[i], speeds[i + 1], xtol=1e-9, rtol=1e-12)
-            tr = trim(aircraft, float(v), altitude, gamma=gamma, bank=bank, env=env, x0=guesses["x0"], config=config)
-            found.append(tr)
+            found.append((crossing(speeds[i], speeds[i + 1], trims[i]), None))
         elif ok[i] and excess[i] == 0.0:
-            found.append(trims[i])
+            found.append((trims[i], None))
+    hidden, ends = _hidden_crossings(
+        grid, speeds, excess, ok, trims, trim_at, value_of, crossing, thrust if thrust is not None else 1.0
+    )
+    found += hidden
     fast = slow = None
-    for tr in found:
-        side = _branch(speeds, excess, ok, tr)
+    for tr, side in found:
+        side = side or _branch(speeds, excess, ok, tr)
         if side == "fast" and (fast is None or tr.speed > fast.speed):
             fast = tr
         elif side == "slow" and (slow is None or tr.speed < slow.speed):
@@ -403,6 +484,7 @@ def trim_constant_thrust(
             bank=bank,
             env=env,
             config=config,
+            ends=ends,
         )
     return ConstantThrustTrim(
         fast=fast, slow=slow, thrust=thrust, throttle=throttle, speeds=speeds, required_thrust=T, drag=D
