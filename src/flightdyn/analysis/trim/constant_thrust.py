@@ -244,9 +244,10 @@ def _hidden_crossings(grid, speeds, excess, ok, trims, trim_at, value_of, crossi
     of the trimmable speeds and the sample next to it that does not trim (a thrust just
     below full throttle's, trimmed between the last sampled speed and the top speed; full
     throttle itself at the top speed).  ``trim_at(v)`` is the trim at v, ``value_of`` its
-    excess over the thrust line, ``crossing(a, b, start)`` the trim where that is zero in
-    [a, b], ``scale`` the size of the given thrust or throttle.  Returns the (trim, branch)
-    pairs and the trims at the ends found."""
+    excess over the thrust line, ``crossing(a, b, start, fa, fb)`` the trim where that is
+    zero in [a, b] (fa, fb its values there), ``scale`` the size of the given thrust or
+    throttle.  A search that meets a speed that does not trim finds nothing.  Returns the
+    (trim, branch) pairs and the trims at the ends found."""
     from scipy.optimize import minimize_scalar
 
     out = []
@@ -260,24 +261,31 @@ def _hidden_crossings(grid, speeds, excess, ok, trims, trim_at, value_of, crossi
         s = np.sign(e1)
         if s == 0 or np.sign(e0) != s or np.sign(e2) != s or not (s * e1 < s * e0 and s * e1 < s * e2):
             continue
-        trim_at(speeds[j])  # the warm start
-        res = minimize_scalar(
-            lambda v: s * value_of(trim_at(v)),
-            bounds=(speeds[j - 1], speeds[j + 1]),
-            method="bounded",
-            options={"xatol": 1e-9 * speeds[j]},
-        )
-        if s * res.fun < 0:  # the extremum is across the thrust line: a crossing on each side
-            first, second = ("slow", "fast") if s > 0 else ("fast", "slow")
-            out.append((crossing(speeds[j - 1], res.x, trims[j - 1]), first))
-            out.append((crossing(res.x, speeds[j + 1], trims[j + 1]), second))
+        try:
+            trim_at(speeds[j])  # the warm start
+            res = minimize_scalar(
+                lambda v: s * value_of(trim_at(v)),
+                bounds=(speeds[j - 1], speeds[j + 1]),
+                method="bounded",
+                options={"xatol": 1e-9 * speeds[j]},
+            )
+            if res.fun < 0:  # the extremum is across the thrust line: a crossing on each side
+                first, second = ("slow", "fast") if s > 0 else ("fast", "slow")
+                pair = [(crossing(speeds[j - 1], res.x, trims[j - 1], e0, s * res.fun), first)]
+                pair.append((crossing(res.x, speeds[j + 1], trims[j + 1], s * res.fun, e2), second))
+                out += pair
+        except TrimError:
+            pass
     # the ends of the trimmable speeds, where the next sample does not trim
     for k, step in ((idx[0], -1), (idx[-1], 1)):
         n = k + step
         if not 0 <= n < len(grid) or (n < len(speeds) and ok[n]):
             continue
         a, b, edge = grid[k], grid[n], trims[k]
-        trim_at(a)  # the warm start
+        try:
+            trim_at(a)  # the warm start
+        except TrimError:
+            continue
         for _ in range(60):  # bisection for the trimmable speed nearest the sample that is not
             if abs(b - a) <= 1e-9 * abs(a):
                 break
@@ -292,8 +300,11 @@ def _hidden_crossings(grid, speeds, excess, ok, trims, trim_at, value_of, crossi
         value = value_of(edge)
         rising = (value > excess[k]) == (step > 0)
         if np.sign(value) != np.sign(excess[k]) and value != 0.0:
-            lo_v, hi_v = (a, grid[k]) if step < 0 else (grid[k], a)
-            out.append((crossing(lo_v, hi_v, trims[k]), "fast" if rising else "slow"))
+            lo_v, hi_v, f_lo, f_hi = (a, grid[k], value, excess[k]) if step < 0 else (grid[k], a, excess[k], value)
+            try:
+                out.append((crossing(lo_v, hi_v, trims[k], f_lo, f_hi), "fast" if rising else "slow"))
+            except TrimError:
+                pass
         elif abs(value) <= 1e-7 * scale:  # the end itself: the thrust line meets the curve at its limit
             out.append((edge, "fast" if rising else "slow"))
     return out, ends
@@ -448,14 +459,17 @@ def trim_constant_thrust(
     def f(v):
         return value_of(trim_at(v))
 
-    def crossing(a, b, start):
+    def crossing(a, b, start, fa, fb):
+        """The trim where the excess is zero between a and b (fa, fb: its values there,
+        of opposite signs; not evaluated again, a speed at the edge of the trimmable ones
+        may not trim again from another start)."""
         guesses["x0"] = start.initial_guess()
-        v = brentq(f, a, b, xtol=1e-9, rtol=1e-12)
+        v = brentq(lambda x: fa if x == a else fb if x == b else f(x), a, b, xtol=1e-9, rtol=1e-12)
         return trim(aircraft, float(v), altitude, gamma=gamma, bank=bank, env=env, x0=guesses["x0"], config=config)
 
     for i in range(len(speeds) - 1):
         if ok[i] and ok[i + 1] and np.sign(excess[i]) != np.sign(excess[i + 1]):
-            found.append((crossing(speeds[i], speeds[i + 1], trims[i]), None))
+            found.append((crossing(speeds[i], speeds[i + 1], trims[i], excess[i], excess[i + 1]), None))
         elif ok[i] and excess[i] == 0.0:
             found.append((trims[i], None))
     hidden, ends = _hidden_crossings(
