@@ -143,6 +143,23 @@ def test_rk4_stability_limit_closed_forms():
     assert rk4_step_limit(0.5) == np.inf
 
 
+def test_the_step_check_at_a_vertical_attitude(navion):
+    """At 90 deg of pitch, with the body rates of a pull-up, the step check finds the
+    airplane's modes as at any attitude (the Euler angles are singular there, the quaternion
+    is not): the same limit as 1 deg away from vertical, and the run flies."""
+    from flightdyn.dynamics import initial_state
+    from flightdyn.errors import InputError
+
+    limits = []
+    for theta in (89.0, 90.0):
+        x0 = initial_state(altitude=2000.0, u=50.0, q=0.3, r=0.2, theta=np.radians(theta))
+        assert simulate(navion, x0=x0, duration=1.0, dt=0.01).stop_reason == "duration"
+        with pytest.raises(InputError) as e:
+            simulate(navion, x0=x0, duration=5.0, dt=1.0)
+        limits.append(float(str(e.value).split("dt < ")[1].split(" s")[0]))
+    assert limits[1] == pytest.approx(limits[0], rel=0.05) and limits[1] > 0.1
+
+
 def test_a_step_beyond_rk4_stability_is_refused_before_flying(navion):
     """--dt 1 used to fly into a numerical divergence reported as a structural overload:
     it is refused, naming dt, the limit and the mode; a step just inside the limit flies

@@ -847,6 +847,25 @@ def rk4_step_limit(lam: complex) -> float:
     return lo
 
 
+def _state_jacobian(aircraft, x0, controls, env, config=None) -> np.ndarray:
+    """The Jacobian of the 13-state equations of motion at ``x0`` (central differences, one
+    batched evaluation).  The attitude is the quaternion, so the Jacobian is as good at a
+    vertical attitude as at any other (Euler angles are singular at +/-90 deg of pitch); its
+    eigenvalues are those of the linearised airplane and, for the position and the
+    quaternion's norm, zeros."""
+    x0 = np.asarray(x0, dtype=float)
+    n = x0.size
+    h = 1e-6 * np.maximum(1.0, np.abs(x0))
+    X = np.repeat(x0[None, :], 2 * n, axis=0)
+    X[:n] += np.diag(h)
+    X[n:] -= np.diag(h)
+    xd = evaluate(0.0, X, dict(controls or {}), aircraft, env, config=config or None).xdot
+    J = ((xd[:n] - xd[n:]) / (2.0 * h)[:, None]).T
+    if not np.all(np.isfinite(J)):
+        raise ValueError("a non-finite state derivative near the start")
+    return J
+
+
 def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
     """Check a fixed step against RK4's stability limit for the modes of the airplane at the start.
 
@@ -854,7 +873,8 @@ def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
     ----------
     aircraft : flightdyn.aircraft.Aircraft
     x0 : array_like
-        (13,) initial state (linearised there).
+        (13,) initial state (the equations of motion are linearised there, in the
+        quaternion attitude of the state).
     controls : mapping
         The controls at the start.
     env : flightdyn.dynamics.Environment
@@ -872,11 +892,8 @@ def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
     """
     import warnings
 
-    from .analysis.linearize import linearize
-
     try:
-        ss = linearize(aircraft, {"state": x0, "controls": controls, "config": config or {}}, env=env)
-        lam = np.linalg.eigvals(ss.A)
+        lam = np.linalg.eigvals(_state_jacobian(aircraft, x0, controls, env, config))
     except (FlightdynError, ValueError, np.linalg.LinAlgError):  # no linear model here: nothing to check
         return
     stable = [complex(v) for v in lam if np.isfinite(v) and v.real < -1e-9]
