@@ -237,6 +237,19 @@ def _least_thrust_speed(aircraft, altitude, speeds, ok, j, *, gamma, bank, env, 
     return f"the {edge} trimmable speed sampled, not necessarily the minimum-drag speed"
 
 
+def _heads_away(excess, ok, k: int, step: int) -> bool:
+    """Whether the sampled curve at its end sample ``k`` runs away from the thrust line
+    outward (in the direction ``step``): the excess there is not zero and grows in size
+    from the trimmed sample inside it.  A crossing beyond that end would need an
+    extremum between the end and the speed that does not trim, the same as between any
+    two samples, so that end is not searched (the usual top speed of a thrust within the
+    curve; searching it costs some 30 trims)."""
+    inner = k - step
+    if excess[k] == 0.0 or not 0 <= inner < len(excess) or not ok[inner]:
+        return False
+    return bool(np.sign(excess[k] - excess[inner]) == np.sign(excess[k]))
+
+
 def _hidden_crossings(grid, speeds, excess, ok, trims, trim_at, value_of, crossing, scale) -> list:
     """Crossings of the thrust line that the sampled curve does not show by a change of sign:
     two either side of a sampled extremum (a thrust just above the minimum drag, whose two
@@ -280,6 +293,8 @@ def _hidden_crossings(grid, speeds, excess, ok, trims, trim_at, value_of, crossi
     for k, step in ((idx[0], -1), (idx[-1], 1)):
         n = k + step
         if not 0 <= n < len(grid) or (n < len(speeds) and ok[n]):
+            continue
+        if _heads_away(excess, ok, k, step):
             continue
         a, b, edge = grid[k], grid[n], trims[k]
         try:
