@@ -30,6 +30,7 @@ from numba import njit, prange
 
 from . import layout as L
 from .core import NW, config_at, dcm, rhs, rk4, scratch
+from .refs import borrowed
 
 #: the channels of a member's summary, in the order of the summary arrays
 CHANNELS = (
@@ -185,25 +186,27 @@ def _member(
     SMAX,
     SEND,
 ):
-    """Fly member i (see :func:`rk4_batch`)."""
+    """Fly member i (see :func:`rk4_batch`); its model slots as borrowed views
+    (:mod:`flightdyn.engine.refs`: the members' threads do not count references of the
+    shared slots)."""
     M = (
-        AF[_k(AF, i)],
-        AI[_k(AI, i)],
-        MF[_k(MF, i)],
-        MI[_k(MI, i)],
-        E[_k(E, i)],
-        ENV[_k(ENV, i)],
-        G[_k(G, i)],
-        TG[_k(TG, i)],
-        TI[_k(TI, i)],
-        TV[_k(TV, i)],
-        CI[_k(CI, i)],
-        KI[_k(KI, i)],
-        KF[_k(KF, i)],
-        KL[_k(KL, i)],
-        UMIN[_k(UMIN, i)],
-        UMAX[_k(UMAX, i)],
-        REF[_k(REF, i)],
+        borrowed(AF[_k(AF, i)]),
+        borrowed(AI[_k(AI, i)]),
+        borrowed(MF[_k(MF, i)]),
+        borrowed(MI[_k(MI, i)]),
+        borrowed(E[_k(E, i)]),
+        borrowed(ENV[_k(ENV, i)]),
+        borrowed(G[_k(G, i)]),
+        borrowed(TG[_k(TG, i)]),
+        borrowed(TI[_k(TI, i)]),
+        borrowed(TV[_k(TV, i)]),
+        borrowed(CI[_k(CI, i)]),
+        borrowed(KI[_k(KI, i)]),
+        borrowed(KF[_k(KF, i)]),
+        borrowed(KL[_k(KL, i)]),
+        borrowed(UMIN[_k(UMIN, i)]),
+        borrowed(UMAX[_k(UMAX, i)]),
+        borrowed(REF[_k(REF, i)]),
     )
     nx = X0.shape[1]
     nu = BASE.shape[1]

@@ -32,6 +32,7 @@ from ..atmosphere import G0
 from . import layout as L
 from .control import bus_base, controllers
 from .models import aero_coeffs, engine_thrust, isa, mass_state, schedule, wind
+from .refs import borrow_model, borrowed, keep_alive
 
 NAIR = 18  # air-data vector: u v w (air-relative), V, alpha, beta, wind body (3), DCM (9)
 # workspace slots of one right-hand-side evaluation
@@ -297,6 +298,20 @@ def _stop_code(x, out, limits):
     return 0
 
 
+@njit(cache=True, inline="always")
+def scratch_views(b, o):
+    """The arrays of :func:`scratch` as views of ``b`` from offset o (NSCRATCH values)."""
+    o1 = o + L.NMS
+    o2 = o1 + 3
+    o3 = o2 + 3
+    o4 = o3 + L.NAERO_OUT
+    o5 = o4 + L.NAERO_OUT
+    return (b[o:o1], b[o1:o2], b[o2:o3], b[o3:o4], b[o4:o5], b[o5 : o5 + NAIR])
+
+
+NSCRATCH = L.NMS + 6 + 2 * L.NAERO_OUT + NAIR
+
+
 @njit(cache=True)
 def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     """Integrate n fixed RK4 steps from (t0, x0); U (n, 3, nu) holds the open-loop controls at
@@ -304,26 +319,31 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     ``every`` steps the state, the applied controls and the time are recorded in XS, US, TS.
     XL[0], XL[1] (and UL, OL) hold the previous and the last state; U0 the controls applied at t0.  Returns (steps done,
     records written, stop code): 0 ok, 1 ground, 2 nz high, 3 nz low, 4 speed, 5 rate,
-    6 non-finite, 7 altitude above the envelope."""
+    6 non-finite, 7 altitude above the envelope.  The loop works on borrowed views
+    (:mod:`flightdyn.engine.refs`) of its arguments and of its one scratch buffer."""
+    M = borrow_model(M)
+    U, limits, XS, US, TS = borrowed(U), borrowed(limits), borrowed(XS), borrowed(US), borrowed(TS)
+    XL, UL, OL, U0 = borrowed(XL), borrowed(UL), borrowed(OL), borrowed(U0)
     CI, TG, TI, TV = M[10], M[7], M[8], M[9]
     nx = x0.shape[0]
     nu = U.shape[2]
     ncfg = CI[L.CFG_N]
-    W = np.zeros(NW)
-    S = scratch()
-    out = np.zeros(L.NOUT)
-    u = np.zeros(nu)
-    cfg = np.zeros(ncfg)
-    crate = np.zeros(ncfg)
-    k1 = np.zeros(nx)
-    k2 = np.zeros(nx)
-    k3 = np.zeros(nx)
-    k4 = np.zeros(nx)
-    xt = np.zeros(nx)
-    x = x0.copy()
-    ua = np.zeros(nu)  # the stage controls
-    ub = np.zeros(nu)
-    uc = np.zeros(nu)
+    buf = np.zeros(NW + NSCRATCH + L.NOUT + 4 * nu + 2 * ncfg + 6 * nx)
+    b = borrowed(buf)
+    W = b[0:NW]
+    o = NW
+    S = scratch_views(b, o)
+    o += NSCRATCH
+    out = b[o : o + L.NOUT]
+    o += L.NOUT
+    u, ua, ub, uc = b[o : o + nu], b[o + nu : o + 2 * nu], b[o + 2 * nu : o + 3 * nu], b[o + 3 * nu : o + 4 * nu]
+    o += 4 * nu
+    cfg, crate = b[o : o + ncfg], b[o + ncfg : o + 2 * ncfg]
+    o += 2 * ncfg
+    k1, k2, k3, k4 = b[o : o + nx], b[o + nx : o + 2 * nx], b[o + 2 * nx : o + 3 * nx], b[o + 3 * nx : o + 4 * nx]
+    xt, x = b[o + 4 * nx : o + 5 * nx], b[o + 5 * nx : o + 6 * nx]
+    for j in range(nx):
+        x[j] = x0[j]
     for j in range(nu):
         ua[j] = U[0, 0, j]
     config_at(CI, TG, TI, TV, t0, cfg, crate)
@@ -366,28 +386,43 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
         OL[1, :] = out
         code = _stop_code(x, out, limits)
         if code != 0:
+            keep_alive(buf)
             return i + 1, nrec, code
         if (i + 1) % every == 0:
             XS[nrec, :] = x
             US[nrec, :] = u
             TS[nrec] = tn
             nrec += 1
+    keep_alive(buf)
     return n, nrec, 0
 
 
 @njit(cache=True)
 def evaluate_batch(ts, X, U, CFG, CFGR, M, closed_loop, XD, OUT, UOUT):
     """The right-hand side at N points (ts[i], X[i], U[i], CFG[i], CFGR[i])."""
-    W = np.zeros(NW)
-    S = scratch()
+    M = borrow_model(M)
+    X, U, CFG, CFGR, XD, OUT, UOUT = (
+        borrowed(X),
+        borrowed(U),
+        borrowed(CFG),
+        borrowed(CFGR),
+        borrowed(XD),
+        borrowed(OUT),
+        borrowed(UOUT),
+    )
     nx, nu, nc = X.shape[1], U.shape[1], CFG.shape[1]
-    x = np.zeros(nx)
-    xd = np.zeros(nx)
-    u = np.zeros(nu)
-    uo = np.zeros(nu)
-    cf = np.zeros(nc)
-    cr = np.zeros(nc)
-    out = np.zeros(L.NOUT)
+    buf = np.zeros(NW + NSCRATCH + 2 * nx + 2 * nu + 2 * nc + L.NOUT)
+    b = borrowed(buf)
+    W = b[0:NW]
+    S = scratch_views(b, NW)
+    o = NW + NSCRATCH
+    x, xd = b[o : o + nx], b[o + nx : o + 2 * nx]
+    o += 2 * nx
+    u, uo = b[o : o + nu], b[o + nu : o + 2 * nu]
+    o += 2 * nu
+    cf, cr = b[o : o + nc], b[o + nc : o + 2 * nc]
+    o += 2 * nc
+    out = b[o : o + L.NOUT]
     for i in range(X.shape[0]):
         for j in range(nx):
             x[j] = X[i, j]
@@ -403,6 +438,7 @@ def evaluate_batch(ts, X, U, CFG, CFGR, M, closed_loop, XD, OUT, UOUT):
             UOUT[i, j] = uo[j]
         for k in range(L.NOUT):
             OUT[i, k] = out[k]
+    keep_alive(buf)
 
 
 @njit(cache=True)

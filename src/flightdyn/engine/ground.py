@@ -30,7 +30,8 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
-from .core import NW, _stop_code, config_at, dcm, rhs, scratch
+from .core import NSCRATCH, NW, _stop_code, config_at, dcm, rhs, scratch_views
+from .refs import borrow_model, borrowed, keep_alive
 
 # contact rows GP[k]: position (3, body axes, from the body origin), spring [N/m], damper
 # [N s/m], rolling friction, side friction, braking friction, steerable (1/0), brake group
@@ -171,28 +172,34 @@ def rk4_ground(x0, U, t0, dt, n, M, GP, GU, GE, limits, XS, US, OS, GSS):
     controls, outputs and contact records go to XS[i], US[i], OS[i], GSS[i].  limits as
     :func:`flightdyn.engine.core.rk4` (the altitude floor is not used: the ground is the gear
     and the structure contacts).  Returns (steps done, stop code)."""
+    M = borrow_model(M)
+    U, GP, GU, GE = borrowed(U), borrowed(GP), borrowed(GU), borrowed(GE)
+    XS, US, OS, GSS = borrowed(XS), borrowed(US), borrowed(OS), borrowed(GSS)
     CI, TG, TI, TV = M[10], M[7], M[8], M[9]
     nx = x0.shape[0]
     nu = U.shape[2]
     ncfg = CI[L.CFG_N]
-    W = np.zeros(NW)
-    S = scratch()
-    out = np.zeros(L.NOUT)
-    u = np.zeros(nu)
-    cfg = np.zeros(ncfg)
-    crate = np.zeros(ncfg)
-    F = np.zeros(3)
-    Mo = np.zeros(3)
-    GS = np.zeros((GP.shape[0], NGS))
-    k1 = np.zeros(nx)
-    k2 = np.zeros(nx)
-    k3 = np.zeros(nx)
-    k4 = np.zeros(nx)
-    xt = np.zeros(nx)
-    x = x0.copy()
-    ua = np.zeros(nu)
-    ub = np.zeros(nu)
-    uc = np.zeros(nu)
+    ngs = GP.shape[0] * NGS
+    buf = np.zeros(NW + NSCRATCH + L.NOUT + 4 * nu + 2 * ncfg + 6 + ngs + 6 * nx)
+    b = borrowed(buf)
+    W = b[0:NW]
+    o = NW
+    S = scratch_views(b, o)
+    o += NSCRATCH
+    out = b[o : o + L.NOUT]
+    o += L.NOUT
+    u, ua, ub, uc = b[o : o + nu], b[o + nu : o + 2 * nu], b[o + 2 * nu : o + 3 * nu], b[o + 3 * nu : o + 4 * nu]
+    o += 4 * nu
+    cfg, crate = b[o : o + ncfg], b[o + ncfg : o + 2 * ncfg]
+    o += 2 * ncfg
+    F, Mo = b[o : o + 3], b[o + 3 : o + 6]
+    o += 6
+    GS = b[o : o + ngs].reshape((GP.shape[0], NGS))
+    o += ngs
+    k1, k2, k3, k4 = b[o : o + nx], b[o + nx : o + 2 * nx], b[o + 2 * nx : o + 3 * nx], b[o + 3 * nx : o + 4 * nx]
+    xt, x = b[o + 4 * nx : o + 5 * nx], b[o + 5 * nx : o + 6 * nx]
+    for j in range(nx):
+        x[j] = x0[j]
     lim = limits.copy()
     lim[0] = -1e9
     for j in range(nu):
@@ -229,5 +236,7 @@ def rk4_ground(x0, U, t0, dt, n, M, GP, GU, GE, limits, XS, US, OS, GSS):
         if code == 0:
             code = _stop_code(x, out, lim)
         if code != 0:
+            keep_alive(buf)
             return i + 1, code
+    keep_alive(buf)
     return n, 0
