@@ -1,9 +1,13 @@
 """Momentum-theory propeller against its closed form (the Navion report, eqs. 32-33)."""
 
+import math
+
 import numpy as np
 import pytest
+from numba import njit
 
-from flightdyn.propulsion import MomentumPropeller
+from flightdyn.engine.models import induced_velocity
+from flightdyn.propulsion import MomentumPropeller, momentum_induced_velocity
 
 PROP = MomentumPropeller(diameter=2.1336, rated_power=212.5e3, efficiency=0.8)
 
@@ -34,3 +38,51 @@ def test_high_speed_limit_is_power_over_speed():
     V = 400.0
     T = float(PROP.thrust(V, 1.225, 1.0))
     assert T == pytest.approx(0.8 * 212.5e3 / V, rel=0.01)
+
+
+@pytest.mark.parametrize("rho", [1.225, 0.4])
+def test_no_shaft_power_gives_no_thrust(rho):
+    """Zero shaft power (throttle 0, or a negative throttle, clipped) does no work on the air:
+    the momentum equations T = 2 rho A v_i (V + v_i), T (V + v_i) = 0 give v_i = 0 and T = 0
+    exactly, at any axial speed V >= 0 (McCormick, sec. 6.2)."""
+    V = np.concatenate([np.linspace(0.0, 200.0, 2001), 10.0 ** np.linspace(-8.0, 3.0, 1101)])
+    for throttle in (0.0, -0.5):
+        th = np.full(V.shape, throttle)
+        assert np.array_equal(PROP.thrust(V, rho, th), np.zeros(V.shape))
+        assert np.array_equal(PROP.induced_velocity(V, rho, th), np.zeros(V.shape))
+        assert np.array_equal(PROP.power(V, rho, th), np.zeros(V.shape))
+    assert np.array_equal(momentum_induced_velocity(V, 0.0), np.zeros(V.shape))
+    assert all(induced_velocity(a, 0.0) == 0.0 for a in V[::50])
+    assert float(PROP.thrust(30.0, rho, 0.0)) == 0.0
+
+
+@njit(cache=False)
+def _closed_form_root(V, K):
+    """Cardano's root of v (V + v)^2 = K plus one Newton step, written out independently of
+    the zero-power branch (the reference for K > 0)."""
+    half_q = V * V * V / 27.0 + 0.5 * K
+    disc = half_q * half_q - V**6 / 729.0
+    A = max((half_q + math.sqrt(max(disc, 0.0))) ** (1.0 / 3.0), 1e-300)
+    v = V / 3.0 + A + V * V / (9.0 * A) - V
+    f = v * (V + v) ** 2 - K
+    df = (V + v) * (V + 3.0 * v)
+    v = v - f / max(df, 1e-300)
+    return max(v, 0.0)
+
+
+def test_powered_root_is_the_closed_form_exactly():
+    """With any power (K > 0) the root is Cardano's closed form plus one Newton step, bit for
+    bit, over speeds, densities and throttles; the thrust is 2 rho A v_i (V + v_i) of that root."""
+    rng = np.random.default_rng(20240607)
+    n = 400
+    V = np.concatenate([np.zeros(20), rng.uniform(0.0, 150.0, n - 40), 10.0 ** rng.uniform(-6, 3, 20)])
+    rho = rng.uniform(0.3, 1.3, n)
+    throttle = np.concatenate([10.0 ** rng.uniform(-12, 0, n // 2), rng.uniform(1e-3, 1.0, n - n // 2)])
+    rng.shuffle(throttle)
+    P = PROP.efficiency * PROP.rated_power * throttle * rho / 1.225
+    K = P / (2.0 * rho * PROP.disc_area)
+    assert np.all(K > 0.0)
+    ref = np.array([_closed_form_root(a, k) for a, k in zip(V, K)])
+    assert np.array_equal(np.array([induced_velocity(a, k) for a, k in zip(V, K)]), ref)
+    assert np.array_equal(PROP.induced_velocity(V, rho, throttle), ref)
+    assert np.array_equal(PROP.thrust(V, rho, throttle), 2.0 * rho * PROP.disc_area * ref * (V + ref))

@@ -448,7 +448,10 @@ def aero_batch(AF, AI, TG, TI, TV, deltas, config, flow, span, chord, out):
 def induced_velocity(V, K):
     """The positive root v of v (V + v)^2 = K (V >= 0, K >= 0), Cardano's closed form plus one
     Newton step (propulsion.py docstring; McCormick, *Aerodynamics, Aeronautics and Flight
-    Mechanics*, 2nd ed., sec. 6.2)."""
+    Mechanics*, 2nd ed., sec. 6.2).  K <= 0 (no power) gives v = 0 exactly: the closed form
+    would leave a rounding residue there."""
+    if K <= 0.0:
+        return 0.0
     half_q = V * V * V / 27.0 + 0.5 * K
     disc = half_q * half_q - V**6 / 729.0
     A = max((half_q + math.sqrt(max(disc, 0.0))) ** (1.0 / 3.0), 1e-300)
