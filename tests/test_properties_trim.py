@@ -5,7 +5,8 @@ checked with forces and kinematics computed here from :func:`flightdyn.dynamics.
 * straight level flight: the aerodynamic and thrust forces hold the weight (their sum is
   W straight up) and the thrust along the path balances the drag;
 * a climb or descent at gamma: sin(gamma) = (T - D)/W (T the thrust along the path); a
-  glider's angle is the drag over the weight, sin(gamma) = -D/W;
+  glider's angle is the drag over the weight, sin(gamma) = -D/W, also with a throttle that
+  drives no engine (whose level trim is refused for the missing thrust);
 * a steady level coordinated turn: no lateral load (ny = 0), the force bank mu of the
   non-gravity force obeys tan(mu) = V^2/(g R) = V psi_dot/g and the load factor is
   n = |F|/W = 1/cos(mu) (Stevens, Lewis & Johnson, *Aircraft Control and Simulation*,
@@ -149,6 +150,24 @@ def test_glide_angle_is_the_drag_over_the_weight(data):
     assert tr.condition == "glide" and f.T == 0.0 and f.D > 0
     assert np.sin(tr.gamma) == pytest.approx(-f.D / f.W, abs=2 * ACC / G)
     assert -f.v_ned[2] / f.V == pytest.approx(np.sin(tr.gamma), abs=1e-12)
+
+
+@SETTINGS
+@given(data=st.data())
+def test_a_throttle_without_engines_glides_or_names_the_missing_thrust(data):
+    """A throttle that drives no engine gives no thrust: a level trim is refused naming
+    it, and a trim asked to descend is the glide, sin(gamma) = -D/W."""
+    ac = data.draw(fst.aircraft(propulsion="none"))
+    assert "throttle" in ac.controls and not ac.propulsion
+    speed, altitude = _speed(data, ac), data.draw(st.floats(0.0, 3000.0))
+    with pytest.raises(TrimError, match="'throttle' drives no engine") as err:
+        trim(ac, speed, altitude, diagnose=False)
+    assert err.value.constraint == "thrust"
+    tr = _trim_or_reject(ac, speed, altitude, gamma=-data.draw(st.floats(0.5, 10.0)) * DEG)
+    f = Forces(ac, tr)
+    _assert_equilibrium(f)
+    assert tr.condition == "glide" and tr.thrust == 0.0 and f.T == 0.0 and f.D > 0
+    assert np.sin(tr.gamma) == pytest.approx(-f.D / f.W, abs=2 * ACC / G)
 
 
 @SETTINGS

@@ -56,6 +56,18 @@ def _find_control(ac: Aircraft, role: str) -> str | None:
     return None
 
 
+def _thrust_control(ac: Aircraft) -> str | None:
+    """The throttle the trim solves for: the aircraft's throttle when it has an engine (every
+    engine's thrust scales with it), else None."""
+    thr = _find_control(ac, "thrust")
+    return thr if ac.propulsion else None
+
+
+def _idle_throttle(ac: Aircraft) -> str | None:
+    """A throttle control of an aircraft without engines (it drives no thrust), or None."""
+    return None if ac.propulsion else _find_control(ac, "thrust")
+
+
 def _has_lateral_controls(ac: Aircraft) -> bool:
     """Whether the aircraft has both a roll and a yaw control (then the trim is six-axis)."""
     return _find_control(ac, "roll") is not None and _find_control(ac, "yaw") is not None
@@ -73,7 +85,8 @@ def solved_controls(ac: Aircraft) -> tuple[str, ...]:
     -------
     tuple of str
         The pitch control and the throttle, with the roll and yaw controls when the aircraft
-        has both; every other control is held (``trim(controls=)``).
+        has both; every other control is held (``trim(controls=)``).  A throttle that drives
+        no engine (an aircraft without propulsion) is held, not solved for.
 
     Examples
     --------
@@ -81,7 +94,8 @@ def solved_controls(ac: Aircraft) -> tuple[str, ...]:
     >>> solved_controls(load_aircraft("navion"))
     ('elevator', 'aileron', 'rudder', 'throttle')
     """
-    pitch, roll, yaw, thr = (_find_control(ac, r) for r in ("pitch", "roll", "yaw", "thrust"))
+    pitch, roll, yaw = (_find_control(ac, r) for r in ("pitch", "roll", "yaw"))
+    thr = _thrust_control(ac)
     lateral = roll is not None and yaw is not None
     return tuple(c for c in ((pitch, roll, yaw, thr) if lateral else (pitch, thr)) if c is not None)
 
@@ -109,6 +123,22 @@ def control_bounds(ac: Aircraft, control_limits) -> dict[str, tuple[float, float
 
 
 # -- the unknowns ------------------------------------------------------------------------------------
+def _check_thrust_for(ac: Aircraft, gamma, turning: bool, sideslip) -> None:
+    """Refuse a level or climbing trim of an aircraft whose throttle drives no engine: with
+    no thrust the only steady flight is a glide."""
+    idle = _idle_throttle(ac)
+    if idle is None or gamma < 0:
+        return
+    cond = "turn" if turning else "sideslip" if sideslip is not None else "level" if gamma == 0 else "climb"
+    raise TrimError(
+        f"no {cond} trim of {ac.name or 'the aircraft'}: it has no thrust (its control '{idle}' drives no "
+        f"engine: the aircraft has no propulsion); without thrust the steady flight is a glide: give a "
+        f"negative flight-path angle gamma (e.g. gamma=-0.05 rad, or --climb-angle '-3 deg') and the trim "
+        f"solves for the glide angle of the speed",
+        constraint="thrust",
+    )
+
+
 def _still_air_wind(env: Environment, altitude, turning: bool) -> np.ndarray:
     """The steady wind at the trim altitude; a turn is refused in wind (not an equilibrium)."""
     wind = np.asarray(env.wind(0.0, np.array([0.0, 0.0, -altitude])), float)
@@ -265,6 +295,7 @@ def trim_problem(
     lateral = _has_lateral_controls(ac)
     g = env.gravity
     turning = bank is not None or turn_rate is not None or load_factor is not None
+    _check_thrust_for(ac, gamma, turning, sideslip)
     wind = _still_air_wind(env, altitude, turning)
     if load_factor is not None:
         turn_rate = _turn_rate_of_load_factor(load_factor, gamma, speed, g)
@@ -274,9 +305,10 @@ def trim_problem(
     if lateral:
         unk.update(_attitude_unknowns(speed, g, bank, turn_rate, sideslip))
     unk.update(_control_unknowns(ac, bounds))
-    glide = _find_control(ac, "thrust") is None and not ac.propulsion
+    glide = not ac.propulsion
     if glide:
-        # no engine: the flight-path angle is not free to choose, it is what the speed gives
+        # no engine (a throttle, if any, drives nothing): the flight-path angle is not free to
+        # choose, it is what the speed gives
         unk["gamma"] = (-0.1, -np.pi / 3, np.pi / 6)
     _warm_start(unk, x0)
     names = list(unk)

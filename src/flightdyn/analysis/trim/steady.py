@@ -186,7 +186,10 @@ def trim(
     altitude : float
         Altitude [m].
     gamma : float
-        Flight-path (climb) angle [rad], air-relative.
+        Flight-path (climb) angle [rad], air-relative.  An aircraft without engines glides:
+        the flight-path angle is solved for, the one the speed gives (condition ``'glide'``).
+        One that declares a throttle but has no engine asks for that glide with a negative
+        ``gamma``; a level or climbing trim of it is refused (no thrust).
     bank : float, optional
         Bank angle of a coordinated turn [rad].
     sideslip : float, optional
