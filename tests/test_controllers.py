@@ -191,6 +191,51 @@ def test_configuration_schedule_outside_the_joint_range_is_refused():
         ConfigSchedule.linear(["mu1"], [0.0, 0.0], [[0.0], [0.1]])  # times must increase
 
 
+def _poorly_resolved(record):
+    return [str(w.message) for w in record if "poorly resolved" in str(w.message)]
+
+
+def test_a_stiff_loop_at_a_coarse_step_warns_naming_the_pole_and_the_safe_step(navion):
+    """The derivative gain puts a closed-loop pole far beyond the airplane's modes.  At a step
+    between half of RK4's stability limit for that pole and the limit, RK4's one-step decay
+    R(dt lambda) misses the exact exp(dt lambda) by a large fraction: the run warns, naming
+    the pole, the step and the largest step that resolves it; at a tenth of the limit RK4
+    follows the exact decay and no warning is given (Butcher, *Numerical Methods for Ordinary
+    Differential Equations*, 2016, sec. 238)."""
+    import re
+    import warnings
+
+    from flightdyn.simulation import _rk4_amplification, rk4_step_limit
+
+    stiff = PID("theta", "elevator", kp=-2.0, kd=-60.0, setpoint=0.05, output_min=-0.5, output_max=0.5)
+    with pytest.raises(InputError) as e:
+        simulate(navion, duration=0.5, dt=0.01, trim=TRIM, controllers=[stiff])
+    lim = float(str(e.value).split("dt < ")[1].split(" s")[0])
+    coarse = 0.75 * lim
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        assert simulate(navion, duration=0.5, dt=coarse, trim=TRIM).stop_reason == "duration"
+    assert not _poorly_resolved(rec), "the airplane alone is resolved at this step: the pole is the loop's"
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        res = simulate(navion, duration=0.5, dt=coarse, trim=TRIM, controllers=[stiff])
+    assert res.stop_reason == "duration"
+    (msg,) = _poorly_resolved(rec)
+    pole = complex(re.search(r"closed-loop pole (\S+) 1/s", msg).group(1))
+    dt = float(re.search(r"dt = (\S+) s", msg).group(1))
+    safe = float(re.search(r"the largest step that resolves it is (\S+) s", msg).group(1))
+    assert dt == pytest.approx(coarse, rel=0.01)
+    assert rk4_step_limit(pole) == pytest.approx(lim, rel=0.01)
+    assert 0.49 * lim <= safe <= 0.5 * rk4_step_limit(pole)
+    assert abs(_rk4_amplification(dt * pole) - np.exp(dt * pole)) > 0.1
+    fine = 0.1 * lim
+    assert abs(_rk4_amplification(fine * pole) - np.exp(fine * pole)) < 1e-4
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        assert simulate(navion, duration=0.5, dt=fine, trim=TRIM, controllers=[stiff]).stop_reason == "duration"
+    assert not _poorly_resolved(rec)
+
+
 def test_python_callables_still_work_on_the_slow_path_with_a_warning(navion):
     """A Python function of the state as an input (or a user event) runs in Python; a long
     run says so before it starts, and the result says why it was not compiled."""

@@ -10,6 +10,7 @@ says why and when the run stopped; nothing is returned as NaN.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable, Mapping, Sequence
 
@@ -847,6 +848,39 @@ def rk4_step_limit(lam: complex) -> float:
     return lo
 
 
+def _eigenvalue_text(lam: complex) -> str:
+    """'-12.3 1/s' or '-1.2+3.4j 1/s'."""
+    return f"{lam.real:.3g}{lam.imag:+.3g}j 1/s" if abs(lam.imag) > 1e-9 else f"{lam.real:.3g} 1/s"
+
+
+def _round_down(x: float, digits: int = 3) -> float:
+    """``x`` > 0 rounded down to ``digits`` significant digits (a step that stays below a bound)."""
+    q = 10.0 ** (math.floor(math.log10(x)) - digits + 1)
+    return math.floor(x / q) * q
+
+
+def _check_rk4_modes(lam, dt, refused, poorly_resolved) -> None:
+    """RK4's step criteria on the eigenvalues ``lam`` of a linearisation at the start.
+
+    The fastest decaying mode (the one with the smallest :func:`rk4_step_limit`) decides: a
+    step beyond its limit is refused (an :class:`~flightdyn.errors.InputError` on ``dt``),
+    one above half of it is warned about (the mode is poorly resolved).  ``refused(lim,
+    desc)`` and ``poorly_resolved(lim, desc)`` word the error's expectation and the warning
+    for the limit ``lim`` [s] and the eigenvalue ``desc``.
+    """
+    import warnings
+
+    stable = [complex(v) for v in lam if np.isfinite(v) and v.real < -1e-9]
+    if not stable:
+        return
+    lim, worst = min(((rk4_step_limit(v), v) for v in stable), key=lambda p: p[0])
+    desc = _eigenvalue_text(worst)
+    if dt > lim:
+        raise InputError(field="dt", value=dt, expected=refused(lim, desc))
+    if dt > 0.5 * lim:
+        warnings.warn(poorly_resolved(lim, desc), UserWarning, stacklevel=4)
+
+
 def _state_jacobian(aircraft, x0, controls, env, config=None) -> np.ndarray:
     """The Jacobian of the 13-state equations of motion at ``x0`` (central differences, one
     batched evaluation).  The attitude is the quaternion, so the Jacobian is as good at a
@@ -890,33 +924,23 @@ def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
         physically); a warning when the step is more than half of it (the mode is then
         badly resolved).
     """
-    import warnings
-
     try:
         lam = np.linalg.eigvals(_state_jacobian(aircraft, x0, controls, env, config))
     except (FlightdynError, ValueError, np.linalg.LinAlgError):  # no linear model here: nothing to check
         return
-    stable = [complex(v) for v in lam if np.isfinite(v) and v.real < -1e-9]
-    if not stable:
-        return
-    limits = [(rk4_step_limit(v), v) for v in stable]
-    lim, worst = min(limits, key=lambda p: p[0])
-    desc = f"{worst.real:.3g}{worst.imag:+.3g}j 1/s" if abs(worst.imag) > 1e-9 else f"{worst.real:.3g} 1/s"
-    if dt > lim:
-        raise InputError(
-            field="dt",
-            value=dt,
-            expected=f"a step inside RK4's stability limit, dt < {lim:.3g} s, for the fastest mode "
+    _check_rk4_modes(
+        lam,
+        dt,
+        lambda lim, desc: (
+            f"a step inside RK4's stability limit, dt < {lim:.3g} s, for the fastest mode "
             f"of the airplane at the start (eigenvalue {desc}); with this step the "
-            f"integration would diverge numerically",
-        )
-    if dt > 0.5 * lim:
-        warnings.warn(
+            f"integration would diverge numerically"
+        ),
+        lambda lim, desc: (
             f"dt = {dt:g} s is more than half of RK4's stability limit ({lim:.3g} s) for the mode "
-            f"{desc}: that mode is poorly resolved; a step below {0.1 * lim:.2g} s is accurate",
-            UserWarning,
-            stacklevel=3,
-        )
+            f"{desc}: that mode is poorly resolved; a step below {0.1 * lim:.2g} s is accurate"
+        ),
+    )
 
 
 def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
@@ -924,7 +948,9 @@ def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
 
     The eigenvalues of the Jacobian of the compiled right-hand side with the controllers in
     (aircraft and controller states together, central differences at the start), so that a
-    high-gain loop stiffer than the airplane is refused before it diverges numerically.
+    high-gain loop stiffer than the airplane is refused before it diverges numerically, and
+    a step more than half of the limit of its fastest pole is warned about (the pole is
+    poorly resolved), with the same criteria as the open loop's.
 
     Parameters
     ----------
@@ -942,7 +968,8 @@ def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
     Raises
     ------
     flightdyn.errors.InputError
-        For a step beyond the closed loop's limit.
+        For a step beyond the closed loop's limit; a warning, naming the pole, the step and
+        the largest step that resolves it, when the step is more than half of that limit.
     """
     from .engine import layout as L
     from .engine.core import evaluate_batch
@@ -979,19 +1006,21 @@ def check_closed_loop_step(packed, x0, controls, dt, schedule=None) -> None:
     J = ((XD[:n] - XD[n:]) / (2.0 * h)[:, None]).T
     if not np.all(np.isfinite(J)):
         return
-    lam = [complex(v) for v in np.linalg.eigvals(J) if v.real < -1e-9]
-    if not lam:
-        return
-    lim, worst = min(((rk4_step_limit(v), v) for v in lam), key=lambda p: p[0])
-    if dt > lim:
-        desc = f"{worst.real:.3g}{worst.imag:+.3g}j 1/s" if abs(worst.imag) > 1e-9 else f"{worst.real:.3g} 1/s"
-        raise InputError(
-            field="dt",
-            value=dt,
-            expected=f"a step inside RK4's stability limit for the closed loop, dt < {lim:.3g} s "
+    _check_rk4_modes(
+        np.linalg.eigvals(J),
+        dt,
+        lambda lim, desc: (
+            f"a step inside RK4's stability limit for the closed loop, dt < {lim:.3g} s "
             f"(its fastest mode with the controllers in has the eigenvalue {desc}); lower "
-            f"the gains or the step",
-        )
+            f"the gains or the step"
+        ),
+        lambda lim, desc: (
+            f"dt = {dt:g} s is more than half of RK4's stability limit ({lim:.3g} s) for the "
+            f"closed-loop pole {desc} (the controllers in): that pole is poorly resolved; the largest "
+            f"step that resolves it is {_round_down(0.5 * lim):.3g} s (a step below {0.1 * lim:.2g} s is "
+            f"accurate), or lower the gains"
+        ),
+    )
 
 
 def steps_for(duration: float, dt: float) -> tuple[int, float]:
