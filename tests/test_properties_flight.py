@@ -31,8 +31,12 @@ from flightdyn.dynamics import Environment
 from flightdyn.inputs import Table
 from flightdyn.simulation import StopCriteria, simulate
 
-#: random states include fast flights high up: the Mach warning of a low-speed model is expected there
-pytestmark = pytest.mark.filterwarnings("ignore:.* starts at Mach:UserWarning")
+#: random states include fast flights high up and tumbling bodies: the Mach warning of a low-speed
+#: model and the large-alpha warning of a derivative model are expected there
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:.* starts at Mach:UserWarning"),
+    pytest.mark.filterwarnings(r"ignore:.*\|alpha\| reached:UserWarning"),
+]
 SETTINGS = settings(
     max_examples=20, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.too_slow]
 )

@@ -384,6 +384,60 @@ def test_derivative_model_flight_at_high_mach_warns(navion):
         fd.simulate(navion, duration=0.02, dt=0.01, x0=initial_state(altitude=0.0 + 100.0, u=0.7 * 340.0))
 
 
+def _tail_slide(ac):
+    """A climb at 85 deg of pitch that runs out of speed: the airplane slides back, the air
+    comes from behind (u < 0) and |alpha| passes 90 deg; the run is not stopped for it."""
+    from flightdyn.dynamics import initial_state
+
+    x0 = initial_state(altitude=3000.0, u=15.0, theta=85 * DEG)
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        res = fd.simulate(ac, duration=3.0, dt=0.005, x0=x0, controls={"throttle": 0.0})
+    said = [m for m in _user_warnings(rec) if "|alpha| reached" in m]
+    h = res.history
+    # in still air alpha = atan2(w, u) is beyond 90 deg exactly when the air comes from behind
+    behind = h["u"] < 0.0
+    assert np.array_equal(np.abs(h["alpha"]) > np.pi / 2, behind) and behind.any()
+    assert res.stop_reason == "duration"
+    (msg,) = said
+    t_first = h.t[np.argmax(behind)]
+    assert float(re.search(r"at t = (\S+) s", msg).group(1)) == pytest.approx(t_first, abs=5e-4)
+    assert h.t[-1] > t_first + 1.0  # a warning, not a stop
+    return msg
+
+
+def test_derivative_model_flight_past_90_deg_of_alpha_warns_and_flies_on(navion):
+    from dataclasses import replace
+
+    from flightdyn.aero.derivatives import DerivativeModel
+
+    msg = _tail_slide(navion)
+    assert "Ryan Navion" in msg and "flat-plate" in msg and "Beard & McLain" in msg
+    assert "no stall" not in msg and "jump" not in msg
+    # no stall and a cross derivative: the linear terms at every angle are named
+    d = replace(navion.aero.d, CLmax=float("inf"), Cna=-0.03)
+    bare = replace(navion, aero=DerivativeModel(d, navion.reference))
+    msg = _tail_slide(bare)
+    assert "no stall (no CLmax)" in msg and "Cna alpha" in msg and "2 pi" in msg
+    assert "CYa alpha" not in msg
+
+
+def test_a_body_without_aerodynamics_past_90_deg_of_alpha_does_not_warn(navion):
+    """An all-zero derivative model has no force at any angle: nothing to warn about."""
+    from dataclasses import replace
+
+    from flightdyn.aero.derivatives import DerivativeModel, StabilityDerivatives
+    from flightdyn.dynamics import initial_state
+
+    bare = replace(navion, aero=DerivativeModel(StabilityDerivatives(), navion.reference))
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        x0 = initial_state(altitude=3000.0, u=15.0, theta=85 * DEG)
+        res = fd.simulate(bare, duration=3.0, dt=0.005, x0=x0, controls={"throttle": 0.0})
+    assert np.any(np.abs(res.history["alpha"]) > np.pi / 2)  # it falls back: the air comes from behind
+    assert not [m for m in _user_warnings(rec) if "|alpha| reached" in m]
+
+
 # ----------------------------------------------------------------- clean bundled aircraft
 
 

@@ -791,6 +791,10 @@ def simulate(
             ts, xs = ts[keep], xs[keep]
         controls_hist = _control_history(aircraft, base, signals, ts, xs, control_values)
     hist = build_history(aircraft, env, ts, xs, controls_hist, schedule=schedule)
+    from .aero.checks import large_alpha_warnings
+
+    for text in large_alpha_warnings(aircraft, hist.t, hist["alpha"]):  # in flight: a warning, not a stop
+        warnings.warn(text, UserWarning, stacklevel=2)
     res = SimulationResult(
         history=hist,
         stop_reason=reason,

@@ -11,6 +11,8 @@
   lattice holds (large angles, high subsonic Mach).
 * :func:`mach_warnings`: a flight that starts at a Mach number where the low-speed
   aerodynamic models of flightdyn (none of which models compressibility) no longer hold.
+* :func:`large_alpha_warnings`: a flight whose angle of attack passes 90 deg on a
+  stability-derivative model (docs/derivative-model.md, "Large angles of attack").
 
 Ranges of real airplanes: the data of Nelson, *Flight Stability and Automatic Control*,
 2nd ed., 1998, Appendix B (from a light airplane to a jet transport), and Etkin & Reid,
@@ -33,6 +35,8 @@ VLM_ANGLE_LIMIT_DEG = 20.0
 VLM_MACH_LIMIT = 0.7
 #: above this Mach low-speed stability derivatives no longer describe the airplane
 DERIVATIVE_MACH_LIMIT = 0.5
+#: beyond this |alpha| [deg] a stability-derivative model is far past any stall
+DERIVATIVE_ALPHA_LIMIT_DEG = 90.0
 
 _BOOKS = (
     "Nelson, *Flight Stability and Automatic Control*, 2nd ed., 1998, Appendix B; "
@@ -260,4 +264,75 @@ def mach_warnings(aircraft, x0, env) -> list[str]:
         f"{DERIVATIVE_MACH_LIMIT:g}, beyond which the lift slope, the aerodynamic centre and the drag change "
         f"with Mach; {pg}; the results at this speed are not the airplane's (Etkin & Reid, *Dynamics of "
         f"Flight*, 3rd ed., 1996)"
+    ]
+
+
+def _derivative_sets(aero) -> list:
+    """The stability-derivative sets (``StabilityDerivatives``) of a model whose coefficients
+    are the derivative model's equations (a derivative model, or a table of them over a
+    configuration space); empty for any other model."""
+    from .config_table import ConfigTableModel
+    from .derivatives import DerivativeModel
+
+    if isinstance(aero, DerivativeModel):
+        return [aero]
+    if isinstance(aero, ConfigTableModel):
+        return list(aero.models.reshape(-1))
+    return []
+
+
+def large_alpha_warnings(aircraft, t, alpha) -> list[str]:
+    """The first recorded instant at which |alpha| passes :data:`DERIVATIVE_ALPHA_LIMIT_DEG`
+    on a stability-derivative model, and what the model does there.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+        The aircraft flown.
+    t, alpha : array_like
+        The recorded times [s] and angles of attack [rad] of the flight.
+
+    Returns
+    -------
+    list of str
+        One warning, or none (another aerodynamic model, |alpha| within the limit, or a model
+        with nothing that depends on alpha there: no stall blend and no term linear in alpha,
+        such as the all-zero model of a body without aerodynamics).
+    """
+    import numpy as np
+
+    models = _derivative_sets(aircraft.aero)
+    a = np.abs(np.asarray(alpha, dtype=float))
+    past = np.flatnonzero(a > math.radians(DERIVATIVE_ALPHA_LIMIT_DEG))
+    if not models or past.size == 0:
+        return []
+    k = int(past[0])
+    sets = [m.d for m in models]
+    risks = []
+    if not all(math.isfinite(m.a_stall_pos) for m in models):
+        if any(d.CLa != 0.0 or d.CDa != 0.0 or d.Cma != 0.0 for d in sets):
+            cl180 = max(abs(d.CL0 + d.CLa * math.pi) for d in sets)
+            risks.append(
+                "it has no stall (no CLmax): the attached-flow lift, drag and pitching moment, linear in "
+                f"alpha, act at every angle (|CL0 + CLa alpha| reaches {cl180:.3g} at 180 deg) and jump when "
+                "alpha wraps through +/-180 deg"
+            )
+    else:
+        risks.append(
+            "past the stall its lift, drag and pitching moment are a flat-plate normal force blended in "
+            "(Beard & McLain, *Small Unmanned Aircraft*, 2012), not data of the airplane"
+        )
+    linear = [f"{n} alpha" for n in ("CYa", "Cla", "Cna") if any(getattr(d, n) != 0.0 for d in sets)]
+    if linear:
+        risks.append(
+            f"{', '.join(linear)} stay linear in alpha at every angle and jump by 2 pi times their "
+            "derivative when alpha wraps through +/-180 deg"
+        )
+    if not risks:
+        return []
+    return [
+        f"{aircraft.name or 'the aircraft'}: |alpha| reached {math.degrees(float(a[k])):.1f} deg at "
+        f"t = {float(np.asarray(t)[k]):.3f} s, beyond {DERIVATIVE_ALPHA_LIMIT_DEG:g} deg and far past the "
+        f"stall, where its stability-derivative model does not describe the airplane: {'; '.join(risks)}; "
+        'the flight from there on is not the airplane\'s (docs/derivative-model.md, "Large angles of attack")'
     ]
