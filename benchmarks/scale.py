@@ -11,7 +11,8 @@ how the cost grows from 10 to 100,000 runs.
 2. A 1,000-run Monte Carlo (navion-scenario, 40 s; mass, pitch inertia, trim speed and east
    wind dispersed): serial in this process (the kernel on one thread, then on all threads)
    against a 2-worker Dask LocalCluster (cluster start included), and against a running
-   2-worker cluster whose workers are warm (as a team's cluster, ``--scheduler ADDRESS``).
+   2-worker cluster whose workers are warm from an earlier 40-run study of the same kind (as
+   a team's cluster, ``--scheduler ADDRESS``).
 3. Memory per batched aircraft without histories: the stacked model and results
    (``BatchResult.bytes_per_member``) and the resident set size grown by a batch of 20,000,
    and the largest N whose batch fits in 4 GB.
@@ -209,13 +210,16 @@ def section2(args, out, cores):
         times[name] = time.perf_counter() - t0
         numba.set_num_threads(old)
         rows.append((name, f"{times[name]:.1f} s", f"{runs / times[name]:.1f}", r.info["chunks"]))
-    # a cluster that is up already (a team's cluster, --scheduler tcp://...): started and its
-    # workers warmed (flightdyn imported, the kernel loaded) before the clock starts
+    # a cluster that is up already (a team's cluster, --scheduler tcp://...): started, and its
+    # workers warm from an earlier study of the same kind (flightdyn, xarray and the file
+    # schema imported, the kernels loaded), before the clock starts
     from distributed import Client, LocalCluster
 
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40)
     client = Client(cluster)
     client.run(_warm)
+    earlier = prepare_study("navion", d, scenario="navion-scenario", runs=40, seed=2)
+    run_montecarlo(earlier, out=fresh(out / "mc-earlier"), scheduler=cluster.scheduler_address, chunk=10)
     name = "Dask, a running 2-worker cluster (--scheduler ADDRESS), warmed"
     t0 = time.perf_counter()
     r = run_montecarlo(study, out=fresh(out / "mc-running"), scheduler=cluster.scheduler_address)

@@ -186,7 +186,7 @@ def to_si(
         raise InputError(file=file, field=field, value=value, expected=expected)
     try:
         if isinstance(value, str) and not _is_plain_number(value.strip()):
-            kind, out = _parse_text(value, dimension)
+            kind, out = _parse_si_text(value, dimension)
             if kind == "unit":
                 raise bad_unit
             if kind == "value":
@@ -205,6 +205,26 @@ def to_si(
     if not math.isfinite(out):
         raise InputError(file=file, field=field, value=value, expected=expected)
     return out
+
+
+def _parse_si_text(value: str, dimension: str) -> tuple[str, float]:
+    """:func:`_parse_text`, with a short way for a number followed by a unit that is the SI
+    unit of the dimension (factor exactly 1, no offset: the texts a Monte Carlo writes for
+    its sampled values, a new text for every run): the number itself, as pint gives it."""
+    number, _, unit = value.strip().partition(" ")
+    if unit and _is_si_unit(unit.strip(), dimension):
+        try:
+            return "ok", float(number)
+        except ValueError:
+            pass
+    return _parse_text(value, dimension)
+
+
+@lru_cache(maxsize=512)
+def _is_si_unit(unit: str, dimension: str) -> bool:
+    """Whether ``unit`` converts to the dimension's SI unit with factor exactly 1 and no
+    offset."""
+    return _parse_text(f"1 {unit}", dimension) == ("ok", 1.0) and _parse_text(f"2 {unit}", dimension) == ("ok", 2.0)
 
 
 @lru_cache(maxsize=8192)

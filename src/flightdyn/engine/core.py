@@ -217,8 +217,18 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     u_ol and configuration cfg (rate crate); the controls actually applied (controllers
     added, clipped) go to u, the outputs (layout.OUT_*) to out.  W: workspace (NW) of the
     controllers; S: the scratch arrays of :func:`scratch`, allocated once by the caller."""
-    AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF = M
-    ms, wn, dwn, co, dco, A = S
+    # borrowed views (flightdyn.engine.refs): no reference counting in the evaluation
+    AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF = borrow_model(M)
+    ms, wn, dwn, co, dco, A = (
+        borrowed(S[0]),
+        borrowed(S[1]),
+        borrowed(S[2]),
+        borrowed(S[3]),
+        borrowed(S[4]),
+        borrowed(S[5]),
+    )
+    x, u_ol, cfg, crate, W = borrowed(x), borrowed(u_ol), borrowed(cfg), borrowed(crate), borrowed(W)
+    out, u, xd = borrowed(out), borrowed(u), borrowed(xd)
     if MI[L.MI_TYPE] == L.MASS_CONSTANT:
         # a constant mass state: computed at the first evaluation with this workspace
         if W[_W_MEMO] != 1.0:
@@ -340,50 +350,63 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     o += 4 * nu
     cfg, crate = b[o : o + ncfg], b[o + ncfg : o + 2 * ncfg]
     o += 2 * ncfg
-    k1, k2, k3, k4 = b[o : o + nx], b[o + nx : o + 2 * nx], b[o + 2 * nx : o + 3 * nx], b[o + 3 * nx : o + 4 * nx]
+    K = b[o : o + 4 * nx].reshape((4, nx))  # k1 .. k4
     xt, x = b[o + 4 * nx : o + 5 * nx], b[o + 5 * nx : o + 6 * nx]
     for j in range(nx):
         x[j] = x0[j]
     for j in range(nu):
         ua[j] = U[0, 0, j]
     config_at(CI, TG, TI, TV, t0, cfg, crate)
-    rhs(t0, x, ua, cfg, crate, M, W, S, True, out, u, k1)
-    XL[1, :] = x
-    UL[1, :] = u
-    OL[1, :] = out
-    U0[:] = u
     nrec = 0
     h = 0.5 * dt
-    for i in range(n):
+    # one evaluation per pass: the start (k1 at t0), then per step the stages k2, k3, k4 and
+    # the new point, which serves the stop criteria and the next step's k1
+    for e in range(4 * n + 1):
+        i = (e - 1) // 4
+        stage = (e - 1) % 4 if e > 0 else 3
         t = t0 + i * dt
-        for j in range(nu):
-            ub[j] = U[i, 1, j]
-            uc[j] = U[i, 2, j]
-        config_at(CI, TG, TI, TV, t + h, cfg, crate)
-        for j in range(nx):
-            xt[j] = x[j] + h * k1[j]
-        rhs(t + h, xt, ub, cfg, crate, M, W, S, True, out, u, k2)
-        for j in range(nx):
-            xt[j] = x[j] + h * k2[j]
-        rhs(t + h, xt, ub, cfg, crate, M, W, S, True, out, u, k3)
-        config_at(CI, TG, TI, TV, t + dt, cfg, crate)
-        for j in range(nx):
-            xt[j] = x[j] + dt * k3[j]
-        rhs(t + dt, xt, uc, cfg, crate, M, W, S, True, out, u, k4)
-        XL[0, :] = x
-        UL[0, :] = UL[1, :]
-        OL[0, :] = OL[1, :]
-        for j in range(nx):
-            x[j] = x[j] + dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-        nq = math.sqrt(x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12])
-        for j in range(9, 13):
-            x[j] /= nq
-        tn = t0 + (i + 1) * dt
-        # the evaluation at the new point serves the stop criteria and the next step's k1
-        rhs(tn, x, uc, cfg, crate, M, W, S, True, out, u, k1)
+        if e == 0:
+            tt, uu, dest = t0, ua, 0
+            for j in range(nx):
+                xt[j] = x[j]
+        elif stage == 0:
+            for j in range(nu):
+                ub[j] = U[i, 1, j]
+                uc[j] = U[i, 2, j]
+            config_at(CI, TG, TI, TV, t + h, cfg, crate)
+            for j in range(nx):
+                xt[j] = x[j] + h * K[0, j]
+            tt, uu, dest = t + h, ub, 1
+        elif stage == 1:
+            for j in range(nx):
+                xt[j] = x[j] + h * K[1, j]
+            tt, uu, dest = t + h, ub, 2
+        elif stage == 2:
+            config_at(CI, TG, TI, TV, t + dt, cfg, crate)
+            for j in range(nx):
+                xt[j] = x[j] + dt * K[2, j]
+            tt, uu, dest = t + dt, uc, 3
+        else:
+            XL[0, :] = x
+            UL[0, :] = UL[1, :]
+            OL[0, :] = OL[1, :]
+            for j in range(nx):
+                x[j] = x[j] + dt / 6.0 * (K[0, j] + 2.0 * K[1, j] + 2.0 * K[2, j] + K[3, j])
+            nq = math.sqrt(x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12])
+            for j in range(9, 13):
+                x[j] /= nq
+            for j in range(nx):
+                xt[j] = x[j]
+            tt, uu, dest = t0 + (i + 1) * dt, uc, 0
+        rhs(tt, xt, uu, cfg, crate, M, W, S, True, out, u, K[dest])
+        if stage != 3:
+            continue
         XL[1, :] = x
         UL[1, :] = u
         OL[1, :] = out
+        if e == 0:
+            U0[:] = u
+            continue
         code = _stop_code(x, out, limits)
         if code != 0:
             keep_alive(buf)
@@ -391,7 +414,7 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
         if (i + 1) % every == 0:
             XS[nrec, :] = x
             US[nrec, :] = u
-            TS[nrec] = tn
+            TS[nrec] = tt
             nrec += 1
     keep_alive(buf)
     return n, nrec, 0
