@@ -128,17 +128,27 @@ def _chunk_files(folder: Path) -> list[Path]:
     return sorted(folder.glob("chunk-*.nc")) if folder.is_dir() else []
 
 
+def _local_files():
+    """dask's synchronous scheduler while a file is read or written here: xarray then takes
+    its local file lock even where a Dask client is the default scheduler (a notebook's),
+    not a lock held on the cluster's scheduler (a round trip per variable)."""
+    import dask
+
+    return dask.config.set(scheduler="synchronous")
+
+
 def _read(path: Path):
     import xarray as xr
 
-    with xr.open_dataset(path, engine="scipy") as ds:
+    with _local_files(), xr.open_dataset(path, engine="scipy") as ds:
         return ds.load()
 
 
 def _write(ds, path: Path) -> None:
     """Write atomically: a temporary file in the same folder, then a rename."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    ds.to_netcdf(tmp, engine="scipy")
+    with _local_files():
+        ds.to_netcdf(tmp, engine="scipy")
     os.replace(tmp, path)
 
 
@@ -243,6 +253,11 @@ def default_chunk(n: int) -> int:
 
 
 def _client(scheduler: str, workers: int | None, timeout: float = 30.0):
+    """A client of a local cluster started for the study, or of the scheduler at an address;
+    (client, the cluster to close or None).  The client is not made dask's default
+    scheduler: the chunks are submitted to it by name, and the chunk files written here
+    then take xarray's local file lock, not a lock held on the scheduler (one round trip to
+    the scheduler per variable written, most of a study's wall time on a running cluster)."""
     try:
         from distributed import Client, LocalCluster
     except ImportError:  # pragma: no cover - a dependency of the package
@@ -260,9 +275,9 @@ def _client(scheduler: str, workers: int | None, timeout: float = 30.0):
             dashboard_address=None,
             silence_logs=40,
         )
-        return Client(cluster), cluster
+        return Client(cluster, set_as_default=False), cluster
     try:
-        return Client(scheduler, timeout=timeout), None
+        return Client(scheduler, timeout=timeout, set_as_default=False), None
     except OSError as exc:
         raise InputError(
             file="argument",
@@ -408,10 +423,14 @@ def map_chunks(
     if jobs:
         folder.mkdir(parents=True, exist_ok=True)
 
+    kept: dict[Path, Any] = {}  # the chunks computed here, gathered without reading them back
+
     def store(items, ds):
         nonlocal count
         ds = ds.assign_attrs(study=key, **(attrs or {}))
-        _write(ds, folder / f"chunk-{int(items[0]):08d}-{int(items[-1]):08d}.nc")
+        path = folder / f"chunk-{int(items[0]):08d}-{int(items[-1]):08d}.nc"
+        _write(ds, path)
+        kept[path] = ds
         count += len(items)
         info["computed"] += len(items)
         if progress:
@@ -433,13 +452,13 @@ def map_chunks(
                 ): items
                 for items in jobs
             }
-            for fut in as_completed(futures):
+            for fut in as_completed(futures, loop=client.loop):
                 store(futures[fut], fut.result())
         finally:
             client.close()
             if cluster is not None:
                 cluster.close()
-    parts = [_read(f) for f in _chunk_files(folder)]
+    parts = [kept[f] if f in kept else _read(f) for f in _chunk_files(folder)]
     ds = xr.concat(parts, dim=dim, combine_attrs="override") if len(parts) > 1 else parts[0]
     said = [str(p.attrs["errors"]) for p in parts if p.attrs.get("errors")]
     ds.attrs["errors"] = "; ".join(said)[:8000]  # what each chunk said about its failed items
