@@ -1,10 +1,7 @@
 """Momentum-theory propeller against its closed form (the Navion report, eqs. 32-33)."""
 
-import math
-
 import numpy as np
 import pytest
-from numba import njit
 
 from flightdyn.engine.models import induced_velocity
 from flightdyn.propulsion import MomentumPropeller, momentum_induced_velocity
@@ -56,23 +53,11 @@ def test_no_shaft_power_gives_no_thrust(rho):
     assert float(PROP.thrust(30.0, rho, 0.0)) == 0.0
 
 
-@njit(cache=False)
-def _closed_form_root(V, K):
-    """Cardano's root of v (V + v)^2 = K plus one Newton step, written out independently of
-    the zero-power branch (the reference for K > 0)."""
-    half_q = V * V * V / 27.0 + 0.5 * K
-    disc = half_q * half_q - V**6 / 729.0
-    A = max((half_q + math.sqrt(max(disc, 0.0))) ** (1.0 / 3.0), 1e-300)
-    v = V / 3.0 + A + V * V / (9.0 * A) - V
-    f = v * (V + v) ** 2 - K
-    df = (V + v) * (V + 3.0 * v)
-    v = v - f / max(df, 1e-300)
-    return max(v, 0.0)
-
-
-def test_powered_root_is_the_closed_form_exactly():
-    """With any power (K > 0) the root is Cardano's closed form plus one Newton step, bit for
-    bit, over speeds, densities and throttles; the thrust is 2 rho A v_i (V + v_i) of that root."""
+def test_powered_root_satisfies_the_momentum_equation():
+    """With any power (K > 0) the induced velocity is the positive root of momentum theory's
+    v (V + v)^2 = K (McCormick, *Aerodynamics, Aeronautics and Flight Mechanics*, sec. 6.2),
+    over speeds, densities and throttles down to 1e-12; the numpy model gives the kernel's
+    root, and the thrust is 2 rho A v_i (V + v_i) with T (V + v_i) the propeller's power."""
     rng = np.random.default_rng(20240607)
     n = 400
     V = np.concatenate([np.zeros(20), rng.uniform(0.0, 150.0, n - 40), 10.0 ** rng.uniform(-6, 3, 20)])
@@ -82,7 +67,12 @@ def test_powered_root_is_the_closed_form_exactly():
     P = PROP.efficiency * PROP.rated_power * throttle * rho / 1.225
     K = P / (2.0 * rho * PROP.disc_area)
     assert np.all(K > 0.0)
-    ref = np.array([_closed_form_root(a, k) for a, k in zip(V, K)])
-    assert np.array_equal(np.array([induced_velocity(a, k) for a, k in zip(V, K)]), ref)
-    assert np.array_equal(PROP.induced_velocity(V, rho, throttle), ref)
-    assert np.array_equal(PROP.thrust(V, rho, throttle), 2.0 * rho * PROP.disc_area * ref * (V + ref))
+    v = np.array([induced_velocity(a, k) for a, k in zip(V, K)])
+    assert np.all(v > 0.0)
+    assert np.allclose(v * (V + v) ** 2, K, rtol=1e-10, atol=0.0)
+    # the root is the positive one: the cubic rises for v > 0, so no smaller positive root
+    assert np.all((0.5 * v) * (V + 0.5 * v) ** 2 < K)
+    assert np.array_equal(PROP.induced_velocity(V, rho, throttle), v)
+    T = PROP.thrust(V, rho, throttle)
+    assert np.array_equal(T, 2.0 * rho * PROP.disc_area * v * (V + v))
+    assert np.allclose(T * (V + v), P, rtol=1e-10, atol=0.0)

@@ -322,6 +322,28 @@ def scratch_views(b, o):
 NSCRATCH = L.NMS + 6 + 2 * L.NAERO_OUT + NAIR
 
 
+@njit(cache=True, inline="always")
+def loop_size(nu, ncfg):
+    """The length of an RK4 loop's scratch before its states (:func:`loop_views`)."""
+    return NW + NSCRATCH + L.NOUT + 4 * nu + 2 * ncfg
+
+
+@njit(cache=True, inline="always")
+def loop_views(b, nu, ncfg):
+    """An RK4 loop's scratch as views of ``b``: the workspace W, the evaluation's scratch S,
+    the outputs, the applied and the three stages' controls, the configuration and its rate,
+    and the offset after them (:func:`loop_size`)."""
+    W = b[0:NW]
+    S = scratch_views(b, NW)
+    o = NW + NSCRATCH
+    out = b[o : o + L.NOUT]
+    o += L.NOUT
+    u, ua, ub, uc = b[o : o + nu], b[o + nu : o + 2 * nu], b[o + 2 * nu : o + 3 * nu], b[o + 3 * nu : o + 4 * nu]
+    o += 4 * nu
+    cfg, crate = b[o : o + ncfg], b[o + ncfg : o + 2 * ncfg]
+    return W, S, out, u, ua, ub, uc, cfg, crate, o + 2 * ncfg
+
+
 @njit(cache=True)
 def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     """Integrate n fixed RK4 steps from (t0, x0); U (n, 3, nu) holds the open-loop controls at
@@ -338,18 +360,9 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     nx = x0.shape[0]
     nu = U.shape[2]
     ncfg = CI[L.CFG_N]
-    buf = np.zeros(NW + NSCRATCH + L.NOUT + 4 * nu + 2 * ncfg + 6 * nx)
+    buf = np.zeros(loop_size(nu, ncfg) + 6 * nx)
     b = borrowed(buf)
-    W = b[0:NW]
-    o = NW
-    S = scratch_views(b, o)
-    o += NSCRATCH
-    out = b[o : o + L.NOUT]
-    o += L.NOUT
-    u, ua, ub, uc = b[o : o + nu], b[o + nu : o + 2 * nu], b[o + 2 * nu : o + 3 * nu], b[o + 3 * nu : o + 4 * nu]
-    o += 4 * nu
-    cfg, crate = b[o : o + ncfg], b[o + ncfg : o + 2 * ncfg]
-    o += 2 * ncfg
+    W, S, out, u, ua, ub, uc, cfg, crate, o = loop_views(b, nu, ncfg)
     K = b[o : o + 4 * nx].reshape((4, nx))  # k1 .. k4
     xt, x = b[o + 4 * nx : o + 5 * nx], b[o + 5 * nx : o + 6 * nx]
     for j in range(nx):

@@ -30,7 +30,7 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
-from .core import NSCRATCH, NW, _stop_code, config_at, dcm, rhs, scratch_views
+from .core import _stop_code, config_at, dcm, loop_size, loop_views, rhs
 from .refs import borrow_model, borrowed, keep_alive
 
 # contact rows GP[k]: position (3, body axes, from the body origin), spring [N/m], damper
@@ -180,18 +180,9 @@ def rk4_ground(x0, U, t0, dt, n, M, GP, GU, GE, limits, XS, US, OS, GSS):
     nu = U.shape[2]
     ncfg = CI[L.CFG_N]
     ngs = GP.shape[0] * NGS
-    buf = np.zeros(NW + NSCRATCH + L.NOUT + 4 * nu + 2 * ncfg + 6 + ngs + 6 * nx)
+    buf = np.zeros(loop_size(nu, ncfg) + 6 + ngs + 6 * nx)
     b = borrowed(buf)
-    W = b[0:NW]
-    o = NW
-    S = scratch_views(b, o)
-    o += NSCRATCH
-    out = b[o : o + L.NOUT]
-    o += L.NOUT
-    u, ua, ub, uc = b[o : o + nu], b[o + nu : o + 2 * nu], b[o + 2 * nu : o + 3 * nu], b[o + 3 * nu : o + 4 * nu]
-    o += 4 * nu
-    cfg, crate = b[o : o + ncfg], b[o + ncfg : o + 2 * ncfg]
-    o += 2 * ncfg
+    W, S, out, u, ua, ub, uc, cfg, crate, o = loop_views(b, nu, ncfg)
     F, Mo = b[o : o + 3], b[o + 3 : o + 6]
     o += 6
     GS = b[o : o + ngs].reshape((GP.shape[0], NGS))
