@@ -262,7 +262,10 @@ def test_a_loop_too_stiff_for_the_step_is_refused(navion):
         simulate(navion, duration=2.0, dt=0.01, trim=TRIM, controllers=[stiff])
     assert e.value.field == "dt" and "closed loop" in str(e.value)
     lim = float(str(e.value).split("dt < ")[1].split(" s")[0])
-    res = simulate(navion, duration=2.0, dt=0.5 * lim, trim=TRIM, controllers=[stiff])
+    # at half the limit (the step fitted to the duration lands just above it) the loop flies,
+    # with the warning that its fast pole is poorly resolved
+    with pytest.warns(UserWarning, match="poorly resolved"):
+        res = simulate(navion, duration=2.0, dt=0.5 * lim, trim=TRIM, controllers=[stiff])
     assert res.stop_reason == "duration"
     ok = simulate(
         navion,

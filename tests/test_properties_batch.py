@@ -25,8 +25,13 @@ from flightdyn.inputs import Doublet
 from flightdyn.simulation import simulate
 from test_batch import TOL, assert_same, assert_summary
 
-#: the shared elevator input may run into a member's stop: clipped alike in the batch and alone
-pytestmark = pytest.mark.filterwarnings("ignore:input 'elevator' reaches:UserWarning")
+#: the shared elevator input may run into a member's stop (clipped alike in the batch and
+#: alone), and random starts include tumbling bodies: the single runs' large-alpha warning of a
+#: derivative model is expected there (the batch compares their flights, not their warnings)
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:input 'elevator' reaches:UserWarning"),
+    pytest.mark.filterwarnings(r"ignore:.*\|alpha\| reached:UserWarning"),
+]
 SETTINGS = settings(
     max_examples=20, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.too_slow]
 )

@@ -12,7 +12,7 @@ start:
   heading: 0 deg
 thrust: 2 N               # held for the whole flight (the thesis's constant two newtons)
 duration: 5 s             # the window is reached at about 2.6 s (the thesis's time axes run to 10 s)
-step: 0.01 s              # RK4 step (inside the stability limit of the fastest closed-loop pole)
+step: 0.005 s             # RK4 step (well inside the stability limit of the fastest closed-loop pole, -205 1/s: 0.0136 s)
 nodes: {from: 0 deg, to: 30 deg, step: 5 deg}   # trims, linear models and gain switching
 controller:
   altitude_command: 20 m  # the window's height: a 10 m dive (the altitude axis of Fig. 3-33 spans 12 m)

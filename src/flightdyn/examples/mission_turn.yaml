@@ -12,7 +12,7 @@ start:
   heading: 0 deg
 thrust: 2 N
 duration: 12 s
-step: 0.01 s              # RK4 step (inside the stability limit of the fastest closed-loop pole)
+step: 0.005 s             # RK4 step (well inside the stability limit of the fastest closed-loop pole, -205 1/s: 0.0136 s)
 nodes: {from: 0 deg, to: 30 deg, step: 5 deg}
 turn:
   bank: 55 deg            # the banked-turn trim at d = 30 deg (bank in proportion to d between the nodes)
