@@ -183,6 +183,25 @@ def test_stall_blend_is_beard_and_mclain_eq_4_10():
     assert abs(oracle.xdot(old, x, {})[1]["CL"] - out["CL"]) > 1e-7
 
 
+def test_no_stall_means_attached_flow_at_every_angle():
+    """A model without CLmax is attached at every angle: its stall blend is exactly zero, with
+    no floating-point warning, and its lift is the linear CL0 + CLa alpha even at 60 deg."""
+    import warnings
+
+    ac = _hand_built(stall=False, sharpness=30.0)
+    alpha = np.radians(np.linspace(-60.0, 60.0, 121))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sigma = ac.aero.stall_blend(alpha)
+        scalar = ac.aero.stall_blend(0.3)
+    assert np.array_equal(sigma, np.zeros_like(alpha)) and float(scalar) == 0.0
+    a = np.radians(60.0)
+    ev = evaluate(0.0, _level_state(20.0, a), {}, ac, Environment())
+    CL = ev.coefficients[0] * np.sin(a) - ev.coefficients[2] * np.cos(a)
+    d = ac.aero.d
+    assert CL == pytest.approx(d.CL0 + d.CLa * a, rel=1e-9)
+
+
 def test_polar_squares_the_static_lift():
     """Resolved disagreement: the documentation now says what the package computes, k CL_att^2
     with the static lift (affine in alpha-dot); the textbook reading with the rate lift

@@ -392,8 +392,10 @@ class DerivativeModel(AeroModelBase):
         """
         from ..engine.models import stall_blend
 
-        D = self.parameter_vector()
         a = np.asarray(alpha, dtype=float)
+        if not np.isfinite(self.a_stall_pos):  # no stall: attached at every angle, as the kernel
+            return np.zeros(a.shape)
+        D = self.parameter_vector()
         return (
             np.vectorize(lambda x: stall_blend(D, x), otypes=[float])(a)
             if a.ndim
