@@ -472,3 +472,29 @@ def test_bundled_scenarios_report_no_warnings(tmp_path, capsys, scenario):
     )
     capsys.readouterr()
     assert json.loads((tmp_path / "summary.json").read_text())["warnings"] == []
+
+
+def test_batch_members_past_90_deg_of_alpha_warn_once_as_a_single_run_does(navion):
+    """A batch of a tail slide and a level flight: one warning, naming one member of two and
+    the slide's peak |alpha| from its summary, with the model's risks as a single run names
+    them; the member's own flight is the single run's (its peak beyond 90 deg)."""
+    from flightdyn.batch import simulate_batch
+    from flightdyn.dynamics import initial_state
+
+    slide = initial_state(altitude=3000.0, u=15.0, theta=85 * DEG)
+    level = initial_state(altitude=3000.0, u=55.0)
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        res = simulate_batch(
+            navion,
+            [{"x0": level}, {"x0": slide}],
+            duration=3.0,
+            dt=0.005,
+            controls={"throttle": 0.0},
+            summary_only=True,
+        )
+    (msg,) = [m for m in _user_warnings(rec) if "deg of |alpha|" in m]
+    peak = max(abs(res.channel("alpha", "min")[1]), abs(res.channel("alpha", "max")[1]))
+    assert peak > np.pi / 2 and max(abs(res.channel("alpha", "max")[0]), abs(res.channel("alpha", "min")[0])) < 0.5
+    assert "1 of 2 members" in msg and "member 1:" in msg and f"{np.degrees(peak):.1f} deg" in msg
+    assert "flat-plate" in msg and "Beard & McLain" in msg

@@ -599,6 +599,7 @@ def simulate_batch(
     hists: list | None = None if summary_only else [None] * N
     kept: list = [None] * N if not summary_only else []
     starts: list = [None] * N
+    flown: list = [None] * N  # each member's aircraft, for the large-alpha check
     errors: dict[int, str] = {}
     keys: set = set()
     total_bytes = 0
@@ -646,6 +647,7 @@ def simulate_batch(
                     exc.args = (f"member {i}: {exc}",) + exc.args[1:]  # which member, same error
                     raise
                 starts[i] = prepared[i].start
+                flown[i] = kw["aircraft"]
                 if not summary_only:
                     kept[i] = prepared[i]
             # group the members by structure; each group is one kernel call
@@ -731,6 +733,11 @@ def simulate_batch(
     finally:
         if numba.get_num_threads() != old_threads:
             numba.set_num_threads(old_threads)
+    from .aero.checks import batch_large_alpha_warnings
+
+    ia = CHANNELS.index("alpha")
+    for text in batch_large_alpha_warnings(flown, np.fmax(np.abs(smin[:, ia]), np.abs(smax[:, ia]))):
+        warnings.warn(text, UserWarning, stacklevel=2)  # in flight: a warning, as a single run's
     return BatchResult(
         members=kept,
         stop_code=code,

@@ -281,32 +281,22 @@ def _derivative_sets(aero) -> list:
     return []
 
 
-def large_alpha_warnings(aircraft, t, alpha) -> list[str]:
-    """The first recorded instant at which |alpha| passes :data:`DERIVATIVE_ALPHA_LIMIT_DEG`
-    on a stability-derivative model, and what the model does there.
+def large_alpha_risks(aircraft) -> list[str]:
+    """What a stability-derivative model does past :data:`DERIVATIVE_ALPHA_LIMIT_DEG` of
+    angle of attack: the risks :func:`large_alpha_warnings` names (none for another
+    aerodynamic model, or one with nothing that depends on alpha there).
 
     Parameters
     ----------
     aircraft : flightdyn.aircraft.Aircraft
-        The aircraft flown.
-    t, alpha : array_like
-        The recorded times [s] and angles of attack [rad] of the flight.
 
     Returns
     -------
     list of str
-        One warning, or none (another aerodynamic model, |alpha| within the limit, or a model
-        with nothing that depends on alpha there: no stall blend and no term linear in alpha,
-        such as the all-zero model of a body without aerodynamics).
     """
-    import numpy as np
-
     models = _derivative_sets(aircraft.aero)
-    a = np.abs(np.asarray(alpha, dtype=float))
-    past = np.flatnonzero(a > math.radians(DERIVATIVE_ALPHA_LIMIT_DEG))
-    if not models or past.size == 0:
+    if not models:
         return []
-    k = int(past[0])
     sets = [m.d for m in models]
     risks = []
     if not all(math.isfinite(m.a_stall_pos) for m in models):
@@ -328,11 +318,82 @@ def large_alpha_warnings(aircraft, t, alpha) -> list[str]:
             f"{', '.join(linear)} stay linear in alpha at every angle and jump by 2 pi times their "
             "derivative when alpha wraps through +/-180 deg"
         )
+    return risks
+
+
+#: the end of a large-alpha warning: where the model's validity is described
+_LARGE_ALPHA_TAIL = '(docs/derivative-model.md, "Large angles of attack")'
+
+
+def large_alpha_warnings(aircraft, t, alpha) -> list[str]:
+    """The first recorded instant at which |alpha| passes :data:`DERIVATIVE_ALPHA_LIMIT_DEG`
+    on a stability-derivative model, and what the model does there.
+
+    Parameters
+    ----------
+    aircraft : flightdyn.aircraft.Aircraft
+        The aircraft flown.
+    t, alpha : array_like
+        The recorded times [s] and angles of attack [rad] of the flight.
+
+    Returns
+    -------
+    list of str
+        One warning, or none (another aerodynamic model, |alpha| within the limit, or a model
+        with nothing that depends on alpha there: no stall blend and no term linear in alpha,
+        such as the all-zero model of a body without aerodynamics).
+    """
+    import numpy as np
+
+    a = np.abs(np.asarray(alpha, dtype=float))
+    past = np.flatnonzero(a > math.radians(DERIVATIVE_ALPHA_LIMIT_DEG))
+    if past.size == 0:
+        return []
+    risks = large_alpha_risks(aircraft)
     if not risks:
         return []
+    k = int(past[0])
     return [
         f"{aircraft.name or 'the aircraft'}: |alpha| reached {math.degrees(float(a[k])):.1f} deg at "
         f"t = {float(np.asarray(t)[k]):.3f} s, beyond {DERIVATIVE_ALPHA_LIMIT_DEG:g} deg and far past the "
         f"stall, where its stability-derivative model does not describe the airplane: {'; '.join(risks)}; "
-        'the flight from there on is not the airplane\'s (docs/derivative-model.md, "Large angles of attack")'
+        f"the flight from there on is not the airplane's {_LARGE_ALPHA_TAIL}"
     ]
+
+
+def batch_large_alpha_warnings(aircraft, peak_alpha) -> list[str]:
+    """:func:`large_alpha_warnings` for the members of a batch, from their summaries: one
+    warning per aircraft whose members' largest |alpha| passes the limit, with how many and
+    the first of them.
+
+    Parameters
+    ----------
+    aircraft : sequence of flightdyn.aircraft.Aircraft or None
+        Each member's aircraft (None for a member not flown).
+    peak_alpha : array_like
+        Each member's largest |alpha| over its recorded points [rad] (NaN for one not flown).
+
+    Returns
+    -------
+    list of str
+    """
+    import numpy as np
+
+    peak = np.asarray(peak_alpha, dtype=float)
+    over = [
+        i for i in range(peak.size) if aircraft[i] is not None and peak[i] > math.radians(DERIVATIVE_ALPHA_LIMIT_DEG)
+    ]
+    out = []
+    for ac in {id(aircraft[i]): aircraft[i] for i in over}.values():
+        mine = [i for i in over if aircraft[i] is ac]
+        risks = large_alpha_risks(ac)
+        if not risks:
+            continue
+        first = mine[0]
+        out.append(
+            f"{ac.name or 'the aircraft'}: {len(mine)} of {peak.size} members passed {DERIVATIVE_ALPHA_LIMIT_DEG:g} "
+            f"deg of |alpha| (member {first}: {math.degrees(float(peak[first])):.1f} deg), far past the stall, "
+            f"where its stability-derivative model does not describe the airplane: {'; '.join(risks)}; their "
+            f"flights from there on are not the airplane's {_LARGE_ALPHA_TAIL}"
+        )
+    return out
