@@ -31,6 +31,7 @@ from test_batch import TOL, assert_same, assert_summary
 pytestmark = [
     pytest.mark.filterwarnings("ignore:input 'elevator' reaches:UserWarning"),
     pytest.mark.filterwarnings(r"ignore:.*\|alpha\| reached:UserWarning"),
+    pytest.mark.filterwarnings(r"ignore:.*members passed 90 deg of \|alpha\|:UserWarning"),
 ]
 SETTINGS = settings(
     max_examples=20, deadline=None, derandomize=True, database=None, suppress_health_check=[HealthCheck.too_slow]
