@@ -363,8 +363,9 @@ def large_alpha_warnings(aircraft, t, alpha) -> list[str]:
 
 def batch_large_alpha_warnings(aircraft, peak_alpha) -> list[str]:
     """:func:`large_alpha_warnings` for the members of a batch, from their summaries: one
-    warning per aircraft whose members' largest |alpha| passes the limit, with how many and
-    the first of them.
+    warning per aircraft (by name: the dispersed copies of one airplane together) whose
+    members' largest |alpha| passes the limit, with how many and the first of them (whose
+    model's risks it names).
 
     Parameters
     ----------
@@ -380,18 +381,19 @@ def batch_large_alpha_warnings(aircraft, peak_alpha) -> list[str]:
     import numpy as np
 
     peak = np.asarray(peak_alpha, dtype=float)
-    over = [
-        i for i in range(peak.size) if aircraft[i] is not None and peak[i] > math.radians(DERIVATIVE_ALPHA_LIMIT_DEG)
-    ]
+    limit = math.radians(DERIVATIVE_ALPHA_LIMIT_DEG)
+    groups: dict[str, list[int]] = {}  # by aircraft name: dispersed members of one airplane warn once
+    for i in range(peak.size):
+        if aircraft[i] is not None and peak[i] > limit:
+            groups.setdefault(aircraft[i].name or "the aircraft", []).append(i)
     out = []
-    for ac in {id(aircraft[i]): aircraft[i] for i in over}.values():
-        mine = [i for i in over if aircraft[i] is ac]
-        risks = large_alpha_risks(ac)
+    for name, mine in groups.items():
+        first = mine[0]
+        risks = large_alpha_risks(aircraft[first])
         if not risks:
             continue
-        first = mine[0]
         out.append(
-            f"{ac.name or 'the aircraft'}: {len(mine)} of {peak.size} members passed {DERIVATIVE_ALPHA_LIMIT_DEG:g} "
+            f"{name}: {len(mine)} of {peak.size} members passed {DERIVATIVE_ALPHA_LIMIT_DEG:g} "
             f"deg of |alpha| (member {first}: {math.degrees(float(peak[first])):.1f} deg), far past the stall, "
             f"where its stability-derivative model does not describe the airplane: {'; '.join(risks)}; their "
             f"flights from there on are not the airplane's {_LARGE_ALPHA_TAIL}"
