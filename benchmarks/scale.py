@@ -12,7 +12,9 @@ how the cost grows from 10 to 100,000 runs.
    wind dispersed): serial in this process (the kernel on one thread, then on all threads)
    against a 2-worker Dask LocalCluster (cluster start included), and against a running
    2-worker cluster whose workers are warm from an earlier 40-run study of the same kind (as
-   a team's cluster, ``--scheduler ADDRESS``).
+   a team's cluster, ``--scheduler ADDRESS``); then the same study as a user meets it, the
+   whole ``flightdyn montecarlo`` command in a fresh process: serial on one and on all
+   threads, and the default local cluster (its workers forked from the command's process).
 3. Memory per batched aircraft without histories: the stacked model and results
    (``BatchResult.bytes_per_member``) and the resident set size grown by a batch of 20,000,
    and the largest N whose batch fits in 4 GB.
@@ -25,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -199,7 +202,7 @@ def section2(args, out, cores):
     for name, sched, th in (
         ("serial, kernel on 1 thread", "serial", 1),
         (f"serial, kernel on {cores} threads", "serial", cores),
-        ("Dask LocalCluster, 2 workers x 1 thread (start included)", "local", None),
+        ("Dask LocalCluster started here, 2 workers x 1 thread (spawned: numba's threads run here)", "local", None),
     ):
         folder = fresh(out / f"mc-{sched}-{th}")
         old = numba.get_num_threads()
@@ -230,9 +233,32 @@ def section2(args, out, cores):
     ref = times["serial, kernel on 1 thread"]
     rows = [(*r, f"{ref / times[r[0]]:.2f}x") for r in rows]
     table(
-        f"2. {runs}-run Monte Carlo, navion-scenario 40 s (load {load()})",
+        f"2. {runs}-run Monte Carlo, navion-scenario 40 s, in one process (load {load()})",
         ["how", "wall time", "runs/s", "chunks", "speed-up over serial, 1 thread"],
         rows,
+    )
+    # what a user meets: the whole command in a fresh process (Python's start, the imports,
+    # the study's preparation, the statistics and the files included)
+    cli = []
+    for name, sched, env in (
+        ("flightdyn montecarlo --scheduler serial, kernel on 1 thread", "serial", {"NUMBA_NUM_THREADS": "1"}),
+        (f"flightdyn montecarlo --scheduler serial, kernel on {cores} threads", "serial", {}),
+        ("flightdyn montecarlo (default: a local cluster, 2 forked workers)", "local", {}),
+    ):
+        folder = fresh(out / f"cli-{sched}-{len(env)}")
+        exe = str(Path(sys.executable).with_name("flightdyn"))  # the console script of this environment
+        cmd = [exe, "montecarlo", "navion", "--scenario", "navion-scenario"]
+        cmd += ["--dispersions", str(d), "--runs", str(runs), "--seed", "1", "--out", str(folder), "--json"]
+        if sched == "serial":
+            cmd += ["--scheduler", "serial"]
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True, env={**os.environ, **env})
+        cli.append((name, time.perf_counter() - t0))
+    ref = cli[0][1]
+    table(
+        f"2b. the same study from the command line, fresh processes (load {load()})",
+        ["command", "wall time", "speed-up over serial, 1 thread"],
+        [(n, f"{t:.1f} s", f"{ref / t:.2f}x") for n, t in cli],
     )
 
 

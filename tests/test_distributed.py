@@ -5,6 +5,8 @@ with only its missing runs; a finished one is read, not recomputed."""
 
 import os
 import signal
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -165,3 +167,35 @@ def test_a_sweep_on_two_workers_equals_the_serial_sweep_and_resumes(cluster, tmp
     )
     np.testing.assert_array_equal(again.trim_speed, ref.trim_speed)
     assert calls[-1] == ib.size * ob.size
+
+
+LOCAL_SCRIPT = """
+import sys, numpy as np, numba
+from flightdyn.distributed import worker_start_method
+from flightdyn.montecarlo import prepare_study, run_montecarlo
+study = prepare_study("navion", sys.argv[1], scenario="navion-scenario", runs=12, seed=9, duration=2.0)
+before = worker_start_method()
+local = run_montecarlo(study, out=sys.argv[2] + "/local", scheduler="local", workers=2, chunk=3)
+serial = run_montecarlo(study, out=sys.argv[2] + "/serial", scheduler="serial", chunk=5)  # numba threads start here
+a, b = local.dataset, serial.dataset
+same = set(a.variables) == set(b.variables) and all(
+    np.array_equal(a[v].values, b[v].values, equal_nan=True) for v in a.variables
+)
+print(before, local.info["workers"], same, numba.threading_layer(), worker_start_method())
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers: Linux only")
+def test_a_local_cluster_forks_its_workers_while_that_is_safe_and_gives_the_serial_result(tmp_path):
+    """A fresh process (the command line's) forks its workers, which inherit its imports;
+    the results equal the serial ones exactly; once numba's threads run on a layer that does
+    not survive a fork (GNU OpenMP), a cluster spawns its workers."""
+    d = tmp_path / "disp.yaml"
+    d.write_text(DISP)
+    r = subprocess.run(
+        [sys.executable, "-c", LOCAL_SCRIPT, str(d), str(tmp_path)], capture_output=True, text=True, timeout=600
+    )
+    assert r.returncode == 0, r.stderr
+    before, workers, same, layer, after = r.stdout.split()
+    assert before == "fork" and workers == "2" and same == "True"
+    assert after == ("fork" if layer in ("workqueue", "tbb") else "spawn")

@@ -13,6 +13,7 @@ import hashlib
 import json
 import math
 import os
+import sys
 import time
 import warnings
 from pathlib import Path
@@ -252,6 +253,62 @@ def default_chunk(n: int) -> int:
     return int(min(500, max(10, math.ceil(n / 16))))
 
 
+def worker_start_method() -> str:
+    """How the worker processes of a local cluster start.
+
+    ``"fork"`` on Linux where it is safe: the workers are copies of this process, with
+    Python, numpy, numba, xarray and flightdyn already imported (a spawned worker starts a
+    new interpreter and imports them all again, about a second of each worker's CPU before
+    its first run).  It is safe while numba's threading layer has not started here, or is
+    one that survives a fork (workqueue, TBB); GNU OpenMP does not (numba's documentation,
+    "The Threading Layers"), so a process that has already run a parallel kernel on it
+    spawns its workers.  Elsewhere, and where Dask's
+    ``distributed.worker.multiprocessing-method`` is set to anything but its default
+    ``"spawn"``, Dask's setting.
+
+    Returns
+    -------
+    str
+        ``"fork"``, ``"spawn"`` or ``"forkserver"``.
+    """
+    import dask
+
+    configured = str(dask.config.get("distributed.worker.multiprocessing-method", "spawn"))
+    if configured != "spawn" or not sys.platform.startswith("linux"):
+        return configured
+    import numba
+
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # not started in this process
+        return "fork"
+    return "fork" if layer in ("workqueue", "tbb") else "spawn"
+
+
+def _local_cluster(workers: int):
+    """A local cluster of one-thread worker processes, started as :func:`worker_start_method` says."""
+    import dask
+    from distributed import LocalCluster
+
+    method = worker_start_method()
+    if method == "fork":
+        # what a chunk's first run imports, so that the workers inherit it: the results'
+        # xarray (which imports dask.array and pandas on its first dataset)
+        import dask.array  # noqa: F401
+        import xarray  # noqa: F401
+    with dask.config.set({"distributed.worker.multiprocessing-method": method}), warnings.catch_warnings():
+        # Python 3.12 and later warn of any fork of a process with threads (the cluster's
+        # event loop runs in one); the workers use none of this process's other threads
+        warnings.filterwarnings("ignore", message=".*fork.*", category=DeprecationWarning)
+        return LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=40,
+        )
+
+
 def _client(scheduler: str, workers: int | None, timeout: float = 30.0):
     """A client of a local cluster started for the study, or of the scheduler at an address;
     (client, the cluster to close or None).  The client is not made dask's default
@@ -259,7 +316,7 @@ def _client(scheduler: str, workers: int | None, timeout: float = 30.0):
     then take xarray's local file lock, not a lock held on the scheduler (one round trip to
     the scheduler per variable written, most of a study's wall time on a running cluster)."""
     try:
-        from distributed import Client, LocalCluster
+        from distributed import Client
     except ImportError:  # pragma: no cover - a dependency of the package
         raise InputError(
             field="scheduler",
@@ -268,13 +325,7 @@ def _client(scheduler: str, workers: int | None, timeout: float = 30.0):
             "scheduler; or scheduler='serial'",
         ) from None
     if scheduler == "local":
-        cluster = LocalCluster(
-            n_workers=workers or default_workers(),
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=40,
-        )
+        cluster = _local_cluster(workers or default_workers())
         return Client(cluster, set_as_default=False), cluster
     try:
         return Client(scheduler, timeout=timeout, set_as_default=False), None

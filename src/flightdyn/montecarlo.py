@@ -1787,6 +1787,14 @@ def run_mission_montecarlo(
 
 
 # ----------------------------------------------------------------------------- statistics
+def _normal_quantile(p: float) -> float:
+    """The standard normal distribution's quantile (scipy.special's ``ndtri``: the
+    statistics need no ``scipy.stats``, whose import takes longer than the statistics)."""
+    from scipy.special import ndtri
+
+    return float(ndtri(p))
+
+
 def wilson(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
     """The Wilson score interval of a probability from k successes in n trials (Wilson 1927).
 
@@ -1810,11 +1818,9 @@ def wilson(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float
     >>> [round(v, 4) for v in wilson(0, 100)]          # none in 100: still up to 3.7 %
     [0.0, 0.037]
     """
-    from scipy.stats import norm
-
     if n <= 0:
         return (math.nan, math.nan)
-    z = float(norm.ppf(0.5 + confidence / 2))
+    z = _normal_quantile(0.5 + confidence / 2)
     p = k / n
     d = 1 + z * z / n
     c = (p + z * z / (2 * n)) / d
@@ -1844,12 +1850,10 @@ def mean_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float,
     >>> [round(v, 3) for v in mean_interval(np.array([1.0, 2.0, 3.0, 4.0]))]
     [1.235, 3.765]
     """
-    from scipy.stats import norm
-
     n = x.size
     if n < 2:
         return (math.nan, math.nan)
-    z = float(norm.ppf(0.5 + confidence / 2))
+    z = _normal_quantile(0.5 + confidence / 2)
     m, s = float(np.mean(x)), float(np.std(x, ddof=1))
     return m - z * s / math.sqrt(n), m + z * s / math.sqrt(n)
 
@@ -1869,14 +1873,14 @@ def std_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float, 
     tuple of float
         (low, high); NaN for fewer than two values.
     """
-    from scipy.stats import chi2
+    from scipy.special import chdtri  # the chi-square quantile of the upper tail
 
     n = x.size
     if n < 2:
         return (math.nan, math.nan)
     s = float(np.std(x, ddof=1))
     a = (1 - confidence) / 2
-    return s * math.sqrt((n - 1) / chi2.ppf(1 - a, n - 1)), s * math.sqrt((n - 1) / chi2.ppf(a, n - 1))
+    return s * math.sqrt((n - 1) / chdtri(n - 1, a)), s * math.sqrt((n - 1) / chdtri(n - 1, 1 - a))
 
 
 def quantile_interval(x: np.ndarray, q: float, confidence: float = CONFIDENCE) -> tuple[float, float]:
@@ -1906,15 +1910,17 @@ def quantile_interval(x: np.ndarray, q: float, confidence: float = CONFIDENCE) -
     >>> quantile_interval(np.arange(1.0, 101.0), 0.5)
     (40.0, 61.0)
     """
-    from scipy.stats import binom
+    from scipy.special import bdtr  # the binomial distribution function
 
     n = x.size
     if n < 2:
         return (math.nan, math.nan)
     xs = np.sort(x)
     a = (1 - confidence) / 2
-    lo = int(binom.ppf(a, n, q))  # rank (1-based) l: P(B < l) <= a
-    hi = int(binom.ppf(1 - a, n, q)) + 1  # rank u: P(B >= u) <= a
+    cdf = bdtr(np.arange(n + 1), n, q)  # P(B <= k), k = 0..n
+    # the binomial quantile: the least k with P(B <= k) >= p
+    lo = int(np.searchsorted(cdf, a, side="left"))  # rank (1-based) l: P(B < l) <= a
+    hi = int(np.searchsorted(cdf, 1 - a, side="left")) + 1  # rank u: P(B >= u) <= a
     return (float(xs[lo - 1]) if lo >= 1 else -math.inf, float(xs[hi - 1]) if hi <= n else math.inf)
 
 
