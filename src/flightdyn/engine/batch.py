@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import layout as L
-from .core import NW, config_at, dcm, rhs, rk4, scratch
+from .core import NW, OPEN_LOOP, config_at, dcm, rhs, rk4, scratch
 from .refs import borrowed
 
 #: the channels of a member's summary, in the order of the summary arrays
@@ -88,7 +88,7 @@ def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
     evaluated open loop at the point's own configuration, as the recorded history is."""
     CI, TG, TI, TV = M[10], M[7], M[8], M[9]
     config_at(CI, TG, TI, TV, t, cfg, crate)
-    rhs(t, x, u, cfg, crate, M, W, S, False, out, ua, xd)
+    rhs(t, x, u, cfg, crate, M, W, S, OPEN_LOOP, out, ua, xd)
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
     ct = math.hypot(c00, c01)
     theta = math.atan2(-c02, ct)

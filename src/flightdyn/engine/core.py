@@ -46,6 +46,10 @@ _W_MEMO = _W_SCR + 64 + 2 * NU_MAX
 # the aero model's work array (models.aero_coeffs: the derivative set at the last configuration)
 _W_AERO = _W_MEMO + 1 + 2 * NCFG_MAX
 NW = _W_AERO + 1 + NCFG_MAX + L.ND + L.NCO * NU_MAX
+#: the ``closed_loop`` flags of :func:`rhs` as booleans of the runtime type: a literal True or
+#: False at a call site would make numba compile another specialisation of the whole
+#: right-hand side (about a minute each) for the literal
+CLOSED_LOOP, OPEN_LOOP = np.bool_(True), np.bool_(False)
 
 
 @njit(cache=True, inline="always")
@@ -411,7 +415,7 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
             for j in range(nx):
                 xt[j] = x[j]
             tt, uu, dest = t0 + (i + 1) * dt, uc, 0
-        rhs(tt, xt, uu, cfg, crate, M, W, S, True, out, u, K[dest])
+        rhs(tt, xt, uu, cfg, crate, M, W, S, CLOSED_LOOP, out, u, K[dest])
         if stage != 3:
             continue
         XL[1, :] = x

@@ -30,7 +30,7 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
-from .core import _stop_code, config_at, dcm, loop_size, loop_views, rhs
+from .core import CLOSED_LOOP, _stop_code, config_at, dcm, loop_size, loop_views, rhs
 from .refs import borrow_model, borrowed, keep_alive
 
 # contact rows GP[k]: position (3, body axes, from the body origin), spring [N/m], damper
@@ -142,7 +142,7 @@ def ground_forces(x, GP, GU, GE, ms, F, Mo, GS):
 def rhs_ground(t, x, u_ol, cfg, crate, M, W, S, out, u, xd, GP, GU, GE, F, Mo, GS):
     """:func:`flightdyn.engine.core.rhs` plus the ground reactions; returns the contacts'
     stop code.  out's total force, moment and load factors include the gear."""
-    rhs(t, x, u_ol, cfg, crate, M, W, S, True, out, u, xd)
+    rhs(t, x, u_ol, cfg, crate, M, W, S, CLOSED_LOOP, out, u, xd)
     if GP.shape[0] == 0:
         return 0
     ms = S[0]

@@ -533,7 +533,7 @@ def _add_point(I, Id, m, d0, d1, d2, e0, e1, e2):
             Id[k] += m * ((de if r == c else 0.0) - e[r] * d[c] - d[r] * e[c])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def point_mass_state(MF, MI, config, config_rate, out):
     """Mass, cg, inertia and inertia rate of a fixed part plus point masses moved by the
     configuration: each moving mass (with its own inertia) is carried through a chain of
@@ -665,9 +665,15 @@ def point_mass_state(MF, MI, config, config_rate, out):
     inv3(I, out, L.MS_IINV)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def mass_state(MF, MI, TG, TI, TV, t, config, config_rate, out):
-    """Dispatch on the mass model type (MI[0]) into the mass-state vector (layout.MS_*)."""
+    """Dispatch on the mass model type (MI[0]) into the mass-state vector (layout.MS_*).
+
+    Called, not inlined (nor is :func:`point_mass_state`): the right-hand side calls it at
+    three sites, and numba compiled an inlined copy of the point-mass kernel at each, most
+    of a first run's compilation; the right-hand side holds a constant mass state, and the
+    point masses' while the configuration holds (a moving configuration calls it at every
+    evaluation: a small cost beside the point-mass kernel's own work)."""
     kind = MI[L.MI_TYPE]
     if kind == L.MASS_CONSTANT:  # MF: m, cg(3), I(9), Iinv(9)
         out[L.MS_M] = MF[0]
