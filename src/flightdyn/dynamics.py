@@ -179,29 +179,9 @@ def evaluate(
     x = np.asarray(x, dtype=float)
     shape = x.shape[:-1]
     X = np.ascontiguousarray(x.reshape(-1, 13))
-    N = X.shape[0]
     controls = dict(controls or {})
     U, CF, CR = _batch_inputs(ac, shape, controls, config, config_rate)
-    packed = packed_for(ac, env, t)
-    if packed is not None and config:
-        unknown = [k for k in config if k not in packed.config_names]
-        if unknown:
-            from .errors import InputError
-
-            raise InputError(
-                field="config",
-                value=unknown[0],
-                expected=f"a configuration variable of {ac.name} "
-                f"({', '.join(packed.config_names) or 'it declares none'})",
-            )
-    XD = np.empty((N, 13))
-    OUT = np.empty((N, L.NOUT))
-    if packed is not None:
-        from .engine.core import evaluate_batch
-
-        evaluate_batch(np.full(N, float(t)), X, U, CF, CR, packed.M, False, XD, OUT, np.empty_like(U))
-    else:
-        _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD, OUT)
+    XD, OUT = evaluate_points(t, X, U, CF, CR, ac, env, controls, config, config_rate)
 
     def f(k, n=None):
         v = OUT[:, k] if n is None else OUT[:, k : k + n]
@@ -226,6 +206,63 @@ def evaluate(
         nx=f(L.OUT_NX),
         coefficients=f(L.OUT_CO, 6),
     )
+
+
+def evaluate_points(t, X, U, CF, CR, aircraft, env, controls=None, config=None, config_rate=None):
+    """The state derivatives and the engine's outputs at N points, from the input arrays.
+
+    What :func:`evaluate` computes, for callers that build the arrays themselves (the trim's
+    residual, evaluated some ten times a trim, where the mappings' broadcasting and the
+    named result cost more than the kernel).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    X : ndarray
+        States, (N, 13), C-contiguous.
+    U : ndarray
+        Control values, (N, number of controls), in the order of ``aircraft.controls``.
+    CF, CR : ndarray
+        Configuration variables and their rates, (N, number of variables), in the order of
+        ``aircraft.configuration``.
+    aircraft : Aircraft
+    env : Environment
+    controls, config, config_rate : mapping, optional
+        The same values by name: what a model written in Python receives, and the names of
+        ``config`` checked against the aircraft's variables.
+
+    Returns
+    -------
+    XD : ndarray
+        (N, 13) state derivatives.
+    OUT : ndarray
+        (N, layout.NOUT) outputs (``flightdyn.engine.layout.OUT_*``).
+    """
+    from .engine import layout as L
+
+    N = X.shape[0]
+    packed = packed_for(aircraft, env, t)
+    if packed is not None and config:
+        unknown = [k for k in config if k not in packed.config_names]
+        if unknown:
+            from .errors import InputError
+
+            raise InputError(
+                field="config",
+                value=unknown[0],
+                expected=f"a configuration variable of {aircraft.name} "
+                f"({', '.join(packed.config_names) or 'it declares none'})",
+            )
+    XD = np.empty((N, 13))
+    OUT = np.empty((N, L.NOUT))
+    if packed is not None:
+        from .engine.core import evaluate_batch
+
+        evaluate_batch(np.full(N, float(t)), X, U, CF, CR, packed.M, False, XD, OUT, np.empty_like(U))
+    else:
+        _evaluate_python(t, X, U, CF, CR, dict(controls or {}), config, config_rate, aircraft, env, XD, OUT)
+    return XD, OUT
 
 
 def _evaluate_python(t, X, U, CF, CR, controls, config, config_rate, ac, env, XD, OUT):

@@ -19,7 +19,7 @@ from typing import Mapping
 import numpy as np
 
 from ...aircraft import Aircraft
-from ...dynamics import Environment, evaluate
+from ...dynamics import Environment, evaluate, evaluate_points
 from ...errors import InputError, TrimError
 from .kinematics import assemble_state
 from .result import TrimResult
@@ -233,12 +233,26 @@ class TrimProblem:
 
     def residual_batch(self, Z) -> np.ndarray:
         """The residuals of a batch of unknowns, one row each."""
+        from ...engine.layout import OUT_NY
+
         alpha, beta, phi, psi_dot, ctrl, gam = self.unpack(Z)
         x, _ = assemble_state(self.speed, self.altitude, alpha, beta, phi, gam, psi_dot, wind_ned=self.wind)
-        ev = evaluate(0.0, x, ctrl, self.aircraft, self.env, config=self.config)
-        R = ev.xdot[:, self.residual_rows]
+        # the input arrays of flightdyn.dynamics.evaluate, built directly
+        N = len(alpha)
+        U = np.zeros((N, len(self.aircraft.controls)))
+        for j, n in enumerate(self.aircraft.controls):
+            if n in ctrl:
+                U[:, j] = ctrl[n]
+        specs = getattr(self.aircraft, "configuration", {}) or {}
+        CF = np.empty((N, len(specs)))
+        for j, n in enumerate(specs):
+            CF[:, j] = float((self.config or {}).get(n, specs[n].default))
+        CR = np.zeros_like(CF)
+        X = np.ascontiguousarray(x.reshape(-1, 13))
+        XD, OUT = evaluate_points(0.0, X, U, CF, CR, self.aircraft, self.env, ctrl, self.config)
+        R = XD[:, self.residual_rows]
         if self.turning:
-            R = np.concatenate([R, ev.ny[:, None] * self.env.gravity], axis=1)
+            R = np.concatenate([R, OUT[:, OUT_NY, None] * self.env.gravity], axis=1)
         return R
 
     def residual(self, z) -> np.ndarray:
