@@ -60,3 +60,30 @@ def test_cache_folder_is_versioned_and_falls_back_when_not_writable(tmp_path):
     if os.geteuid() != 0:  # root can write anywhere: the fallback is then not needed
         assert not got["dir"].startswith(str(ro))
     assert os.access(got["dir"], os.W_OK)
+
+
+NOTE = r"""
+import numba
+from flightdyn.cli import _first_run_note
+from flightdyn.engine import kernels_cached
+print(kernels_cached(), numba.config.CACHE_DIR)
+_first_run_note()
+"""
+
+
+def test_a_first_run_says_that_it_compiles_the_kernels_and_a_later_one_does_not(tmp_path):
+    """An empty kernel cache (a new installation): the flying commands say on stderr that
+    the kernels compile once, and where they will be kept; a cache that holds them: silence."""
+    _run(PROBE)  # this installation's cache holds the kernels
+    env = dict(os.environ, FLIGHTDYN_CACHE_DIR=str(tmp_path / "empty"))
+    env.pop("NUMBA_CACHE_DIR", None)
+    for e, cached in ((env, False), (None, True)):
+        out = subprocess.run([sys.executable, "-c", NOTE], capture_output=True, text=True, env=e, timeout=300)
+        assert out.returncode == 0, out.stderr
+        flag, folder = out.stdout.split()
+        assert flag == str(cached)
+        if cached:
+            assert "compiling" not in out.stderr
+        else:
+            assert "compiling the flight engine's kernels" in out.stderr and folder in out.stderr
+            assert folder.startswith(str(tmp_path / "empty"))

@@ -239,6 +239,35 @@ def _is_usage_error(exc: BaseException) -> bool:
     return hasattr(exc, "show") and hasattr(exc, "exit_code")
 
 
+#: the commands that trim or fly, and so compile the engine's kernels on a first run
+_FLYING = (
+    "trim",
+    "linearize",
+    "modes",
+    "simulate",
+    "spin-modes",
+    "sweep",
+    "drag-curves",
+    "fly",
+    "mission",
+    "montecarlo",
+)
+
+
+def _first_run_note() -> None:
+    """Say on stderr, before a first run compiles the engine's kernels, why it takes a while."""
+    import numba
+
+    from ..engine import kernels_cached
+
+    if not kernels_cached():
+        typer.echo(
+            "flightdyn: compiling the flight engine's kernels it needs, once for this installation (up to a "
+            f"minute on two cores); later runs load them from {numba.config.CACHE_DIR}",  # type: ignore[attr-defined]
+            err=True,
+        )
+
+
 def main(argv: list[str] | None = None) -> int:
     """Console-script entry point: exit 0 on success, 2 on a user error (bad file, option,
     value or an impossible request), 1 on an internal error, 130 when interrupted."""
@@ -252,6 +281,8 @@ def main(argv: list[str] | None = None) -> int:
         warnings.filterwarnings("ignore", category=UserWarning, module=r"flightdyn\.")
     if not args or "--help" in args or "-h" in args:
         _help_without_emoji()
+    elif args[0] in _FLYING:
+        _first_run_note()
     try:
         app(args=args, standalone_mode=False)
     except FlightdynError as exc:

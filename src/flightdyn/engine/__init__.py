@@ -80,4 +80,14 @@ def _setup_cache() -> None:
     numba.config.CACHE_DIR = str(target)  # type: ignore[attr-defined]  # set at run time by numba's config
 
 
+def kernels_cached() -> bool:
+    """Whether the kernel cache in use holds the compiled RK4 loop: False before the first
+    flight of this installation (or of a changed engine), which compiles the kernels (about
+    a minute on two cores) before it flies."""
+    import numba
+
+    root = Path(numba.config.CACHE_DIR or cache_dir())  # type: ignore[attr-defined]
+    return any(root.glob("*/core.rk4-*.nbi"))
+
+
 _setup_cache()
