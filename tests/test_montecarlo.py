@@ -197,6 +197,24 @@ def test_runs_that_cannot_start_are_counted_not_hidden(tmp_path):
     assert stats["outcomes"]["V_min"]["n"] == 12 - failed
 
 
+def test_a_run_with_an_impossible_inertia_fails_with_the_whole_reason(tmp_path):
+    """Model A's yaw inertia dispersed past Ixx + Iyy: exactly the runs that break the
+    triangle inequality of the principal moments fail (an inertia no body has), and the
+    statistics quote the first one's whole message, its expectation included (the messages
+    have semicolons of their own)."""
+    d = write(tmp_path, "mass.Izz: {uniform: {low: 0 %, high: +12 %}}\n")
+    st = prepare_study("model-a", d, runs=10, seed=5, duration=0.2)
+    res = run_montecarlo(st, out=tmp_path / "o", scheduler="serial", chunk=4)
+    izz = st.values[:, st.names.index("mass.Izz")]
+    broken = izz > 582.0 + 564.0  # model A: Ixx, Iyy [kg m^2]
+    assert broken.any() and (~broken).any()
+    code = res.dataset["stop_code"].values
+    assert np.array_equal(code == -1, broken)
+    first = res.statistics()["failed_runs"]["first"]
+    assert first.startswith(f"run {int(np.flatnonzero(broken)[0])}:")
+    assert "expected a physically possible inertia tensor" in first and "triangle inequality" in first
+
+
 # ----------------------------------------------------------------------------- missions
 @pytest.fixture(scope="module")
 def dive():

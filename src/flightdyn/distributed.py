@@ -512,7 +512,7 @@ def map_chunks(
     parts = [kept[f] if f in kept else _read(f) for f in _chunk_files(folder)]
     ds = xr.concat(parts, dim=dim, combine_attrs="override") if len(parts) > 1 else parts[0]
     said = [str(p.attrs["errors"]) for p in parts if p.attrs.get("errors")]
-    ds.attrs["errors"] = "; ".join(said)[:8000]  # what each chunk said about its failed items
+    ds.attrs["errors"] = "\n".join(said)[:8000]  # what each chunk said about its failed items, a line each
     _, first = np.unique(ds[dim].values, return_index=True)
     ds = ds.isel({dim: np.sort(first)}).sortby(dim)
     got = ds[dim].values

@@ -1319,7 +1319,8 @@ def run_chunk(study: Study, items, threads: int | None = None):
     ds["stop_code"].attrs["long_name"] = "why the run stopped: " + ", ".join(
         f"{k} {v}" for k, v in STOP_REASONS.items()
     )
-    ds.attrs["errors"] = "; ".join(f"run {int(items[j])}: {e}" for j, e in sorted(errors.items()))[:4000]
+    # one line a failed run (a message has semicolons of its own: "...; expected ...")
+    ds.attrs["errors"] = "\n".join(f"run {int(items[j])}: {e}" for j, e in sorted(errors.items()))[:4000]
     return ds
 
 
@@ -1969,7 +1970,7 @@ def statistics(
     out: dict = {"runs": n, "flown": nf, "failed": n - nf, "confidence": confidence}
     if n - nf:
         msgs = str(ds.attrs.get("errors", ""))
-        out["failed_runs"] = {"count": n - nf, "first": msgs.split("; ")[0] if msgs else ""}
+        out["failed_runs"] = {"count": n - nf, "first": msgs.split("\n")[0] if msgs else ""}
     reasons: dict = {}
     for reason in sorted(set(STOP_REASONS.values())):
         k = int(np.isin(code, [c for c, v in STOP_REASONS.items() if v == reason]).sum())
