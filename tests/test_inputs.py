@@ -61,3 +61,21 @@ def test_inputs_are_clipped_at_the_control_limits(navion):
             inputs={"elevator": Step(0.2, np.radians(80.0))},
         )
     assert res.history["elevator"].max() == pytest.approx(navion.controls["elevator"].max)
+
+
+def test_the_limit_check_names_each_runs_own_peak_of_the_same_input():
+    """One doublet checked against two initial elevator settings (two members of a batch
+    share the input): each warning names that run's peak, initial value plus amplitude, and
+    its own excess over the limit; a setting that keeps it inside gets none."""
+    from flightdyn.aircraft import ControlSpec
+    from flightdyn.inputs import check_signals
+
+    sig = {"elevator": Doublet(1.0, 1.0, np.radians(5.0))}
+    ctl = {"elevator": ControlSpec("elevator", np.radians(-20.0), np.radians(20.0))}
+    for base_deg in (17.0, 18.0, 10.0, 18.0):
+        w = check_signals(sig, {"elevator": np.radians(base_deg)}, ctl, 10.0)
+        if base_deg + 5.0 <= 20.0:
+            assert w == []
+        else:
+            assert len(w) == 1
+            assert f"reaches {base_deg + 5.0:.3g} deg at t = 1 s, {base_deg - 15.0:.3g} deg beyond" in w[0]

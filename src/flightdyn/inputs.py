@@ -521,6 +521,28 @@ def _fmt(value: float, spec) -> str:
     return f"{np.degrees(value):.3g} deg" if spec.unit == "rad" else f"{value:.3g}"
 
 
+_CHECKED: dict = {}  # id(signal) -> (signal, duration, t, v): the samples of the last signals checked
+
+
+def _check_samples(sig: Signal, T: float) -> tuple[np.ndarray, np.ndarray]:
+    """The instants (a grid of 4001 points over the run plus each breakpoint and either side
+    of it) and the signal's values there, for :func:`check_signals`.  Kept for the signal
+    object last checked over the same duration: a batch or a Monte Carlo checks the same
+    inputs for every member, against each member's own initial value."""
+    hit = _CHECKED.get(id(sig))
+    if hit is not None and hit[0] is sig and hit[1] == T:
+        return hit[2], hit[3]
+    eps = 1e-9 * max(1.0, T)
+    bps = [b for b in _breakpoints(sig) if -eps <= b <= T + eps]
+    grid = np.linspace(0.0, T, 4001)
+    t = np.unique(np.clip(np.r_[grid, bps, np.subtract(bps, eps), np.add(bps, eps)], 0.0, T))
+    v = np.asarray(sig.sample(t), dtype=float)
+    if len(_CHECKED) > 32:
+        _CHECKED.clear()
+    _CHECKED[id(sig)] = (sig, T, t, v)
+    return t, v
+
+
 def check_signals(signals: dict, base: dict, controls: dict, duration: float) -> list[str]:
     """Warnings for inputs the run would not fly as written, one line per control.
 
@@ -561,15 +583,11 @@ def check_signals(signals: dict, base: dict, controls: dict, duration: float) ->
     """
     out: list[str] = []
     T = float(duration)
-    grid = np.linspace(0.0, T, 4001)
-    eps = 1e-9 * max(1.0, T)
     for name, sig in signals.items():
         spec = controls.get(name)
         if spec is None or sig.state_dependent:
             continue
-        bps = [b for b in _breakpoints(sig) if -eps <= b <= T + eps]
-        t = np.unique(np.clip(np.r_[grid, bps, np.subtract(bps, eps), np.add(bps, eps)], 0.0, T))
-        v = np.asarray(sig.sample(t), dtype=float)
+        t, v = _check_samples(sig, T)
         if not sig.absolute:
             v = v + float(base.get(name, 0.0))
         over, under = v - spec.max, spec.min - v
