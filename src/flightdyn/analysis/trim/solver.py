@@ -261,11 +261,17 @@ class TrimProblem:
 
     def jacobian(self, z) -> np.ndarray:
         """d residual / d z by central differences, all columns in one batched call."""
+        return self.residual_and_jacobian(z, with_residual=False)[1]
+
+    def residual_and_jacobian(self, z, with_residual: bool = True) -> tuple[np.ndarray | None, np.ndarray]:
+        """The residual at ``z`` and d residual / d z (central differences), in one batched
+        call: what a Newton step tries, with the Jacobian the next step needs if it is taken."""
         h = 1e-6 * np.maximum(1.0, np.abs(z))
-        Z = np.concatenate([z + np.diag(h), z - np.diag(h)])
-        R = self.residual_batch(Z)
         n = len(z)
-        return ((R[:n] - R[n:]) / (2 * h)[:, None]).T
+        Z = np.concatenate(([z[None, :]] if with_residual else []) + [z + np.diag(h), z - np.diag(h)])
+        R = self.residual_batch(Z)
+        R, r = (R[1:], R[0]) if with_residual else (R, None)
+        return r, ((R[:n] - R[n:]) / (2 * h)[:, None]).T
 
     def condition(self, gamma) -> str:
         """The name of the condition: turn, sideslip, glide, level, climb or descent."""
@@ -362,41 +368,45 @@ def _newton_step(J, r):
         return None
 
 
-def _damped_step(fun, z, dz, r, lo, hi):
-    """(z, residual) after the longest of the steps dz, dz/2, dz/4 ... that stays inside the
-    bounds and lowers the residual norm; None when even dz/2^20 does not."""
+def _damped_step(fun, z, dz, r, lo, hi, fun_jac=None):
+    """(z, residual, Jacobian or None) after the longest of the steps dz, dz/2, dz/4 ... that
+    stays inside the bounds and lowers the residual norm; None when even dz/2^20 does not.
+    ``fun_jac`` evaluates the full step's residual together with its Jacobian (one batched
+    call), which the next Newton step needs when the full step is taken, as it usually is."""
     step, n0 = 1.0, float(np.linalg.norm(r))
     while True:
         zn = z + step * dz
         if np.all(zn > lo) and np.all(zn < hi):
-            rn = fun(zn)
+            rn, Jn = fun_jac(zn) if fun_jac is not None and step == 1.0 else (fun(zn), None)
             if np.all(np.isfinite(rn)) and np.linalg.norm(rn) < n0:
-                return zn, rn
+                return zn, rn, Jn
         step *= 0.5
         if step < 1e-6:
             return None
 
 
-def _newton(fun, jac, z0, lo, hi, max_iter: int = 30):
+def _newton(fun, jac, z0, lo, hi, max_iter: int = 30, fun_jac=None):
     """Damped Newton iterations for the square trim equations, staying inside the bounds:
     the solution, or None when they do not converge cleanly (no bound touched, residual
     below 1e-12), in which case the caller runs scipy's bounded least-squares search, which
     also diagnoses an impossible trim.  Newton converges quadratically from the usual
-    starting point and needs no optimisation library (a faster start of a fresh process)."""
+    starting point and needs no optimisation library (a faster start of a fresh process).
+    ``fun_jac(z) -> (residual, Jacobian)`` in one evaluation, optional: the residuals and
+    Jacobians are the same, in about half the evaluations."""
     z = np.array(z0, dtype=float)
-    r = fun(z)
+    r, J = fun_jac(z) if fun_jac is not None else (fun(z), None)
     if not np.all(np.isfinite(r)):
         return None
     for _ in range(max_iter):
         if np.max(np.abs(r)) < _NEWTON_TOL:
             return z
-        dz = _newton_step(jac(z), r)
+        dz = _newton_step(J if J is not None else jac(z), r)
         if dz is None:
             return None
-        stepped = _damped_step(fun, z, dz, r, lo, hi)
+        stepped = _damped_step(fun, z, dz, r, lo, hi, fun_jac)
         if stepped is None:
             return None
-        z, r = stepped
+        z, r, J = stepped
     return z if np.max(np.abs(r)) < _NEWTON_TOL else None
 
 
@@ -421,7 +431,7 @@ def _least_squares(p: TrimProblem, max_nfev: int) -> np.ndarray:
 def _root(p: TrimProblem, a_stall: float | None, max_nfev: int) -> np.ndarray:
     """The unknowns that zero the residual: Newton's root when it converges before the stall
     angle ``a_stall``, else the bounded least-squares minimum (which may leave a residual)."""
-    z = _newton(p.residual, p.jacobian, p.start(), p.lo, p.hi)
+    z = _newton(p.residual, p.jacobian, p.start(), p.lo, p.hi, fun_jac=p.residual_and_jacobian)
     if z is not None and a_stall is not None and z[p.names.index("alpha")] > a_stall:
         z = None  # a post-stall root: let the bounded least-squares search decide
     if z is None:
