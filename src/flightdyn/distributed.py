@@ -294,8 +294,12 @@ def _local_cluster(workers: int):
     if method == "fork":
         # what a chunk's first run imports, so that the workers inherit it: the results'
         # xarray (which imports dask.array and pandas on its first dataset)
-        import dask.array  # noqa: F401
         import xarray  # noqa: F401
+
+        try:
+            import dask.array  # noqa: F401
+        except ImportError:  # pragma: no cover - an installation without dask's array extras
+            pass
     with dask.config.set({"distributed.worker.multiprocessing-method": method}), warnings.catch_warnings():
         # Python 3.12 and later warn of any fork of a process with threads (the cluster's
         # event loop runs in one); the workers use none of this process's other threads
