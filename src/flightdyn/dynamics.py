@@ -140,19 +140,30 @@ def packed_for(aircraft: Aircraft, env: "Environment", t: float = 0.0):
 
 
 def _batch_inputs(aircraft, shape, controls, config, config_rate):
+    """The engine's input arrays (N, ...) of named controls and configuration values, each a
+    number or an array broadcastable to ``shape``: U in the order of ``aircraft.controls``
+    (zero where not given), CF and CR in the order of ``aircraft.configuration`` (default
+    value, not moving, where not given)."""
     N = int(np.prod(shape)) if shape else 1
+
+    def column(value):
+        v = np.asarray(value, dtype=float)
+        # a number or one value per point as they are (the trim's residual: some ten calls a
+        # trim, where broadcasting each column cost more than the kernel)
+        return v if v.ndim == 0 or v.shape == (N,) == shape else np.broadcast_to(v, shape).reshape(N)
+
     cn = tuple(aircraft.controls)
     U = np.zeros((N, len(cn)))
     for j, n in enumerate(cn):
         if n in controls:
-            U[:, j] = np.broadcast_to(np.asarray(controls[n], dtype=float), shape).reshape(N)
+            U[:, j] = column(controls[n])
     specs = getattr(aircraft, "configuration", {}) or {}
     gn = tuple(specs)
     CF = np.zeros((N, len(gn)))
     CR = np.zeros((N, len(gn)))
     for j, n in enumerate(gn):
-        CF[:, j] = np.broadcast_to(np.asarray((config or {}).get(n, specs[n].default), dtype=float), shape).reshape(N)
-        CR[:, j] = np.broadcast_to(np.asarray((config_rate or {}).get(n, 0.0), dtype=float), shape).reshape(N)
+        CF[:, j] = column((config or {}).get(n, specs[n].default))
+        CR[:, j] = column((config_rate or {}).get(n, 0.0))
     return U, CF, CR
 
 
@@ -211,9 +222,9 @@ def evaluate(
 def evaluate_points(t, X, U, CF, CR, aircraft, env, controls=None, config=None, config_rate=None):
     """The state derivatives and the engine's outputs at N points, from the input arrays.
 
-    What :func:`evaluate` computes, for callers that build the arrays themselves (the trim's
-    residual, evaluated some ten times a trim, where the mappings' broadcasting and the
-    named result cost more than the kernel).
+    What :func:`evaluate` computes, for callers that hold the arrays already (the trim's
+    residual, evaluated some ten times a trim, where the named result costs more than the
+    kernel).
 
     Parameters
     ----------

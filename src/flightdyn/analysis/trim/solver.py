@@ -19,7 +19,7 @@ from typing import Mapping
 import numpy as np
 
 from ...aircraft import Aircraft
-from ...dynamics import Environment, evaluate, evaluate_points
+from ...dynamics import Environment, _batch_inputs, evaluate, evaluate_points
 from ...errors import InputError, TrimError
 from .kinematics import assemble_state
 from .result import TrimResult
@@ -237,17 +237,7 @@ class TrimProblem:
 
         alpha, beta, phi, psi_dot, ctrl, gam = self.unpack(Z)
         x, _ = assemble_state(self.speed, self.altitude, alpha, beta, phi, gam, psi_dot, wind_ned=self.wind)
-        # the input arrays of flightdyn.dynamics.evaluate, built directly
-        N = len(alpha)
-        U = np.zeros((N, len(self.aircraft.controls)))
-        for j, n in enumerate(self.aircraft.controls):
-            if n in ctrl:
-                U[:, j] = ctrl[n]
-        specs = getattr(self.aircraft, "configuration", {}) or {}
-        CF = np.empty((N, len(specs)))
-        for j, n in enumerate(specs):
-            CF[:, j] = float((self.config or {}).get(n, specs[n].default))
-        CR = np.zeros_like(CF)
+        U, CF, CR = _batch_inputs(self.aircraft, (len(alpha),), ctrl, self.config, None)
         X = np.ascontiguousarray(x.reshape(-1, 13))
         XD, OUT = evaluate_points(0.0, X, U, CF, CR, self.aircraft, self.env, ctrl, self.config)
         R = XD[:, self.residual_rows]
