@@ -139,7 +139,7 @@ def packed_for(aircraft: Aircraft, env: "Environment", t: float = 0.0):
     return packed
 
 
-def _batch_inputs(aircraft, shape, controls, config, config_rate):
+def input_arrays(aircraft, shape, controls, config, config_rate):
     """The engine's input arrays (N, ...) of named controls and configuration values, each a
     number or an array broadcastable to ``shape``: U in the order of ``aircraft.controls``
     (zero where not given), CF and CR in the order of ``aircraft.configuration`` (default
@@ -191,7 +191,7 @@ def evaluate(
     shape = x.shape[:-1]
     X = np.ascontiguousarray(x.reshape(-1, 13))
     controls = dict(controls or {})
-    U, CF, CR = _batch_inputs(ac, shape, controls, config, config_rate)
+    U, CF, CR = input_arrays(ac, shape, controls, config, config_rate)
     XD, OUT = evaluate_points(t, X, U, CF, CR, ac, env, controls, config, config_rate)
 
     def f(k, n=None):
@@ -222,9 +222,9 @@ def evaluate(
 def evaluate_points(t, X, U, CF, CR, aircraft, env, controls=None, config=None, config_rate=None):
     """The state derivatives and the engine's outputs at N points, from the input arrays.
 
-    What :func:`evaluate` computes, for callers that hold the arrays already (the trim's
-    residual, evaluated some ten times a trim, where the named result costs more than the
-    kernel).
+    What :func:`evaluate` computes, from the arrays of :func:`input_arrays`, for callers that
+    hold them (the trim's residual, evaluated some ten times a trim, where the named result
+    costs more than the kernel).
 
     Parameters
     ----------

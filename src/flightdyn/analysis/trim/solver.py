@@ -19,7 +19,7 @@ from typing import Mapping
 import numpy as np
 
 from ...aircraft import Aircraft
-from ...dynamics import Environment, _batch_inputs, evaluate, evaluate_points
+from ...dynamics import Environment, evaluate, evaluate_points, input_arrays
 from ...errors import InputError, TrimError
 from .kinematics import assemble_state
 from .result import TrimResult
@@ -237,7 +237,7 @@ class TrimProblem:
 
         alpha, beta, phi, psi_dot, ctrl, gam = self.unpack(Z)
         x, _ = assemble_state(self.speed, self.altitude, alpha, beta, phi, gam, psi_dot, wind_ned=self.wind)
-        U, CF, CR = _batch_inputs(self.aircraft, (len(alpha),), ctrl, self.config, None)
+        U, CF, CR = input_arrays(self.aircraft, (len(alpha),), ctrl, self.config, None)
         X = np.ascontiguousarray(x.reshape(-1, 13))
         XD, OUT = evaluate_points(0.0, X, U, CF, CR, self.aircraft, self.env, ctrl, self.config)
         R = XD[:, self.residual_rows]
