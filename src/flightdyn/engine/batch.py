@@ -77,12 +77,12 @@ NCH = len(CHANNELS)
 SLOTS = ("AF", "AI", "MF", "MI", "E", "ENV", "G", "TG", "TI", "TV", "CI", "KI", "KF", "KL", "UMIN", "UMAX", "REF")
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _k(A, i):
     return i if A.shape[0] > 1 else i - i  # (i - i: the index's own integer type)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
     """The summary channels at (t, x) with the applied controls u: the right-hand side
     evaluated open loop at the point's own configuration, as the recorded history is."""
@@ -118,7 +118,7 @@ def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
     ch[16] = out[L.OUT_THRUST]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _record(
     i, rec, t, x, u, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch, SMIN, SMAX, SEND, TEND, XEND, UEND
 ):
@@ -143,7 +143,7 @@ def _record(
         SEND[i, c] = v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _member(
     i,
     X0,
@@ -371,7 +371,7 @@ def _member(
     STEPS[i] = start
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, error_model="numpy", parallel=True)
 def rk4_batch(
     X0,
     BASE,

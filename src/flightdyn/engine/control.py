@@ -18,7 +18,7 @@ from . import layout as L
 from .models import lookup_1d
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def bus_base(t, x, A, rho, asound, config, bus):
     """Fill the state-only part of the bus from the state x (13), its air data A
     (core.air_data: air-relative velocity, V, alpha, beta, body wind, the DCM) and the
@@ -75,7 +75,7 @@ def bus_base(t, x, A, rho, asound, config, bus):
         bus[L.NBUS_BASE + k] = config[k]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _gains(KI, KF, TG, TI, TV, b, W, bo, n, const_off, g):
     """The block's gains: constant (KF) or scheduled on a bus signal (its gain table)."""
     tid = KI[b, L.KI_GAINS]
@@ -86,7 +86,7 @@ def _gains(KI, KF, TG, TI, TV, b, W, bo, n, const_off, g):
         lookup_1d(tid, W[bo + KI[b, L.KI_SCHED]], TG, TI, TV, g)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def controllers(KI, KF, KL, TG, TI, TV, x, xo, W, bo, so, u, umin, umax, xd):
     """Run every block: filters write their outputs on the bus, PID and state-feedback blocks
     add to ``u`` (open-loop values in, closed-loop and clipped values out); the derivatives

@@ -52,7 +52,7 @@ NW = _W_AERO + 1 + NCFG_MAX + L.ND + L.NCO * NU_MAX
 CLOSED_LOOP, OPEN_LOOP = np.bool_(True), np.bool_(False)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def dcm(x):
     """The direction cosine matrix NED -> body (rows: the body axes in NED) of the quaternion
     x[9:13], normalised first; its nine elements row by row."""
@@ -71,7 +71,7 @@ def dcm(x):
     return c00, c01, c02, c10, c11, c12, c20, c21, c22
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def air_data(x, wn, A):
     """Air data of state x in wind wn (NED) into A (layout NAIR)."""
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
@@ -80,34 +80,57 @@ def air_data(x, wn, A):
     wzb = c20 * wn[0] + c21 * wn[1] + c22 * wn[2]
     u, v, w = x[3] - wxb, x[4] - wyb, x[5] - wzb
     V = math.sqrt(u * u + v * v + w * w)
-    vals = (
-        u,
-        v,
-        w,
-        V,
-        math.atan2(w, u),
-        math.asin(min(1.0, max(-1.0, v / (V if V > 1e-9 else 1e-9)))),
-        wxb,
-        wyb,
-        wzb,
-        c00,
-        c01,
-        c02,
-        c10,
-        c11,
-        c12,
-        c20,
-        c21,
-        c22,
-    )
-    for k in range(NAIR):
-        A[k] = vals[k]
+    # element by element: a loop over a tuple indexes it by a switch, which keeps the lane
+    # engine's loop from running on SIMD lanes
+    A[0], A[1], A[2], A[3] = u, v, w, V
+    A[4] = math.atan2(w, u)
+    A[5] = math.asin(min(1.0, max(-1.0, v / (V if V > 1e-9 else 1e-9))))
+    A[6], A[7], A[8] = wxb, wyb, wzb
+    A[9], A[10], A[11] = c00, c01, c02
+    A[12], A[13], A[14] = c10, c11, c12
+    A[15], A[16], A[17] = c20, c21, c22
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
+def engine_load(Ek, A, ms, u_ctl, rho):
+    """One engine row's thrust [N] and its force and moment about the cg (body axes):
+    (T, Fx, Fy, Fz, Mx, My, Mz), at the air data A and the mass state ms."""
+    u, v, w = A[0], A[1], A[2]
+    cgx, cgy, cgz = ms[L.MS_CG], ms[L.MS_CG + 1], ms[L.MS_CG + 2]
+    d0, d1, d2 = Ek[8], Ek[9], Ek[10]
+    j = int(Ek[L.ENG_THROTTLE])
+    th = u_ctl[j] if j >= 0 else 0.0
+    jk = int(Ek[L.ENG_OWN_THROTTLE])  # a multi-engine airplane: this engine's share
+    if jk >= 0:
+        th *= u_ctl[jk]
+    T = engine_thrust(Ek, u * d0 + v * d1 + w * d2, rho, th)
+    rx, ry, rz = Ek[5] - cgx, Ek[6] - cgy, Ek[7] - cgz
+    return T, T * d0, T * d1, T * d2, T * (ry * d2 - rz * d1), T * (rz * d0 - rx * d2), T * (rx * d1 - ry * d0)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def assemble(x, A, co, dco, uses_ad, REF, ms, E, u_ctl, rho, asound, dwn, g, xd, out):
     """Forces and moments about the cg (aero with the moment transfer from the reference
     point, engines), the exact alpha-dot, and the 13 rigid-body state derivatives into xd."""
+    # engines: force and moment about the cg, summed in the order of the rows
+    Tx = Ty = Tz = TMx = TMy = TMz = Ttot = 0.0
+    for k in range(E.shape[0]):
+        T, fx, fy, fz, mx, my, mz = engine_load(E[k], A, ms, u_ctl, rho)
+        Tx += fx
+        Ty += fy
+        Tz += fz
+        TMx += mx
+        TMy += my
+        TMz += mz
+        Ttot += T
+    assemble_core(x, A, co, dco, uses_ad, REF, ms, Tx, Ty, Tz, TMx, TMy, TMz, Ttot, rho, asound, dwn, g, xd, out)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def assemble_core(x, A, co, dco, uses_ad, REF, ms, Tx, Ty, Tz, TMx, TMy, TMz, Ttot, rho, asound, dwn, g, xd, out):
+    """:func:`assemble` given the engines' sums (thrust force, moment about the cg, total
+    thrust): loop-free, so that the lane engine (:mod:`flightdyn.engine.lanes`) runs it on
+    SIMD lanes."""
     ub, vb, wb, P, Q, R = x[3], x[4], x[5], x[6], x[7], x[8]
     u, v, w, V = A[0], A[1], A[2], A[3]
     wxb, wyb, wzb = A[6], A[7], A[8]
@@ -118,24 +141,6 @@ def assemble(x, A, co, dco, uses_ad, REF, ms, E, u_ctl, rho, asound, dwn, g, xd,
     S, b, c = REF[0], REF[1], REF[2]
     qS = qbar * S
     ax, ay, az = REF[3] - cgx, REF[4] - cgy, REF[5] - cgz
-    # engines: force and moment about the cg
-    Tx = Ty = Tz = TMx = TMy = TMz = Ttot = 0.0
-    for k in range(E.shape[0]):
-        d0, d1, d2 = E[k, 8], E[k, 9], E[k, 10]
-        j = int(E[k, L.ENG_THROTTLE])
-        th = u_ctl[j] if j >= 0 else 0.0
-        jk = int(E[k, L.ENG_OWN_THROTTLE])  # a multi-engine airplane: this engine's share
-        if jk >= 0:
-            th *= u_ctl[jk]
-        T = engine_thrust(E[k], u * d0 + v * d1 + w * d2, rho, th)
-        rx, ry, rz = E[k, 5] - cgx, E[k, 6] - cgy, E[k, 7] - cgz
-        Tx += T * d0
-        Ty += T * d1
-        Tz += T * d2
-        TMx += T * (ry * d2 - rz * d1)
-        TMy += T * (rz * d0 - rx * d2)
-        TMz += T * (rx * d1 - ry * d0)
-        Ttot += T
     V2 = max(V * V, 1e-12)
     dwx = c00 * dwn[0] + c01 * dwn[1] + c02 * dwn[2]
     dwz = c20 * dwn[0] + c21 * dwn[1] + c22 * dwn[2]
@@ -208,14 +213,14 @@ def assemble(x, A, co, dco, uses_ad, REF, ms, E, u_ctl, rho, asound, dwn, g, xd,
     out[L.OUT_UAIR], out[L.OUT_UAIR + 1], out[L.OUT_UAIR + 2] = u, v, w
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def scratch():
     """The scratch arrays of one right-hand-side evaluation: mass state, wind and its rate,
     coefficients and their alpha-dot part, air data."""
     return (np.zeros(L.NMS), np.zeros(3), np.zeros(3), np.zeros(L.NAERO_OUT), np.zeros(L.NAERO_OUT), np.zeros(NAIR))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     """State derivative xd of the packed aircraft M at (t, x) with open-loop control values
     u_ol and configuration cfg (rate crate); the controls actually applied (controllers
@@ -280,7 +285,7 @@ def rhs(t, x, u_ol, cfg, crate, M, W, S, closed_loop, out, u, xd):
     assemble(x, A, co, dco, uses_ad, REF, ms, E, u, rho, asound, dwn, ENV[L.ENV_G], xd, out)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def config_at(CI, TG, TI, TV, t, cfg, crate):
     """The configuration vector and its rate from the schedule (zeros without one)."""
     if CI[L.CFG_TABLE] >= 0:
@@ -291,7 +296,7 @@ def config_at(CI, TG, TI, TV, t, cfg, crate):
             crate[k] = 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _stop_code(x, out, limits):
     for j in range(x.shape[0]):
         if not math.isfinite(x[j]):
@@ -312,7 +317,7 @@ def _stop_code(x, out, limits):
     return 0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def scratch_views(b, o):
     """The arrays of :func:`scratch` as views of ``b`` from offset o (NSCRATCH values)."""
     o1 = o + L.NMS
@@ -326,13 +331,13 @@ def scratch_views(b, o):
 NSCRATCH = L.NMS + 6 + 2 * L.NAERO_OUT + NAIR
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def loop_size(nu, ncfg):
     """The length of an RK4 loop's scratch before its states (:func:`loop_views`)."""
     return NW + NSCRATCH + L.NOUT + 4 * nu + 2 * ncfg
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def loop_views(b, nu, ncfg):
     """An RK4 loop's scratch as views of ``b``: the workspace W, the evaluation's scratch S,
     the outputs, the applied and the three stages' controls, the configuration and its rate,
@@ -348,7 +353,7 @@ def loop_views(b, nu, ncfg):
     return W, S, out, u, ua, ub, uc, cfg, crate, o + 2 * ncfg
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     """Integrate n fixed RK4 steps from (t0, x0); U (n, 3, nu) holds the open-loop controls at
     t, t + dt/2, t + dt of every step.  The quaternion is renormalised after each step.  Every
@@ -437,7 +442,7 @@ def rk4(x0, U, t0, dt, n, M, limits, every, XS, US, TS, XL, UL, OL, U0):
     return n, nrec, 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate_batch(ts, X, U, CFG, CFGR, M, closed_loop, XD, OUT, UOUT):
     """The right-hand side at N points (ts[i], X[i], U[i], CFG[i], CFGR[i])."""
     M = borrow_model(M)
@@ -481,21 +486,21 @@ def evaluate_batch(ts, X, U, CFG, CFGR, M, closed_loop, XD, OUT, UOUT):
     keep_alive(buf)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def air_batch(X, WN, OUT):
     """Air data (layout NAIR) of N states in the winds WN (N, 3)."""
     for i in range(X.shape[0]):
         air_data(X[i], WN[i], OUT[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def assemble_batch(X, A, CO, DCO, uses_ad, REF, MS, E, U, RHO, ASOUND, DWN, g, XD, OUT):
     """:func:`assemble` over N points, for aerodynamic models written in Python."""
     for i in range(X.shape[0]):
         assemble(X[i], A[i], CO[i], DCO[i], uses_ad, REF, MS[i], E, U[i], RHO[i], ASOUND[i], DWN[i], g, XD[i], OUT[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bus_batch(ts, X, U, CFG, M, NBUS, BUS):
     """The controllers' measurement bus at N points (filter outputs from the states X[:, 13:])."""
     W = np.zeros(NW)

@@ -61,12 +61,12 @@ NGS = 2
 STOP_STRUCTURE, STOP_GEAR = 8, 9
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _sat(x):
     return min(max(x, -1.0), 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ground_forces(x, GP, GU, GE, ms, F, Mo, GS):
     """Ground reaction force (body axes) and moment about the cg of every contact of GP at
     state x into F, Mo; compression and normal force of each contact into GS.  Returns the
@@ -138,7 +138,7 @@ def ground_forces(x, GP, GU, GE, ms, F, Mo, GS):
     return code
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs_ground(t, x, u_ol, cfg, crate, M, W, S, out, u, xd, GP, GU, GE, F, Mo, GS):
     """:func:`flightdyn.engine.core.rhs` plus the ground reactions; returns the contacts'
     stop code.  out's total force, moment and load factors include the gear."""
@@ -165,7 +165,7 @@ def rhs_ground(t, x, u_ol, cfg, crate, M, W, S, out, u, xd, GP, GU, GE, F, Mo, G
     return code
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rk4_ground(x0, U, t0, dt, n, M, GP, GU, GE, limits, XS, US, OS, GSS):
     """n RK4 steps of dt from (t0, x0) with the ground reactions; U (n, 3, nu) the open-loop
     controls at t, t + dt/2, t + dt of every step.  After every step the state, applied

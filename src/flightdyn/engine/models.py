@@ -24,7 +24,7 @@ _B2, _T2b, _L2, _P2b = ISA_LAYERS[2]
 
 
 # ------------------------------------------------------------------------------ atmosphere
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def isa(h):
     """(T [K], p [Pa], rho [kg/m^3], a [m/s]) of the ISA at geopotential altitude h [m]
     (U.S. Standard Atmosphere 1976, three layers; the troposphere continued below 0 m and the
@@ -41,7 +41,7 @@ def isa(h):
     return T, p, p / (R_AIR * T), math.sqrt(GAMMA * R_AIR * T)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def isa_batch(h, out):
     """ISA over a flat array of altitudes: out[:, 0..3] = T, p, rho, a."""
     for i in range(h.shape[0]):
@@ -53,7 +53,7 @@ def isa_batch(h, out):
 
 
 # ------------------------------------------------------------------------------ tables
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _interval(TG, goff, n, x):
     """The segment i (0 <= i <= n - 2) of the increasing grid TG[goff:goff + n] that holds x
     (the last one whose left end is <= x), by bisection."""
@@ -67,7 +67,7 @@ def _interval(TG, goff, n, x):
     return lo
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def lookup_1d(tid, xv, TG, TI, TV, out):
     """A one-dimensional table ``tid`` at the value ``xv`` into ``out``: the case of
     :func:`table_lookup` that gain schedules and configuration families meet on every
@@ -99,7 +99,7 @@ def lookup_1d(tid, xv, TG, TI, TV, out):
             out[k] = (1.0 - f) * TV[b0 + k] + f * TV[b1 + k]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def table_lookup(tid, x, TG, TI, TV, out):
     """N-dimensional table ``tid`` at point ``x`` (ndim values) into ``out`` (n_values).
 
@@ -154,7 +154,7 @@ def table_lookup(tid, x, TG, TI, TV, out):
                 out[k] += w * TV[base + k]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def schedule(tid, smooth, t, TG, TI, TV, val, rate):
     """A time schedule (1-D table over t, n values): value and rate at t.  Piecewise linear,
     or with ``smooth`` a cosine (smoothstep) transition between knots whose rate is
@@ -185,12 +185,12 @@ def schedule(tid, smooth, t, TG, TI, TV, val, rate):
 
 
 # ------------------------------------------------------------------------------ aerodynamics
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _logistic(z):
     return 1.0 / (1.0 + math.exp(min(700.0, max(-700.0, z))))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def stall_blend(D, alpha):
     """sigma(alpha) in [0, 1]: 0 attached, 1 fully stalled (Beard & McLain, *Small Unmanned
     Aircraft*, 2012, eq. 4.10: sigma = (1 + e^-M(a-a+) + e^M(a-a-)) / ((1 + e^-M(a-a+))(1 + e^M(a-a-))),
@@ -204,23 +204,11 @@ def stall_blend(D, alpha):
     return up + dn - up * dn
 
 
-@njit(cache=True, inline="always")
-def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope):
-    """The stability-derivative model (aero/derivatives.py docstring: the Navion
-    report's equations, polar, stall blend), body-axis coefficients into out[0:6], CL and CD into
-    out[6:8], and their derivatives with respect to alpha-dot (the model is affine in it) into
-    slope[0:6].  ``Dc`` is the flat (n_controls x 6) control-derivative matrix (CL CD CY Cl Cm
-    Cn per control), ``deltas`` the control values in the same order."""
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    stab = D[L.AXES] == 0.0
-    if stab:  # body rates into stability axes (Stevens, Lewis & Johnson, 3rd ed., sec. 2.3)
-        ps, rs = P * ca + R * sa, R * ca - P * sa
-    else:
-        ps, rs = P, R
-    inv2V = 1.0 / (2.0 * max(V, 1e-6))
-    ph, rh, qh = ps * span * inv2V, rs * span * inv2V, Q * chord * inv2V
-    ad_hat = chord * inv2V  # d(alpha-dot c / 2V) / d(alpha-dot)
-    adh = alpha_dot * ad_hat
+@njit(cache=True, error_model="numpy", inline="always")
+def control_increments(Dc, deltas):
+    """The controls' increments (dCL, dCD, dCY, dCl, dCm, dCn) of the stability-derivative
+    model: ``Dc`` the flat (n_controls x 6) control-derivative matrix (CL CD CY Cl Cm Cn per
+    control), ``deltas`` the control values in the same order."""
     dCL = 0.0
     dCD = 0.0
     dCY = 0.0
@@ -237,6 +225,34 @@ def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, c
             dCl += Dc[o + 3] * dj
             dCm += Dc[o + 4] * dj
             dCn += Dc[o + 5] * dj
+    return dCL, dCD, dCY, dCl, dCm, dCn
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope):
+    """The stability-derivative model (aero/derivatives.py docstring: the Navion
+    report's equations, polar, stall blend), body-axis coefficients into out[0:6], CL and CD into
+    out[6:8], and their derivatives with respect to alpha-dot (the model is affine in it) into
+    slope[0:6].  ``Dc`` is the flat (n_controls x 6) control-derivative matrix (CL CD CY Cl Cm
+    Cn per control), ``deltas`` the control values in the same order."""
+    dCL, dCD, dCY, dCl, dCm, dCn = control_increments(Dc, deltas)
+    derivative_core(D, dCL, dCD, dCY, dCl, dCm, dCn, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def derivative_core(D, dCL, dCD, dCY, dCl, dCm, dCn, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope):
+    """:func:`derivative_coeffs` given the controls' increments (:func:`control_increments`):
+    loop-free, so that the lane engine (:mod:`flightdyn.engine.lanes`) runs it on SIMD lanes."""
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    stab = D[L.AXES] == 0.0
+    if stab:  # body rates into stability axes (Stevens, Lewis & Johnson, 3rd ed., sec. 2.3)
+        ps, rs = P * ca + R * sa, R * ca - P * sa
+    else:
+        ps, rs = P, R
+    inv2V = 1.0 / (2.0 * max(V, 1e-6))
+    ph, rh, qh = ps * span * inv2V, rs * span * inv2V, Q * chord * inv2V
+    ad_hat = chord * inv2V  # d(alpha-dot c / 2V) / d(alpha-dot)
+    adh = alpha_dot * ad_hat
     sigma = stall_blend(D, alpha)
     CN = D[L.CN90] * sa
     CL_att = D[L.CL0] + D[L.CLA] * alpha + dCL
@@ -290,14 +306,14 @@ def derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, alpha_dot, span, c
     slope[5] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rotary_static(D, Dc, deltas, V, alpha, beta, P, Q, R, span, chord, tmp, acc, factor):
     derivative_coeffs(D, Dc, deltas, V, alpha, beta, P, Q, R, 0.0, span, chord, tmp, tmp[8:])
     for k in range(6):
         acc[k] += factor * tmp[k]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, chord, out):
     """Static model blended with rotary-balance data (aero/rotary.py docstring; Bihrle &
     Barnhart, AIAA-80-1564):  C = (1 - w) C_s + w [C_rot(alpha, omega) + C_s(perp) - C_s(alpha, 0)]."""
@@ -351,7 +367,7 @@ def rotary_coeffs(AF, AI, TG, TI, TV, deltas, V, alpha, beta, P, Q, R, span, cho
         out[k] = (1.0 - w) * full[k] + w * (rot[k] + acc[k])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def aero_coeffs(
     AF, AI, TG, TI, TV, deltas, config, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope, work, w0
 ):
@@ -402,13 +418,13 @@ def aero_coeffs(
         derivative_coeffs(p[0 : L.ND], p[L.ND :], deltas, V, alpha, beta, P, Q, R, alpha_dot, span, chord, out, slope)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def aero_work_size(n_config, n_controls):
     """The length of :func:`aero_coeffs`'s work array."""
     return 1 + n_config + L.ND + L.NCO * n_controls
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def aero_batch(AF, AI, TG, TI, TV, deltas, config, flow, span, chord, out):
     """aero_coeffs over N flow points: flow[i] = V, alpha, beta, p, q, r, alpha_dot;
     deltas (N, n_controls), config (N, n_config); out (N, 8)."""
@@ -444,7 +460,7 @@ def aero_batch(AF, AI, TG, TI, TV, deltas, config, flow, span, chord, out):
 
 
 # ------------------------------------------------------------------------------ propulsion
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def induced_velocity(V, K):
     """The positive root v of v (V + v)^2 = K (V >= 0, K >= 0), Cardano's closed form plus one
     Newton step (propulsion.py docstring; McCormick, *Aerodynamics, Aeronautics and Flight
@@ -462,7 +478,7 @@ def induced_velocity(V, K):
     return max(v, 0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def engine_thrust(Ek, u_axial, rho, throttle):
     """Thrust [N] of one engine row: constant ``max_thrust * throttle``, or the momentum-theory
     propeller T = 2 rho A v_i (V + v_i) with eta P_shaft = T (V + v_i), P_shaft = throttle
@@ -476,14 +492,14 @@ def engine_thrust(Ek, u_axial, rho, throttle):
     return 2.0 * rho * A * vi * (Va + vi)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def thrust_batch(Ek, u_axial, rho, throttle, out):
     for i in range(u_axial.shape[0]):
         out[i] = engine_thrust(Ek, u_axial[i], rho[i], throttle[i])
 
 
 # ------------------------------------------------------------------------------ mass
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def inv3(A, out, o):
     """Inverse of the row-major 3x3 matrix A[0:9] into out[o:o+9] (cofactors)."""
     a, b, c, d, e, f, g, h, i = A[0], A[1], A[2], A[3], A[4], A[5], A[6], A[7], A[8]
@@ -501,7 +517,7 @@ def inv3(A, out, o):
     out[o + 8] = (a * e - b * d) * r
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _rot(axis0, axis1, axis2, angle, Rm):
     """Rotation matrix (row-major) about the unit axis by ``angle`` (Rodrigues)."""
     c, s = math.cos(angle), math.sin(angle)
@@ -518,7 +534,7 @@ def _rot(axis0, axis1, axis2, angle, Rm):
     Rm[8] = c + z * z * C
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _add_point(I, Id, m, d0, d1, d2, e0, e1, e2):
     """Parallel-axis term m (|d|^2 E - d d^T) and its rate for d_dot = e (Etkin & Reid,
     *Dynamics of Flight*, 3rd ed., eq. 4.5,6; Grant's thesis, eqs. 2-35 to 2-41)."""
@@ -533,7 +549,7 @@ def _add_point(I, Id, m, d0, d1, d2, e0, e1, e2):
             Id[k] += m * ((de if r == c else 0.0) - e[r] * d[c] - d[r] * e[c])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def point_mass_state(MF, MI, config, config_rate, out):
     """Mass, cg, inertia and inertia rate of a fixed part plus point masses moved by the
     configuration: each moving mass (with its own inertia) is carried through a chain of
@@ -665,7 +681,7 @@ def point_mass_state(MF, MI, config, config_rate, out):
     inv3(I, out, L.MS_IINV)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def mass_state(MF, MI, TG, TI, TV, t, config, config_rate, out):
     """Dispatch on the mass model type (MI[0]) into the mass-state vector (layout.MS_*).
 
@@ -699,7 +715,7 @@ def mass_state(MF, MI, TG, TI, TV, t, config, config_rate, out):
         point_mass_state(MF, MI, config, config_rate, out)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def mass_batch(MF, MI, TG, TI, TV, t, config, config_rate, out):
     o = np.empty(L.NMS)
     for i in range(t.shape[0]):
@@ -709,7 +725,7 @@ def mass_batch(MF, MI, TG, TI, TV, t, config, config_rate, out):
 
 
 # ------------------------------------------------------------------------------ wind
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def turbulence(tid, TG, TI, TV, t, w, dw):
     """Add a turbulence record (table ``tid``: a uniform time grid, NED velocities; see
     flightdyn/turbulence.py) at t to w[0:3], linear between samples, and its slope to
@@ -735,7 +751,7 @@ def turbulence(tid, TG, TI, TV, t, w, dw):
             dw[k] += (b - a) / h
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def turbulence_batch(tid, ts, TG, TI, TV, W, DW):
     """:func:`turbulence` at N instants into W, DW (N, 3), which it adds to."""
     w = np.zeros(3)
@@ -750,7 +766,7 @@ def turbulence_batch(tid, ts, TG, TI, TV, W, DW):
             DW[i, k] += dw[k]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def wind(ENV, G, TG, TI, TV, t, w, dw):
     """Steady wind plus "1 - cosine" gusts (MIL-F-8785C, sec. 3.7.2) plus a turbulence record
     (ENV[ENV_TURB] >= 0, :func:`turbulence`): NED velocity of the air in w[0:3] and its time
@@ -772,7 +788,7 @@ def wind(ENV, G, TG, TI, TV, t, w, dw):
                 dw[k] += rate * G[j, 3 + k]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def table_batch(tid, X, TG, TI, TV, out):
     """table_lookup at N points X (N, ndim) into out (N, n_values)."""
     o = np.empty(out.shape[1])
@@ -782,7 +798,7 @@ def table_batch(tid, X, TG, TI, TV, out):
             out[i, k] = o[k]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def schedule_batch(tid, smooth, ts, TG, TI, TV, val, rate):
     """schedule at N instants: val, rate (N, n_values)."""
     nv = val.shape[1]

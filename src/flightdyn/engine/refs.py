@@ -49,7 +49,7 @@ def keep_alive(typingctx, arr):
     return types.none(arr), codegen
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def borrow_model(M):
     """The model tuple of :mod:`flightdyn.engine.core` as borrowed views."""
     return (
