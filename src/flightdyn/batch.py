@@ -548,6 +548,7 @@ def simulate_batch(
     from .configuration import as_schedule
     from .dynamics import Environment
     from .engine.batch import rk4_batch, stack, structure
+    from .engine.lanes import capable, rk4_lanes
     from .inputs import as_signal
     from .simulation import DEFAULT_DURATION, StopCriteria, steps_for
 
@@ -681,8 +682,9 @@ def simulate_batch(
                 SMIN = np.zeros((G, len(CHANNELS)))
                 SMAX = np.zeros_like(SMIN)
                 SEND = np.zeros_like(SMIN)
+                kernel = rk4_lanes if capable(slots, nx, nu) else rk4_batch
                 tk = time.perf_counter()
-                rk4_batch(
+                kernel(
                     X0,
                     BASE,
                     SIG,

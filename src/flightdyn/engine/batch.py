@@ -143,6 +143,127 @@ def _record(
         SEND[i, c] = v
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF):
+    """Member i's model tuple as borrowed views of the stacked slots
+    (:mod:`flightdyn.engine.refs`: the members' threads do not count references of the
+    shared slots)."""
+    return (
+        borrowed(AF[_k(AF, i)]),
+        borrowed(AI[_k(AI, i)]),
+        borrowed(MF[_k(MF, i)]),
+        borrowed(MI[_k(MI, i)]),
+        borrowed(E[_k(E, i)]),
+        borrowed(ENV[_k(ENV, i)]),
+        borrowed(G[_k(G, i)]),
+        borrowed(TG[_k(TG, i)]),
+        borrowed(TI[_k(TI, i)]),
+        borrowed(TV[_k(TV, i)]),
+        borrowed(CI[_k(CI, i)]),
+        borrowed(KI[_k(KI, i)]),
+        borrowed(KF[_k(KF, i)]),
+        borrowed(KL[_k(KL, i)]),
+        borrowed(UMIN[_k(UMIN, i)]),
+        borrowed(UMAX[_k(UMAX, i)]),
+        borrowed(REF[_k(REF, i)]),
+    )
+
+
+@njit(cache=True, error_model="numpy")
+def finish(
+    i,
+    rec,
+    code,
+    start,
+    dt,
+    t_rec,
+    XL,
+    UL,
+    lim,
+    x,
+    hist,
+    TS,
+    XS,
+    US,
+    M,
+    W,
+    S,
+    cfg,
+    crate,
+    out,
+    ua,
+    xd,
+    ch,
+    SMIN,
+    SMAX,
+    SEND,
+    TEND,
+    XEND,
+    UEND,
+    NREC,
+    CODE,
+    STEPS,
+):
+    """Member i's end after ``start`` steps with stop code ``code``: its final point recorded
+    as simulate() appends it (see the body), its record count, stop code and steps.  XL, UL:
+    the states before and after the last step and the controls applied at its end; t_rec
+    the time of the last record; x scratch of the state's length."""
+    nx = x.shape[0]
+    t_last = start * dt
+    # the final point, as simulate() appends it: the last state (the ground contact located
+    # on the last step for a ground impact), unless the state became non-finite
+    if code != 6 and (code != 0 or t_rec < t_last - 1e-12):
+        t1 = t_last
+        for j in range(nx):
+            x[j] = XL[1, j]
+        if code == 1:
+            finite = True
+            for j in range(nx):
+                if not math.isfinite(XL[1, j]):
+                    finite = False
+            h0 = -XL[0, 2] - lim[0]
+            h1 = -XL[1, 2] - lim[0]
+            if finite and h0 > 0 and h1 < h0:
+                s = h0 / (h0 - h1)
+                t1 = (t_last - dt) + s * (t_last - (t_last - dt))
+                for j in range(13):
+                    x[j] = XL[0, j] + s * (XL[1, j] - XL[0, j])
+                nq = math.sqrt(x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12])
+                for j in range(9, 13):
+                    x[j] /= nq
+        u1 = UL[1].copy()
+        _record(
+            i,
+            rec,
+            t1,
+            x,
+            u1,
+            hist,
+            TS,
+            XS,
+            US,
+            M,
+            W,
+            S,
+            cfg,
+            crate,
+            out,
+            ua,
+            xd,
+            ch,
+            SMIN,
+            SMAX,
+            SEND,
+            TEND,
+            XEND,
+            UEND,
+        )
+        rec += 1
+    NREC[i] = rec
+    CODE[i] = code
+    STEPS[i] = start
+
+
 @njit(cache=True, error_model="numpy")
 def _member(
     i,
@@ -189,25 +310,7 @@ def _member(
     """Fly member i (see :func:`rk4_batch`); its model slots as borrowed views
     (:mod:`flightdyn.engine.refs`: the members' threads do not count references of the
     shared slots)."""
-    M = (
-        borrowed(AF[_k(AF, i)]),
-        borrowed(AI[_k(AI, i)]),
-        borrowed(MF[_k(MF, i)]),
-        borrowed(MI[_k(MI, i)]),
-        borrowed(E[_k(E, i)]),
-        borrowed(ENV[_k(ENV, i)]),
-        borrowed(G[_k(G, i)]),
-        borrowed(TG[_k(TG, i)]),
-        borrowed(TI[_k(TI, i)]),
-        borrowed(TV[_k(TV, i)]),
-        borrowed(CI[_k(CI, i)]),
-        borrowed(KI[_k(KI, i)]),
-        borrowed(KF[_k(KF, i)]),
-        borrowed(KL[_k(KL, i)]),
-        borrowed(UMIN[_k(UMIN, i)]),
-        borrowed(UMAX[_k(UMAX, i)]),
-        borrowed(REF[_k(REF, i)]),
-    )
+    M = member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF)
     nx = X0.shape[1]
     nu = BASE.shape[1]
     ncfg = M[10][L.CFG_N]
@@ -316,59 +419,40 @@ def _member(
             x[j] = XL[1, j]
         if code != 0:
             break
-    t_last = start * dt
-    # the final point, as simulate() appends it: the last state (the ground contact located
-    # on the last step for a ground impact), unless the state became non-finite
-    if code != 6 and (code != 0 or t_rec < t_last - 1e-12):
-        t1 = t_last
-        for j in range(nx):
-            x[j] = XL[1, j]
-        if code == 1:
-            finite = True
-            for j in range(nx):
-                if not math.isfinite(XL[1, j]):
-                    finite = False
-            h0 = -XL[0, 2] - lim[0]
-            h1 = -XL[1, 2] - lim[0]
-            if finite and h0 > 0 and h1 < h0:
-                s = h0 / (h0 - h1)
-                t1 = (t_last - dt) + s * (t_last - (t_last - dt))
-                for j in range(13):
-                    x[j] = XL[0, j] + s * (XL[1, j] - XL[0, j])
-                nq = math.sqrt(x[9] * x[9] + x[10] * x[10] + x[11] * x[11] + x[12] * x[12])
-                for j in range(9, 13):
-                    x[j] /= nq
-        u1 = UL[1].copy()
-        _record(
-            i,
-            rec,
-            t1,
-            x,
-            u1,
-            hist,
-            TS,
-            XS,
-            US,
-            M,
-            W,
-            S,
-            cfg,
-            crate,
-            out,
-            ua,
-            xd,
-            ch,
-            SMIN,
-            SMAX,
-            SEND,
-            TEND,
-            XEND,
-            UEND,
-        )
-        rec += 1
-    NREC[i] = rec
-    CODE[i] = code
-    STEPS[i] = start
+    finish(
+        i,
+        rec,
+        code,
+        start,
+        dt,
+        t_rec,
+        XL,
+        UL,
+        lim,
+        x,
+        hist,
+        TS,
+        XS,
+        US,
+        M,
+        W,
+        S,
+        cfg,
+        crate,
+        out,
+        ua,
+        xd,
+        ch,
+        SMIN,
+        SMAX,
+        SEND,
+        TEND,
+        XEND,
+        UEND,
+        NREC,
+        CODE,
+        STEPS,
+    )
 
 
 @njit(cache=True, error_model="numpy", parallel=True)

@@ -92,17 +92,23 @@ def air_data(x, wn, A):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def engine_load(Ek, A, ms, u_ctl, rho):
-    """One engine row's thrust [N] and its force and moment about the cg (body axes):
-    (T, Fx, Fy, Fz, Mx, My, Mz), at the air data A and the mass state ms."""
-    u, v, w = A[0], A[1], A[2]
-    cgx, cgy, cgz = ms[L.MS_CG], ms[L.MS_CG + 1], ms[L.MS_CG + 2]
-    d0, d1, d2 = Ek[8], Ek[9], Ek[10]
+def engine_throttle(Ek, u_ctl):
+    """One engine row's throttle setting from the applied controls u_ctl."""
     j = int(Ek[L.ENG_THROTTLE])
     th = u_ctl[j] if j >= 0 else 0.0
     jk = int(Ek[L.ENG_OWN_THROTTLE])  # a multi-engine airplane: this engine's share
     if jk >= 0:
         th *= u_ctl[jk]
+    return th
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def engine_load(Ek, A, ms, th, rho):
+    """One engine row's thrust [N] at throttle th and its force and moment about the cg
+    (body axes): (T, Fx, Fy, Fz, Mx, My, Mz), at the air data A and the mass state ms."""
+    u, v, w = A[0], A[1], A[2]
+    cgx, cgy, cgz = ms[L.MS_CG], ms[L.MS_CG + 1], ms[L.MS_CG + 2]
+    d0, d1, d2 = Ek[8], Ek[9], Ek[10]
     T = engine_thrust(Ek, u * d0 + v * d1 + w * d2, rho, th)
     rx, ry, rz = Ek[5] - cgx, Ek[6] - cgy, Ek[7] - cgz
     return T, T * d0, T * d1, T * d2, T * (ry * d2 - rz * d1), T * (rz * d0 - rx * d2), T * (rx * d1 - ry * d0)
@@ -115,7 +121,7 @@ def assemble(x, A, co, dco, uses_ad, REF, ms, E, u_ctl, rho, asound, dwn, g, xd,
     # engines: force and moment about the cg, summed in the order of the rows
     Tx = Ty = Tz = TMx = TMy = TMz = Ttot = 0.0
     for k in range(E.shape[0]):
-        T, fx, fy, fz, mx, my, mz = engine_load(E[k], A, ms, u_ctl, rho)
+        T, fx, fy, fz, mx, my, mz = engine_load(E[k], A, ms, engine_throttle(E[k], u_ctl), rho)
         Tx += fx
         Ty += fy
         Tz += fz
@@ -211,6 +217,14 @@ def assemble_core(x, A, co, dco, uses_ad, REF, ms, Tx, Ty, Tz, TMx, TMy, TMz, Tt
     out[L.OUT_CO], out[L.OUT_CO + 1], out[L.OUT_CO + 2] = CX, CY, CZ
     out[L.OUT_CO + 3], out[L.OUT_CO + 4], out[L.OUT_CO + 5] = Cl, Cm, Cn
     out[L.OUT_UAIR], out[L.OUT_UAIR + 1], out[L.OUT_UAIR + 2] = u, v, w
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def forget(W):
+    """Invalidate the memos of the workspace W (the mass state, the aero model's derivative
+    set): its next evaluation may be of another aircraft."""
+    W[_W_MEMO] = 0.0
+    W[_W_AERO] = 0.0
 
 
 @njit(cache=True, error_model="numpy")
