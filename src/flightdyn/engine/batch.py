@@ -89,6 +89,13 @@ def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
     CI, TG, TI, TV = M[10], M[7], M[8], M[9]
     config_at(CI, TG, TI, TV, t, cfg, crate)
     rhs(t, x, u, cfg, crate, M, W, S, OPEN_LOOP, out, ua, xd)
+    channel_values(x, out, ch)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def channel_values(x, out, ch):
+    """The summary channels (:data:`CHANNELS`) of the state x with the right-hand side's
+    outputs ``out`` there."""
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
     ct = math.hypot(c00, c01)
     theta = math.atan2(-c02, ct)
@@ -122,6 +129,14 @@ def _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch):
 def _record(
     i, rec, t, x, u, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch, SMIN, SMAX, SEND, TEND, XEND, UEND
 ):
+    keep_point(i, rec, t, x, u, hist, TS, XS, US, TEND, XEND, UEND)
+    _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch)
+    summarise(i, ch, SMIN, SMAX, SEND)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def keep_point(i, rec, t, x, u, hist, TS, XS, US, TEND, XEND, UEND):
+    """Member i's recorded point ``rec`` (t, x, u): the last point, and into the history."""
     TEND[i] = t
     for j in range(x.shape[0]):
         XEND[i, j] = x[j]
@@ -133,7 +148,11 @@ def _record(
             XS[i, rec, j] = x[j]
         for j in range(u.shape[0]):
             US[i, rec, j] = u[j]
-    _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def summarise(i, ch, SMIN, SMAX, SEND):
+    """Member i's summary (minimum, maximum, last value) with the channels ch of a point."""
     for c in range(ch.shape[0]):
         v = ch[c]
         if v < SMIN[i, c]:

@@ -27,7 +27,7 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from . import layout as L
-from .batch import _k, _record, finish, member_model
+from .batch import _k, channel_values, finish, keep_point, member_model, summarise
 from .core import NAIR, NU_MAX, NW, _stop_code, forget, air_data, assemble_core, engine_load, engine_throttle, scratch
 from .models import derivative_core, isa, mass_state, wind
 from .refs import borrowed, keep_alive
@@ -390,38 +390,8 @@ def _block(
         _run(t0, B, P, nl, nu, ne, b0, ENV, G, TG, TI, TV, R_UA, R_K)
         if first:
             for l in range(nl):
-                for j in range(NX):
-                    xv[j] = B[(R_X + j) * NB + l]
-                for j in range(nu):
-                    uv[j] = B[(R_UAPP + j) * NB + l]
-                i = b0 + l
-                M = member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF)
-                forget(W)  # the scratch serves every lane's member
-                _record(
-                    i,
-                    0,
-                    0.0,
-                    xv,
-                    uv,
-                    hist,
-                    TS,
-                    XS,
-                    US,
-                    M,
-                    W,
-                    S,
-                    cfg,
-                    crate,
-                    out,
-                    ua,
-                    xd,
-                    ch,
-                    SMIN,
-                    SMAX,
-                    SEND,
-                    TEND,
-                    XEND,
-                    UEND,
+                _lane_record(
+                    B, l, b0 + l, 0, 0.0, xv, uv, out, ch, hist, TS, XS, US, TEND, XEND, UEND, SMIN, SMAX, SEND
                 )
                 rec[l] = 1
             first = False
@@ -474,9 +444,9 @@ def _block(
                 code = _stop_code(lane(B, R_X * NB + l, NX), lane(B, R_OUT * NB + l, L.NOUT), LIMITS[_k(LIMITS, i)])
                 if code == 0 and (a + 1) % every != 0:
                     continue
-                M = member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF)
-                forget(W)  # the scratch serves every lane's member
                 if code != 0:
+                    M = member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF)
+                    forget(W)  # the scratch serves every lane's member
                     _lane_end(
                         B,
                         l,
@@ -516,36 +486,7 @@ def _block(
                     active[l] = False
                     left -= 1
                     continue
-                for j in range(NX):
-                    xv[j] = B[(R_X + j) * NB + l]
-                for j in range(nu):
-                    uv[j] = B[(R_UAPP + j) * NB + l]
-                _record(
-                    i,
-                    rec[l],
-                    tt,
-                    xv,
-                    uv,
-                    hist,
-                    TS,
-                    XS,
-                    US,
-                    M,
-                    W,
-                    S,
-                    cfg,
-                    crate,
-                    out,
-                    ua,
-                    xd,
-                    ch,
-                    SMIN,
-                    SMAX,
-                    SEND,
-                    TEND,
-                    XEND,
-                    UEND,
-                )
+                _lane_record(B, l, i, rec[l], tt, xv, uv, out, ch, hist, TS, XS, US, TEND, XEND, UEND, SMIN, SMAX, SEND)
                 t_rec[l] = tt
                 rec[l] += 1
             if left == 0:
@@ -594,6 +535,24 @@ def _block(
             )
     keep_alive(buf)
     keep_alive(pbuf)
+
+
+@njit(cache=True, error_model="numpy")
+def _lane_record(B, l, i, rec, t, x, u, out, ch, hist, TS, XS, US, TEND, XEND, UEND, SMIN, SMAX, SEND):
+    """Lane l's member i records its point ``rec`` at time t from the lane's state, applied
+    controls and outputs of the evaluation just made there.  That is the open-loop
+    evaluation :func:`flightdyn.engine.batch._record` makes at the point: the applied
+    controls are already within their limits (clipping them again changes no bit), and a
+    lane-engine model depends on no configuration; so it is not evaluated a second time."""
+    for j in range(NX):
+        x[j] = B[(R_X + j) * NB + l]
+    for j in range(u.shape[0]):
+        u[j] = B[(R_UAPP + j) * NB + l]
+    for k in range(L.NOUT):
+        out[k] = B[(R_OUT + k) * NB + l]
+    keep_point(i, rec, t, x, u, hist, TS, XS, US, TEND, XEND, UEND)
+    channel_values(x, out, ch)
+    summarise(i, ch, SMIN, SMAX, SEND)
 
 
 @njit(cache=True, error_model="numpy")
