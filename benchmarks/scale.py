@@ -5,9 +5,10 @@ how the cost grows from 10 to 100,000 runs.
 
 1. Batched aircraft-steps per second: N Navions (``flightdyn.batch.simulate_batch``, each
    from its own perturbed trim state, 10 s at dt = 0.01 s, summaries only), the whole call
-   and the compiled kernel alone, on 1 and on all threads; against JSBSim's c172p driven from
-   Python (set the elevator, ``run()``, read 5 properties; 60,000 steps, best of 3) and a
-   single ``flightdyn.simulate`` in the same run.
+   and the compiled kernel alone, on 1 and on all threads, on the lane engine (the members on
+   SIMD lanes, ``flightdyn.engine.lanes``) and member by member (``rk4_batch``); against
+   JSBSim's c172p driven from Python (set the elevator, ``run()``, read 5 properties; 60,000
+   steps, best of 3) and a single ``flightdyn.simulate`` in the same run.
 2. A 1,000-run Monte Carlo (navion-scenario, 40 s; mass, pitch inertia, trim speed and east
    wind dispersed): serial in this process (the kernel on one thread, then on all threads)
    against a 2-worker Dask LocalCluster (cluster start included), and against a running
@@ -73,13 +74,23 @@ def members(ac, n, seed=1):
     return [{"x0": tr.state + np.r_[np.zeros(6), d, np.zeros(4)], "controls": tr.controls} for d in dq], tr
 
 
-def batch_speed(ac, n, duration, threads):
+def batch_speed(ac, n, duration, threads, lanes=True):
+    """(steps/s of the whole call, of the kernel, the result); ``lanes=False`` flies the batch
+    on the member-by-member engine (``flightdyn.engine.batch.rk4_batch``) instead of the lane
+    engine."""
+    import flightdyn.engine.lanes as engine_lanes
     from flightdyn.batch import simulate_batch
 
     mem, _ = members(ac, n)
-    res = simulate_batch(
-        ac, mem, duration=duration, summary_only=True, threads=threads, check_steps=False, output_rate=10.0
-    )
+    capable = engine_lanes.capable
+    if not lanes:
+        engine_lanes.capable = lambda *a: False
+    try:
+        res = simulate_batch(
+            ac, mem, duration=duration, summary_only=True, threads=threads, check_steps=False, output_rate=10.0
+        )
+    finally:
+        engine_lanes.capable = capable
     steps = float(res.steps.sum())
     return steps / res.seconds, steps / res.kernel_seconds, res
 
@@ -160,17 +171,19 @@ def section1(ac, args, cores):
     single = fd.simulate(ac, x0=mem[0]["x0"], controls=tr.controls, duration=60.0, output_rate=10.0)
     single_rate = 6000 / (time.perf_counter() - t0)
     assert single.compiled
-    for th in (1, cores):
-        whole, kern, res = batch_speed(ac, N, 10.0, th)
-        rows.append(
-            (
-                f"batch of {N} Navions, 10 s, {th} thread{'s' if th > 1 else ''}",
-                f"{whole:,.0f}",
-                f"{whole / js:.2f}x",
-                f"{kern:,.0f}",
-                f"{kern / js:.2f}x",
+    for lanes in (True, False):
+        for th in (1, cores):
+            whole, kern, res = batch_speed(ac, N, 10.0, th, lanes=lanes)
+            how = "lane engine" if lanes else "member by member"
+            rows.append(
+                (
+                    f"batch of {N} Navions, 10 s, {how}, {th} thread{'s' if th > 1 else ''}",
+                    f"{whole:,.0f}",
+                    f"{whole / js:.2f}x",
+                    f"{kern:,.0f}",
+                    f"{kern / js:.2f}x",
+                )
             )
-        )
     rows.append(
         (
             "one flightdyn.simulate, 60 s (trim, packing, 10 Hz history)",
