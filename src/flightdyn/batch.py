@@ -104,9 +104,13 @@ def _prepare(
     inertia_rates,
     check_steps: bool,
     n: int,
+    packs: dict | None = None,
 ) -> Member:
     """A member prepared as :func:`flightdyn.simulate` prepares a run (same checks, same
-    trim, same realisation of the turbulence, same packing)."""
+    trim, same realisation of the turbulence, same packing).  ``packs``: the packed models of
+    the members prepared so far in this batch; a member without controllers whose aircraft,
+    environment and schedule are those of an earlier one shares its packed model (packing
+    reads the initial state and controls only for the controllers' references)."""
     from .engine.pack import NotCompilable, pack_aircraft
     from .inputs import check_run
     from .simulation import check_closed_loop_step, check_step, prepare_start
@@ -141,17 +145,24 @@ def _prepare(
             value=len(stop.events),
             expected="no user stop events in a batch (they run in Python); fly such a run with flightdyn.simulate",
         )
+    key = (id(aircraft), id(env), id(schedule), bool(inertia_rates))
+    held = packs.get(key) if packs is not None and not controllers else None
     try:
-        packed = pack_aircraft(
-            aircraft,
-            env,
-            times=np.arange(2 * n + 1) * (0.5 * dt),
-            config_schedule=schedule,
-            controllers=controllers,
-            x0=x0,
-            controls0=base,
-            inertia_rates=inertia_rates,
-        )
+        if held is not None and held[0] is aircraft and held[1] is env and held[2] is schedule:
+            packed = held[3]
+        else:
+            packed = pack_aircraft(
+                aircraft,
+                env,
+                times=np.arange(2 * n + 1) * (0.5 * dt),
+                config_schedule=schedule,
+                controllers=controllers,
+                x0=x0,
+                controls0=base,
+                inertia_rates=inertia_rates,
+            )
+            if packs is not None and not controllers:
+                packs[key] = (aircraft, env, schedule, packed)  # the objects held: their ids stay theirs
     except NotCompilable as exc:
         raise InputError(
             field="aircraft",
@@ -613,6 +624,7 @@ def simulate_batch(
     try:
         if threads is not None:
             numba.set_num_threads(min(int(threads), numba.config.NUMBA_NUM_THREADS))
+        packs: dict = {}
         for b0 in range(0, N, block):
             prepared: dict[int, Member] = {}
             for i in range(b0, min(N, b0 + block)):
@@ -638,6 +650,7 @@ def simulate_batch(
                         inertia_rates=inertia_rates,
                         check_steps=check_steps,
                         n=n,
+                        packs=packs,
                     )
                 except FlightdynError as exc:
                     if on_error == "skip":
