@@ -22,7 +22,19 @@ import shutil
 import tempfile
 from pathlib import Path
 
-_KERNEL_FILES = ("layout.py", "models.py", "control.py", "core.py", "ground.py")
+#: the sources of the kernels: a function numba caches is checked against its own file only,
+#: and the loops inline kernels of the others (the lane engine those of core, models and
+#: batch), so the cache folder is named after all of them
+_KERNEL_FILES = (
+    "layout.py",
+    "models.py",
+    "control.py",
+    "core.py",
+    "ground.py",
+    "refs.py",
+    "batch.py",
+    "lanes.py",
+)
 
 
 def _kernel_hash() -> str:
