@@ -140,7 +140,11 @@ def main():
 
     ac = fd.load_aircraft("navion")
     cores = numba.config.NUMBA_NUM_THREADS
-    simulate_batch(ac, members(ac, 4)[0], duration=0.1)  # compile / load the kernel
+    # compile / load the kernels before anything is timed: the lane engine, the member-by-member
+    # engine and a single run's RK4 loop
+    simulate_batch(ac, members(ac, 4)[0], duration=0.1)
+    batch_speed(ac, 4, 0.1, None, lanes=False)
+    fd.simulate(ac, trim={"speed": 55.0, "altitude": 1000.0}, duration=0.1)
     print(
         f"flightdyn {fd.__version__}, {cores} cores, numba {numba.__version__} (threading layer "
         f"{numba.threading_layer()}), load {load()}"
