@@ -85,6 +85,30 @@ def test_lanes_give_the_member_engine_bit_for_bit(name, v0, dv, dh, monkeypatch)
     assert CHANNELS[0] == "altitude"
 
 
+def test_members_in_their_own_turbulence(monkeypatch):
+    """Members in turbulence records of their own seeds (and some in calm air) beside each
+    other in a block: the lane engine flies each in its own record, bit for bit as the
+    member-by-member engine."""
+    from flightdyn.turbulence import Turbulence
+
+    ac = load_aircraft("navion")
+    members = _members(ac, lanes.NB + 8)
+    for i, m in enumerate(members):
+        if i % 3:
+            m["env"] = Environment(turbulence=Turbulence("dryden", intensity="moderate", seed=i))
+    kw = dict(duration=2.0, output_rate=20.0)
+    a = _fly(ac, members, "lanes", monkeypatch, **kw)
+    b = _fly(ac, members, "members", monkeypatch, **kw)
+    for attr in ("stop_code", "stop_time", "final_state", "summary_min", "summary_max", "summary_final"):
+        np.testing.assert_array_equal(getattr(a, attr), getattr(b, attr), err_msg=attr)
+    for i in range(len(members)):
+        for k, v in b.history(i).channels.items():
+            np.testing.assert_array_equal(a.history(i).channels[k], v, err_msg=f"member {i}, {k}")
+    # the records differ from member to member: each member flew its own
+    nz = a.channel("nz", "max")[1::3]
+    assert len(set(nz.tolist())) == len(nz)
+
+
 def test_summary_only_lanes_on_one_and_two_threads(monkeypatch):
     """The blocks are independent: one thread or two give the same bits, and summaries only
     give the summaries of the full histories."""
@@ -100,9 +124,8 @@ def test_summary_only_lanes_on_one_and_two_threads(monkeypatch):
 
 
 def test_what_the_lane_engine_flies():
-    """Stability derivatives, a constant mass, engines, steady wind and gusts: lanes; rotary
-    balance tables (model A), moving point masses (the morphing MAV), controllers or a
-    turbulence record: the member-by-member engine."""
+    """Stability derivatives, a constant mass, engines, wind, gusts and turbulence: lanes;
+    rotary balance tables (model A): the member-by-member engine."""
     from flightdyn.engine.batch import stack
 
     def slots_of(ac, **kw):

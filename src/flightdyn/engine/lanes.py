@@ -12,7 +12,7 @@ same order of operations, so a member's flight is bit for bit the single run's.
 
 It flies the members whose models have loop-free kernels (:func:`capable`): the
 stability-derivative aerodynamics, a constant mass, any engines (up to :data:`ENG_MAX`),
-steady wind and "1 - cosine" gusts, no controllers and no turbulence record.  Every other
+steady wind, "1 - cosine" gusts and turbulence records (lane by lane), no controllers.  Every other
 batch runs on :func:`flightdyn.engine.batch.rk4_batch`.  Stop criteria, histories and
 summaries are per member, as there: a member that stops leaves its lane idle.
 """
@@ -118,7 +118,6 @@ def capable(slots: list, nx: int, nu: int) -> bool:
         and np.all(AI[:, L.AI_NC] == nu)
         and AF.shape[1] >= L.ND + L.NCO * nu
         and np.all(MI[:, L.MI_TYPE] == L.MASS_CONSTANT)
-        and np.all(ENV[:, L.ENV_TURB] < 0)
         and E.shape[1] <= ENG_MAX
         and REF.shape[1] <= NREF
     )
@@ -149,10 +148,17 @@ def _evaluate(t, B, P, nl, nu, ne, b0, ENV, G, TG, TI, TV):
     into R_UAPP.  Each loop over the lanes runs a kernel of the single run on every lane."""
     B, P = borrowed(B), borrowed(P)
     ENV, G, TG, TI, TV = borrowed(ENV), borrowed(G), borrowed(TG), borrowed(TI), borrowed(TV)
-    for l in range(nl):  # a loop over the gusts inside: lane by lane
+    for l in range(nl):  # loops over the gusts and a turbulence record inside: lane by lane
         i = b0 + l
         wind(
-            ENV[_k(ENV, i)], G[_k(G, i)], TG[0], TI[0], TV[0], t, lane(B, R_WN * NB + l, 3), lane(B, R_DWN * NB + l, 3)
+            ENV[_k(ENV, i)],
+            G[_k(G, i)],
+            TG[_k(TG, i)],
+            TI[_k(TI, i)],
+            TV[_k(TV, i)],
+            t,
+            lane(B, R_WN * NB + l, 3),
+            lane(B, R_DWN * NB + l, 3),
         )
     for l in range(nl):
         T, p, rho, asound = isa(-B[(R_XT + 2) * NB + l])
