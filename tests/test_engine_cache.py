@@ -87,3 +87,21 @@ def test_a_first_run_says_that_it_compiles_the_kernels_and_a_later_one_does_not(
         else:
             assert "compiling the flight engine's kernels" in out.stderr and folder in out.stderr
             assert folder.startswith(str(tmp_path / "empty"))
+
+
+def test_a_monte_carlo_asks_for_the_batch_kernels_too(tmp_path, monkeypatch):
+    """A cache that holds the single run's RK4 loop but not the batch loops: a simulation is
+    cached, a Monte Carlo study (which flies batches) is not, and says so."""
+    import numba
+
+    from flightdyn.cli import _KERNELS
+    from flightdyn.engine import kernels_cached
+
+    (tmp_path / "engine_x").mkdir()
+    (tmp_path / "engine_x" / "core.rk4-370.py311.nbi").write_bytes(b"")
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path), raising=False)
+    assert kernels_cached()
+    assert not kernels_cached(_KERNELS["montecarlo"])
+    for k in ("lanes.rk4_lanes-640", "batch.rk4_batch-520"):
+        (tmp_path / "engine_x" / f"{k}.py311.nbi").write_bytes(b"")
+    assert kernels_cached(_KERNELS["montecarlo"])

@@ -254,13 +254,17 @@ _FLYING = (
 )
 
 
-def _first_run_note() -> None:
+#: the compiled loops a command flies on, where they are not the single run's RK4 loop alone
+_KERNELS = {"montecarlo": ("core.rk4", "lanes.rk4_lanes", "batch.rk4_batch")}
+
+
+def _first_run_note(command: str = "simulate") -> None:
     """Say on stderr, before a first run compiles the engine's kernels, why it takes a while."""
     import numba
 
     from ..engine import kernels_cached
 
-    if not kernels_cached():
+    if not kernels_cached(_KERNELS.get(command, ("core.rk4",))):
         typer.echo(
             "flightdyn: compiling the flight engine's kernels it needs, once for this installation (up to a "
             f"minute on two cores); later runs load them from {numba.config.CACHE_DIR}",  # type: ignore[attr-defined]
@@ -282,7 +286,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args or "--help" in args or "-h" in args:
         _help_without_emoji()
     elif args[0] in _FLYING:
-        _first_run_note()
+        _first_run_note(args[0])
     try:
         app(args=args, standalone_mode=False)
     except FlightdynError as exc:
