@@ -273,7 +273,7 @@ def _run(t, B, P, nl, nu, ne, b0, ENV, G, TG, TI, TV, ru, dest):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _stage(B, nl, src, h, dest):
+def _stage(B, nl, src, h):
     """Rows R_XT = R_X + h * rows ``src`` (an RK4 stage's state)."""
     for j in range(NX):
         for l in range(nl):
@@ -347,7 +347,17 @@ def _block(
         for k in range(L.NCO * nu):
             P[(P_DC + k) * NB + l] = af[L.ND + k]
         ncfg = CI[_k(CI, i)][L.CFG_N]
-        mass_state(MF[_k(MF, i)], MI[_k(MI, i)], TG[0], TI[0], TV[0], 0.0, np.zeros(ncfg), np.zeros(ncfg), ms)
+        mass_state(
+            MF[_k(MF, i)],
+            MI[_k(MI, i)],
+            TG[_k(TG, i)],
+            TI[_k(TI, i)],
+            TV[_k(TV, i)],
+            0.0,
+            np.zeros(ncfg),
+            np.zeros(ncfg),
+            ms,
+        )
         for k in range(L.NMS):
             P[(P_MS + k) * NB + l] = ms[k]
         ref = REF[_k(REF, i)]
@@ -366,7 +376,7 @@ def _block(
         for c in range(SMIN.shape[1]):
             SMIN[i, c] = np.inf
             SMAX[i, c] = -np.inf
-    # one member's scratch for the records (the summary's right-hand side) and its end
+    # one member's scratch for the records and its end (the final point's right-hand side)
     W = np.zeros(NW)
     S = scratch()
     out = np.zeros(L.NOUT)
@@ -408,11 +418,11 @@ def _block(
             t = t0 + a * dt
             _controls(B, R_UB, BASE, SIG, MODE, b0, nl, nu, start + a, 1)
             _controls(B, R_UC, BASE, SIG, MODE, b0, nl, nu, start + a, 2)
-            _stage(B, nl, R_K, h, R_XT)
+            _stage(B, nl, R_K, h)
             _run(t + h, B, P, nl, nu, ne, b0, ENV, G, TG, TI, TV, R_UB, R_K + NX)
-            _stage(B, nl, R_K + NX, h, R_XT)
+            _stage(B, nl, R_K + NX, h)
             _run(t + h, B, P, nl, nu, ne, b0, ENV, G, TG, TI, TV, R_UB, R_K + 2 * NX)
-            _stage(B, nl, R_K + 2 * NX, dt, R_XT)
+            _stage(B, nl, R_K + 2 * NX, dt)
             _run(t + dt, B, P, nl, nu, ne, b0, ENV, G, TG, TI, TV, R_UC, R_K + 3 * NX)
             for j in range(NX):
                 r, q1, q2, q3, q4 = (
