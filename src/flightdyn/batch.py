@@ -697,6 +697,7 @@ def simulate_batch(
                 SEND = np.zeros_like(SMIN)
                 kernel = rk4_lanes if capable(slots, nx, nu) else rk4_batch
                 tk = time.perf_counter()
+                results = (TS, XS, US, NREC, CODE, STEPS, TEND, XEND, UEND, SMIN, SMAX, SEND)  # engine.batch.RESULTS
                 kernel(
                     X0,
                     BASE,
@@ -706,21 +707,10 @@ def simulate_batch(
                     int(n),
                     int(chunk),
                     int(every),
-                    *slots,
+                    tuple(slots),
                     LIM,
                     not summary_only,
-                    TS,
-                    XS,
-                    US,
-                    NREC,
-                    CODE,
-                    STEPS,
-                    TEND,
-                    XEND,
-                    UEND,
-                    SMIN,
-                    SMAX,
-                    SEND,
+                    results,
                 )
                 kernel_seconds += time.perf_counter() - tk
                 total_bytes += (

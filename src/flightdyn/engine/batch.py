@@ -30,7 +30,7 @@ from numba import njit, prange
 
 from . import layout as L
 from .core import NW, OPEN_LOOP, config_at, dcm, rhs, rk4, scratch
-from .refs import borrowed
+from .refs import borrowed, borrowed_all, keep_alive
 
 #: the channels of a member's summary, in the order of the summary arrays
 CHANNELS = (
@@ -75,6 +75,8 @@ CHANNEL_UNITS = {
 NCH = len(CHANNELS)
 #: the model-tuple slots, in the order of ``Packed.M``
 SLOTS = ("AF", "AI", "MF", "MI", "E", "ENV", "G", "TG", "TI", "TV", "CI", "KI", "KF", "KL", "UMIN", "UMAX", "REF")
+#: the result arrays the batch kernels write, in the order of their tuple ``R``
+RESULTS = ("TS", "XS", "US", "NREC", "CODE", "STEPS", "TEND", "XEND", "UEND", "SMIN", "SMAX", "SEND")
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -126,17 +128,20 @@ def channel_values(x, out, ch):
 
 
 @njit(cache=True, error_model="numpy")
-def _record(
-    i, rec, t, x, u, hist, TS, XS, US, M, W, S, cfg, crate, out, ua, xd, ch, SMIN, SMAX, SEND, TEND, XEND, UEND
-):
-    keep_point(i, rec, t, x, u, hist, TS, XS, US, TEND, XEND, UEND)
+def _record(i, rec, t, x, u, hist, R, M, K):
+    """Member i's recorded point ``rec`` (t, x, u): kept, and its summary channels from the
+    open-loop right-hand side there.  R: the result arrays (:data:`RESULTS`); M: the member's
+    model tuple; K: its record scratch (:func:`record_scratch`)."""
+    W, S, cfg, crate, out, ua, xd, ch = K
+    keep_point(i, rec, t, x, u, hist, R)
     _channels(t, x, u, M, W, S, cfg, crate, out, ua, xd, ch)
-    summarise(i, ch, SMIN, SMAX, SEND)
+    summarise(i, ch, R)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def keep_point(i, rec, t, x, u, hist, TS, XS, US, TEND, XEND, UEND):
+def keep_point(i, rec, t, x, u, hist, R):
     """Member i's recorded point ``rec`` (t, x, u): the last point, and into the history."""
+    TS, XS, US, TEND, XEND, UEND = R[0], R[1], R[2], R[6], R[7], R[8]
     TEND[i] = t
     for j in range(x.shape[0]):
         XEND[i, j] = x[j]
@@ -151,8 +156,9 @@ def keep_point(i, rec, t, x, u, hist, TS, XS, US, TEND, XEND, UEND):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def summarise(i, ch, SMIN, SMAX, SEND):
+def summarise(i, ch, R):
     """Member i's summary (minimum, maximum, last value) with the channels ch of a point."""
+    SMIN, SMAX, SEND = R[9], R[10], R[11]
     for c in range(ch.shape[0]):
         v = ch[c]
         if v < SMIN[i, c]:
@@ -163,70 +169,39 @@ def summarise(i, ch, SMIN, SMAX, SEND):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF):
-    """Member i's model tuple as borrowed views of the stacked slots
+def member_model(i, SL):
+    """Member i's model tuple as borrowed views of the stacked slots SL
     (:mod:`flightdyn.engine.refs`: the members' threads do not count references of the
     shared slots)."""
     return (
-        borrowed(AF[_k(AF, i)]),
-        borrowed(AI[_k(AI, i)]),
-        borrowed(MF[_k(MF, i)]),
-        borrowed(MI[_k(MI, i)]),
-        borrowed(E[_k(E, i)]),
-        borrowed(ENV[_k(ENV, i)]),
-        borrowed(G[_k(G, i)]),
-        borrowed(TG[_k(TG, i)]),
-        borrowed(TI[_k(TI, i)]),
-        borrowed(TV[_k(TV, i)]),
-        borrowed(CI[_k(CI, i)]),
-        borrowed(KI[_k(KI, i)]),
-        borrowed(KF[_k(KF, i)]),
-        borrowed(KL[_k(KL, i)]),
-        borrowed(UMIN[_k(UMIN, i)]),
-        borrowed(UMAX[_k(UMAX, i)]),
-        borrowed(REF[_k(REF, i)]),
+        borrowed(SL[0][_k(SL[0], i)]),
+        borrowed(SL[1][_k(SL[1], i)]),
+        borrowed(SL[2][_k(SL[2], i)]),
+        borrowed(SL[3][_k(SL[3], i)]),
+        borrowed(SL[4][_k(SL[4], i)]),
+        borrowed(SL[5][_k(SL[5], i)]),
+        borrowed(SL[6][_k(SL[6], i)]),
+        borrowed(SL[7][_k(SL[7], i)]),
+        borrowed(SL[8][_k(SL[8], i)]),
+        borrowed(SL[9][_k(SL[9], i)]),
+        borrowed(SL[10][_k(SL[10], i)]),
+        borrowed(SL[11][_k(SL[11], i)]),
+        borrowed(SL[12][_k(SL[12], i)]),
+        borrowed(SL[13][_k(SL[13], i)]),
+        borrowed(SL[14][_k(SL[14], i)]),
+        borrowed(SL[15][_k(SL[15], i)]),
+        borrowed(SL[16][_k(SL[16], i)]),
     )
 
 
 @njit(cache=True, error_model="numpy")
-def finish(
-    i,
-    rec,
-    code,
-    start,
-    dt,
-    t_rec,
-    XL,
-    UL,
-    lim,
-    x,
-    hist,
-    TS,
-    XS,
-    US,
-    M,
-    W,
-    S,
-    cfg,
-    crate,
-    out,
-    ua,
-    xd,
-    ch,
-    SMIN,
-    SMAX,
-    SEND,
-    TEND,
-    XEND,
-    UEND,
-    NREC,
-    CODE,
-    STEPS,
-):
+def finish(i, rec, code, start, dt, t_rec, XL, UL, lim, x, hist, R, M, K):
     """Member i's end after ``start`` steps with stop code ``code``: its final point recorded
     as simulate() appends it (see the body), its record count, stop code and steps.  XL, UL:
     the states before and after the last step and the controls applied at its end; t_rec
-    the time of the last record; x scratch of the state's length."""
+    the time of the last record; x scratch of the state's length; R, M, K as
+    :func:`_record` takes them."""
+    NREC, CODE, STEPS = R[3], R[4], R[5]
     nx = x.shape[0]
     t_last = start * dt
     # the final point, as simulate() appends it: the last state (the ground contact located
@@ -251,32 +226,7 @@ def finish(
                 for j in range(9, 13):
                     x[j] /= nq
         u1 = UL[1].copy()
-        _record(
-            i,
-            rec,
-            t1,
-            x,
-            u1,
-            hist,
-            TS,
-            XS,
-            US,
-            M,
-            W,
-            S,
-            cfg,
-            crate,
-            out,
-            ua,
-            xd,
-            ch,
-            SMIN,
-            SMAX,
-            SEND,
-            TEND,
-            XEND,
-            UEND,
-        )
+        _record(i, rec, t1, x, u1, hist, R, M, K)
         rec += 1
     NREC[i] = rec
     CODE[i] = code
@@ -284,52 +234,37 @@ def finish(
 
 
 @njit(cache=True, error_model="numpy")
-def _member(
-    i,
-    X0,
-    BASE,
-    SIG,
-    MODE,
-    dt,
-    n,
-    chunk,
-    every,
-    AF,
-    AI,
-    MF,
-    MI,
-    E,
-    ENV,
-    G,
-    TG,
-    TI,
-    TV,
-    CI,
-    KI,
-    KF,
-    KL,
-    UMIN,
-    UMAX,
-    REF,
-    LIMITS,
-    hist,
-    TS,
-    XS,
-    US,
-    NREC,
-    CODE,
-    STEPS,
-    TEND,
-    XEND,
-    UEND,
-    SMIN,
-    SMAX,
-    SEND,
-):
+def record_scratch(nx, nu, ncfg):
+    """A member's scratch for :func:`_record`: the right-hand side's workspace and arrays,
+    the configuration and its rate, outputs, applied controls, derivatives, channels."""
+    return (
+        np.zeros(NW),
+        scratch(),
+        np.zeros(ncfg),
+        np.zeros(ncfg),
+        np.zeros(L.NOUT),
+        np.zeros(nu),
+        np.zeros(nx),
+        np.zeros(NCH),
+    )
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def start_summary(i, R):
+    """Member i's summary before its first point: minimum +inf, maximum -inf."""
+    SMIN, SMAX = R[9], R[10]
+    for c in range(SMIN.shape[1]):
+        SMIN[i, c] = np.inf
+        SMAX[i, c] = -np.inf
+
+
+@njit(cache=True, error_model="numpy")
+def _member(i, X0, BASE, SIG, MODE, dt, n, chunk, every, SL, LIMITS, hist, R):
     """Fly member i (see :func:`rk4_batch`); its model slots as borrowed views
     (:mod:`flightdyn.engine.refs`: the members' threads do not count references of the
     shared slots)."""
-    M = member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF)
+    M = member_model(i, SL)
+    R = borrowed_all(R)  # owned by the caller: passed on to the records without counting
     nx = X0.shape[1]
     nu = BASE.shape[1]
     ncfg = M[10][L.CFG_N]
@@ -343,18 +278,9 @@ def _member(
     xs = np.empty((nb, nx))
     us = np.empty((nb, nu))
     ts = np.empty(nb)
-    # the summary's evaluation scratch
-    W = np.zeros(NW)
-    S = scratch()
-    out = np.zeros(L.NOUT)
-    ua = np.zeros(nu)
-    xd = np.zeros(nx)
-    cfg = np.zeros(ncfg)
-    crate = np.zeros(ncfg)
-    ch = np.zeros(SMIN.shape[1])
-    for c in range(SMIN.shape[1]):
-        SMIN[i, c] = np.inf
-        SMAX[i, c] = -np.inf
+    scratch_owner = record_scratch(nx, nu, ncfg)
+    K = borrowed_all(scratch_owner)
+    start_summary(i, R)
     start = 0
     rec = 0
     code = 0
@@ -376,61 +302,11 @@ def _member(
                         U[a, s, j] = SIG[start + a, s, j]
         steps, nrec, code = rk4(x, U, t0, dt, k, M, lim, every, xs, us, ts, XL, UL, OL, U0)
         if first:
-            _record(
-                i,
-                rec,
-                0.0,
-                x,
-                U0,
-                hist,
-                TS,
-                XS,
-                US,
-                M,
-                W,
-                S,
-                cfg,
-                crate,
-                out,
-                ua,
-                xd,
-                ch,
-                SMIN,
-                SMAX,
-                SEND,
-                TEND,
-                XEND,
-                UEND,
-            )
+            _record(i, rec, 0.0, x, U0, hist, R, M, K)
             rec += 1
             first = False
         for r in range(nrec):
-            _record(
-                i,
-                rec,
-                ts[r],
-                xs[r],
-                us[r],
-                hist,
-                TS,
-                XS,
-                US,
-                M,
-                W,
-                S,
-                cfg,
-                crate,
-                out,
-                ua,
-                xd,
-                ch,
-                SMIN,
-                SMAX,
-                SEND,
-                TEND,
-                XEND,
-                UEND,
-            )
+            _record(i, rec, ts[r], xs[r], us[r], hist, R, M, K)
             t_rec = ts[r]
             rec += 1
         start += steps
@@ -438,137 +314,25 @@ def _member(
             x[j] = XL[1, j]
         if code != 0:
             break
-    finish(
-        i,
-        rec,
-        code,
-        start,
-        dt,
-        t_rec,
-        XL,
-        UL,
-        lim,
-        x,
-        hist,
-        TS,
-        XS,
-        US,
-        M,
-        W,
-        S,
-        cfg,
-        crate,
-        out,
-        ua,
-        xd,
-        ch,
-        SMIN,
-        SMAX,
-        SEND,
-        TEND,
-        XEND,
-        UEND,
-        NREC,
-        CODE,
-        STEPS,
-    )
+    finish(i, rec, code, start, dt, t_rec, XL, UL, lim, x, hist, R, M, K)
+    keep_alive(scratch_owner)
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def rk4_batch(
-    X0,
-    BASE,
-    SIG,
-    MODE,
-    dt,
-    n,
-    chunk,
-    every,
-    AF,
-    AI,
-    MF,
-    MI,
-    E,
-    ENV,
-    G,
-    TG,
-    TI,
-    TV,
-    CI,
-    KI,
-    KF,
-    KL,
-    UMIN,
-    UMAX,
-    REF,
-    LIMITS,
-    hist,
-    TS,
-    XS,
-    US,
-    NREC,
-    CODE,
-    STEPS,
-    TEND,
-    XEND,
-    UEND,
-    SMIN,
-    SMAX,
-    SEND,
-):
+def rk4_batch(X0, BASE, SIG, MODE, dt, n, chunk, every, SL, LIMITS, hist, R):
     """Fly N members, in parallel over the cores.
 
     X0 (N, nx) initial states; BASE (N, nu) the members' base controls; SIG (n, 3, nu) the
     shared input signals at t, t + dt/2, t + dt of every step, MODE (nu,) per control: 0 no
-    signal, 1 added to the base, 2 absolute; the model slots stacked (member axis N or 1);
-    LIMITS (N or 1, 6) the stop criteria of :func:`flightdyn.engine.core.rk4`.  Writes the
-    history (``hist``: TS (N, R), XS (N, R, nx), US (N, R, nu)), the records per member
-    NREC, the stop code, steps and final time, the final state and controls, and the summary
-    channels' minimum, maximum and final value (N, NCH).  The threads are numba's
+    signal, 1 added to the base, 2 absolute; SL the tuple of the model slots (:data:`SLOTS`)
+    stacked (member axis N or 1); LIMITS (N or 1, 6) the stop criteria of
+    :func:`flightdyn.engine.core.rk4`.  Writes into the tuple R (:data:`RESULTS`) the
+    history (``hist``: TS (N, records), XS (N, records, nx), US (N, records, nu)), the records
+    per member NREC, the stop code, steps and final time, the final state and controls, and
+    the summary channels' minimum, maximum and final value (N, NCH).  The threads are numba's
     (``numba.set_num_threads``; one thread inside a worker process of a cluster)."""
     for i in prange(X0.shape[0]):
-        _member(
-            i,
-            X0,
-            BASE,
-            SIG,
-            MODE,
-            dt,
-            n,
-            chunk,
-            every,
-            AF,
-            AI,
-            MF,
-            MI,
-            E,
-            ENV,
-            G,
-            TG,
-            TI,
-            TV,
-            CI,
-            KI,
-            KF,
-            KL,
-            UMIN,
-            UMAX,
-            REF,
-            LIMITS,
-            hist,
-            TS,
-            XS,
-            US,
-            NREC,
-            CODE,
-            STEPS,
-            TEND,
-            XEND,
-            UEND,
-            SMIN,
-            SMAX,
-            SEND,
-        )
+        _member(i, X0, BASE, SIG, MODE, dt, n, chunk, every, SL, LIMITS, hist, R)
 
 
 def structure(M: tuple) -> tuple:

@@ -27,10 +27,10 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 
 from . import layout as L
-from .batch import _k, channel_values, finish, keep_point, member_model, summarise
-from .core import NAIR, NU_MAX, NW, _stop_code, forget, air_data, assemble_core, engine_load, engine_throttle, scratch
+from .batch import _k, channel_values, finish, keep_point, member_model, record_scratch, start_summary, summarise
+from .core import NAIR, NU_MAX, _stop_code, forget, air_data, assemble_core, engine_load, engine_throttle
 from .models import derivative_core, isa, mass_state, wind
-from .refs import borrowed, keep_alive
+from .refs import borrow_model, borrowed, borrowed_all, keep_alive
 
 #: members per block: the lanes of one pass over a part of the right-hand side
 NB = 32
@@ -281,56 +281,13 @@ def _stage(B, nl, src, h):
 
 
 @njit(cache=True, error_model="numpy")
-def _block(
-    b0,
-    nl,
-    X0,
-    BASE,
-    SIG,
-    MODE,
-    dt,
-    n,
-    chunk,
-    every,
-    AF,
-    AI,
-    MF,
-    MI,
-    E,
-    ENV,
-    G,
-    TG,
-    TI,
-    TV,
-    CI,
-    KI,
-    KF,
-    KL,
-    UMIN,
-    UMAX,
-    REF,
-    LIMITS,
-    hist,
-    TS,
-    XS,
-    US,
-    NREC,
-    CODE,
-    STEPS,
-    TEND,
-    XEND,
-    UEND,
-    SMIN,
-    SMAX,
-    SEND,
-):
+def _block(b0, nl, X0, BASE, SIG, MODE, dt, n, chunk, every, SL, LIMITS, hist, R):
     """Fly members b0 .. b0 + nl - 1 in lockstep (arguments as :func:`rk4_lanes`): the steps
     of :func:`flightdyn.engine.core.rk4` in the same time chunks, its stop criteria, records
     and final point per member."""
     X0, BASE, SIG, MODE, LIMITS = borrowed(X0), borrowed(BASE), borrowed(SIG), borrowed(MODE), borrowed(LIMITS)
-    AF, AI, MF, MI, E, ENV = borrowed(AF), borrowed(AI), borrowed(MF), borrowed(MI), borrowed(E), borrowed(ENV)
-    G, TG, TI, TV, CI = borrowed(G), borrowed(TG), borrowed(TI), borrowed(TV), borrowed(CI)
-    UMIN, UMAX, REF = borrowed(UMIN), borrowed(UMAX), borrowed(REF)
+    AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF = borrow_model(SL)
+    R = borrowed_all(R)  # owned by the caller: passed on to the records without counting
     nu = BASE.shape[1]
     ne = E.shape[1]
     buf = np.zeros(NROWS * NB)
@@ -373,18 +330,11 @@ def _block(
             P[(P_UMAX + j) * NB + l] = UMAX[_k(UMAX, i), j]
         for j in range(NX):
             B[(R_X + j) * NB + l] = X0[i, j]
-        for c in range(SMIN.shape[1]):
-            SMIN[i, c] = np.inf
-            SMAX[i, c] = -np.inf
+        start_summary(i, R)
     # one member's scratch for the records and its end (the final point's right-hand side)
-    W = np.zeros(NW)
-    S = scratch()
-    out = np.zeros(L.NOUT)
-    ua = np.zeros(nu)
-    xd = np.zeros(NX)
-    cfg = np.zeros(CI[0][L.CFG_N])
-    crate = np.zeros(CI[0][L.CFG_N])
-    ch = np.zeros(SMIN.shape[1])
+    scratch_owner = record_scratch(NX, nu, CI[0][L.CFG_N])
+    K = borrowed_all(scratch_owner)
+    W, out, ch = K[0], K[4], K[7]
     xv = np.zeros(NX)
     uv = np.zeros(nu)
     XL = np.zeros((2, NX))
@@ -406,9 +356,7 @@ def _block(
         _run(t0, B, P, nl, nu, ne, b0, ENV, G, TG, TI, TV, R_UA, R_K)
         if first:
             for l in range(nl):
-                _lane_record(
-                    B, l, b0 + l, 0, 0.0, xv, uv, out, ch, hist, TS, XS, US, TEND, XEND, UEND, SMIN, SMAX, SEND
-                )
+                _lane_record(B, l, b0 + l, 0, 0.0, xv, uv, out, ch, hist, R)
                 rec[l] = 1
             first = False
         for j in range(nu):
@@ -461,48 +409,13 @@ def _block(
                 if code == 0 and (a + 1) % every != 0:
                     continue
                 if code != 0:
-                    M = member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF)
+                    M = member_model(i, SL)
                     forget(W)  # the scratch serves every lane's member
-                    _lane_end(
-                        B,
-                        l,
-                        i,
-                        rec[l],
-                        code,
-                        start + a + 1,
-                        dt,
-                        t_rec[l],
-                        XL,
-                        UL,
-                        xv,
-                        LIMITS,
-                        hist,
-                        TS,
-                        XS,
-                        US,
-                        M,
-                        W,
-                        S,
-                        cfg,
-                        crate,
-                        out,
-                        ua,
-                        xd,
-                        ch,
-                        SMIN,
-                        SMAX,
-                        SEND,
-                        TEND,
-                        XEND,
-                        UEND,
-                        NREC,
-                        CODE,
-                        STEPS,
-                    )
+                    _lane_end(B, l, i, rec[l], code, start + a + 1, dt, t_rec[l], XL, UL, xv, LIMITS, hist, R, M, K)
                     active[l] = False
                     left -= 1
                     continue
-                _lane_record(B, l, i, rec[l], tt, xv, uv, out, ch, hist, TS, XS, US, TEND, XEND, UEND, SMIN, SMAX, SEND)
+                _lane_record(B, l, i, rec[l], tt, xv, uv, out, ch, hist, R)
                 t_rec[l] = tt
                 rec[l] += 1
             if left == 0:
@@ -511,50 +424,16 @@ def _block(
     for l in range(nl):
         if active[l]:
             i = b0 + l
-            M = member_model(i, AF, AI, MF, MI, E, ENV, G, TG, TI, TV, CI, KI, KF, KL, UMIN, UMAX, REF)
+            M = member_model(i, SL)
             forget(W)
-            _lane_end(
-                B,
-                l,
-                i,
-                rec[l],
-                0,
-                start,
-                dt,
-                t_rec[l],
-                XL,
-                UL,
-                xv,
-                LIMITS,
-                hist,
-                TS,
-                XS,
-                US,
-                M,
-                W,
-                S,
-                cfg,
-                crate,
-                out,
-                ua,
-                xd,
-                ch,
-                SMIN,
-                SMAX,
-                SEND,
-                TEND,
-                XEND,
-                UEND,
-                NREC,
-                CODE,
-                STEPS,
-            )
+            _lane_end(B, l, i, rec[l], 0, start, dt, t_rec[l], XL, UL, xv, LIMITS, hist, R, M, K)
     keep_alive(buf)
     keep_alive(pbuf)
+    keep_alive(scratch_owner)
 
 
 @njit(cache=True, error_model="numpy")
-def _lane_record(B, l, i, rec, t, x, u, out, ch, hist, TS, XS, US, TEND, XEND, UEND, SMIN, SMAX, SEND):
+def _lane_record(B, l, i, rec, t, x, u, out, ch, hist, R):
     """Lane l's member i records its point ``rec`` at time t from the lane's state, applied
     controls and outputs of the evaluation just made there.  That is the open-loop
     evaluation :func:`flightdyn.engine.batch._record` makes at the point: the applied
@@ -566,48 +445,13 @@ def _lane_record(B, l, i, rec, t, x, u, out, ch, hist, TS, XS, US, TEND, XEND, U
         u[j] = B[(R_UAPP + j) * NB + l]
     for k in range(L.NOUT):
         out[k] = B[(R_OUT + k) * NB + l]
-    keep_point(i, rec, t, x, u, hist, TS, XS, US, TEND, XEND, UEND)
+    keep_point(i, rec, t, x, u, hist, R)
     channel_values(x, out, ch)
-    summarise(i, ch, SMIN, SMAX, SEND)
+    summarise(i, ch, R)
 
 
 @njit(cache=True, error_model="numpy")
-def _lane_end(
-    B,
-    l,
-    i,
-    rec,
-    code,
-    steps,
-    dt,
-    t_rec,
-    XL,
-    UL,
-    x,
-    LIMITS,
-    hist,
-    TS,
-    XS,
-    US,
-    M,
-    W,
-    S,
-    cfg,
-    crate,
-    out,
-    ua,
-    xd,
-    ch,
-    SMIN,
-    SMAX,
-    SEND,
-    TEND,
-    XEND,
-    UEND,
-    NREC,
-    CODE,
-    STEPS,
-):
+def _lane_end(B, l, i, rec, code, steps, dt, t_rec, XL, UL, x, LIMITS, hist, R, M, K):
     """Lane l's member i ends after ``steps`` steps with stop code ``code``
     (:func:`flightdyn.engine.batch.finish`, from the lane's last two states and controls)."""
     for j in range(NX):
@@ -616,130 +460,15 @@ def _lane_end(
     for j in range(UL.shape[1]):
         UL[1, j] = B[(R_UL1 + j) * NB + l]
     lim = LIMITS[_k(LIMITS, i)].copy()
-    finish(
-        i,
-        rec,
-        code,
-        steps,
-        dt,
-        t_rec,
-        XL,
-        UL,
-        lim,
-        x,
-        hist,
-        TS,
-        XS,
-        US,
-        M,
-        W,
-        S,
-        cfg,
-        crate,
-        out,
-        ua,
-        xd,
-        ch,
-        SMIN,
-        SMAX,
-        SEND,
-        TEND,
-        XEND,
-        UEND,
-        NREC,
-        CODE,
-        STEPS,
-    )
+    finish(i, rec, code, steps, dt, t_rec, XL, UL, lim, x, hist, R, M, K)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def rk4_lanes(
-    X0,
-    BASE,
-    SIG,
-    MODE,
-    dt,
-    n,
-    chunk,
-    every,
-    AF,
-    AI,
-    MF,
-    MI,
-    E,
-    ENV,
-    G,
-    TG,
-    TI,
-    TV,
-    CI,
-    KI,
-    KF,
-    KL,
-    UMIN,
-    UMAX,
-    REF,
-    LIMITS,
-    hist,
-    TS,
-    XS,
-    US,
-    NREC,
-    CODE,
-    STEPS,
-    TEND,
-    XEND,
-    UEND,
-    SMIN,
-    SMAX,
-    SEND,
-):
+def rk4_lanes(X0, BASE, SIG, MODE, dt, n, chunk, every, SL, LIMITS, hist, R):
     """:func:`flightdyn.engine.batch.rk4_batch` for a batch the lane engine can fly
     (:func:`capable`): the same arguments and results, in blocks of NB members, the blocks
     in parallel over the cores."""
     N = X0.shape[0]
     for bi in prange((N + NB - 1) // NB):
         b0 = bi * NB
-        _block(
-            b0,
-            min(NB, N - b0),
-            X0,
-            BASE,
-            SIG,
-            MODE,
-            dt,
-            n,
-            chunk,
-            every,
-            AF,
-            AI,
-            MF,
-            MI,
-            E,
-            ENV,
-            G,
-            TG,
-            TI,
-            TV,
-            CI,
-            KI,
-            KF,
-            KL,
-            UMIN,
-            UMAX,
-            REF,
-            LIMITS,
-            hist,
-            TS,
-            XS,
-            US,
-            NREC,
-            CODE,
-            STEPS,
-            TEND,
-            XEND,
-            UEND,
-            SMIN,
-            SMAX,
-            SEND,
-        )
+        _block(b0, min(NB, N - b0), X0, BASE, SIG, MODE, dt, n, chunk, every, SL, LIMITS, hist, R)

@@ -28,15 +28,39 @@ def borrowed(typingctx, arr):
         return None
 
     def codegen(context, builder, signature, args):
-        src = context.make_array(arr)(context, builder, value=args[0])
-        dst = context.make_array(arr)(context, builder)
+        return _borrow_value(context, builder, arr, args[0])
+
+    return arr(arr), codegen
+
+
+def _borrow_value(context, builder, typ, value):
+    """The borrowed copy of a value of type typ: arrays without their memory-information
+    block, tuples element by element, anything else as it is."""
+    if isinstance(typ, types.Array):
+        src = context.make_array(typ)(context, builder, value=value)
+        dst = context.make_array(typ)(context, builder)
         for name in ("data", "shape", "strides", "itemsize", "nitems"):
             setattr(dst, name, getattr(src, name))
         dst.meminfo = cgutils.get_null_value(dst.meminfo.type)
         dst.parent = cgutils.get_null_value(dst.parent.type)
         return dst._getvalue()
+    if isinstance(typ, types.BaseTuple):
+        items = [_borrow_value(context, builder, t, builder.extract_value(value, k)) for k, t in enumerate(typ.types)]
+        return context.make_tuple(builder, typ, items)
+    return value
 
-    return arr(arr), codegen
+
+@intrinsic
+def borrowed_all(typingctx, tup):
+    """A tuple (of arrays, nested tuples of arrays) with every array borrowed: a call that
+    passes it on counts no references (the owner keeps the arrays alive)."""
+    if not isinstance(tup, types.BaseTuple):
+        return None
+
+    def codegen(context, builder, signature, args):
+        return _borrow_value(context, builder, signature.args[0], args[0])
+
+    return tup(tup), codegen
 
 
 @intrinsic
