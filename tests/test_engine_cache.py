@@ -63,45 +63,50 @@ def test_cache_folder_is_versioned_and_falls_back_when_not_writable(tmp_path):
 
 
 NOTE = r"""
-import numba
+import sys, numba
 from flightdyn.cli import _first_run_note
-from flightdyn.engine import kernels_cached
-print(kernels_cached(), numba.config.CACHE_DIR)
-_first_run_note()
+_first_run_note("simulate")
+from flightdyn.engine.models import isa
+print(numba.config.CACHE_DIR)
+isa(1000.0 if sys.argv[1] == "float" else 1000)  # an int altitude: a specialisation of its own
 """
 
 
-def test_a_first_run_says_that_it_compiles_the_kernels_and_a_later_one_does_not(tmp_path):
-    """An empty kernel cache (a new installation): the flying commands say on stderr that
-    the kernels compile once, and where they will be kept; a cache that holds them: silence."""
-    _run(PROBE)  # this installation's cache holds the kernels
+def test_a_run_says_when_it_compiles_a_kernel_and_not_when_it_loads_one(tmp_path):
+    """An empty kernel cache (a new installation): a flying command says on stderr that it
+    compiles the kernels, which one first, and where they will be kept; the same kernel
+    loaded from the cache: silence; a new specialisation of a cached kernel (a kind of model
+    this installation has not flown): said again."""
     env = dict(os.environ, FLIGHTDYN_CACHE_DIR=str(tmp_path / "empty"))
     env.pop("NUMBA_CACHE_DIR", None)
-    for e, cached in ((env, False), (None, True)):
-        out = subprocess.run([sys.executable, "-c", NOTE], capture_output=True, text=True, env=e, timeout=300)
+    said = []
+    for kind in ("float", "float", "int"):
+        out = subprocess.run([sys.executable, "-c", NOTE, kind], capture_output=True, text=True, env=env, timeout=300)
         assert out.returncode == 0, out.stderr
-        flag, folder = out.stdout.split()
-        assert flag == str(cached)
-        if cached:
-            assert "compiling" not in out.stderr
-        else:
-            assert "compiling the flight engine's kernels" in out.stderr and folder in out.stderr
-            assert folder.startswith(str(tmp_path / "empty"))
+        folder = out.stdout.strip()
+        assert folder.startswith(str(tmp_path / "empty"))
+        said.append(out.stderr)
+    first, again, new = said
+    assert "simulate compiles the flight engine's kernels" in first
+    assert "engine.models.isa first" in first and folder in first
+    assert "compiles" not in again
+    assert "engine.models.isa first" in new
 
 
 def test_a_monte_carlo_asks_for_the_batch_kernels_too(tmp_path, monkeypatch):
     """A cache that holds the single run's RK4 loop but not the batch loops: a simulation is
-    cached, a Monte Carlo study (which flies batches) is not, and says so."""
+    cached, a Monte Carlo study (which flies batches) is not."""
     import numba
 
-    from flightdyn.cli import _KERNELS
     from flightdyn.engine import kernels_cached
+
+    batch = ("core.rk4", "lanes.rk4_lanes", "batch.rk4_batch")
 
     (tmp_path / "engine_x").mkdir()
     (tmp_path / "engine_x" / "core.rk4-370.py311.nbi").write_bytes(b"")
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path), raising=False)
     assert kernels_cached()
-    assert not kernels_cached(_KERNELS["montecarlo"])
+    assert not kernels_cached(batch)
     for k in ("lanes.rk4_lanes-640", "batch.rk4_batch-520"):
         (tmp_path / "engine_x" / f"{k}.py311.nbi").write_bytes(b"")
-    assert kernels_cached(_KERNELS["montecarlo"])
+    assert kernels_cached(batch)

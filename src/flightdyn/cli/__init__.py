@@ -254,22 +254,22 @@ _FLYING = (
 )
 
 
-#: the compiled loops a command flies on, where they are not the single run's RK4 loop alone
-_KERNELS = {"montecarlo": ("core.rk4", "lanes.rk4_lanes", "batch.rk4_batch")}
-
-
 def _first_run_note(command: str = "simulate") -> None:
-    """Say on stderr, before a first run compiles the engine's kernels, why it takes a while."""
+    """Say on stderr, when a flying command starts compiling one of the engine's kernels
+    (rather than loading it from the cache), why it takes a while."""
     import numba
 
-    from ..engine import kernels_cached
+    from ..engine import announce_compilation
 
-    if not kernels_cached(_KERNELS.get(command, ("core.rk4",))):
+    def say(kernel: str) -> None:
         typer.echo(
-            "flightdyn: compiling the flight engine's kernels it needs, once for this installation (up to a "
-            f"minute on two cores); later runs load them from {numba.config.CACHE_DIR}",  # type: ignore[attr-defined]
+            f"flightdyn: {command} compiles the flight engine's kernels for this kind of model ({kernel} "
+            "first), once for this installation: up to a minute or two on two cores; later runs load "
+            f"them from {numba.config.CACHE_DIR}",  # type: ignore[attr-defined]
             err=True,
         )
+
+    announce_compilation(say)
 
 
 def main(argv: list[str] | None = None) -> int:

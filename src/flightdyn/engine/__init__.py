@@ -20,6 +20,7 @@ import hashlib
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 #: the sources of the kernels: a function numba caches is checked against its own file only,
@@ -107,6 +108,48 @@ def kernels_cached(kernels: tuple[str, ...] = ("core.rk4",)) -> bool:
 
     root = Path(numba.config.CACHE_DIR or cache_dir())  # type: ignore[attr-defined]
     return all(any(root.glob(f"*/{k}-*.nbi")) for k in kernels)
+
+
+_announced: list[Callable[[str], None]] = []
+
+
+def announce_compilation(say: Callable[[str], None]) -> None:
+    """Call ``say(kernel)`` once in this process, when one of flightdyn's kernels starts to
+    compile (not when it loads from the cache): a new installation, a changed engine, or a
+    kind of model whose kernels this installation has not compiled yet (a controller, a
+    table, a point mass: each its own specialisation of the loops, up to a minute).
+
+    It listens to numba's ``"numba:compile"`` event, which numba raises only on a cache miss
+    (numba's documentation, "Event API").  Worker processes forked after the call inherit
+    the listener and say it in their own process.
+
+    Parameters
+    ----------
+    say : callable
+        Called with the kernel's name (``module.function``); later calls of
+        ``announce_compilation`` replace it.
+    """
+    from numba.core import event
+
+    first = not _announced
+    _announced[:] = [say]
+    if not first:
+        return
+
+    class _FirstCompile(event.Listener):
+        done = False
+
+        def on_start(self, ev) -> None:
+            fn = getattr(ev.data.get("dispatcher"), "py_func", None)
+            module = getattr(fn, "__module__", "") or ""
+            if fn is not None and not self.done and module.startswith("flightdyn."):
+                self.done = True
+                _announced[0](f"{module.removeprefix('flightdyn.')}.{fn.__name__}")
+
+        def on_end(self, ev) -> None:
+            pass
+
+    event.register("numba:compile", _FirstCompile())
 
 
 _setup_cache()
