@@ -125,8 +125,12 @@ def test_aerodynamic_and_scenario_dispersions_reach_the_runs(tmp_path):
         "wind.east: {normal: {std: 3 m/s}}\ninitial.trim.speed: {normal: {std: 1 m/s}}\n",
     )
     st = prepare_study("navion", d, scenario="navion-scenario", runs=4, seed=2)
-    for i in range(4):
-        m = st.member(i)
+    import copy
+
+    nominal = copy.deepcopy((st.aircraft_raw, st.scenario_raw))
+    members = [st.member(i) for i in range(4)]  # all built first: a member's values stay its own
+    assert (st.aircraft_raw, st.scenario_raw) == nominal  # the nominal files' mappings untouched
+    for i, m in enumerate(members):
         cma, east, speed = st.values[i]
         AF = pack_aircraft(m["aircraft"], Environment(), times=np.zeros(1)).M[0]
         assert AF[L.CMA] == pytest.approx(cma, rel=1e-15)
@@ -135,8 +139,6 @@ def test_aerodynamic_and_scenario_dispersions_reach_the_runs(tmp_path):
     assert -0.683 * 1.1 <= st.values[:, 0].min() and st.values[:, 0].max() <= -0.683 * 0.9
     d2 = write(tmp_path, "mass.mass: {normal: {std: 5 %}}\nmass.Ixx: {normal: {std: 5 %}}\n", "m.yaml")
     st = prepare_study("navion", d2, runs=3, seed=1)
-    import copy
-
     from flightdyn.montecarlo import _set, _written
 
     for i in range(3):

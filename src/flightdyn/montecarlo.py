@@ -1042,6 +1042,16 @@ def _written(p: Parameter, v: float):
     return f"{float(v)!r} {_SI[p.dimension]}"
 
 
+def _copy_sections(raw: dict, dispersed) -> dict:
+    """A copy of a file's mapping that the dispersed values can be written into: the
+    sections they are in copied whole, the others shared with the nominal (never written)."""
+    out = dict(raw)
+    for key in {p.path[0] for p, _ in dispersed}:
+        if key in out:
+            out[key] = copy.deepcopy(out[key])
+    return out
+
+
 def build_member(study: Study, i: int) -> dict:
     """The member settings of run i of a study.
 
@@ -1065,7 +1075,7 @@ def build_member(study: Study, i: int) -> dict:
     ac = study.aircraft
     a_par = [(p, v) for p, v in zip(params, vals) if p.target == "aircraft"]
     if a_par:
-        raw = copy.deepcopy(study.aircraft_raw)
+        raw = _copy_sections(study.aircraft_raw, a_par)
         for p, v in a_par:
             _set(raw, p.path, _written(p, v))
         from .mass import ConstantMass
@@ -1088,7 +1098,7 @@ def build_member(study: Study, i: int) -> dict:
     if s_par:
         from .scenario import prepare_scenario
 
-        raw = copy.deepcopy(study.scenario_raw or {})
+        raw = _copy_sections(study.scenario_raw or {}, s_par)
         for p, v in s_par:
             _set(raw, p.path, _written(p, v))
         for shared in ("controllers", "inputs", "config"):  # shared: the nominal's (controllers designed

@@ -845,7 +845,8 @@ def rk4_step_limit(lam: complex) -> float:
     lo, hi = 0.0, 3.0 / abs(lam)
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        if abs(_rk4_amplification(mid * lam)) <= 1.0:
+        z = mid * lam  # _rk4_amplification(z), written out: this loop runs for every mode of every run
+        if abs(1.0 + z + z * z / 2.0 + z**3 / 6.0 + z**4 / 24.0) <= 1.0:
             lo = mid
         else:
             hi = mid
@@ -874,7 +875,8 @@ def _check_rk4_modes(lam, dt, refused, poorly_resolved) -> None:
     """
     import warnings
 
-    stable = [complex(v) for v in lam if np.isfinite(v) and v.real < -1e-9]
+    # a mode's conjugate has the same limit (|R(conj z)| = |R(z)|): one of each pair
+    stable = [complex(v) for v in lam if np.isfinite(v) and v.real < -1e-9 and v.imag >= 0.0]
     if not stable:
         return
     lim, worst = min(((rk4_step_limit(v), v) for v in stable), key=lambda p: p[0])

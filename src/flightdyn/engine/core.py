@@ -72,6 +72,77 @@ def dcm(x):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def pitch_from_path(alpha, beta, phi, gamma):
+    """The pitch angle that gives the air-path angle ``gamma`` at (alpha, beta, phi) [rad].
+
+    The solution of sin(gamma) = a sin(theta) - b cos(theta), a = cos(alpha) cos(beta),
+    b = sin(phi) sin(beta) + cos(phi) sin(alpha) cos(beta) (Stevens, Lewis & Johnson eq.
+    3.6-3), as theta = atan2(b, a) + asin(sin(gamma) / sqrt(a^2 + b^2)): the upright branch,
+    which stays in the right quadrant for steep climbs and dives (the textbook's arctan form
+    picks the wrong one when alpha > 90 deg - |gamma|)."""
+    a = math.cos(alpha) * math.cos(beta)
+    b = math.sin(phi) * math.sin(beta) + math.cos(phi) * math.sin(alpha) * math.cos(beta)
+    R = math.sqrt(a * a + b * b)
+    if R < 1e-12:
+        R = 1e-12
+    s = math.sin(gamma) / R
+    if s > 1.0:
+        s = 1.0
+    elif s < -1.0:
+        s = -1.0
+    return math.atan2(b, a) + math.asin(s)
+
+
+@njit(cache=True, error_model="numpy")
+def pitch_batch(alpha, beta, phi, gamma, theta):
+    """:func:`pitch_from_path` over flat arrays, into ``theta``."""
+    for k in range(theta.size):
+        theta[k] = pitch_from_path(alpha[k], beta[k], phi[k], gamma[k])
+
+
+@njit(cache=True, error_model="numpy")
+def steady_states(V, h, alpha, beta, phi, gamma, psi_dot, psi, wn, X, theta):
+    """The 13-state vectors of steady flight conditions (trim's unknowns -> states), over
+    flat arrays of airspeed V [m/s], altitude h [m], angle of attack, sideslip, bank, air-path
+    angle [rad], turn rate [rad/s] and heading [rad], in a steady wind ``wn`` (NED) [m/s].
+
+    The pitch from the path (:func:`pitch_from_path`); the air-relative velocity V (cos a cos
+    b, sin b, sin a cos b) plus the wind in body axes (:func:`dcm` of the attitude, as the
+    air data take it out again); the body rates of a steady turn psi_dot (-sin th, sin ph cos
+    th, cos ph cos th) (Stevens, Lewis & Johnson eq. 3.6-1); the quaternion of the 3-2-1
+    Euler angles.  Into X (n, 13) and theta (n,)."""
+    windy = wn[0] != 0.0 or wn[1] != 0.0 or wn[2] != 0.0
+    for k in range(theta.size):
+        a, b, ph = alpha[k], beta[k], phi[k]
+        th = pitch_from_path(a, b, ph, gamma[k])
+        theta[k] = th
+        x = X[k]
+        cb = math.cos(b)
+        u, v, w = V[k] * math.cos(a) * cb, V[k] * math.sin(b), V[k] * math.sin(a) * cb
+        st, ct, sp, cp = math.sin(th), math.cos(th), math.sin(ph), math.cos(ph)
+        x[0] = 0.0
+        x[1] = 0.0
+        x[2] = 0.0 - h[k]
+        x[6] = -psi_dot[k] * st
+        x[7] = psi_dot[k] * sp * ct
+        x[8] = psi_dot[k] * cp * ct
+        f, t, s = ph / 2.0, th / 2.0, psi[k] / 2.0
+        cf, sf, ct2, st2, cs, ss = math.cos(f), math.sin(f), math.cos(t), math.sin(t), math.cos(s), math.sin(s)
+        x[9] = cf * ct2 * cs + sf * st2 * ss
+        x[10] = sf * ct2 * cs - cf * st2 * ss
+        x[11] = cf * st2 * cs + sf * ct2 * ss
+        x[12] = cf * ct2 * ss - sf * st2 * cs
+        if windy:
+            c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)
+            u += c00 * wn[0] + c01 * wn[1] + c02 * wn[2]
+            v += c10 * wn[0] + c11 * wn[1] + c12 * wn[2]
+            w += c20 * wn[0] + c21 * wn[1] + c22 * wn[2]
+        x[3] = u
+        x[4] = v
+        x[5] = w
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def air_data(x, wn, A):
     """Air data of state x in wind wn (NED) into A (layout NAIR)."""
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm(x)

@@ -2,14 +2,16 @@
 
 The pitch angle from the flight-path constraint (Stevens, Lewis & Johnson, *Aircraft
 Control and Simulation*, 3rd ed., eq. 3.6-3) and the body rates of a steady turn (ibid.
-eq. 3.6-1), assembled into 13-state vectors, batched over a leading axis.
+eq. 3.6-1), assembled into 13-state vectors, batched over a leading axis: the arrays'
+side of the engine's kernels :func:`flightdyn.engine.core.steady_states` and
+:func:`~flightdyn.engine.core.pitch_batch`, where the equations are.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ...frames import euler_to_quat
+from ...engine.core import pitch_batch, steady_states
 
 
 def theta_from_gamma(alpha, beta, phi, gamma):
@@ -37,10 +39,16 @@ def theta_from_gamma(alpha, beta, phi, gamma):
     >>> round(float(np.degrees(theta_from_gamma(np.radians(4.0), 0.0, 0.0, np.radians(3.0)))), 9)
     7.0
     """
-    a = np.cos(alpha) * np.cos(beta)
-    b = np.sin(phi) * np.sin(beta) + np.cos(phi) * np.sin(alpha) * np.cos(beta)
-    R = np.sqrt(a * a + b * b)
-    return np.arctan2(b, a) + np.arcsin(np.clip(np.sin(gamma) / np.maximum(R, 1e-12), -1.0, 1.0))
+    shape, flats = _flat(alpha, beta, phi, gamma)
+    theta = np.empty(shape)
+    pitch_batch(*flats, theta.reshape(-1))
+    return theta
+
+
+def _flat(*args):
+    """The shape of the arguments broadcast together, and each as a flat contiguous float array."""
+    arrays = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in args))
+    return arrays[0].shape, [np.ascontiguousarray(x).ravel() for x in arrays]
 
 
 def assemble_state(V, h, alpha, beta, phi, gamma, psi_dot, psi=0.0, wind_ned=None):
@@ -77,18 +85,9 @@ def assemble_state(V, h, alpha, beta, phi, gamma, psi_dot, psi=0.0, wind_ned=Non
     >>> x[2:6].tolist(), x[9:].tolist()        # down, u, v, w; the quaternion
     ([-1000.0, 50.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0])
     """
-    alpha, beta, phi, psi_dot, V = np.broadcast_arrays(*(np.asarray(x, float) for x in (alpha, beta, phi, psi_dot, V)))
-    theta = theta_from_gamma(alpha, beta, phi, gamma)
-    cb = np.cos(beta)
-    u, v, w = V * np.cos(alpha) * cb, V * np.sin(beta), V * np.sin(alpha) * cb
-    st, ct, sp, cp = np.sin(theta), np.cos(theta), np.sin(phi), np.cos(phi)
-    p, q, r = -psi_dot * st, psi_dot * sp * ct, psi_dot * cp * ct
-    quat = euler_to_quat(phi, theta, np.broadcast_to(psi, phi.shape))
-    if wind_ned is not None and np.any(np.asarray(wind_ned) != 0):
-        from ...frames import quat_to_dcm
-
-        wb = np.einsum("...ij,j->...i", quat_to_dcm(quat), np.asarray(wind_ned, float))
-        u, v, w = u + wb[..., 0], v + wb[..., 1], w + wb[..., 2]
-    zeros = np.zeros_like(alpha)
-    x = np.stack([zeros, zeros, zeros - h, u, v, w, p, q, r], axis=-1)
-    return np.concatenate([x, quat], axis=-1), theta
+    shape, flats = _flat(V, h, alpha, beta, phi, gamma, psi_dot, psi)
+    wn = np.zeros(3) if wind_ned is None else np.ascontiguousarray(np.broadcast_to(np.asarray(wind_ned, float), (3,)))
+    X = np.empty(shape + (13,))
+    theta = np.empty(shape)
+    steady_states(*flats, wn, X.reshape(-1, 13), theta.reshape(-1))
+    return X, theta
