@@ -92,6 +92,25 @@ def article(word: str) -> str:
     return ("an " if word[:1].lower() in "aeiou" else "a ") + word
 
 
+#: an example of a value of each dimension, for the error messages
+_EXAMPLES = {
+    "length": "5.7 ft",
+    "area": "184 ft^2",
+    "mass": "2750 lb",
+    "inertia": "1048 slug*ft^2",
+    "force": "500 lbf",
+    "power": "285 hp",
+    "speed": "176 ft/s",
+    "angle": "5 deg",
+    "time": "1 s",
+    "frequency": "10 Hz",
+    "angular_rate": "10 deg/s",
+    "density": "1.225 kg/m^3",
+    "per_angle": "4.44 1/rad",
+    "acceleration": "9.81 m/s^2",
+}
+
+
 def describe(dimension: str) -> str:
     """A person's name for a dimension, with an example (the words of the error messages).
 
@@ -110,24 +129,8 @@ def describe(dimension: str) -> str:
     >>> describe("area")
     "an area such as '184 ft^2'"
     """
-    examples = {
-        "length": "5.7 ft",
-        "area": "184 ft^2",
-        "mass": "2750 lb",
-        "inertia": "1048 slug*ft^2",
-        "force": "500 lbf",
-        "power": "285 hp",
-        "speed": "176 ft/s",
-        "angle": "5 deg",
-        "time": "1 s",
-        "frequency": "10 Hz",
-        "angular_rate": "10 deg/s",
-        "density": "1.225 kg/m^3",
-        "per_angle": "4.44 1/rad",
-        "acceleration": "9.81 m/s^2",
-    }
     name = _HUMAN.get(dimension, dimension.replace("_", " "))
-    ex = examples.get(dimension)
+    ex = _EXAMPLES.get(dimension)
     return article(name) + (f" such as '{ex}'" if ex else "")
 
 
@@ -179,16 +182,19 @@ def to_si(
     flightdyn.errors.InputError: ...
     """
     expected = "a finite value: " + describe(dimension)
-    bad_unit = InputError(
-        file=file, field=field, value=value, expected=f"{describe(dimension)} (the unit has the wrong dimension)"
-    )
+
+    def bad_unit() -> InputError:
+        return InputError(
+            file=file, field=field, value=value, expected=f"{describe(dimension)} (the unit has the wrong dimension)"
+        )
+
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(file=file, field=field, value=value, expected=expected)
     try:
         if isinstance(value, str) and not _is_plain_number(value.strip()):
             kind, out = _parse_si_text(value, dimension)
             if kind == "unit":
-                raise bad_unit
+                raise bad_unit()
             if kind == "value":
                 raise InputError(file=file, field=field, value=value, expected=expected)
         else:
@@ -199,7 +205,7 @@ def to_si(
     except InputError:
         raise
     except pint.DimensionalityError:
-        raise bad_unit from None
+        raise bad_unit() from None
     except Exception:
         raise InputError(file=file, field=field, value=value, expected=expected) from None
     if not math.isfinite(out):
