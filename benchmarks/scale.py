@@ -15,7 +15,9 @@ how the cost grows from 10 to 100,000 runs.
    2-worker cluster whose workers are warm from an earlier 40-run study of the same kind (as
    a team's cluster, ``--scheduler ADDRESS``); then the same study as a user meets it, the
    whole ``flightdyn montecarlo`` command in a fresh process: serial on one and on all
-   threads, and the default local cluster (its workers forked from the command's process).
+   threads, and the default local cluster (its workers forked from the command's process);
+   and the ceiling this machine sets on two workers: the study's chunks in two plain,
+   warm Python processes at once against all of them in one.
 3. Memory per batched aircraft without histories: the stacked model and results
    (``BatchResult.bytes_per_member``) and the resident set size grown by a batch of 20,000,
    and the largest N whose batch fits in 4 GB.
@@ -277,6 +279,64 @@ def section2(args, out, cores):
         ["command", "wall time", "speed-up over serial, 1 thread"],
         [(n, f"{t:.1f} s", f"{ref / t:.2f}x") for n, t in cli],
     )
+    # the machine's own ceiling for two workers: the study's chunks in two plain Python
+    # processes at once (no Dask, nothing shared; each prepared before a common start), against
+    # all of them in one
+    one = _chunk_processes(d, runs, 1)
+    two = _chunk_processes(d, runs, 2)
+    table(
+        f"2c. the ceiling of two processes on this machine: the study's chunks, no Dask (load {load()})",
+        ["how", "chunk phase wall", "CPU time of the chunks", "speed-up"],
+        [
+            ("one process, every chunk", f"{one[0]:.2f} s", f"{one[1]:.2f} s", "1.00x"),
+            (
+                "two processes at once, half the chunks each",
+                f"{two[0]:.2f} s",
+                f"{two[1]:.2f} s",
+                f"{one[0] / two[0]:.2f}x",
+            ),
+        ],
+    )
+
+
+_CHUNKS = r"""
+import sys, time
+from pathlib import Path
+import numpy as np, numba
+numba.set_num_threads(1)
+from flightdyn.distributed import default_chunk, split
+from flightdyn.montecarlo import prepare_study, run_chunk
+disp, runs, k, n, go = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), Path(sys.argv[5])
+study = prepare_study("navion", disp, scenario="navion-scenario", runs=runs, seed=1)
+jobs = split(np.arange(runs), default_chunk(runs))[k::n]
+run_chunk(study, np.arange(2), 1)  # the kernels loaded, xarray imported: a warm worker
+print("ready", flush=True)
+while not go.exists():
+    time.sleep(0.002)
+t, c = time.perf_counter(), time.process_time()
+for items in jobs:
+    run_chunk(study, items, 1)
+print(time.perf_counter() - t, time.process_time() - c, flush=True)
+"""
+
+
+def _chunk_processes(disp, runs, n):
+    """(the wall time until the last of ``n`` processes is done, their CPU time in all) of the
+    study's chunks shared out among ``n`` warm processes started together."""
+    go = Path(tempfile.mkdtemp()) / "go"
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", _CHUNKS, str(disp), str(runs), str(k), str(n), str(go)],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        for k in range(n)
+    ]
+    for p in procs:
+        assert p.stdout is not None and p.stdout.readline().strip() == "ready"
+    go.touch()
+    got = [tuple(map(float, p.communicate()[0].split())) for p in procs]
+    return max(w for w, _ in got), sum(c for _, c in got)
 
 
 def section3(ac, args):
