@@ -162,8 +162,6 @@ def trim(
 
     from ._common import load_aircraft_warned
 
-    ac = load_aircraft_warned(aircraft)  # implausible derivatives: 'warning:' lines on stderr
-    cfg = configuration(ac, config)
     constant = thrust is not None or throttle is not None
     if plot and not constant:
         raise InputError(
@@ -171,7 +169,11 @@ def trim(
             "with --thrust or --throttle",
             field="--plot",
         )
+    # the options first: a missing --speed is said before the aircraft is built (which loads
+    # or, on a first run, compiles the aero kernel)
     c = condition(speed, altitude, climb_angle, bank, sideslip, turn_rate, load_factor, speed_required=not constant)
+    ac = load_aircraft_warned(aircraft)  # implausible derivatives: 'warning:' lines on stderr
+    cfg = configuration(ac, config)
     if constant:
         if c["speed"] is not None:
             raise InputError(
