@@ -114,6 +114,32 @@ def test_an_interrupted_study_resumes_with_its_missing_runs(study, serial, tmp_p
     same(again.dataset, serial)
 
 
+@pytest.mark.parametrize("scheduler", ["serial", "local"])
+def test_ctrl_c_stops_a_study_with_code_130_and_keeps_its_chunks(scheduler, tmp_path):
+    """A Ctrl-C at the terminal (SIGINT to the whole process group, workers included) once a
+    chunk is written: exit code 130, 'aborted' and how to resume on stderr, no worker's
+    traceback; the finished chunks stay, and the same command resumes from them."""
+    exe = os.path.join(os.path.dirname(sys.executable), "flightdyn")
+    cmd = [exe, "montecarlo", "navion", "-d", "navion-dispersions", "-s", "navion-scenario"]
+    cmd += ["--runs", "400", "--duration", "5", "--chunk", "10", "--out", str(tmp_path), "--scheduler", scheduler]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    chunks = tmp_path / "montecarlo.chunks"
+    t0 = time.time()
+    while not (chunks.exists() and any(chunks.glob("chunk-*.nc"))) and time.time() - t0 < 120:
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    assert "aborted" in err and "resumes" in err and "Traceback" not in err, err
+    kept = len(list(chunks.glob("chunk-*.nc")))
+    assert 1 <= kept < 40
+    done = subprocess.run(cmd[:-2] + ["--scheduler", "serial", "--json"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    import json
+
+    assert json.loads(done.stdout)["resumed"] == 10 * kept
+
+
 def test_another_study_in_the_same_file_is_not_taken_for_this_one(study, tmp_path):
     from dataclasses import replace
 

@@ -300,17 +300,29 @@ def _local_cluster(workers: int):
             import dask.array  # noqa: F401
         except ImportError:  # pragma: no cover - an installation without dask's array extras
             pass
-    with dask.config.set({"distributed.worker.multiprocessing-method": method}), warnings.catch_warnings():
-        # Python 3.12 and later warn of any fork of a process with threads (the cluster's
-        # event loop runs in one); the workers use none of this process's other threads
-        warnings.filterwarnings("ignore", message=".*fork.*", category=DeprecationWarning)
-        return LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=40,
-        )
+    # the workers ignore SIGINT (a disposition they inherit, forked or spawned): a Ctrl-C at
+    # the terminal reaches the whole process group, and it is this process that stops the
+    # study, closing the cluster; the workers would only print their own tracebacks
+    import signal
+    import threading
+
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    try:
+        with dask.config.set({"distributed.worker.multiprocessing-method": method}), warnings.catch_warnings():
+            # Python 3.12 and later warn of any fork of a process with threads (the cluster's
+            # event loop runs in one); the workers use none of this process's other threads
+            warnings.filterwarnings("ignore", message=".*fork.*", category=DeprecationWarning)
+            return LocalCluster(
+                n_workers=workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=40,
+            )
+    finally:
+        if main:
+            signal.signal(signal.SIGINT, old)
 
 
 def _client(scheduler: str, workers: int | None, timeout: float = 30.0):

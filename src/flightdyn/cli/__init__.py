@@ -288,7 +288,13 @@ def main(argv: list[str] | None = None) -> int:
     elif args[0] in _FLYING:
         _first_run_note(args[0])
     try:
-        app(args=args, standalone_mode=False)
+        # outside standalone mode typer returns the exit code of a typer.Exit, and 130 for an
+        # interrupt (it turns KeyboardInterrupt into Exit(130))
+        code = app(args=args, standalone_mode=False)
+        if isinstance(code, int) and not isinstance(code, bool) and code:
+            if code == 130:
+                typer.secho("aborted", err=True)
+            return code
     except FlightdynError as exc:
         if debug:
             raise

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -217,3 +219,18 @@ def load_aircraft_warned(name, into: list[str] | None = None):
     else:
         into.extend(t for t in said if t not in into)
     return ac
+
+
+@contextmanager
+def resumable(folder) -> Iterator[None]:
+    """On an interrupt, say (on stderr) that the finished chunks of the study are kept and that
+    the same command resumes them, then let the interrupt go on (exit code 130)."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        typer.echo(
+            f"interrupted: the finished chunks are kept in {folder}; the same command (the same --out) "
+            "resumes from them",
+            err=True,
+        )
+        raise

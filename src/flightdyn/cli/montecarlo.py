@@ -10,7 +10,7 @@ from typing import Optional
 import typer
 
 from . import app
-from ._common import console, echo_json, output_folder, print_warnings, quantity, recorded_warnings
+from ._common import console, echo_json, output_folder, print_warnings, quantity, recorded_warnings, resumable
 
 
 @app.command()
@@ -119,14 +119,15 @@ def montecarlo(
         disable=not sys.stderr.isatty(),
     ) as bar:
         task = bar.add_task("runs", total=runs)
-        res = run(
-            study,
-            out=folder,
-            scheduler=scheduler,
-            workers=workers,
-            chunk=chunk,
-            progress=lambda k, n: bar.update(task, completed=k),
-        )
+        with resumable(folder):
+            res = run(
+                study,
+                out=folder,
+                scheduler=scheduler,
+                workers=workers,
+                chunk=chunk,
+                progress=lambda k, n: bar.update(task, completed=k),
+            )
     stats = res.statistics()
     files = [res.file]
     if plot:

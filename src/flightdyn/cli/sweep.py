@@ -12,7 +12,7 @@ from typing import Optional
 import typer
 
 from . import app
-from ._common import console, echo_json, quantity
+from ._common import console, echo_json, quantity, resumable
 
 
 @app.command()
@@ -164,17 +164,18 @@ def sweep(
 
             check_scheduler(scheduler)
             out.mkdir(parents=True, exist_ok=True)
-        m = sweep_map(
-            mode,
-            ib,
-            ob,
-            speed=V,
-            altitude=h,
-            ac=ac,
-            scheduler=scheduler,
-            rows_file=out / f"morphing_sweep_{mode}_rows.nc",
-            progress=lambda k, total: bar.update(task, completed=k),
-        )
+        with resumable(out):
+            m = sweep_map(
+                mode,
+                ib,
+                ob,
+                speed=V,
+                altitude=h,
+                ac=ac,
+                scheduler=scheduler,
+                rows_file=out / f"morphing_sweep_{mode}_rows.nc",
+                progress=lambda k, total: bar.update(task, completed=k),
+            )
     files = m.write(out)
     if plot:
         files += m.plot(out)
