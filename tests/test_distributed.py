@@ -150,6 +150,25 @@ def test_another_study_in_the_same_file_is_not_taken_for_this_one(study, tmp_pat
     assert res.info["computed"] == RUNS
 
 
+def test_the_command_line_says_at_once_that_it_replaces_another_study(tmp_path):
+    """The warnings about another study's files reach the user as the study starts (the CLI
+    silences the library's other Python warnings): another study's output, an unreadable
+    file."""
+    exe = os.path.join(os.path.dirname(sys.executable), "flightdyn")
+    cmd = [exe, "montecarlo", "navion", "-d", "navion-dispersions", "-s", "navion-scenario", "--runs", "8"]
+    cmd += ["--duration", "1", "--scheduler", "serial", "--out", str(tmp_path), "--json", "--seed"]
+    said = []
+    for seed, garble in (("1", False), ("2", False), ("2", True)):
+        if garble:
+            (tmp_path / "montecarlo.nc").write_text("garbage")
+        p = subprocess.run(cmd + [seed], capture_output=True, text=True, timeout=300)
+        assert p.returncode == 0, p.stderr
+        said.append(p.stderr)
+    assert "warning" not in said[0]
+    assert "holds another study" in said[1] and "replaced when this study completes" in said[1]
+    assert "not a readable result file" in said[2] and said[2].count("\n") <= 3
+
+
 def test_a_bad_scheduler_is_named(tmp_path):
     from flightdyn.distributed import check_scheduler
 

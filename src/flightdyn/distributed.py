@@ -153,11 +153,16 @@ def _write(ds, path: Path) -> None:
     os.replace(tmp, path)
 
 
+class StudyFileWarning(UserWarning):
+    """A study's output folder holds files it will replace or remove (another study's, or an
+    unreadable one): said as it starts, not when it ends."""
+
+
 def existing(out: Path, key: str, dim: str) -> tuple[Any, set[int]]:
     """What a previous run of a study left at its output file.
 
-    Files of another study are set aside with a warning (a complete output of another study
-    is replaced when this one completes).
+    A chunk of another study is removed, and a complete output of another study (or an
+    unreadable file) is replaced when this study completes, each with a warning.
 
     Parameters
     ----------
@@ -180,14 +185,15 @@ def existing(out: Path, key: str, dim: str) -> tuple[Any, set[int]]:
         try:
             ds = _read(out)
         except Exception as exc:  # a truncated or foreign file: say so, recompute
-            warnings.warn(f"{out}: not a readable result file ({exc}); it is replaced", UserWarning, stacklevel=3)
+            why = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            warnings.warn(f"{out}: not a readable result file ({why}); it is replaced", StudyFileWarning, stacklevel=3)
         else:
             if ds.attrs.get("study") == key and int(ds.attrs.get("complete", 0)) == 1:
                 return ds, set(int(i) for i in ds[dim].values)
             warnings.warn(
                 f"{out} holds another study (key {ds.attrs.get('study')}, this one {key}); it is replaced "
                 f"when this study completes",
-                UserWarning,
+                StudyFileWarning,
                 stacklevel=3,
             )
     done: set[int] = set()
@@ -198,7 +204,7 @@ def existing(out: Path, key: str, dim: str) -> tuple[Any, set[int]]:
             f.unlink(missing_ok=True)  # a chunk cut short (it cannot be: written then renamed)
             continue
         if ds.attrs.get("study") != key:
-            warnings.warn(f"{f} belongs to another study; removed", UserWarning, stacklevel=3)
+            warnings.warn(f"{f} belongs to another study; removed", StudyFileWarning, stacklevel=3)
             f.unlink(missing_ok=True)
             continue
         done.update(int(i) for i in ds[dim].values)

@@ -201,6 +201,43 @@ class recorded_warnings:
         return False
 
 
+class live_warnings:
+    """``with live_warnings():`` prints each warning of the category ``category`` (by default
+    :class:`flightdyn.distributed.StudyFileWarning`) raised in the block as a ``warning:`` line
+    on stderr when it is raised, each text once: for long work whose warnings matter before it
+    ends (a study about to replace another study's files)."""
+
+    def __init__(self, category: type[Warning] | None = None) -> None:
+        self.category = category
+
+    def __enter__(self) -> None:
+        import warnings
+
+        if self.category is None:
+            from ..distributed import StudyFileWarning
+
+            self.category = StudyFileWarning
+        category = self.category
+        self._ctx = warnings.catch_warnings()
+        self._ctx.__enter__()
+        warnings.filterwarnings("always", category=category)
+        shown: set[str] = set()
+        default = warnings.showwarning
+
+        def show(message, cat, filename, lineno, file=None, line=None):
+            if not issubclass(cat, category):
+                default(message, cat, filename, lineno, file, line)
+            elif str(message) not in shown:
+                shown.add(str(message))
+                print_warnings([str(message)])
+
+        warnings.showwarning = show
+
+    def __exit__(self, *exc) -> bool:
+        self._ctx.__exit__(*exc)
+        return False
+
+
 def print_warnings(texts) -> None:
     """One ``warning: ...`` line per text on stderr (stdout stays clean for --json)."""
     for text in texts:

@@ -10,7 +10,16 @@ from typing import Optional
 import typer
 
 from . import app
-from ._common import console, echo_json, output_folder, print_warnings, quantity, recorded_warnings, resumable
+from ._common import (
+    console,
+    echo_json,
+    output_folder,
+    live_warnings,
+    print_warnings,
+    quantity,
+    recorded_warnings,
+    resumable,
+)
 
 
 @app.command()
@@ -119,7 +128,7 @@ def montecarlo(
         disable=not sys.stderr.isatty(),
     ) as bar:
         task = bar.add_task("runs", total=runs)
-        with resumable(folder):
+        with resumable(folder), live_warnings():
             res = run(
                 study,
                 out=folder,

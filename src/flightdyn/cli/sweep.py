@@ -12,7 +12,7 @@ from typing import Optional
 import typer
 
 from . import app
-from ._common import console, echo_json, quantity, resumable
+from ._common import console, echo_json, live_warnings, quantity, resumable
 
 
 @app.command()
@@ -164,7 +164,7 @@ def sweep(
 
             check_scheduler(scheduler)
             out.mkdir(parents=True, exist_ok=True)
-        with resumable(out):
+        with resumable(out), live_warnings():
             m = sweep_map(
                 mode,
                 ib,
