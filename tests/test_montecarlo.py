@@ -441,6 +441,11 @@ def test_cli_json_and_exit_codes(tmp_path):
     bad = write(tmp_path, "mass.mass: {normal: {std: -1 %}}\n", "bad.yaml")
     assert main(["montecarlo", "navion", "--dispersions", str(bad), "--runs", "4", "--out", str(tmp_path / "b")]) == 2
     assert main(["montecarlo", "navion", "--dispersions", str(d), "--runs", "0", "--out", str(tmp_path / "b")]) == 2
+    # a seed the result file cannot keep (a 32-bit integer there): refused before any run
+    for seed in ("-1", "2147483648"):
+        args = ["montecarlo", "navion", "--dispersions", str(d), "--runs", "4", "--seed", seed]
+        assert main(args + ["--out", str(tmp_path / "s")]) == 2
+    assert not (tmp_path / "s" / "montecarlo.nc").exists()
     assert (
         main(
             [

@@ -272,6 +272,15 @@ class Dispersions:
         return out
 
 
+#: the largest seed: the result files (netCDF classic, as scipy writes it) keep it as a 32-bit integer
+SEED_MAX = 2**31 - 1
+
+
+def _check_seed(seed) -> None:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed <= SEED_MAX:
+        raise InputError(file="argument", field="--seed", value=seed, expected=f"a whole number from 0 to {SEED_MAX}")
+
+
 def turbulence_seeds(runs: int, seed: int) -> np.ndarray:
     """The turbulence record's seed of each run (the second child stream of the seed).
 
@@ -1172,8 +1181,7 @@ def prepare_study(
 
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
         raise InputError(file="argument", field="--runs", value=runs, expected="a whole number of runs, 1 or more")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(file="argument", field="--seed", value=seed, expected="a whole number >= 0")
+    _check_seed(seed)
     apath = resolve(aircraft, kind="aircraft file")
     afile = str(aircraft) if not Path(aircraft).exists() else str(apath)
     araw = read_yaml(apath, "an aircraft description (name, reference, mass, aerodynamics, ...)")
@@ -1609,8 +1617,7 @@ def mission_study(
 
     if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
         raise InputError(file="argument", field="--runs", value=runs, expected="a whole number of runs, 1 or more")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(file="argument", field="--seed", value=seed, expected="a whole number >= 0")
+    _check_seed(seed)
     m = load_mission(str(mission))
     if variant not in m.schedules:
         raise InputError(
