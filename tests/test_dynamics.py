@@ -250,6 +250,27 @@ def test_stall_limits_lift_at_clmax_and_flat_plate_beyond(navion):
     assert CL[i60] == pytest.approx(d.CN90 * np.sin(a[i60]) * np.cos(a[i60]), rel=1e-3)
 
 
+def test_each_lift_curve_peaks_at_its_own_clmax_when_models_are_built_in_turn(navion):
+    """The blend centres are kept per lift curve (CL0, CLa, CLmax, sharpness, CN90): models
+    built one after another, as a Monte Carlo builds them, each peak at their own CLmax,
+    whether another derivative (Cma) or the lift curve itself differs from the last one."""
+    from dataclasses import replace
+
+    from flightdyn.aero.base import FlowState
+    from flightdyn.aero.derivatives import _CENTRES, DerivativeModel
+
+    d0 = navion.aero.d
+    a = np.radians(np.linspace(0, 30, 30001))
+    for d in (replace(d0, Cma=1.3 * d0.Cma), replace(d0, CLmax=1.2), replace(d0, CLa=0.8 * d0.CLa), d0):
+        m = DerivativeModel(d, navion.aero.reference)
+        co = m.coefficients(FlowState(V=60.0, alpha=a, beta=0.0), {})
+        CL = -co.CZ * np.cos(a) + co.CX * np.sin(a)
+        assert CL.max() == pytest.approx(d.CLmax, rel=1e-4)
+        _CENTRES.clear()  # solved afresh: the kept centres are those bits
+        fresh = DerivativeModel(d, navion.aero.reference)
+        assert (m.a_stall_pos, m.a_stall_neg) == (fresh.a_stall_pos, fresh.a_stall_neg)
+
+
 def test_adaptive_and_rk4_integrators_agree(navion):
     """From a perturbed trim (smooth motion, no input edges) RK4 at dt = 0.01 s and DOP853 at
     1e-10 agree to RK4's O(dt^4) truncation error."""

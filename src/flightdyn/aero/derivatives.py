@@ -65,6 +65,10 @@ DERIVATIVE_NAMES = (
 )
 
 
+#: the blend centres of each lift curve solved so far (``DerivativeModel._blend_centres``)
+_CENTRES: dict[tuple[float, ...], tuple[float, float]] = {}
+
+
 @dataclass(frozen=True)
 class StabilityDerivatives:
     """The derivatives of the model (docs/derivative-model.md), per radian.
@@ -311,7 +315,24 @@ class DerivativeModel(AeroModelBase):
         """Place each blend centre so that the blended lift curve peaks at exactly +CLmax
         (and -CLmax): a blend centred on the linear stall angle would cut the peak to about
         (CLmax + CL_flat_plate)/2.  The peak grows with the centre: a scan brackets the root,
-        bisection refines it to 1e-10 rad."""
+        bisection refines it to 1e-10 rad.
+
+        The lift curve at zero sideslip, rates and controls depends on CL0, CLa, CLmax, the
+        stall sharpness and CN90 only, so the centres are kept per those five values (a
+        Monte Carlo that disperses other derivatives builds an aircraft per run: 30 ms each
+        otherwise)."""
+        d = self.d
+        key = (float(d.CL0), float(d.CLa), float(d.CLmax), float(d.stall_sharpness), float(d.CN90))
+        got = _CENTRES.get(key)
+        if got is None:
+            got = self._solve_blend_centres()
+            if len(_CENTRES) >= 4096:
+                _CENTRES.clear()
+            _CENTRES[key] = got
+        return got
+
+    def _solve_blend_centres(self) -> tuple[float, float]:
+        """:meth:`_blend_centres`, solved."""
         from ..errors import InputError
 
         d = self.d
