@@ -406,6 +406,9 @@ def test_cli_json_and_exit_codes(tmp_path):
     out = json.loads(r.stdout)
     assert out["runs"] == 8 and out["seed"] == 4 and out["file"].endswith("montecarlo.nc")
     assert set(out["statistics"]) >= {"stop_reasons", "events", "outcomes", "parameters"}
+    st = out["statistics"]  # each probability names the runs it is over
+    assert all(e["of"] == st["runs"] for e in st["stop_reasons"].values())
+    assert all(e["of"] == st["flown"] for e in st["events"].values())
     assert (
         "alpha_max_deg" in out["statistics"]["outcomes"]
         and out["statistics"]["outcomes"]["alpha_max_deg"]["unit"] == "deg"

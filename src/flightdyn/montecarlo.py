@@ -1974,8 +1974,11 @@ def statistics(
     Returns
     -------
     dict
-        ``runs``, ``flown``, ``failed``, ``stop_reasons`` and ``events`` (count, probability
-        and its Wilson interval), ``outcomes`` (mean and its interval, standard deviation and
+        ``runs``, ``flown``, ``failed``, ``stop_reasons``, ``events`` and a mission's
+        ``mission_outcomes`` (count, ``of``: the runs the probability is over, probability and
+        its Wilson interval: a stop reason's is over every run, ``failed`` being one of them, a
+        mission outcome's over every run too (a failed run has none), an event's over the
+        runs that flew), ``outcomes`` (mean and its interval, standard deviation and
         its chi-square interval, min, max, the 5, 50 and 95 % quantiles with their
         order-statistic intervals; over the runs that flew), ``parameters`` (the sample's
         mean and standard deviation against the distribution's).
@@ -1993,7 +1996,7 @@ def statistics(
         k = int(np.isin(code, [c for c, v in STOP_REASONS.items() if v == reason]).sum())
         if k or reason == "duration":
             lo, hi = wilson(k, n, confidence)
-            reasons[reason] = {"count": k, "probability": k / n, "interval": [lo, hi]}
+            reasons[reason] = {"count": k, "of": n, "probability": k / n, "interval": [lo, hi]}
     out["stop_reasons"] = reasons
     if "outcome" in ds:  # a mission study: the outcomes' probabilities
         oc = ds["outcome"].values
@@ -2001,7 +2004,7 @@ def statistics(
         for c, label in MISSION_OUTCOMES.items():
             k = int(np.sum(oc == c))
             lo, hi = wilson(k, n, confidence)
-            out["mission_outcomes"][label] = {"count": k, "probability": k / n, "interval": [lo, hi]}
+            out["mission_outcomes"][label] = {"count": k, "of": n, "probability": k / n, "interval": [lo, hi]}
     ev = {}
     for name, e in (events or {}).items():
         mask = event_mask(ds, e)

@@ -196,21 +196,21 @@ def montecarlo(
     for name, e in stats.get("mission_outcomes", {}).items():
         tab.add_row(
             f"mission: {name}",
-            str(e["count"]),
+            f"{e['count']} of {e['of']}",
             f"{e['probability']:.4f}",
             f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}",
         )
     for name, e in stats["stop_reasons"].items():
         tab.add_row(
             f"stop: {name}",
-            str(e["count"]),
+            f"{e['count']} of {e['of']}",
             f"{e['probability']:.4f}",
             f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}",
         )
     for name, e in stats["events"].items():
         tab.add_row(
             f"{name}: {e['condition']}",
-            str(e["count"]),
+            f"{e['count']} of {e['of']}",
             f"{e['probability']:.4f}",
             f"{e['interval'][0]:.4f} .. {e['interval'][1]:.4f}",
         )
