@@ -362,6 +362,16 @@ BAD = [
         "'altitude_mn' is not a result of a run; did you mean 'altitude_min'?",
     ),
     ("wind.gust.amplitude: {normal: {std: 1 m/s}}\n", "has no 'wind.gust' section to disperse"),
+    ("mass.mass: {normal: {std: 5 %}}\nevents:\n  low: 'altitude_min << 3 m'\n", "a condition NAME OP VALUE"),
+    ("mass.mass: {normal: {std: 5 %}}\nevents:\n  low: 'altitude_min < < 3 m'\n", "a condition NAME OP VALUE"),
+    (
+        "mass.mass: {normal: {std: 5 %}}\nevents:\n  low: 'altitude_min < 3'\n",
+        "a length such as '5.7 ft' after <, with its unit (a bare number is ambiguous)",
+    ),
+    (
+        "mass.mass: {normal: {std: 5 %}}\nevents:\n  steep: 'alpha_max > 0.2'\n",
+        "an angle such as '5 deg' after >, with its unit",
+    ),
 ]
 
 

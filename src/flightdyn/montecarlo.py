@@ -872,7 +872,10 @@ _DIM_OF_UNIT = {
     "Pa": "pressure",
     "N": "force",
 }
-_EVENT = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(<=|>=|==|!=|<|>)\s*(.+?)\s*$")
+_EVENT = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(<=|>=|==|!=|<|>)\s*([^<>=!\s].*?)\s*$")
+
+
+_PLAIN = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 
 
 def parse_event(text, *, file: str, fld: str, mission: bool = False) -> tuple:
@@ -932,6 +935,14 @@ def parse_event(text, *, file: str, fld: str, mission: bool = False) -> tuple:
             value=text,
         )
     dim = _DIM_OF_UNIT[outcome_unit(name)]
+    if dim != "dimensionless" and _PLAIN.match(rhs) and float(rhs) != 0.0:
+        # the unit rule of the dispersions: a bare number only where the quantity has no unit
+        raise InputError(
+            file=file,
+            field=fld,
+            value=text,
+            expected=f"{_describe(dim)} after {op}, with its unit (a bare number is ambiguous)",
+        )
     try:
         value = float(rhs) if dim == "dimensionless" else _si(rhs, dim, file=file, fld=fld)
     except ValueError:
