@@ -149,7 +149,15 @@ def montecarlo(
         f"{'s' if info['workers'] != 1 else ''})" + (f", {info['reused']} resumed" if info["reused"] else "")
     )
     typer.echo(f"{runs} runs: {how} in {info['seconds']:.1f} s", err=True)
-    if stats["failed"]:
+    none_flew = stats["failed"] == runs
+    if none_flew:
+        typer.secho(
+            f"error: none of the {runs} runs could be flown (first: {stats['failed_runs']['first']}); "
+            "the study has no statistics",
+            err=True,
+            fg="red",
+        )
+    elif stats["failed"]:
         typer.secho(
             f"warning: {stats['failed']} of {runs} runs could not be flown (first: "
             f"{stats['failed_runs']['first']}); the statistics are over the others",
@@ -172,6 +180,8 @@ def montecarlo(
                 "resumed": info["reused"],
             }
         )
+        if none_flew:
+            raise typer.Exit(2)
         return
     from rich.table import Table
 
@@ -235,3 +245,5 @@ def montecarlo(
     con.print(tab)
     for f in files:
         con.print(f"wrote {f}")
+    if none_flew:
+        raise typer.Exit(2)
