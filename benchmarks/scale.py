@@ -345,21 +345,31 @@ def section3(ac, args):
 
     n_mem = 5000 if args.quick else 20000
     mem, _ = members(ac, n_mem, seed=3)
+    import tracemalloc
+
     base = rss()
     res = simulate_batch(ac, mem, duration=1.0, summary_only=True, check_steps=False)
-    grown = rss() - base
+    grown = rss() - base  # what the allocator kept: it varies run to run (its arenas)
     per_rss = grown / n_mem
     per_arr = res.bytes_per_member
+    del res
+    # the peak of the batch call's own allocations (Python objects and numpy arrays, which
+    # report to tracemalloc): what must fit while it runs
+    tracemalloc.start()
+    simulate_batch(ac, mem, duration=1.0, summary_only=True, check_steps=False)
+    per_peak = tracemalloc.get_traced_memory()[1] / n_mem
+    tracemalloc.stop()
     members_bytes = sum(m["x0"].nbytes + 200 for m in mem) / n_mem  # the caller's member settings
-    per = max(per_rss, per_arr) + members_bytes
+    per = max(per_rss, per_arr, per_peak) + members_bytes
     table(
         f"3. memory per batched aircraft, summaries only ({n_mem} members)",
         ["quantity", "bytes per aircraft"],
         [
             ("stacked model slots + results (BatchResult.bytes_per_member)", f"{per_arr:,.0f}"),
-            ("resident set grown by the batch call", f"{per_rss:,.0f}"),
+            ("peak of the batch call's allocations (tracemalloc)", f"{per_peak:,.0f}"),
+            ("resident set grown by the batch call (allocator-dependent)", f"{per_rss:,.0f}"),
             ("the caller's member settings (x0 array + dict)", f"{members_bytes:,.0f}"),
-            ("largest N in 4 GB (4e9 / the larger + the settings)", f"{4e9 / per:,.0f}"),
+            ("largest N in 4 GB (4e9 / the largest + the settings)", f"{4e9 / per:,.0f}"),
         ],
     )
 
