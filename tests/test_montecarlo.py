@@ -454,6 +454,10 @@ def test_cli_json_and_exit_codes(tmp_path):
     bad = write(tmp_path, "mass.mass: {normal: {std: -1 %}}\n", "bad.yaml")
     assert main(["montecarlo", "navion", "--dispersions", str(bad), "--runs", "4", "--out", str(tmp_path / "b")]) == 2
     assert main(["montecarlo", "navion", "--dispersions", str(d), "--runs", "0", "--out", str(tmp_path / "b")]) == 2
+    # options that would do nothing here are refused, not ignored
+    base = ["montecarlo", "navion", "--dispersions", str(d), "--runs", "4", "--out", str(tmp_path / "w")]
+    assert main(base + ["--variant", "slow"]) == 2  # a mission's schedule, without --mission
+    assert main(base + ["--workers", "2", "--scheduler", "serial"]) == 2
     # a study none of whose runs can fly (every trim speed below the stall speed): exit 2
     slow = write(tmp_path, "initial.trim.speed: {uniform: {low: 5 m/s, high: 6 m/s}}\n", "slow.yaml")
     args = ["montecarlo", "navion", "--dispersions", str(slow), "--scenario", "navion-scenario", "--runs", "3"]

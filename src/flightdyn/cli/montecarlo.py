@@ -47,8 +47,10 @@ def montecarlo(
         "-m",
         help="Instead of a scenario: a window mission of the morphing MAV (dive, turn or a mission file); the dispersions then name its environment (wind.east, wind.gust.amplitude, ...; the file's environment: key is the nominal wind section).",
     ),
-    variant: str = typer.Option(
-        "fast", "--variant", help="With --mission: the schedule flown (fast, slow, continuous, swept, straight)."
+    variant: Optional[str] = typer.Option(
+        None,
+        "--variant",
+        help="With --mission: the schedule flown (fast, slow, continuous, swept, straight; default fast).",
     ),
     seed: int = typer.Option(0, "--seed", help="Seed of the random draws (the same seed gives the same study)."),
     scheduler: Optional[str] = typer.Option(
@@ -73,7 +75,7 @@ def montecarlo(
         Path("out"),
         "--out",
         "-o",
-        help="Folder for montecarlo.nc (a second run into the same folder resumes) and the plots.",
+        help="Folder for montecarlo.nc (a mission study: montecarlo_mission_NAME.nc; a second run into the same folder resumes) and the plots.",
     ),
 ):
     """Monte Carlo study: dispersed aircraft, start, wind and stop criteria, seeded runs in batches on a Dask cluster, statistics with confidence intervals.
@@ -86,6 +88,7 @@ def montecarlo(
     Wilson intervals; means, standard deviations and 5/50/95 % quantiles of the outcomes with
     their 95 % intervals.
     """
+    import os
     import sys
 
     from ..errors import InputError
@@ -97,6 +100,28 @@ def montecarlo(
         raise InputError(file="argument", field="--workers", value=workers, expected="1 or more worker processes")
     if chunk is not None and chunk < 1:
         raise InputError(file="argument", field="--chunk", value=chunk, expected="1 or more runs per chunk")
+    if variant is not None and mission is None:
+        raise InputError(
+            file="argument",
+            field="--variant",
+            value=variant,
+            expected="no value without --mission (a mission's schedule)",
+        )
+    variant = variant or "fast"
+    if workers is not None and scheduler is not None and scheduler != "local":
+        raise InputError(
+            file="argument",
+            field="--workers",
+            value=workers,
+            expected=f"no value with --scheduler {scheduler} (it sets the processes of a local cluster only)",
+        )
+    if workers is not None and workers > (os.cpu_count() or 1):
+        typer.secho(
+            f"warning: --workers {workers} on {os.cpu_count()} cores: the workers share the cores and each "
+            "runs slower; one per core is the fastest",
+            err=True,
+            fg="yellow",
+        )
     if mission is not None and (scenario is not None or duration is not None):
         raise InputError(
             file="argument",
