@@ -188,6 +188,7 @@ def test_a_bad_scheduler_is_named(tmp_path):
             chunk=2,
             connect_timeout=2.0,
         )
+    assert not (tmp_path / "x.chunks").exists()  # no empty chunk folder left behind
 
 
 def test_a_sweep_on_two_workers_equals_the_serial_sweep_and_resumes(cluster, tmp_path):

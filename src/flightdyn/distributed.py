@@ -514,7 +514,14 @@ def map_chunks(
         for items in jobs:
             store(items, fn(payload, items, None))
     elif jobs:
-        client, cluster = _client(scheduler, workers, connect_timeout)
+        try:
+            client, cluster = _client(scheduler, workers, connect_timeout)
+        except InputError:
+            try:
+                folder.rmdir()  # made for this run's chunks; nothing in it
+            except OSError:
+                pass
+            raise
         try:
             from distributed import as_completed
 
