@@ -107,6 +107,9 @@ def test_interval_formulas_against_closed_forms():
     assert lo == 0.0 and hi == pytest.approx(z * z / (10 + z * z), rel=1e-12)
     lo, hi = wilson(50, 100)
     assert lo + hi == pytest.approx(1.0, abs=1e-12)
+    for n in (7, 40, 1000):  # the limits at 0 and n of n are 0 and 1 exactly, and mirror each other
+        (lo0, hi0), (lon, hin) = wilson(0, n), wilson(n, n)
+        assert lo0 == 0.0 and hin == 1.0 and lon == pytest.approx(1.0 - hi0, abs=1e-15)
     assert quantile_interval(np.arange(1.0, 10.0), 0.5) == (2.0, 8.0)
 
 

@@ -1854,7 +1854,9 @@ def wilson(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float
     d = 1 + z * z / n
     c = (p + z * z / (2 * n)) / d
     h = z / d * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return max(0.0, c - h), min(1.0, c + h)
+    # at k = 0 the lower limit is 0 and at k = n the upper is 1, exactly (c = h there); the
+    # rounding of c - h would leave 1e-19 or 0.9999999999999999
+    return (0.0 if k == 0 else max(0.0, c - h)), (1.0 if k == n else min(1.0, c + h))
 
 
 def mean_interval(x: np.ndarray, confidence: float = CONFIDENCE) -> tuple[float, float]:
