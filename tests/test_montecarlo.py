@@ -487,3 +487,16 @@ def test_cli_json_and_exit_codes(tmp_path):
         )
         == 2
     )
+
+
+def test_a_scenario_written_for_another_aircraft_is_said(tmp_path):
+    """A study that flies an aircraft through a scenario written for another one (model A's
+    spin entry with the Navion) warns, naming both; the scenario's own aircraft does not."""
+    import warnings
+
+    d = write(tmp_path, "mass.mass: {normal: {std: 3 %}}\n")
+    with pytest.warns(UserWarning, match="written for the aircraft 'model-a'; the study flies navion"):
+        prepare_study("navion", d, scenario="model-a-spin", runs=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        prepare_study("navion", d, scenario="navion-scenario", runs=2)

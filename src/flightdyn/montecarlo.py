@@ -1142,6 +1142,16 @@ def _start_of(kw: dict) -> dict:
     return out
 
 
+def _other_file(name: str, path: Path) -> bool:
+    """Whether the aircraft file or bundled name ``name`` is another file than ``path``."""
+    from .examples import resolve
+
+    try:
+        return resolve(name, kind="aircraft file").resolve() != Path(path).resolve()
+    except (InputError, OSError):
+        return True
+
+
 def prepare_study(
     aircraft: str | Path,
     dispersions: str | Path | Mapping,
@@ -1211,6 +1221,15 @@ def prepare_study(
         sfile = str(spath)
         sraw = read_yaml(spath, "a scenario (initial, inputs, duration, dt, ...)")
         spec, sfile = scenario_from_mapping(sraw, sfile, spath)
+        if spec.aircraft and _other_file(spec.aircraft, apath):
+            import warnings
+
+            warnings.warn(
+                f"{sfile}: the scenario is written for the aircraft '{spec.aircraft}'; the study flies "
+                f"{afile} through it (its start, inputs and stop criteria)",
+                UserWarning,
+                stacklevel=2,
+            )
         if spec.integrator != "rk4":
             raise InputError(
                 file=sfile,
