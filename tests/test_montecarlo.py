@@ -284,6 +284,10 @@ def test_mission_study_probabilities_and_cli(dive, tmp_path):
     st = res.statistics()
     counts = [e["count"] for e in st["mission_outcomes"].values()]
     assert sum(counts) == 12
+    # the file says what each stop code means, the two codes of a reason told apart
+    name = res.dataset["stop_code"].attrs["long_name"]
+    assert "2 load_factor (nz above nz_max), 3 load_factor (nz below nz_min)" in name
+    assert "4 diverged (speed above speed_max)" in name
     for e in st["mission_outcomes"].values():
         assert list(e["interval"]) == list(wilson(e["count"], 12))
     r = CliRunner().invoke(

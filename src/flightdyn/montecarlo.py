@@ -1142,6 +1142,14 @@ def _start_of(kw: dict) -> dict:
     return out
 
 
+#: which limit each stop code names where two codes share a reason
+_STOP_DETAIL = {2: "nz above nz_max", 3: "nz below nz_min", 4: "speed above speed_max", 5: "a rate above rate_max"}
+#: the ``long_name`` of a result file's ``stop_code``
+STOP_CODE_NAME = "why the run stopped: " + ", ".join(
+    f"{k} {v}" + (f" ({_STOP_DETAIL[k]})" if k in _STOP_DETAIL else "") for k, v in STOP_REASONS.items()
+)
+
+
 def _other_file(name: str, path: Path) -> bool:
     """Whether the aircraft file or bundled name ``name`` is another file than ``path``."""
     from .examples import resolve
@@ -1364,9 +1372,7 @@ def run_chunk(study: Study, items, threads: int | None = None):
         )
     if study.seeds is not None:
         ds.coords["turbulence_seed"] = ("run", study.seeds[items].astype(np.int32))
-    ds["stop_code"].attrs["long_name"] = "why the run stopped: " + ", ".join(
-        f"{k} {v}" for k, v in STOP_REASONS.items()
-    )
+    ds["stop_code"].attrs["long_name"] = STOP_CODE_NAME
     # one line a failed run (a message has semicolons of its own: "...; expected ...")
     ds.attrs["errors"] = "\n".join(f"run {int(items[j])}: {e}" for j, e in sorted(errors.items()))[:4000]
     return ds
@@ -1767,6 +1773,7 @@ def run_mission_chunk(study: MissionStudy, items, threads: int | None = None):
         coords={"run": items.astype(np.int32)},
     )
     ds["outcome"].attrs["long_name"] = "mission outcome: " + ", ".join(f"{k} {v}" for k, v in MISSION_OUTCOMES.items())
+    ds["stop_code"].attrs["long_name"] = STOP_CODE_NAME
     for jp, p in enumerate(study.dispersions.parameters):
         ds.coords[p.name] = (
             "run",
