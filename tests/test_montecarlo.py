@@ -504,3 +504,15 @@ def test_a_scenario_written_for_another_aircraft_is_said(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error", UserWarning)
         prepare_study("navion", d, scenario="navion-scenario", runs=2)
+
+
+def test_the_statistics_degree_names_of_angles_are_taken_as_input(tmp_path):
+    """The statistics report an angle as ``*_deg`` (the outputs' unit rule); a dispersion
+    file may name it so in its outcomes and events: the result is the same run variable."""
+    d = write(
+        tmp_path,
+        "mass.mass: {normal: {std: 3 %}}\noutcomes: [theta_max_deg]\nevents:\n  nose_up: 'theta_max_deg > 5 deg'\n",
+    )
+    st = prepare_study("navion", d, runs=2)
+    assert list(st.dispersions.outcomes) == ["theta_max"]
+    assert st.dispersions.events["nose_up"] == ("theta_max", ">", pytest.approx(np.radians(5.0)))

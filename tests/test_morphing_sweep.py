@@ -245,7 +245,7 @@ def test_cli_json_shapes_files_and_failed_points(tmp_path, capsys):
     assert code == 0
     cap = capsys.readouterr()
     d = json.loads(cap.out)
-    assert set(d) == {"inboard_deg", "outboard_deg", "maps"}
+    assert set(d) == {"inboard_deg", "outboard_deg", "maps", "trim_speed"}
     assert d["inboard_deg"] == [0.0, 30.0] and d["outboard_deg"] == [-30.0, 0.0, 30.0]
     assert list(d["maps"]) == list(S.MAPS)
     for name, rows in d["maps"].items():
@@ -257,6 +257,7 @@ def test_cli_json_shapes_files_and_failed_points(tmp_path, capsys):
     ds = xr.open_dataset(tmp_path / "morphing_sweep_asymmetric.nc", engine="scipy")
     assert ds["CLa"].dims == ("inboard_deg", "outboard_deg") and ds["CLa"].shape == (2, 3)
     np.testing.assert_allclose(ds["CLa"].values, np.array(d["maps"]["CLa"], float))
+    np.testing.assert_array_equal(ds["trim_speed"].values, np.array(d["trim_speed"], float))  # null -> nan
     assert int(np.isnan(ds["unstable_poles_coupled"].values).sum()) == nulls
     lines = (tmp_path / "morphing_sweep_asymmetric.csv").read_text().splitlines()
     assert len(lines) == 1 + 6 and lines[0].startswith("inboard_deg,outboard_deg,CLa")

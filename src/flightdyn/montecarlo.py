@@ -702,6 +702,7 @@ def load_dispersions(
     if isinstance(outcomes, str) or not all(isinstance(o, str) for o in outcomes):
         raise InputError(file=file, field="outcomes", value=outcomes, expected="a list of result names")
     names = outcome_names(mission)
+    outcomes = [_result_name(o, names) for o in outcomes]
     for o in outcomes:
         if o not in names:
             raise InputError(
@@ -875,6 +876,13 @@ _DIM_OF_UNIT = {
 _EVENT = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(<=|>=|==|!=|<|>)\s*([^<>=!\s].*?)\s*$")
 
 
+def _result_name(name: str, names) -> str:
+    """A result's name as the runs store it: an angle's ``*_deg`` name of the statistics
+    (``theta_max_deg``, the unit rule of the outputs) is the result ``theta_max``."""
+    base = name[:-4] if name.endswith("_deg") else None
+    return base if base is not None and name not in names and base in names and outcome_unit(base) == "rad" else name
+
+
 _PLAIN = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 
 
@@ -927,6 +935,7 @@ def parse_event(text, *, file: str, fld: str, mission: bool = False) -> tuple:
             )
         return name, op, rhs
     names = outcome_names(mission)
+    name = _result_name(name, names)
     if name not in names:
         raise InputError(
             f"{file}: field '{fld}': '{name}' is not a result of a run{_suggest(name, names)}",

@@ -384,8 +384,8 @@ class SweepMap:
         Returns
         -------
         dict
-            ``{"inboard_deg", "outboard_deg", "maps": {name: [[...]]}}``, each map indexed
-            ``[inboard][outboard]``, null where NaN.
+            ``{"inboard_deg", "outboard_deg", "maps": {name: [[...]]}, "trim_speed": [[...]]}``,
+            each map indexed ``[inboard][outboard]``, null where NaN; the trim speed in m/s.
         """
         out = {}
         for name in MAPS:
@@ -397,6 +397,7 @@ class SweepMap:
             "inboard_deg": [float(x) for x in np.round(np.degrees(self.inboard), 10)],
             "outboard_deg": [float(x) for x in np.round(np.degrees(self.outboard), 10)],
             "maps": out,
+            "trim_speed": [[None if not np.isfinite(x) else float(x) for x in r] for r in self.trim_speed],
         }
 
     def to_dataset(self):
