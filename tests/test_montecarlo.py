@@ -516,3 +516,22 @@ def test_the_statistics_degree_names_of_angles_are_taken_as_input(tmp_path):
     st = prepare_study("navion", d, runs=2)
     assert list(st.dispersions.outcomes) == ["theta_max"]
     assert st.dispersions.events["nose_up"] == ("theta_max", ">", pytest.approx(np.radians(5.0)))
+
+
+def test_a_new_event_on_a_finished_study_reads_it_back(tmp_path):
+    """Events and outcomes are read from the results, not flown: a finished study given a
+    new event (or outcome) is read back from its file, and the event counts the runs whose
+    result satisfies it."""
+    base = "mass.mass: {normal: {std: 3 %}}\ninitial.trim.speed: {uniform: {low: -8 %, high: +8 %}}\n"
+    first = run_montecarlo(
+        prepare_study("navion", write(tmp_path, base), scenario="navion-scenario", runs=12, seed=2, duration=2.0),
+        out=tmp_path / "o",
+        scheduler="serial",
+    )
+    d = write(tmp_path, base + "outcomes: [V_max]\nevents:\n  fast: 'V_max > 54 m/s'\n", "more.yaml")
+    study = prepare_study("navion", d, scenario="navion-scenario", runs=12, seed=2, duration=2.0)
+    again = run_montecarlo(study, out=tmp_path / "o", scheduler="serial")
+    assert again.info["computed"] == 0 and again.info["reused"] == 12
+    e = again.statistics()["events"]["fast"]
+    assert e["count"] == int((first.dataset["V_max"].values > 54.0).sum()) and 0 < e["count"] < 12
+    assert "V_max" in again.statistics()["outcomes"]

@@ -1159,6 +1159,13 @@ STOP_CODE_NAME = "why the run stopped: " + ", ".join(
 )
 
 
+def _flown(raw) -> dict:
+    """What of a dispersion file's mapping decides the runs (the study's key): all but its
+    ``events:`` and ``outcomes:``, which only the statistics read, so that a finished study
+    given a new event is read back, not flown again."""
+    return {k: v for k, v in dict(raw or {}).items() if k not in ("events", "outcomes")}
+
+
 def _other_file(name: str, path: Path) -> bool:
     """Whether the aircraft file or bundled name ``name`` is another file than ``path``."""
     from .examples import resolve
@@ -1280,7 +1287,9 @@ def prepare_study(
     from . import __version__
     from .distributed import study_key
 
-    key = study_key("montecarlo", __version__, araw, sraw, disp.raw, int(runs), int(seed), shared.get("duration"))
+    key = study_key(
+        "montecarlo", __version__, araw, sraw, _flown(disp.raw), int(runs), int(seed), shared.get("duration")
+    )
     return Study(
         nominal,
         araw,
@@ -1704,7 +1713,9 @@ def mission_study(
     from . import __version__
     from .distributed import study_key
 
-    key = study_key("mission", __version__, m.raw, str(vehicle), variant, dict(env_raw), disp.raw, int(runs), int(seed))
+    key = study_key(
+        "mission", __version__, m.raw, str(vehicle), variant, dict(env_raw), _flown(disp.raw), int(runs), int(seed)
+    )
     return MissionStudy(m, des, variant, dict(env_raw), file, disp, int(runs), int(seed), values, seeds, key)
 
 
