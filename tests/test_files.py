@@ -98,3 +98,17 @@ def test_units_are_converted_to_si():
     assert ac.mass.state(0).mass == pytest.approx(2750 * 0.45359237)
     assert ac.mass.state(0).inertia[0, 0] == pytest.approx(1048 * 14.593903 * 0.3048**2, rel=1e-6)
     assert ac.controls["elevator"].min == pytest.approx(-0.5235988, rel=1e-6)
+
+
+def test_a_scenario_or_geometry_file_given_as_the_aircraft_is_explained(tmp_path):
+    """A scenario (or a geometry) where an aircraft file is expected: an error that says what
+    the file is and how to fly it, not a schema error about missing aircraft fields."""
+    with pytest.raises(InputError) as exc:
+        load_aircraft("navion-scenario")
+    text = str(exc.value)
+    assert "a scenario file, not an aircraft" in text
+    assert "flightdyn simulate navion-scenario" in text and "--scenario navion-scenario" in text
+    g = tmp_path / "wing.yaml"
+    g.write_text("surfaces:\n  - name: wing\n")
+    with pytest.raises(InputError, match="a geometry file, not an aircraft"):
+        load_aircraft(g)

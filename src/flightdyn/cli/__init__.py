@@ -313,7 +313,11 @@ def main(argv: list[str] | None = None) -> int:
         typer.secho(f"error: {exc.strerror or exc}{where}", err=True, fg="red")
         return 2
     except MemoryError:
-        typer.secho("error: not enough memory for this request (fewer panels, strips or points?)", err=True, fg="red")
+        typer.secho(
+            "error: not enough memory for this request (a smaller one: fewer runs, members, panels, strips or points)",
+            err=True,
+            fg="red",
+        )
         return 2
     except Exception as exc:
         if _is_usage_error(exc):

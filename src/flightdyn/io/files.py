@@ -138,7 +138,8 @@ def aircraft_from_mapping(raw: dict, file: str, path: Path, name: str | Path | N
     if looks_like_scenario(raw):
         raise InputError(
             f"{file}: this is a scenario file, not an aircraft; run it with "
-            f"'flightdyn simulate {name_or_path}' (or flightdyn.run_scenario in Python)"
+            f"'flightdyn simulate {name_or_path}' (or flightdyn.run_scenario in Python), or give it "
+            f"as --scenario {name_or_path} beside the aircraft it is flown with"
         )
     if "reference" not in raw and set(raw) & {"surfaces", "surface", "Sref"}:
         raise InputError(
