@@ -111,9 +111,9 @@ def _prepare(
     the members prepared so far in this batch; a member without controllers whose aircraft,
     environment and schedule are those of an earlier one shares its packed model (packing
     reads the initial state and controls only for the controllers' references)."""
-    from .engine.pack import NotCompilable, pack_aircraft
+    from .engine.pack import NotCompilable
     from .inputs import check_run
-    from .simulation import check_closed_loop_step, check_step, prepare_start
+    from .simulation import check_closed_loop_step, check_step, pack_run, prepare_start
     from .turbulence import realise_for_run
 
     cfg0, controllers, x0, base, start, stop = prepare_start(
@@ -151,16 +151,7 @@ def _prepare(
         if held is not None and held[0] is aircraft and held[1] is env and held[2] is schedule:
             packed = held[3]
         else:
-            packed = pack_aircraft(
-                aircraft,
-                env,
-                times=np.arange(2 * n + 1) * (0.5 * dt),
-                config_schedule=schedule,
-                controllers=controllers,
-                x0=x0,
-                controls0=base,
-                inertia_rates=inertia_rates,
-            )
+            packed = pack_run(aircraft, env, n, dt, schedule, controllers, x0, base, inertia_rates)
             if packs is not None and not controllers:
                 packs[key] = (aircraft, env, schedule, packed)  # the objects held: their ids stay theirs
     except NotCompilable as exc:

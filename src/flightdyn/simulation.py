@@ -710,7 +710,7 @@ def simulate(
             c[nm] = val if s.absolute else base.get(nm, 0.0) + val
         return aircraft.clip_controls(c)
 
-    from .engine.pack import NotCompilable, pack_aircraft
+    from .engine.pack import NotCompilable
 
     why_python = None
     if integrator != "rk4":
@@ -722,16 +722,7 @@ def simulate(
     packed = None
     if why_python is None:
         try:
-            packed = pack_aircraft(
-                aircraft,
-                env,
-                times=np.arange(2 * n + 1) * (0.5 * dt),
-                config_schedule=schedule,
-                controllers=controllers,
-                x0=x0,
-                controls0=base,
-                inertia_rates=inertia_rates,
-            )
+            packed = pack_run(aircraft, env, n, dt, schedule, controllers, x0, base, inertia_rates)
         except NotCompilable as exc:
             why_python = str(exc)
     if packed is not None and controllers:
@@ -904,6 +895,25 @@ def _state_jacobian(aircraft, x0, controls, env, config=None) -> np.ndarray:
     if not np.all(np.isfinite(J)):
         raise ValueError("a non-finite state derivative near the start")
     return J
+
+
+def pack_run(aircraft, env, n: int, dt: float, schedule, controllers, x0, controls0, inertia_rates):
+    """The packed model of a run of ``n`` RK4 steps of ``dt`` (:func:`flightdyn.engine.pack.pack_aircraft`
+    with the run's stage times, t and t + dt/2, on which the schedules and gusts are sampled);
+    what :func:`simulate` and every member of :func:`flightdyn.batch.simulate_batch` fly.
+    Raises :class:`~flightdyn.engine.pack.NotCompilable` for a model the engine cannot run."""
+    from .engine.pack import pack_aircraft
+
+    return pack_aircraft(
+        aircraft,
+        env,
+        times=np.arange(2 * n + 1) * (0.5 * dt),
+        config_schedule=schedule,
+        controllers=controllers,
+        x0=x0,
+        controls0=controls0,
+        inertia_rates=inertia_rates,
+    )
 
 
 def check_step(aircraft, x0, controls, env, dt, config=None) -> None:
