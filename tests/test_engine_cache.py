@@ -91,22 +91,3 @@ def test_a_run_says_when_it_compiles_a_kernel_and_not_when_it_loads_one(tmp_path
     assert "engine.models.isa first" in first and folder in first
     assert "compiles" not in again
     assert "engine.models.isa first" in new
-
-
-def test_a_monte_carlo_asks_for_the_batch_kernels_too(tmp_path, monkeypatch):
-    """A cache that holds the single run's RK4 loop but not the batch loops: a simulation is
-    cached, a Monte Carlo study (which flies batches) is not."""
-    import numba
-
-    from flightdyn.engine import kernels_cached
-
-    batch = ("core.rk4", "lanes.rk4_lanes", "batch.rk4_batch")
-
-    (tmp_path / "engine_x").mkdir()
-    (tmp_path / "engine_x" / "core.rk4-370.py311.nbi").write_bytes(b"")
-    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path), raising=False)
-    assert kernels_cached()
-    assert not kernels_cached(batch)
-    for k in ("lanes.rk4_lanes-640", "batch.rk4_batch-520"):
-        (tmp_path / "engine_x" / f"{k}.py311.nbi").write_bytes(b"")
-    assert kernels_cached(batch)

@@ -93,23 +93,6 @@ def _setup_cache() -> None:
     numba.config.CACHE_DIR = str(target)  # type: ignore[attr-defined]  # set at run time by numba's config
 
 
-def kernels_cached(kernels: tuple[str, ...] = ("core.rk4",)) -> bool:
-    """Whether the kernel cache in use holds the compiled loops ``kernels`` (module.function,
-    by default the single run's RK4 loop): False before the first flight of this installation
-    (or of a changed engine), which compiles them (up to a minute each on two cores).
-
-    Parameters
-    ----------
-    kernels : tuple of str, optional
-        E.g. ``("core.rk4", "lanes.rk4_lanes", "batch.rk4_batch")`` for a Monte Carlo study,
-        whose batches fly on the lane engine or member by member.
-    """
-    import numba
-
-    root = Path(numba.config.CACHE_DIR or cache_dir())  # type: ignore[attr-defined]
-    return all(any(root.glob(f"*/{k}-*.nbi")) for k in kernels)
-
-
 _announced: list[Callable[[str], None]] = []
 
 
